@@ -1,0 +1,45 @@
+// Coordinate spaces used everywhere in Pavilion:
+//   world: right-handed, +Y up, metres. The sea surface is y = 0. North is -Z (before the
+//          preset's north offset), east is +X.
+//   view:  camera at the origin looking down -Z, +Y up (right-handed, like world).
+//   clip:  wgpu/WebGPU clip space, x and y in [-1, 1], +Y up; depth is REVERSE-Z:
+//          1.0 at the near plane, 0.0 at the far plane; the depth buffer clears to 0.0 and
+//          tests with Greater. Rust side: `render::REVERSE_Z`, `render::DEPTH_CLEAR`.
+//   uv:    texture coordinates, (0, 0) at the top-left of the image, +V down.
+//   light: shadow clip space of one cascade: orthographic, depth 0 near the sun, 1 far.
+// Matrices are named b_from_a and applied as b_from_a * p_a.
+#define_import_path pavilion::view
+
+struct View {
+    clip_from_world: mat4x4<f32>,
+    world_from_clip: mat4x4<f32>,
+    view_from_world: mat4x4<f32>,
+    // xyz camera position (m); w the pre-exposure factor applied to all HDR radiance.
+    camera_pos: vec4<f32>,
+    // width, height, 1/width, 1/height in pixels.
+    viewport: vec4<f32>,
+    // xyz unit direction towards the sun; w the sun's drawn angular radius (rad).
+    dir_to_sun: vec4<f32>,
+    // rgb sun illuminance at the ground after the atmosphere (lux); w fraction of the disc above the horizon.
+    sun_illuminance: vec4<f32>,
+    // rgb sky luminance at the zenith and at the horizon (cd/m^2); w unused.
+    sky_zenith: vec4<f32>,
+    sky_horizon: vec4<f32>,
+    // rgb radiance of the ground below the horizon (cd/m^2); w unused.
+    ground_radiance: vec4<f32>,
+    // near (m), far (m), time (s), frame index.
+    near_far: vec4<f32>,
+};
+
+// Pixel centre (in pixels) and device depth to world position.
+fn world_from_pixel(view: View, pixel: vec2<f32>, depth: f32) -> vec3<f32> {
+    let uv = pixel * view.viewport.zw;
+    let ndc = vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, depth, 1.0);
+    let p = view.world_from_clip * ndc;
+    return p.xyz / p.w;
+}
+
+// Unit direction from the camera through a pixel centre.
+fn ray_from_pixel(view: View, pixel: vec2<f32>) -> vec3<f32> {
+    return normalize(world_from_pixel(view, pixel, 0.5) - view.camera_pos.xyz);
+}

@@ -1,0 +1,88 @@
+//! Writing captures (PNG for display, EXR for HDR data) and comparing them with goldens.
+
+pub mod golden;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed, then
+/// renamed over the target, so a crash never leaves a half-written file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = temp_sibling(path);
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)?;
+    }
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+fn temp_sibling(path: &Path) -> PathBuf {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+    path.with_file_name(format!(".{name}.tmp{}", std::process::id()))
+}
+
+/// Encodes RGBA8 (sRGB-encoded) pixels as PNG bytes.
+pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, image::ImageError> {
+    let mut out = Vec::new();
+    image::write_buffer_with_format(
+        &mut std::io::Cursor::new(&mut out),
+        rgba,
+        width,
+        height,
+        image::ExtendedColorType::Rgba8,
+        image::ImageFormat::Png,
+    )?;
+    Ok(out)
+}
+
+pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> anyhow::Result<()> {
+    let bytes = encode_png(width, height, rgba)?;
+    write_atomic(path, &bytes)?;
+    Ok(())
+}
+
+/// Writes linear RGBA floats as an OpenEXR file (atomically).
+pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[f32]) -> anyhow::Result<()> {
+    let tmp = temp_sibling(path).with_extension("exr");
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)?;
+    }
+    let w = width as usize;
+    exr::prelude::write_rgba_file(&tmp, w, height as usize, |x, y| {
+        let i = (y * w + x) * 4;
+        (rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3])
+    })
+    .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    std::fs::rename(&tmp, path)?;
+    Ok(())
+}
+
+/// Reads the first RGBA layer of an EXR file as (width, height, floats).
+pub fn read_exr(path: &Path) -> anyhow::Result<(u32, u32, Vec<f32>)> {
+    use exr::prelude::*;
+    let image = read_first_rgba_layer_from_file(
+        path,
+        |res, _| (res.width(), vec![0f32; res.width() * res.height() * 4]),
+        |(w, data), pos, (r, g, b, a): (f32, f32, f32, f32)| {
+            let i = (pos.y() * *w + pos.x()) * 4;
+            data[i..i + 4].copy_from_slice(&[r, g, b, a]);
+        },
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let size = image.layer_data.size;
+    Ok((size.width() as u32, size.height() as u32, image.layer_data.channel_data.pixels.1))
+}
+
+/// sRGB transfer function (linear to encoded), per IEC 61966-2-1.
+pub fn linear_to_srgb(l: f32) -> f32 {
+    let l = l.clamp(0.0, 1.0);
+    if l <= 0.003_130_8 { l * 12.92 } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 }
+}

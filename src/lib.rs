@@ -1,0 +1,21 @@
+//! Pavilion: a hot-reloading shader lab for natural outdoor scenes, on wgpu.
+//!
+//! The map, from the bottom up:
+//! - [`gpu`]: the wgpu device (headless or shared with a window), readback, timestamp timers.
+//! - [`shader`]: the WGSL library on disk, imports composed with naga_oil, located errors,
+//!   and the Rust-declared pipeline layouts that shaders are checked against.
+//! - [`scene`]: RON presets (strict, located errors), glTF loading and writing, the camera,
+//!   the sun's ephemeris, and the procedural pavilion, island and rocks.
+//! - [`render`]: `Renderer::render_frame` — the frame recipe — its passes under
+//!   `render/passes/`, the pipeline cache (stable IDs, last good pipeline kept) and debug taps.
+//! - [`capture`]: PNG/EXR output and golden comparison with FLIP.
+//! - [`check`]: validation of every shader and preset, as `pavilion check` runs it.
+//!
+//! The renderer never knows about a UI: headless commands and tests use it directly.
+
+pub mod capture;
+pub mod check;
+pub mod gpu;
+pub mod render;
+pub mod scene;
+pub mod shader;

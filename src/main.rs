@@ -1,0 +1,266 @@
+//! The `pavilion` command line.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{anyhow, bail, Context, Result};
+use clap::{Parser, Subcommand};
+
+use pavilion::capture;
+use pavilion::gpu::Gpu;
+use pavilion::render::Renderer;
+use pavilion::scene::{self, preset, Preset};
+
+#[derive(Parser)]
+#[command(name = "pavilion", version, about = "A shader lab for natural outdoor scenes on wgpu")]
+struct Cli {
+    /// Adapter to use: a backend (vulkan, gl) or part of the adapter's name. Default: the
+    /// first GPU, else the first software adapter. Same as PAVILION_ADAPTER.
+    #[arg(long, global = true)]
+    adapter: Option<String>,
+    /// Shader folder (default ./shaders, else the one next to the sources).
+    #[arg(long, global = true)]
+    shaders: Option<PathBuf>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a preset headless: the final PNG, the HDR EXR, and any taps.
+    Render {
+        /// Preset file (RON), e.g. scenes/lakeside.ron.
+        scene: PathBuf,
+        /// Output size WIDTHxHEIGHT.
+        #[arg(long, default_value = "1280x720")]
+        size: String,
+        /// Time of day HH:MM, overriding the preset's time.hour.
+        #[arg(long)]
+        time: Option<String>,
+        /// A tap to write as well (repeatable), e.g. gbuffer.normal, shadows.cascade0.
+        #[arg(long = "tap")]
+        taps: Vec<String>,
+        /// Output folder.
+        #[arg(long, default_value = "captures/out")]
+        out: PathBuf,
+        /// List the passes that ran and why the others were skipped.
+        #[arg(long)]
+        explain: bool,
+    },
+    /// Validate every shader and every preset; exit non-zero on any error.
+    Check {
+        /// Preset folder to check.
+        #[arg(long, default_value = "scenes")]
+        scenes: PathBuf,
+    },
+    /// Render the test presets and compare them with the golden images (FLIP).
+    Golden {
+        /// Folder of test presets.
+        #[arg(long, default_value = "scenes/tests")]
+        scenes: PathBuf,
+        /// Folder of golden PNGs.
+        #[arg(long, default_value = "captures/golden")]
+        golden: PathBuf,
+        /// Accept the current renders as the new goldens (same as PAVILION_UPDATE_GOLDEN=1).
+        #[arg(long)]
+        update: bool,
+    },
+    /// Bake assets and textures.
+    Bake {
+        #[command(subcommand)]
+        what: Bake,
+    },
+}
+
+#[derive(Subcommand)]
+enum Bake {
+    /// Generate the procedural pavilion, island, rocks and sea as glTF 2.0 (.glb).
+    Assets {
+        #[arg(long, default_value = "scenes/assets")]
+        out: PathBuf,
+    },
+    /// A tangent-space normal map (glTF convention, +Y up) from a height map.
+    Normals {
+        height: PathBuf,
+        #[arg(short, long)]
+        out: PathBuf,
+        /// Height range of the map in texels: larger is bumpier.
+        #[arg(long, default_value_t = 8.0)]
+        strength: f32,
+    },
+    /// A packed occlusion/roughness/metalness map (glTF ORM) from a height map.
+    Roughness {
+        height: PathBuf,
+        #[arg(short, long)]
+        out: PathBuf,
+        /// Roughness of flat, mid-height areas (0-1).
+        #[arg(long, default_value_t = 0.5)]
+        base: f32,
+        /// Extra roughness in crevices (0-1).
+        #[arg(long, default_value_t = 0.35)]
+        crevice: f32,
+        /// Constant metalness (0-1).
+        #[arg(long, default_value_t = 0.0)]
+        metalness: f32,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn shader_root(flag: Option<PathBuf>) -> PathBuf {
+    flag.unwrap_or_else(|| {
+        let local = PathBuf::from("shaders");
+        if local.is_dir() { local } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders") }
+    })
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32)> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| anyhow!("--size must look like 1280x720, got '{s}'"))?;
+    let (w, h): (u32, u32) = (w.trim().parse()?, h.trim().parse()?);
+    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+        bail!("--size {w}x{h}: each side must be 1-16384");
+    }
+    Ok((w, h))
+}
+
+fn run(cli: Cli) -> Result<ExitCode> {
+    let shaders = shader_root(cli.shaders);
+    match cli.command {
+        Command::Check { scenes } => Ok(check(&shaders, &scenes)),
+        Command::Render { scene, size, time, taps, out, explain } => {
+            let (w, h) = parse_size(&size)?;
+            let mut lp = load_preset(&scene)?;
+            if let Some(t) = time {
+                lp.preset.time.hour = preset::parse_hhmm(&t).ok_or_else(|| anyhow!("--time must be HH:MM (00:00-24:00), got '{t}'"))?;
+            }
+            render(cli.adapter.as_deref(), &shaders, &lp, w, h, &taps, &out, explain)
+        }
+        Command::Golden { scenes, golden, update } => {
+            if update {
+                // SAFETY: single-threaded at this point; the variable is read by the golden module.
+                unsafe { std::env::set_var(capture::golden::UPDATE_ENV, "1") };
+            }
+            let gpu = Gpu::headless(cli.adapter.as_deref())?;
+            let results = pavilion::capture::golden::run_all(&gpu, &shaders, &scenes, &golden, Path::new("captures/out"))?;
+            let mut failed = 0;
+            for (name, r) in &results {
+                match r {
+                    Ok(c) => println!("ok    {name}: FLIP mean {:.4}, failing {:.3}%", c.mean, c.failing_fraction * 100.0),
+                    Err(e) => {
+                        failed += 1;
+                        println!("FAIL  {name}: {e}");
+                    }
+                }
+            }
+            println!("{} passed, {failed} failed", results.len() - failed);
+            Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+        }
+        Command::Bake { what } => bake(what),
+    }
+}
+
+fn load_preset(path: &Path) -> Result<scene::LoadedPreset> {
+    Preset::load(path).map_err(|errs| {
+        let text: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
+        anyhow!("invalid preset:\n{}", text.join("\n"))
+    })
+}
+
+fn check(shaders: &Path, scenes: &Path) -> ExitCode {
+    let s = pavilion::check::check_shaders(shaders);
+    for e in &s.errors {
+        eprintln!("{e}\n");
+    }
+    for u in &s.unused {
+        eprintln!("warning: {u}: no pipeline uses this shader");
+    }
+    let p = pavilion::check::check_presets(scenes);
+    for e in &p.errors {
+        eprintln!("{e}");
+    }
+    println!(
+        "checked {} shader files ({} errors) and {} presets ({} errors)",
+        s.files,
+        s.errors.len(),
+        p.files,
+        p.errors.len()
+    );
+    if s.errors.is_empty() && p.errors.is_empty() { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn render(adapter: Option<&str>, shaders: &Path, lp: &scene::LoadedPreset, w: u32, h: u32, taps: &[String], out: &Path, explain: bool) -> Result<ExitCode> {
+    let gpu = Gpu::headless(adapter)?;
+    println!("adapter: {}", gpu.describe());
+    let mut renderer = Renderer::new(&gpu, shaders).map_err(|e| anyhow!("{e}"))?;
+    for (label, errs) in renderer.pipeline_errors() {
+        for e in errs {
+            eprintln!("pipeline {label}: {e}\n");
+        }
+    }
+    let t = std::time::Instant::now();
+    let assets = scene::load_assets(lp).map_err(|e| anyhow!("{e}"))?;
+    let gpu_scene = renderer.upload_scene(&assets, &lp.preset);
+    println!("scene: {} draws, {} triangles, loaded in {:.0} ms", gpu_scene.draws.len(), gpu_scene.triangles, t.elapsed().as_secs_f64() * 1e3);
+    let report = renderer.render_frame(&gpu_scene, &lp.preset, w, h);
+    let stem = lp.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "frame".into());
+    let fin = renderer.final_image().map_err(|e| anyhow!(e))?;
+    let png = out.join(format!("{stem}.png"));
+    capture::write_png(&png, fin.width, fin.height, &fin.to_rgba8())?;
+    let hdr = renderer.read_tap("lighting.hdr").map_err(|e| anyhow!(e))?;
+    let exr = out.join(format!("{stem}.exr"));
+    capture::write_exr(&exr, hdr.width, hdr.height, &hdr.rgba)?;
+    println!("wrote {} and {} (HDR, pre-exposed at EV100 {:.2})", png.display(), exr.display(), report.ev100);
+    for name in taps {
+        let tap = renderer.read_tap(name).map_err(|e| anyhow!(e))?;
+        let p = out.join(format!("{stem}.{name}.png"));
+        let e = out.join(format!("{stem}.{name}.exr"));
+        capture::write_png(&p, tap.width, tap.height, &tap.to_rgba8())?;
+        capture::write_exr(&e, tap.width, tap.height, &tap.rgba).with_context(|| format!("tap {name}"))?;
+        println!("wrote {} and {}", p.display(), e.display());
+    }
+    println!("sun elevation {:.1} deg; frame {}x{}, CPU {:.1} ms", report.sun_elevation_deg, report.width, report.height, report.cpu_ms);
+    println!("{:<10} {:>10}  {}", "pass", "GPU ms", if explain { "why" } else { "" });
+    for p in &report.passes {
+        let ms = p.gpu_ms.map_or_else(|| if p.ran { "n/a".to_owned() } else { "-".to_owned() }, |m| format!("{m:.3}"));
+        let why = if explain { format!("{}: {}", if p.ran { "ran" } else { "skipped" }, p.reason) } else if p.ran { String::new() } else { format!("skipped: {}", p.reason) };
+        println!("{:<10} {:>10}  {why}", p.name, ms);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bake(what: Bake) -> Result<ExitCode> {
+    use pavilion::scene::bake::{height_to_normal, height_to_orm, HeightMap, OrmParams};
+    match what {
+        Bake::Assets { out } => {
+            for (name, asset) in scene::procedural::all() {
+                let path = out.join(name);
+                scene::glb_write::write_glb(&asset, &path).map_err(|e| anyhow!(e))?;
+                println!("wrote {} ({} triangles, {} materials)", path.display(), asset.triangle_count(), asset.materials.len());
+            }
+        }
+        Bake::Normals { height, out, strength } => {
+            let img = image::open(&height).with_context(|| format!("reading height map {}", height.display()))?;
+            let h = HeightMap::from_image(&img);
+            capture::write_png(&out, h.width, h.height, &height_to_normal(&h, strength))?;
+            println!("wrote {}", out.display());
+        }
+        Bake::Roughness { height, out, base, crevice, metalness } => {
+            let img = image::open(&height).with_context(|| format!("reading height map {}", height.display()))?;
+            let h = HeightMap::from_image(&img);
+            let p = OrmParams { base_roughness: base, crevice_roughness: crevice, metalness, ..Default::default() };
+            capture::write_png(&out, h.width, h.height, &height_to_orm(&h, p))?;
+            println!("wrote {}", out.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

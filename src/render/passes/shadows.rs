@@ -1,0 +1,266 @@
+//! shadows: cascaded shadow maps for the sun, filtered with PCF in the lighting pass.
+//! Reads: scene geometry. Writes: shadows.map (Depth32Float, one layer per cascade).
+//! Taps: shadows.cascade0 .. shadows.cascade3.
+//! Shader: shaders/passes/shadows.wgsl (filtering: shaders/lib/shadow.wgsl)
+//!
+//! Cascades split the view distance with the practical scheme (Zhang et al. 2006), each fitted
+//! with a bounding sphere of its frustum slice and snapped to whole texels so edges do not
+//! shimmer as the camera moves. PCF kernel: a taps×taps grid of hardware 2×2 comparisons
+//! spanning ±`pcf_radius_texels` (Low 1×1, Medium 3×3, High 5×5 like the seed, Reference 9×9).
+//! Bias: a slope-scaled normal offset plus a constant depth bias, both in texels of the
+//! cascade, so they scale with the cascade's resolution (no acne, no peter-panning).
+
+use glam::{Vec3, Vec4};
+use wgpu::util::DeviceExt;
+
+use crate::render::frame::FrameSetup;
+use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use crate::render::scene_gpu::GpuScene;
+use crate::render::targets::{Target, DEPTH_FORMAT};
+use crate::scene::Quality;
+use crate::settings;
+use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
+
+settings! {
+    /// Tunables under `passes.shadows`.
+    pub struct ShadowParams {
+        /// Whether the sun casts shadows (default true). Off: the pass records nothing and lighting treats everything as lit.
+        enabled: bool = true,
+        /// PCF kernel size: Low 1×1, Medium 3×3, High 5×5 (default), Reference 9×9 taps.
+        quality: Quality = Quality::High,
+        /// Number of cascades (default 3, range 1-4). More keeps detail near the camera over a long distance.
+        cascades: u32 = 3 => 1..=4,
+        /// Shadow-map size per cascade in texels (default 2048, range 256-4096). Memory grows with its square.
+        resolution: u32 = 2048 => 256..=4096,
+        /// View distance the cascades cover, metres (default 160, range 10-2000). Beyond it everything is lit.
+        distance_m: f32 = 160.0 => 10.0..=2000.0,
+        /// Blend of logarithmic (1) and uniform (0) cascade splits (default 0.8, range 0-1).
+        split_lambda: f32 = 0.8 => 0.0..=1.0,
+        /// Half-width of the PCF kernel in texels (default 1.5, range 0-8). Wider is softer and blurs contact detail.
+        pcf_radius_texels: f32 = 1.5 => 0.0..=8.0,
+        /// Receiver offset along the normal, in texels, scaled by the slope (default 1.5, range 0-8). Raise if acne shows on slopes.
+        normal_offset_texels: f32 = 1.5 => 0.0..=8.0,
+        /// Constant depth bias in texels (default 1.0, range 0-8). Too large detaches shadows from their casters.
+        depth_bias_texels: f32 = 1.0 => 0.0..=8.0,
+        /// Fraction of each cascade over which it blends into the next (default 0.1, range 0-0.5).
+        blend_band: f32 = 0.1 => 0.0..=0.5,
+    }
+}
+
+pub const MAX_CASCADES: usize = 4;
+
+pub const PIPELINE: PipelineDecl = PipelineDecl {
+    label: "shadows::depth",
+    shader: "passes/shadows.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }],
+    groups: &[&[
+        BindingDecl::new(0, BindingKind::Uniform, wgpu::ShaderStages::VERTEX),
+        BindingDecl::new(1, BindingKind::Storage { read_only: true }, wgpu::ShaderStages::VERTEX),
+    ]],
+};
+
+/// Mirrors `Cascades` in shaders/lib/shadow.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct CascadesGpu {
+    pub light_from_world: [[[f32; 4]; 4]; MAX_CASCADES],
+    pub splits: [f32; 4],
+    pub texel_world: [f32; 4],
+    pub depth_range: [f32; 4],
+    pub params: [f32; 4],
+    pub filtering: [f32; 4],
+}
+
+pub fn pcf_taps(q: Quality) -> u32 {
+    match q {
+        Quality::Low => 1,
+        Quality::Medium => 3,
+        Quality::High => 5,
+        Quality::Reference => 9,
+    }
+}
+
+pub struct ShadowsPass {
+    pipeline: PipelineId,
+    map: Option<(Target, u32, u32)>,
+    dummy: Target,
+    cascade_buffers: Vec<wgpu::Buffer>,
+    /// The `Cascades` uniform the lighting pass reads.
+    pub uniform: wgpu::Buffer,
+    pub sampler: wgpu::Sampler,
+    last: CascadesGpu,
+}
+
+impl ShadowsPass {
+    pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
+        let pipeline = cache.register(
+            &PIPELINE,
+            PipelineKind::Render(RenderState {
+                scene_vertices: true,
+                position_only: true,
+                targets: vec![],
+                depth: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    // A small slope-scaled raster bias on top of the shader's texel-sized bias.
+                    bias: wgpu::DepthBiasState { constant: 0, slope_scale: 1.5, clamp: 0.0 },
+                }),
+                cull: None,
+            }),
+        );
+        let cascade_buffers = (0..MAX_CASCADES)
+            .map(|_| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("shadows::cascade_view"),
+                    size: 64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                })
+            })
+            .collect();
+        let last: CascadesGpu = bytemuck::Zeroable::zeroed();
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("shadows::cascades"),
+            contents: bytemuck::bytes_of(&last),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadows::compare"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
+        let dummy = Target::new(device, "shadows::none", 1, 1, 2, DEPTH_FORMAT);
+        ShadowsPass { pipeline, map: None, dummy, cascade_buffers, uniform, sampler, last }
+    }
+
+    /// The shadow map as a 2D array view (a 1×1 placeholder when the pass is off).
+    pub fn map_view(&self) -> &wgpu::TextureView {
+        self.map.as_ref().map_or(&self.dummy.view, |(t, _, _)| &t.view)
+    }
+
+    pub fn map_target(&self) -> Option<&Target> {
+        self.map.as_ref().map(|(t, _, _)| t)
+    }
+
+    pub fn cascades(&self) -> &CascadesGpu {
+        &self.last
+    }
+
+    /// Fits the cascades for this frame and renders each one's depth.
+    pub fn record(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        enc: &mut wgpu::CommandEncoder,
+        timer: &mut crate::gpu::GpuTimer,
+        cache: &PipelineCache,
+        scene: &GpuScene,
+        frame: &FrameSetup,
+        p: &ShadowParams,
+    ) -> bool {
+        let count = p.cascades.clamp(1, MAX_CASCADES as u32);
+        let res = p.resolution.clamp(16, 8192);
+        if self.map.as_ref().is_none_or(|(_, c, r)| *c != count || *r != res) {
+            // Always at least two layers so the view is an array even for one cascade.
+            self.map = Some((Target::new(device, "shadows::map", res, res, count.max(2), DEPTH_FORMAT), count, res));
+        }
+        let cascades = fit_cascades(frame, scene.caster_bounds, p, count, res);
+        self.last = cascades;
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&cascades));
+        let Some(pipeline) = cache.get_render(self.pipeline) else { return false };
+        let Some((map, _, _)) = self.map.as_ref() else { return false };
+        for i in 0..count as usize {
+            queue.write_buffer(&self.cascade_buffers[i], 0, bytemuck::bytes_of(&cascades.light_from_world[i]));
+            let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("shadows::cascade"),
+                layout: cache.layout(self.pipeline, 0),
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: self.cascade_buffers[i].as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 1, resource: scene.objects.as_entire_binding() },
+                ],
+            });
+            let layer = map.layer_view(i as u32);
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadows"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &layer,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: timer.span_pass("shadows", i == 0, i + 1 == count as usize),
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &bind, &[]);
+            scene.draw(&mut pass, true, None);
+        }
+        true
+    }
+
+    /// The uniform for lighting when shadows are off.
+    pub fn disable(&mut self, queue: &wgpu::Queue) {
+        self.last = bytemuck::Zeroable::zeroed();
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&self.last));
+    }
+}
+
+/// Split distances with the practical split scheme.
+pub fn split_distances(near: f32, far: f32, count: u32, lambda: f32) -> Vec<f32> {
+    (1..=count)
+        .map(|i| {
+            let t = i as f32 / count as f32;
+            let log = near * (far / near).powf(t);
+            let uni = near + (far - near) * t;
+            lambda * log + (1.0 - lambda) * uni
+        })
+        .collect()
+}
+
+/// Light matrices and parameters of every cascade.
+pub fn fit_cascades(frame: &FrameSetup, casters: (Vec3, Vec3), p: &ShadowParams, count: u32, res: u32) -> CascadesGpu {
+    let cam = &frame.camera;
+    let near = cam.near_m.max(0.05);
+    let far = p.distance_m.min(cam.far_m).max(near * 2.0);
+    let splits = split_distances(near, far, count, p.split_lambda);
+    let dir = frame.dir_to_sun.normalize_or(Vec3::Y);
+    let up = if dir.cross(Vec3::Y).length_squared() < 1e-6 { Vec3::Z } else { Vec3::Y };
+    // A fixed light orientation; only the translation changes with the camera.
+    let light_rot = glam::camera::rh::view::look_to_mat4(Vec3::ZERO, -dir, up);
+    let (lo, hi) = casters;
+    let caster_corners: Vec<Vec3> = (0..8)
+        .map(|k| Vec3::new(if k & 1 == 0 { lo.x } else { hi.x }, if k & 2 == 0 { lo.y } else { hi.y }, if k & 4 == 0 { lo.z } else { hi.z }))
+        .collect();
+    let mut out: CascadesGpu = bytemuck::Zeroable::zeroed();
+    let mut start = near;
+    for i in 0..count as usize {
+        let end = splits[i];
+        let corners = cam.frustum_corners(start, end);
+        let centre = corners.iter().copied().sum::<Vec3>() / 8.0;
+        let radius = corners.iter().map(|c| c.distance(centre)).fold(0.0, f32::max);
+        // Quantise the radius so the texel size stays constant while the camera turns.
+        let radius = (radius * 16.0).ceil() / 16.0;
+        let texel = 2.0 * radius / res as f32;
+        let mut c = light_rot.transform_point3(centre);
+        c.x = (c.x / texel).floor() * texel;
+        c.y = (c.y / texel).floor() * texel;
+        // Depth range: the sphere, extended towards the sun to every caster that could shade it.
+        let caster_z: Vec<f32> = caster_corners.iter().map(|&k| light_rot.transform_point3(k).z).collect();
+        let z_near = caster_z.iter().copied().fold(c.z + radius, f32::max).max(c.z + radius);
+        let z_far = c.z - radius;
+        let proj = glam::camera::rh::proj::directx::orthographic(c.x - radius, c.x + radius, c.y - radius, c.y + radius, -z_near, -z_far);
+        out.light_from_world[i] = (proj * light_rot).to_cols_array_2d();
+        out.splits[i] = end;
+        out.texel_world[i] = texel;
+        out.depth_range[i] = z_near - z_far;
+        start = end;
+    }
+    out.params = Vec4::new(count as f32, p.pcf_radius_texels, p.normal_offset_texels, p.depth_bias_texels).to_array();
+    out.filtering = [pcf_taps(p.quality) as f32, res as f32, p.blend_band, 1.0];
+    out
+}

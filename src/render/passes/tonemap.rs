@@ -1,0 +1,112 @@
+//! tonemap: pre-exposed HDR to display sRGB.
+//! Reads: lighting.hdr. Writes: tonemap.ldr (Rgba8UnormSrgb). Taps: tonemap.ldr.
+//! Shader: shaders/passes/tonemap.wgsl
+
+use serde::{Deserialize, Serialize};
+use wgpu::util::DeviceExt;
+
+use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use crate::render::targets::{Targets, LDR_FORMAT};
+use crate::settings;
+use crate::shader::layout::TexDim;
+use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
+
+/// Tone-mapping curve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ToneMapper {
+    /// x / (1 + x) per channel, as the seed program did: desaturates and dulls highlights.
+    Reinhard,
+    /// Stephen Hill's fit of the ACES RRT + sRGB ODT: filmic contrast, saturated highlights.
+    Aces,
+    /// Troy Sobotka's AgX (polynomial fit): highlights desaturate towards white gracefully.
+    #[default]
+    Agx,
+    /// Clamp to [0, 1]: for inspecting exposure, not for looks.
+    Clamp,
+}
+
+impl ToneMapper {
+    pub fn index(self) -> u32 {
+        match self {
+            ToneMapper::Reinhard => 0,
+            ToneMapper::Aces => 1,
+            ToneMapper::Agx => 2,
+            ToneMapper::Clamp => 3,
+        }
+    }
+}
+
+settings! {
+    /// Tunables under `passes.tonemap`.
+    pub struct TonemapParams {
+        /// The curve (default Agx): Reinhard, Aces, Agx or Clamp.
+        operator: ToneMapper = ToneMapper::Agx,
+        /// Linear gain before the curve (default 1, range 0-16); exposure proper lives in `exposure`.
+        gain: f32 = 1.0 => 0.0..=16.0,
+    }
+}
+
+pub const PIPELINE: PipelineDecl = PipelineDecl {
+    label: "tonemap::main",
+    shader: "passes/tonemap.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[&[
+        BindingDecl::new(0, BindingKind::Uniform, wgpu::ShaderStages::FRAGMENT),
+        BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, wgpu::ShaderStages::FRAGMENT),
+    ]],
+};
+
+pub struct TonemapPass {
+    pipeline: PipelineId,
+    uniform: wgpu::Buffer,
+}
+
+impl TonemapPass {
+    pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
+        let pipeline = cache.register(
+            &PIPELINE,
+            PipelineKind::Render(RenderState {
+                scene_vertices: false,
+                position_only: false,
+                targets: vec![Some(wgpu::ColorTargetState { format: LDR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+                depth: None,
+                cull: None,
+            }),
+        );
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("tonemap::params"),
+            contents: &[0u8; 16],
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        TonemapPass { pipeline, uniform }
+    }
+
+    pub fn record(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        enc: &mut wgpu::CommandEncoder,
+        timer: &mut crate::gpu::GpuTimer,
+        cache: &PipelineCache,
+        targets: &Targets,
+        p: &TonemapParams,
+    ) -> bool {
+        let params = [p.operator.index() as f32, p.gain, 0.0, 0.0];
+        queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
+        let g0 = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("tonemap::frame"),
+            layout: cache.layout(self.pipeline, 0),
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: self.uniform.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&targets.hdr.view) },
+            ],
+        });
+        let Some(pipeline) = cache.get_render(self.pipeline) else { return false };
+        let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
+        let mut pass = super::fullscreen_pass(enc, "tonemap", &targets.ldr.view, clear, timer.render_pass("tonemap"));
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &g0, &[]);
+        pass.draw(0..3, 0..1);
+        true
+    }
+}

@@ -1,0 +1,211 @@
+//! The pipeline cache: a pipeline description maps to a stable [`PipelineId`]; building
+//! composes and validates the shader on the CPU, checks it against the Rust-declared layout,
+//! creates it inside a wgpu error scope, and swaps it in only on success. A pipeline that
+//! fails keeps its last good version.
+
+use crate::shader::{compose, PipelineDecl, ShaderError, ShaderLibrary};
+
+/// Stable handle of a cached pipeline; what passes hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PipelineId(usize);
+
+/// Fixed-function state of a render pipeline (the shader and layouts come from the decl).
+#[derive(Clone, Debug)]
+pub struct RenderState {
+    /// Whether the pipeline reads the scene's interleaved vertex buffer.
+    pub scene_vertices: bool,
+    /// Vertex-buffer attributes to read when `scene_vertices` (position only for shadows).
+    pub position_only: bool,
+    pub targets: Vec<Option<wgpu::ColorTargetState>>,
+    pub depth: Option<wgpu::DepthStencilState>,
+    pub cull: Option<wgpu::Face>,
+}
+
+#[derive(Clone, Debug)]
+pub enum PipelineKind {
+    Render(RenderState),
+    Compute,
+}
+
+#[derive(Clone, Debug)]
+pub enum Pipeline {
+    Render(wgpu::RenderPipeline),
+    Compute(wgpu::ComputePipeline),
+}
+
+struct Entry {
+    decl: &'static PipelineDecl,
+    kind: PipelineKind,
+    layouts: Vec<wgpu::BindGroupLayout>,
+    pipeline: Option<Pipeline>,
+    error: Option<Vec<ShaderError>>,
+}
+
+pub struct PipelineCache {
+    device: wgpu::Device,
+    library: ShaderLibrary,
+    entries: Vec<Entry>,
+}
+
+/// The stride and attributes of [`crate::scene::mesh::Vertex`].
+pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_array![
+    0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x2
+];
+
+impl PipelineCache {
+    pub fn new(device: wgpu::Device, library: ShaderLibrary) -> Self {
+        PipelineCache { device, library, entries: Vec::new() }
+    }
+
+    pub fn library(&self) -> &ShaderLibrary {
+        &self.library
+    }
+
+    /// Registers a pipeline and tries to build it. The ID is valid even if the build failed.
+    pub fn register(&mut self, decl: &'static PipelineDecl, kind: PipelineKind) -> PipelineId {
+        let layouts = decl.bind_group_layouts(&self.device);
+        self.entries.push(Entry { decl, kind, layouts, pipeline: None, error: None });
+        let id = PipelineId(self.entries.len() - 1);
+        // A failed build is recorded on the entry; the ID stays valid.
+        let _ = self.build(id);
+        id
+    }
+
+    pub fn get_render(&self, id: PipelineId) -> Option<&wgpu::RenderPipeline> {
+        match self.entries.get(id.0)?.pipeline.as_ref()? {
+            Pipeline::Render(p) => Some(p),
+            Pipeline::Compute(_) => None,
+        }
+    }
+
+    pub fn get_compute(&self, id: PipelineId) -> Option<&wgpu::ComputePipeline> {
+        match self.entries.get(id.0)?.pipeline.as_ref()? {
+            Pipeline::Compute(p) => Some(p),
+            Pipeline::Render(_) => None,
+        }
+    }
+
+    /// Bind-group layout `group` of a pipeline (from the Rust declaration, stable across builds).
+    pub fn layout(&self, id: PipelineId, group: usize) -> &wgpu::BindGroupLayout {
+        &self.entries[id.0].layouts[group]
+    }
+
+    /// The errors of the last failed build, if the pipeline's last build failed.
+    pub fn errors(&self, id: PipelineId) -> Option<&[ShaderError]> {
+        self.entries.get(id.0)?.error.as_deref()
+    }
+
+    /// Every pipeline's label and its errors, for reports.
+    pub fn all_errors(&self) -> Vec<(&'static str, &[ShaderError])> {
+        self.entries.iter().filter_map(|e| e.error.as_deref().map(|er| (e.decl.label, er))).collect()
+    }
+
+    /// Re-reads `rel` from disk and rebuilds the pipelines whose shaders depend on it.
+    /// Returns (rebuilt, errors of those that failed).
+    pub fn reload(&mut self, rel: &str) -> (usize, Vec<ShaderError>) {
+        if let Err(e) = self.library.reload(rel) {
+            return (0, vec![e]);
+        }
+        let affected = self.library.dependents(rel);
+        let ids: Vec<PipelineId> = (0..self.entries.len())
+            .filter(|&i| affected.iter().any(|a| a == self.entries[i].decl.shader))
+            .map(PipelineId)
+            .collect();
+        let mut errors = Vec::new();
+        for &id in &ids {
+            if let Err(e) = self.build(id) {
+                errors.extend(e);
+            }
+        }
+        (ids.len(), errors)
+    }
+
+    /// Builds (or rebuilds) one pipeline; on failure the previous pipeline stays in place.
+    pub fn build(&mut self, id: PipelineId) -> Result<(), Vec<ShaderError>> {
+        let result = self.try_build(id);
+        let entry = &mut self.entries[id.0];
+        match result {
+            Ok(p) => {
+                entry.pipeline = Some(p);
+                entry.error = None;
+                Ok(())
+            }
+            Err(e) => {
+                entry.error = Some(e.clone());
+                Err(e)
+            }
+        }
+    }
+
+    fn try_build(&self, id: PipelineId) -> Result<Pipeline, Vec<ShaderError>> {
+        let entry = &self.entries[id.0];
+        let decl = entry.decl;
+        let module = compose(&self.library, decl.shader).map_err(|e| vec![e])?;
+        let (path, source) = self
+            .library
+            .file(decl.shader)
+            .map(|f| (f.display.clone(), f.source.clone()))
+            .unwrap_or_default();
+        let layout_errors = decl.check(&module, &path, &source);
+        if !layout_errors.is_empty() {
+            return Err(layout_errors);
+        }
+        let device = &self.device;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(decl.label),
+            source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(module)),
+        });
+        let layout_refs: Vec<Option<&wgpu::BindGroupLayout>> = entry.layouts.iter().map(Some).collect();
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(decl.label),
+            bind_group_layouts: &layout_refs,
+            immediate_size: 0,
+        });
+        let entry_of = |stage: crate::shader::Stage| decl.entries.iter().find(|e| e.stage == stage).map(|e| e.name);
+        let pipeline = match &entry.kind {
+            PipelineKind::Render(state) => {
+                let attrs: &[wgpu::VertexAttribute] = if state.position_only { &VERTEX_ATTRIBUTES[..1] } else { &VERTEX_ATTRIBUTES };
+                let buffers = [Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<crate::scene::mesh::Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: attrs,
+                })];
+                let fragment = entry_of(crate::shader::Stage::Fragment).map(|name| wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(name),
+                    compilation_options: Default::default(),
+                    targets: &state.targets,
+                });
+                Pipeline::Render(device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(decl.label),
+                    layout: Some(&layout),
+                    vertex: wgpu::VertexState {
+                        module: &shader,
+                        entry_point: entry_of(crate::shader::Stage::Vertex),
+                        compilation_options: Default::default(),
+                        buffers: if state.scene_vertices { &buffers } else { &[] },
+                    },
+                    primitive: wgpu::PrimitiveState { cull_mode: state.cull, ..Default::default() },
+                    depth_stencil: state.depth.clone(),
+                    multisample: Default::default(),
+                    fragment,
+                    multiview_mask: None,
+                    cache: None,
+                }))
+            }
+            PipelineKind::Compute => Pipeline::Compute(device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(decl.label),
+                layout: Some(&layout),
+                module: &shader,
+                entry_point: entry_of(crate::shader::Stage::Compute),
+                compilation_options: Default::default(),
+                cache: None,
+            })),
+        };
+        if let Some(err) = pollster::block_on(scope.pop()) {
+            return Err(vec![ShaderError::unlocated(path, format!("wgpu rejected pipeline '{}': {err}", decl.label))]);
+        }
+        Ok(pipeline)
+    }
+}

@@ -1,0 +1,323 @@
+//! The scene on the GPU: one vertex and index buffer for all meshes, a storage buffer of
+//! per-draw objects, and a bind group per material (factors + four textures).
+
+use glam::{Mat4, Vec3};
+use wgpu::util::DeviceExt;
+
+use crate::scene::mesh::{MaterialData, TextureData};
+use crate::scene::preset::MaterialOverride;
+use crate::scene::SceneAssets;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct ObjectGpu {
+    pub world_from_local: [[f32; 4]; 4],
+    pub normal_from_local: [[f32; 4]; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct MaterialGpu {
+    pub base_color: [f32; 4],
+    pub emissive_roughness: [f32; 4],
+    pub params: [f32; 4],
+}
+
+/// One indexed draw of one mesh instance.
+#[derive(Clone, Copy, Debug)]
+pub struct Draw {
+    pub first_index: u32,
+    pub index_count: u32,
+    pub base_vertex: i32,
+    /// Index into the objects buffer, passed as the instance index.
+    pub object: u32,
+    pub material: usize,
+    pub casts_shadow: bool,
+}
+
+pub struct GpuMaterial {
+    pub name: String,
+    pub source: MaterialData,
+    pub uniform: wgpu::Buffer,
+    pub bind_group: wgpu::BindGroup,
+}
+
+pub struct GpuScene {
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub objects: wgpu::Buffer,
+    pub draws: Vec<Draw>,
+    pub materials: Vec<GpuMaterial>,
+    /// World bounds of the shadow casters.
+    pub caster_bounds: (Vec3, Vec3),
+    pub triangles: usize,
+}
+
+impl GpuScene {
+    /// Uploads the assets; `material_layout` is the G-buffer pipeline's group 1 layout.
+    pub fn upload(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &SceneAssets,
+        material_layout: &wgpu::BindGroupLayout,
+        overrides: &std::collections::BTreeMap<String, MaterialOverride>,
+    ) -> GpuScene {
+        let mut vertices = Vec::new();
+        let mut indices: Vec<u32> = Vec::new();
+        let mut objects = Vec::new();
+        let mut draws = Vec::new();
+        let mut materials = Vec::new();
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("gbuffer::material_sampler"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        });
+        let defaults = DefaultTextures::new(device, queue);
+        for (asset, placement, aref) in &scene.assets {
+            let mat_base = materials.len();
+            let mut cache: std::collections::HashMap<(usize, bool), wgpu::TextureView> = Default::default();
+            for m in &asset.materials {
+                let mut view = |tex: Option<usize>, srgb: bool, kind: TexKind| -> wgpu::TextureView {
+                    match tex.and_then(|t| asset.textures.get(t).map(|d| (t, d))) {
+                        Some((t, data)) => cache
+                            .entry((t, srgb))
+                            .or_insert_with(|| upload_texture(device, queue, data, srgb, kind))
+                            .clone(),
+                        None => defaults.for_kind(kind),
+                    }
+                };
+                let views = [
+                    view(m.base_color_tex, true, TexKind::Color),
+                    view(m.normal_tex, false, TexKind::Normal),
+                    view(m.metallic_roughness_tex, false, TexKind::Data),
+                    view(m.occlusion_tex, false, TexKind::Data),
+                ];
+                let gpu = material_gpu(m, overrides.get(&m.name));
+                let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("gbuffer::material"),
+                    contents: bytemuck::bytes_of(&gpu),
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                });
+                let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("gbuffer::material"),
+                    layout: material_layout,
+                    entries: &[
+                        wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+                        wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&views[0]) },
+                        wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&views[1]) },
+                        wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&views[2]) },
+                        wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::TextureView(&views[3]) },
+                        wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&sampler) },
+                    ],
+                });
+                materials.push(GpuMaterial { name: m.name.clone(), source: m.clone(), uniform, bind_group });
+            }
+            let mut mesh_ranges = Vec::with_capacity(asset.meshes.len());
+            for mesh in &asset.meshes {
+                let base_vertex = vertices.len() as i32;
+                let first_index = indices.len() as u32;
+                vertices.extend_from_slice(&mesh.vertices);
+                indices.extend_from_slice(&mesh.indices);
+                mesh_ranges.push((first_index, mesh.indices.len() as u32, base_vertex));
+            }
+            for node in &asset.nodes {
+                let world = *placement * node.world_from_local;
+                let normal = Mat4::from_mat3(glam::Mat3::from_mat4(world).inverse().transpose());
+                let mesh = &asset.meshes[node.mesh];
+                let (first_index, index_count, base_vertex) = mesh_ranges[node.mesh];
+                if aref.cast_shadows {
+                    for v in &mesh.vertices {
+                        let p = world.transform_point3(Vec3::from(v.position));
+                        lo = lo.min(p);
+                        hi = hi.max(p);
+                    }
+                }
+                draws.push(Draw {
+                    first_index,
+                    index_count,
+                    base_vertex,
+                    object: objects.len() as u32,
+                    material: mat_base + mesh.material.min(asset.materials.len().saturating_sub(1)),
+                    casts_shadow: aref.cast_shadows,
+                });
+                objects.push(ObjectGpu { world_from_local: world.to_cols_array_2d(), normal_from_local: normal.to_cols_array_2d() });
+            }
+        }
+        if objects.is_empty() {
+            objects.push(ObjectGpu { world_from_local: Mat4::IDENTITY.to_cols_array_2d(), normal_from_local: Mat4::IDENTITY.to_cols_array_2d() });
+        }
+        if lo.x > hi.x {
+            (lo, hi) = (Vec3::splat(-1.0), Vec3::splat(1.0));
+        }
+        // wgpu refuses empty buffers; a scene with nothing still needs valid bindings.
+        if vertices.is_empty() {
+            vertices.push(Default::default());
+            indices.extend([0, 0, 0]);
+        }
+        let triangles = draws.iter().map(|d| d.index_count as usize / 3).sum();
+        GpuScene {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("scene::vertices"),
+                contents: bytemuck::cast_slice(&vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("scene::indices"),
+                contents: bytemuck::cast_slice(&indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            objects: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("scene::objects"),
+                contents: bytemuck::cast_slice(&objects),
+                usage: wgpu::BufferUsages::STORAGE,
+            }),
+            draws,
+            materials,
+            caster_bounds: (lo, hi),
+            triangles,
+        }
+    }
+
+    /// Rewrites the material factors after the preset's overrides changed.
+    pub fn apply_overrides(&self, queue: &wgpu::Queue, overrides: &std::collections::BTreeMap<String, MaterialOverride>) {
+        for m in &self.materials {
+            let gpu = material_gpu(&m.source, overrides.get(&m.name));
+            queue.write_buffer(&m.uniform, 0, bytemuck::bytes_of(&gpu));
+        }
+    }
+
+    /// Records the draws (vertex/index buffers bound here); `set_material` binds per-draw state.
+    pub fn draw<'a>(&'a self, pass: &mut wgpu::RenderPass<'a>, shadow_casters_only: bool, material_group: Option<u32>) {
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        for d in &self.draws {
+            if shadow_casters_only && !d.casts_shadow {
+                continue;
+            }
+            if let Some(g) = material_group {
+                pass.set_bind_group(g, &self.materials[d.material].bind_group, &[]);
+            }
+            pass.draw_indexed(d.first_index..d.first_index + d.index_count, d.base_vertex, d.object..d.object + 1);
+        }
+    }
+}
+
+fn material_gpu(m: &MaterialData, o: Option<&MaterialOverride>) -> MaterialGpu {
+    let tint = o.and_then(|o| o.albedo_tint).unwrap_or([1.0; 3]);
+    let rough = o.and_then(|o| o.roughness_factor).unwrap_or(m.roughness);
+    let metal = o.and_then(|o| o.metalness_factor).unwrap_or(m.metalness);
+    let b = m.base_color;
+    MaterialGpu {
+        base_color: [b[0] * tint[0], b[1] * tint[1], b[2] * tint[2], b[3]],
+        emissive_roughness: [m.emissive[0], m.emissive[1], m.emissive[2], rough.clamp(0.0, 1.0)],
+        params: [metal.clamp(0.0, 1.0), m.normal_scale, 0.0, 0.0],
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum TexKind {
+    Color,
+    Normal,
+    Data,
+}
+
+struct DefaultTextures {
+    white_srgb: wgpu::TextureView,
+    white: wgpu::TextureView,
+    flat_normal: wgpu::TextureView,
+}
+
+impl DefaultTextures {
+    fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        let one = |rgba: [u8; 4], name: &str| TextureData { name: name.into(), width: 1, height: 1, rgba: rgba.to_vec() };
+        DefaultTextures {
+            white_srgb: upload_texture(device, queue, &one([255; 4], "white"), true, TexKind::Color),
+            white: upload_texture(device, queue, &one([255; 4], "white"), false, TexKind::Data),
+            flat_normal: upload_texture(device, queue, &one([128, 128, 255, 255], "flat_normal"), false, TexKind::Normal),
+        }
+    }
+
+    fn for_kind(&self, k: TexKind) -> wgpu::TextureView {
+        match k {
+            TexKind::Color => self.white_srgb.clone(),
+            TexKind::Normal => self.flat_normal.clone(),
+            TexKind::Data => self.white.clone(),
+        }
+    }
+}
+
+/// Uploads an RGBA8 texture with a full mip chain built on the CPU (linear-light averaging
+/// for colour, renormalised vectors for normal maps).
+fn upload_texture(device: &wgpu::Device, queue: &wgpu::Queue, t: &TextureData, srgb: bool, kind: TexKind) -> wgpu::TextureView {
+    let levels = 32 - t.width.max(t.height).max(1).leading_zeros();
+    let format = if srgb { wgpu::TextureFormat::Rgba8UnormSrgb } else { wgpu::TextureFormat::Rgba8Unorm };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(&t.name),
+        size: wgpu::Extent3d { width: t.width, height: t.height, depth_or_array_layers: 1 },
+        mip_level_count: levels,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    let (mut w, mut h) = (t.width, t.height);
+    let mut level: Vec<f32> = t.rgba.iter().enumerate().map(|(i, &b)| decode(b, srgb && i % 4 != 3)).collect();
+    for mip in 0..levels {
+        let bytes: Vec<u8> = level.iter().enumerate().map(|(i, &v)| encode(v, srgb && i % 4 != 3)).collect();
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo { texture: &texture, mip_level: mip, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+            &bytes,
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * w), rows_per_image: Some(h) },
+            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        );
+        if mip + 1 == levels {
+            break;
+        }
+        let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+        let mut next = vec![0f32; (nw * nh * 4) as usize];
+        for y in 0..nh {
+            for x in 0..nw {
+                let mut acc = [0f32; 4];
+                for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    let (sx, sy) = ((2 * x + dx).min(w - 1), (2 * y + dy).min(h - 1));
+                    let i = ((sy * w + sx) * 4) as usize;
+                    for c in 0..4 {
+                        acc[c] += level[i + c] * 0.25;
+                    }
+                }
+                if kind == TexKind::Normal {
+                    let n = Vec3::new(acc[0] * 2.0 - 1.0, acc[1] * 2.0 - 1.0, acc[2] * 2.0 - 1.0).normalize_or(Vec3::Z);
+                    acc[..3].copy_from_slice(&(n * 0.5 + 0.5).to_array());
+                }
+                let o = ((y * nw + x) * 4) as usize;
+                next[o..o + 4].copy_from_slice(&acc);
+            }
+        }
+        level = next;
+        (w, h) = (nw, nh);
+    }
+    texture.create_view(&Default::default())
+}
+
+fn decode(b: u8, srgb: bool) -> f32 {
+    let v = b as f32 / 255.0;
+    if !srgb {
+        v
+    } else if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn encode(v: f32, srgb: bool) -> u8 {
+    let e = if srgb { crate::capture::linear_to_srgb(v) } else { v.clamp(0.0, 1.0) };
+    (e * 255.0).round() as u8
+}

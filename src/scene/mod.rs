@@ -1,0 +1,38 @@
+//! Scenes: presets (RON), glTF assets, camera, the sun's ephemeris and the procedural assets.
+
+pub mod bake;
+pub mod camera;
+pub mod glb_write;
+pub mod gltf_load;
+pub mod mesh;
+pub mod noise;
+pub mod preset;
+pub mod procedural;
+pub mod ron_locate;
+pub mod settings;
+pub mod sun;
+
+pub use preset::{LoadedPreset, Preset, PresetError, Quality};
+
+use std::path::PathBuf;
+
+/// The assets of a preset, loaded, with their placement.
+pub struct SceneAssets {
+    pub assets: Vec<(mesh::AssetData, glam::Mat4, preset::AssetRef)>,
+}
+
+/// Loads every glTF file a preset names (paths relative to the preset's folder).
+pub fn load_assets(p: &LoadedPreset) -> Result<SceneAssets, gltf_load::GltfError> {
+    let mut assets = Vec::new();
+    for a in &p.preset.assets {
+        let path: PathBuf = p.base_dir().join(&a.path);
+        let data = gltf_load::load_gltf(&path)?;
+        let m = glam::Mat4::from_scale_rotation_translation(
+            glam::Vec3::splat(a.scale),
+            glam::Quat::from_rotation_y(a.rotation_y_deg.to_radians()),
+            glam::Vec3::from(a.position),
+        );
+        assets.push((data, m, a.clone()));
+    }
+    Ok(SceneAssets { assets })
+}

@@ -1,0 +1,291 @@
+//! Scene presets: RON files that describe a scene (assets, camera, time of day, sun, material
+//! overrides) and every pass's parameters. Parsing is strict and every error is located.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::ron_locate;
+use super::settings::{FieldInfo, RangeError, Settings};
+use crate::render::passes::{LightingParams, ShadowParams, SkyParams, TonemapParams, GBufferParams};
+use crate::settings;
+
+/// The quality level of an expensive pass. `Reference` is the slow ground truth that lower
+/// levels are measured against.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Quality {
+    Low,
+    Medium,
+    #[default]
+    High,
+    Reference,
+}
+
+impl Quality {
+    pub const ALL: [Quality; 4] = [Quality::Low, Quality::Medium, Quality::High, Quality::Reference];
+}
+
+settings! {
+    /// The viewpoint. Right-handed, Y up, metres.
+    pub struct CameraParams {
+        /// Eye position in world space, metres.
+        position: [f32; 3] = [38.0, 6.0, 34.0] => -100000.0..=100000.0,
+        /// Point the camera looks at, metres. Must differ from `position`.
+        target: [f32; 3] = [4.0, 3.0, -2.0] => -100000.0..=100000.0,
+        /// Vertical field of view in degrees (default 45, range 1-120). The seed used 45.
+        fov_deg: f32 = 45.0 => 1.0..=120.0,
+        /// Near clip distance in metres (default 0.1, range 0.01-10). Larger improves depth precision.
+        near_m: f32 = 0.1 => 0.01..=10.0,
+        /// Far clip distance in metres (default 4000, range 10-100000).
+        far_m: f32 = 4000.0 => 10.0..=100000.0,
+    }
+}
+
+settings! {
+    /// When and where the scene is: drives the sun's direction.
+    pub struct TimeParams {
+        /// Local solar time in hours (default 16.5 = 16:30, range 0-24). `--time HH:MM` overrides it.
+        hour: f32 = 16.5 => 0.0..=24.0,
+        /// Day of the year (default 172, the June solstice; range 1-366).
+        day_of_year: u32 = 172 => 1..=366,
+        /// Latitude in degrees north (default 30.25, Hangzhou's West Lake; range -90 to 90).
+        latitude_deg: f32 = 30.25 => -90.0..=90.0,
+        /// Compass rotation of the scene in degrees: world -Z points this many degrees east of north (default 0, range -180 to 180).
+        north_offset_deg: f32 = 0.0 => -180.0..=180.0,
+    }
+}
+
+settings! {
+    /// The sun as a light.
+    pub struct SunParams {
+        /// Illuminance of the sun above the atmosphere on a surface facing it, lux (default 120000, range 0-200000). Ground values follow from the air-mass transmittance.
+        illuminance_lux: f32 = 120000.0 => 0.0..=200000.0,
+        /// Multiplier on the sun's real angular radius for the visible disc (default 1, range 0.1-20). Looks only; light and shadows are unchanged.
+        disc_scale: f32 = 1.0 => 0.1..=20.0,
+        /// Colour multiplier of the sunlight (default white, range 0-4 per channel).
+        tint: [f32; 3] = [1.0, 1.0, 1.0] => 0.0..=4.0,
+    }
+}
+
+/// How the exposure is chosen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ExposureMode {
+    /// From the scene's average luminance, estimated from the sun and sky (EV100 with K = 12.5).
+    #[default]
+    Auto,
+    /// `ev100` as given.
+    Manual,
+}
+
+settings! {
+    /// Camera exposure.
+    pub struct ExposureParams {
+        /// Auto (from sun and sky light) or Manual (`ev100`).
+        mode: ExposureMode = ExposureMode::Auto,
+        /// Exposure value at ISO 100 for Manual mode (default 14, range -10 to 20). Sunny day ~15, sunset ~10, moonlight ~-2.
+        ev100: f32 = 14.0 => -10.0..=20.0,
+        /// Added to the exposure in stops (default 0, range -10 to 10); positive brightens.
+        compensation_ev: f32 = 0.0 => -10.0..=10.0,
+    }
+}
+
+settings! {
+    /// An override of one material of the scene's assets, by material name.
+    pub struct MaterialOverride {
+        /// Multiplies the base colour (linear RGB, default none, range 0-4 per channel).
+        albedo_tint: Option<[f32; 3]> = None => 0.0..=4.0,
+        /// Replaces the glTF roughness factor, which multiplies the roughness map (default none, range 0-1).
+        roughness_factor: Option<f32> = None => 0.0..=1.0,
+        /// Replaces the glTF metallic factor, which multiplies the metalness map (default none, range 0-1).
+        metalness_factor: Option<f32> = None => 0.0..=1.0,
+    }
+}
+
+settings! {
+    /// A glTF 2.0 file placed in the scene.
+    pub struct AssetRef {
+        /// Path of the .glb/.gltf file, relative to the preset file.
+        path: String = String::new(),
+        /// Translation in metres.
+        position: [f32; 3] = [0.0, 0.0, 0.0] => -100000.0..=100000.0,
+        /// Rotation about +Y in degrees (range -360 to 360).
+        rotation_y_deg: f32 = 0.0 => -360.0..=360.0,
+        /// Uniform scale (default 1, range 0.001-1000).
+        scale: f32 = 1.0 => 0.001..=1000.0,
+        /// Whether the asset casts sun shadows (default true). Turn off for huge receivers such as a sea plane, which would waste shadow-map depth range.
+        cast_shadows: bool = true,
+    }
+}
+
+/// Every pass's parameters, under `passes.<name>`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Passes {
+    pub shadows: ShadowParams,
+    pub gbuffer: GBufferParams,
+    pub lighting: LightingParams,
+    pub sky: SkyParams,
+    pub tonemap: TonemapParams,
+}
+
+/// A scene preset.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Preset {
+    /// Shown in the workbench and in logs.
+    pub name: String,
+    /// One line on what the preset shows.
+    pub description: String,
+    pub assets: Vec<AssetRef>,
+    pub camera: CameraParams,
+    pub time: TimeParams,
+    pub sun: SunParams,
+    pub exposure: ExposureParams,
+    /// Overrides by material name (names as in the glTF files).
+    pub materials: BTreeMap<String, MaterialOverride>,
+    pub passes: Passes,
+}
+
+/// A preset error, located in its file.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct PresetError {
+    pub path: String,
+    pub line: usize,
+    pub col: usize,
+    /// Dotted field path (`passes.shadows.cascades`) when known.
+    pub field: Option<String>,
+    pub message: String,
+}
+
+impl fmt::Display for PresetError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}: ", self.path, self.line, self.col)?;
+        if let Some(field) = &self.field {
+            write!(f, "field `{field}`: ")?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+impl std::error::Error for PresetError {}
+
+/// A parsed preset with the file it came from.
+#[derive(Clone, Debug)]
+pub struct LoadedPreset {
+    pub preset: Preset,
+    pub path: PathBuf,
+    pub source: String,
+}
+
+impl LoadedPreset {
+    /// The folder asset paths are relative to.
+    pub fn base_dir(&self) -> &Path {
+        self.path.parent().unwrap_or(Path::new("."))
+    }
+}
+
+impl Preset {
+    pub fn load(path: impl AsRef<Path>) -> Result<LoadedPreset, Vec<PresetError>> {
+        let path = path.as_ref();
+        let display = path.display().to_string();
+        let source = std::fs::read_to_string(path).map_err(|e| {
+            vec![PresetError { path: display.clone(), line: 0, col: 0, field: None, message: format!("cannot read preset: {e}") }]
+        })?;
+        let preset = Self::parse(&source, &display)?;
+        Ok(LoadedPreset { preset, path: path.to_path_buf(), source })
+    }
+
+    /// Parses and validates RON text; `display` names the file in errors.
+    pub fn parse(source: &str, display: &str) -> Result<Preset, Vec<PresetError>> {
+        let preset: Preset = ron::Options::default().from_str(source).map_err(|e| {
+            let (line, col) = (e.span.start.line, e.span.start.col);
+            let off = ron_locate::offset_of(source, line, col);
+            let mut field = ron_locate::key_at(source, off);
+            if let ron::Error::NoSuchStructField { found: name, .. } = &e.code {
+                // The error sits on the unknown key itself; name the full path of it.
+                field = ron_locate::key_spans(source)
+                    .into_iter()
+                    .find(|k| k.key_offset <= off && off <= k.end_offset.max(k.key_offset + name.len()) && k.path.ends_with(name.as_str()))
+                    .map(|k| k.path)
+                    .or(field);
+            }
+            vec![PresetError { path: display.to_owned(), line, col, field, message: e.code.to_string() }]
+        })?;
+        let errors: Vec<PresetError> = preset
+            .range_errors()
+            .into_iter()
+            .map(|r| {
+                let off = ron_locate::find_key(source, &r.path);
+                let (line, col) = off.map_or((1, 1), |o| {
+                    let (l, c, _) = crate::shader::diagnostics::line_col(source, o);
+                    (l, c)
+                });
+                PresetError { path: display.to_owned(), line, col, field: Some(r.path), message: r.message }
+            })
+            .collect();
+        if errors.is_empty() { Ok(preset) } else { Err(errors) }
+    }
+
+    /// Every value outside its documented range, plus cross-field rules.
+    pub fn range_errors(&self) -> Vec<RangeError> {
+        let mut out = Vec::new();
+        self.camera.check_ranges("camera", &mut out);
+        self.time.check_ranges("time", &mut out);
+        self.sun.check_ranges("sun", &mut out);
+        self.exposure.check_ranges("exposure", &mut out);
+        for (i, a) in self.assets.iter().enumerate() {
+            a.check_ranges(&format!("assets[{i}]"), &mut out);
+            if a.path.trim().is_empty() {
+                out.push(RangeError { path: format!("assets[{i}].path"), message: "asset path is empty".into() });
+            }
+        }
+        for (name, m) in &self.materials {
+            m.check_ranges(&format!("materials.{name}"), &mut out);
+        }
+        let p = &self.passes;
+        p.shadows.check_ranges("passes.shadows", &mut out);
+        p.gbuffer.check_ranges("passes.gbuffer", &mut out);
+        p.lighting.check_ranges("passes.lighting", &mut out);
+        p.sky.check_ranges("passes.sky", &mut out);
+        p.tonemap.check_ranges("passes.tonemap", &mut out);
+        if self.camera.near_m >= self.camera.far_m {
+            out.push(RangeError { path: "camera.far_m".into(), message: "far_m must be greater than near_m".into() });
+        }
+        let d: f32 = (0..3).map(|i| (self.camera.position[i] - self.camera.target[i]).powi(2)).sum();
+        if d < 1e-8 {
+            out.push(RangeError { path: "camera.target".into(), message: "target must differ from position".into() });
+        }
+        out
+    }
+
+    /// Serialises as pretty RON (the form presets are saved in).
+    pub fn to_ron(&self) -> Result<String, ron::Error> {
+        ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::new().depth_limit(4).struct_names(false))
+    }
+}
+
+/// Every documented setting of the schema: (preset key prefix, fields). The extremes suite
+/// and the workbench read this table, so it lists every settings struct exactly once.
+pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {
+    vec![
+        ("camera", CameraParams::fields()),
+        ("time", TimeParams::fields()),
+        ("sun", SunParams::fields()),
+        ("exposure", ExposureParams::fields()),
+        ("materials.*", MaterialOverride::fields()),
+        ("passes.shadows", ShadowParams::fields()),
+        ("passes.gbuffer", GBufferParams::fields()),
+        ("passes.lighting", LightingParams::fields()),
+        ("passes.sky", SkyParams::fields()),
+        ("passes.tonemap", TonemapParams::fields()),
+    ]
+}
+
+/// Parses `HH:MM` into hours.
+pub fn parse_hhmm(s: &str) -> Option<f32> {
+    let (h, m) = s.split_once(':')?;
+    let (h, m): (u32, u32) = (h.trim().parse().ok()?, m.trim().parse().ok()?);
+    (h <= 24 && m < 60 && !(h == 24 && m > 0)).then(|| h as f32 + m as f32 / 60.0)
+}

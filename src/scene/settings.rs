@@ -1,0 +1,149 @@
+//! Documented settings: one macro declares a settings struct, its defaults, the documented
+//! range of each numeric field and the doc text the workbench shows, so the schema, the range
+//! checks and the extremes tests cannot drift apart.
+
+/// A numeric range violation found after parsing, with the dotted field path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RangeError {
+    pub path: String,
+    pub message: String,
+}
+
+/// A field of a settings struct, as the schema lists it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldInfo {
+    pub name: &'static str,
+    /// The doc comment: meaning, unit, default, range, advice.
+    pub doc: &'static str,
+    /// Documented inclusive range of numeric fields.
+    pub range: Option<(f64, f64)>,
+}
+
+/// Implemented by every struct made with [`settings!`].
+pub trait Settings {
+    fn fields() -> Vec<FieldInfo>;
+    /// Appends every numeric field outside its documented range (or not finite).
+    fn check_ranges(&self, path: &str, out: &mut Vec<RangeError>);
+    /// Sets every component of numeric field `name` to `value`; false if there is no such field.
+    fn set_number(&mut self, name: &str, value: f64) -> bool;
+}
+
+/// Numbers inside a field, for range checks and for the extremes suite.
+pub trait Numeric {
+    fn components(&self) -> Vec<f64>;
+    fn set_all(&mut self, v: f64);
+}
+
+impl Numeric for f32 {
+    fn components(&self) -> Vec<f64> {
+        vec![*self as f64]
+    }
+    fn set_all(&mut self, v: f64) {
+        *self = v as f32;
+    }
+}
+
+impl Numeric for u32 {
+    fn components(&self) -> Vec<f64> {
+        vec![*self as f64]
+    }
+    fn set_all(&mut self, v: f64) {
+        *self = v.round().clamp(0.0, u32::MAX as f64) as u32;
+    }
+}
+
+impl<const N: usize> Numeric for [f32; N] {
+    fn components(&self) -> Vec<f64> {
+        self.iter().map(|&x| x as f64).collect()
+    }
+    fn set_all(&mut self, v: f64) {
+        self.iter_mut().for_each(|x| *x = v as f32);
+    }
+}
+
+impl<T: Numeric + Default> Numeric for Option<T> {
+    fn components(&self) -> Vec<f64> {
+        self.as_ref().map(Numeric::components).unwrap_or_default()
+    }
+    fn set_all(&mut self, v: f64) {
+        let mut x = T::default();
+        x.set_all(v);
+        *self = Some(x);
+    }
+}
+
+pub fn check_numeric(value: &dyn Numeric, lo: f64, hi: f64, path: String, out: &mut Vec<RangeError>) {
+    for c in value.components() {
+        if !c.is_finite() {
+            out.push(RangeError { path: path.clone(), message: format!("value {c} is not finite") });
+            return;
+        }
+        if c < lo || c > hi {
+            out.push(RangeError { path: path.clone(), message: format!("value {c} is outside the documented range {lo} to {hi}") });
+            return;
+        }
+    }
+}
+
+/// Declares a settings struct. Numeric fields carry their documented range after `=>`.
+#[macro_export]
+macro_rules! settings {
+    (
+        $(#[doc = $sdoc:expr])*
+        pub struct $name:ident {
+            $(
+                $(#[doc = $doc:expr])*
+                $field:ident : $ty:ty = $default:expr $(=> $lo:literal ..= $hi:literal)?
+            ),* $(,)?
+        }
+    ) => {
+        $(#[doc = $sdoc])*
+        #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+        #[serde(default, deny_unknown_fields)]
+        pub struct $name {
+            $( $(#[doc = $doc])* pub $field: $ty, )*
+        }
+
+        impl Default for $name {
+            fn default() -> Self {
+                Self { $( $field: $default, )* }
+            }
+        }
+
+        impl $crate::scene::settings::Settings for $name {
+            fn fields() -> Vec<$crate::scene::settings::FieldInfo> {
+                vec![ $( $crate::scene::settings::FieldInfo {
+                    name: stringify!($field),
+                    doc: concat!($($doc, "\n",)* ""),
+                    range: $crate::settings!(@range $($lo, $hi)?),
+                }, )* ]
+            }
+
+            #[allow(unused_variables)]
+            fn check_ranges(&self, path: &str, out: &mut Vec<$crate::scene::settings::RangeError>) {
+                $( $crate::settings!(@check self, $field, path, out $(, $lo, $hi)?); )*
+            }
+
+            #[allow(unused_variables)]
+            fn set_number(&mut self, name: &str, value: f64) -> bool {
+                $( $crate::settings!(@set self, $field, name, value $(, $lo, $hi)?); )*
+                false
+            }
+        }
+    };
+    (@range) => { None };
+    (@range $lo:literal, $hi:literal) => { Some(($lo as f64, $hi as f64)) };
+    (@check $s:ident, $field:ident, $path:ident, $out:ident) => {};
+    (@check $s:ident, $field:ident, $path:ident, $out:ident, $lo:literal, $hi:literal) => {
+        $crate::scene::settings::check_numeric(
+            &$s.$field, $lo as f64, $hi as f64, format!("{}.{}", $path, stringify!($field)), $out,
+        );
+    };
+    (@set $s:ident, $field:ident, $name:ident, $value:ident) => {};
+    (@set $s:ident, $field:ident, $name:ident, $value:ident, $lo:literal, $hi:literal) => {
+        if $name == stringify!($field) {
+            $crate::scene::settings::Numeric::set_all(&mut $s.$field, $value);
+            return true;
+        }
+    };
+}

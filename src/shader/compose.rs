@@ -1,0 +1,164 @@
+//! Composition of an entry file with its imports through naga_oil, validated by naga, with
+//! errors mapped back to the file (module or entry) and line they come from.
+
+use naga_oil::compose::{
+    ComposableModuleDescriptor, Composer, ComposerError, ComposerErrorInner, NagaModuleDescriptor,
+};
+
+use super::{ShaderError, ShaderLibrary};
+
+/// naga_oil keeps the module index in the span's high bits; the low bits are the offset.
+const SPAN_SHIFT: usize = 21;
+
+/// Composes and validates `entry_rel` (e.g. `passes/gbuffer.wgsl`) into one naga module.
+pub fn compose(lib: &ShaderLibrary, entry_rel: &str) -> Result<naga::Module, ShaderError> {
+    let entry = lib
+        .file(entry_rel)
+        .ok_or_else(|| ShaderError::unlocated(lib.root().join(entry_rel).display().to_string(), "shader file not found"))?;
+    let mut composer = Composer::default().with_capabilities(naga::valid::Capabilities::all());
+    for module in lib.import_closure(entry)? {
+        let added = composer.add_composable_module(ComposableModuleDescriptor {
+            source: &module.source,
+            file_path: &module.display,
+            ..Default::default()
+        });
+        if let Err(e) = added {
+            return Err(locate(&composer, &e));
+        }
+    }
+    if entry.module_name.is_some() {
+        // An import-only module checked on its own: adding it is its validation.
+        let added = composer.add_composable_module(ComposableModuleDescriptor {
+            source: &entry.source,
+            file_path: &entry.display,
+            ..Default::default()
+        });
+        if let Err(e) = added {
+            return Err(locate(&composer, &e));
+        }
+        return Ok(naga::Module::default());
+    }
+    let made = composer.make_naga_module(NagaModuleDescriptor {
+        source: &entry.source,
+        file_path: &entry.display,
+        ..Default::default()
+    });
+    made.map_err(|e| locate(&composer, &e))
+}
+
+/// Maps a naga_oil error to the file and line it points at.
+fn locate(composer: &Composer, err: &ComposerError) -> ShaderError {
+    let path = err.source.path(composer).clone();
+    let source = err.source.source(composer).into_owned();
+    let base = err.source.offset();
+    let map = |start: usize| (start & ((1 << SPAN_SHIFT) - 1)).saturating_sub(base);
+    let (offset, message) = match &err.inner {
+        ComposerErrorInner::WgslParseError(e) => {
+            let off = e.labels().next().and_then(|(s, _)| s.to_range()).map(|r| map(r.start));
+            let label = e.labels().next().map(|(_, m)| m.to_string()).filter(|m| !m.is_empty());
+            let msg = match label {
+                Some(l) if l != e.message() => format!("{} ({l})", e.message()),
+                _ => e.message().to_owned(),
+            };
+            (off, msg)
+        }
+        ComposerErrorInner::ShaderValidationError(v) | ComposerErrorInner::HeaderValidationError(v) => {
+            let off = v.spans().last().and_then(|(s, _)| s.to_range()).map(|r| map(r.start));
+            let mut msg = v.as_inner().to_string();
+            let mut src: Option<&dyn std::error::Error> = std::error::Error::source(v.as_inner());
+            while let Some(s) = src {
+                msg.push_str(": ");
+                msg.push_str(&s.to_string());
+                src = s.source();
+            }
+            (off, msg)
+        }
+        ComposerErrorInner::ImportNotFound(name, pos) => (Some(*pos), format!("import '{name}' not found")),
+        ComposerErrorInner::ImportParseError(m, pos) => (Some(*pos), format!("invalid import: {m}")),
+        ComposerErrorInner::NotEnoughEndIfs(pos)
+        | ComposerErrorInner::TooManyEndIfs(pos)
+        | ComposerErrorInner::ElseWithoutCondition(pos)
+        | ComposerErrorInner::UnknownShaderDef { pos, .. }
+        | ComposerErrorInner::UnknownShaderDefOperator { pos, .. }
+        | ComposerErrorInner::InvalidShaderDefComparisonValue { pos, .. }
+        | ComposerErrorInner::DefineInModule(pos)
+        | ComposerErrorInner::InvalidShaderDefDefinitionValue { pos, .. } => (Some(*pos), err.inner.to_string()),
+        ComposerErrorInner::InvalidIdentifier { at, .. } => {
+            (at.to_range().map(|r| map(r.start)), err.inner.to_string())
+        }
+        other => (None, other.to_string()),
+    };
+    let message = undecorate(&message);
+    match offset {
+        Some(o) => ShaderError::at_offset(path, &source, o, message),
+        None => ShaderError::unlocated(path, message),
+    }
+}
+
+const DECORATION_PRE: &str = "X_naga_oil_mod_X";
+
+/// Turns naga_oil's mangled names (`nameX_naga_oil_mod_X<base32>X`) back into `module::name`.
+pub fn undecorate(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = rest.find(DECORATION_PRE) {
+        let (head, tail) = rest.split_at(i);
+        let name_start = head
+            .char_indices()
+            .rev()
+            .take_while(|(_, c)| c.is_ascii_alphanumeric() || *c == '_')
+            .last()
+            .map_or(head.len(), |(j, _)| j);
+        let after = &tail[DECORATION_PRE.len()..];
+        let run = after.len() - after.trim_start_matches(|c: char| c.is_ascii_uppercase() || c.is_ascii_digit()).len();
+        let Some(end) = after[..run].rfind('X') else {
+            out.push_str(&rest[..i + DECORATION_PRE.len()]);
+            rest = after;
+            continue;
+        };
+        out.push_str(&head[..name_start]);
+        match base32_decode(&after[..end]) {
+            Some(module) => {
+                out.push_str(&module);
+                out.push_str("::");
+            }
+            None => {}
+        }
+        out.push_str(&head[name_start..]);
+        rest = &after[end + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
+fn base32_decode(s: &str) -> Option<String> {
+    let mut bits: u64 = 0;
+    let mut nbits = 0;
+    let mut bytes = Vec::new();
+    for c in s.bytes() {
+        let v = match c {
+            b'A'..=b'Z' => c - b'A',
+            b'2'..=b'7' => c - b'2' + 26,
+            _ => return None,
+        } as u64;
+        bits = (bits << 5) | v;
+        nbits += 5;
+        if nbits >= 8 {
+            nbits -= 8;
+            bytes.push((bits >> nbits) as u8);
+            bits &= (1 << nbits) - 1;
+        }
+    }
+    String::from_utf8(bytes).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn undecorates_module_names() {
+        // "pavilion::brdf" in RFC 4648 base32 without padding.
+        let enc = "OBQXM2LMNFXW4OR2MJZGIZQ";
+        let s = format!("call to ggxX_naga_oil_mod_X{enc}X failed");
+        assert_eq!(super::undecorate(&s), "call to pavilion::brdf::ggx failed");
+    }
+}
