@@ -25,9 +25,10 @@ pub fn load_gltf(path: impl AsRef<Path>) -> Result<AssetData, GltfError> {
     let path = path.as_ref();
     let err = |m: String| GltfError { path: path.display().to_string(), message: m };
     let bytes = std::fs::read(path).map_err(|e| err(format!("cannot read file: {e}")))?;
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| err(describe_gltf_error(&e)))?;
-    let doc = &gltf.document;
-    for ext in doc.extensions_required() {
+    // Unsupported required extensions first: their files often fail plain validation too
+    // (Draco accessors have no buffer views), and the extension is the real reason.
+    let raw = gltf::Gltf::from_slice_without_validation(&bytes).map_err(|e| err(describe_gltf_error(&e)))?;
+    for ext in raw.document.extensions_required() {
         if !SUPPORTED_REQUIRED.contains(&ext) {
             let hint = match ext {
                 "KHR_draco_mesh_compression" => {
@@ -40,6 +41,8 @@ pub fn load_gltf(path: impl AsRef<Path>) -> Result<AssetData, GltfError> {
             return Err(err(format!("requires glTF extension '{ext}', which Pavilion does not support{hint}")));
         }
     }
+    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| err(describe_gltf_error(&e)))?;
+    let doc = &gltf.document;
     let base = path.parent();
     let buffers = gltf::import_buffers(doc, base, gltf.blob.clone()).map_err(|e| err(format!("buffer: {}", describe_gltf_error(&e))))?;
     let images = gltf::import_images(doc, base, &buffers).map_err(|e| err(format!("image: {}", describe_gltf_error(&e))))?;

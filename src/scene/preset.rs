@@ -200,8 +200,12 @@ impl Preset {
     /// Parses and validates RON text; `display` names the file in errors.
     pub fn parse(source: &str, display: &str) -> Result<Preset, Vec<PresetError>> {
         let preset: Preset = ron::Options::default().from_str(source).map_err(|e| {
-            let (line, col) = (e.span.start.line, e.span.start.col);
-            let off = ron_locate::offset_of(source, line, col);
+            // ron may point at the whitespace before a value; point at the value itself.
+            let mut off = ron_locate::offset_of(source, e.span.start.line, e.span.start.col);
+            while source[off..].starts_with([' ', '\t']) {
+                off += 1;
+            }
+            let (line, col, _) = crate::shader::diagnostics::line_col(source, off);
             let mut field = ron_locate::key_at(source, off);
             if let ron::Error::NoSuchStructField { found: name, .. } = &e.code {
                 // The error sits on the unknown key itself; name the full path of it.

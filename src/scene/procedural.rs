@@ -582,7 +582,49 @@ pub fn sea() -> AssetData {
     asset
 }
 
+/// Material test spheres: a row of dielectrics and a row of gold, roughness 0 to 1 left to
+/// right, on a grey floor. Used by the test presets to show the BRDF's roughness response.
+pub fn spheres() -> AssetData {
+    let mut asset = AssetData { name: "spheres".into(), ..Default::default() };
+    let mut b_floor = Builder::default();
+    b_floor.quad(
+        [Vec3::new(-8.0, 0.0, -5.0), Vec3::new(8.0, 0.0, -5.0), Vec3::new(8.0, 0.0, 5.0), Vec3::new(-8.0, 0.0, 5.0)],
+        Vec3::Y,
+        [Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(4.0, 2.5), Vec2::new(0.0, 2.5)],
+    );
+    asset.materials.push(MaterialData { name: "floor".into(), base_color: [0.18, 0.18, 0.18, 1.0], roughness: 0.8, metalness: 0.0, ..Default::default() });
+    asset.nodes.push(NodeInstance { mesh: 0, world_from_local: Mat4::IDENTITY });
+    asset.meshes.push(b_floor.finish("floor", 0));
+    for row in 0..2 {
+        for k in 0..5 {
+            let roughness = k as f32 / 4.0;
+            let (name, color, metal) = if row == 0 {
+                (format!("plastic_r{k}"), [0.6, 0.08, 0.05, 1.0], 0.0)
+            } else {
+                (format!("gold_r{k}"), [1.0, 0.77, 0.34, 1.0], 1.0)
+            };
+            asset.materials.push(MaterialData { name, base_color: color, roughness, metalness: metal, ..Default::default() });
+            let centre = Vec3::new(-6.0 + k as f32 * 3.0, 1.0, -1.5 + row as f32 * 3.0);
+            let mut b = Builder::default();
+            b.grid(48, 24, |a, v| {
+                let (th, ph) = (a * TAU, v * PI);
+                (centre + Vec3::new(th.cos() * ph.sin(), -ph.cos(), th.sin() * ph.sin()), Vec2::new(a, v))
+            }, |q| q - centre);
+            asset.nodes.push(NodeInstance { mesh: asset.meshes.len(), world_from_local: Mat4::IDENTITY });
+            let mat = asset.materials.len() - 1;
+            asset.meshes.push(b.finish(&format!("sphere_{row}_{k}"), mat));
+        }
+    }
+    asset
+}
+
 /// Every procedural asset with its file name under `scenes/assets/`.
 pub fn all() -> Vec<(&'static str, AssetData)> {
-    vec![("pavilion.glb", pavilion()), ("island.glb", island()), ("rocks.glb", rocks()), ("sea.glb", sea())]
+    vec![
+        ("pavilion.glb", pavilion()),
+        ("island.glb", island()),
+        ("rocks.glb", rocks()),
+        ("sea.glb", sea()),
+        ("spheres.glb", spheres()),
+    ]
 }

@@ -150,15 +150,14 @@ impl PipelineDecl {
         for (_, var) in module.global_variables.iter() {
             let Some(rb) = &var.binding else { continue };
             let name = var.name.clone().unwrap_or_default();
-            let needle = format!("var{}", name_suffix(&var.space, &name));
-            let declared = self.groups.get(rb.group as usize).and_then(|g| g.iter().find(|b| b.binding == rb.binding));
+                        let declared = self.groups.get(rb.group as usize).and_then(|g| g.iter().find(|b| b.binding == rb.binding));
             let actual = reflect_kind(module, var);
             match (declared, actual) {
-                (None, _) => errors.push(locate_var(path, source, &name, &needle, format!(
+                (None, _) => errors.push(locate_var(path, source, &name, format!(
                     "binding @group({}) @binding({}) '{name}' is not in the layout pipeline '{}' declares",
                     rb.group, rb.binding, self.label
                 ))),
-                (Some(d), Some(a)) if !kind_matches(d.kind, a) => errors.push(locate_var(path, source, &name, &needle, format!(
+                (Some(d), Some(a)) if !kind_matches(d.kind, a) => errors.push(locate_var(path, source, &name, format!(
                     "binding @group({}) @binding({}) '{name}' is {a:?} in the shader but {:?} in pipeline '{}'",
                     rb.group, rb.binding, d.kind, self.label
                 ))),
@@ -183,20 +182,23 @@ impl PipelineDecl {
     }
 }
 
-fn name_suffix(space: &AddressSpace, name: &str) -> String {
-    match space {
-        AddressSpace::Uniform => format!("<uniform> {name}"),
-        _ => format!(" {name}"),
+fn locate_var(path: &str, source: &str, name: &str, msg: String) -> ShaderError {
+    // The declaration: a line with `var` (any address space) that declares `name`.
+    let mut off = 0;
+    let mut found = None;
+    for line in source.split_inclusive('\n') {
+        if let Some(v) = line.find("var") {
+            let rest = &line[v + 3..];
+            let after_space = if rest.starts_with('<') { rest.find('>').map_or(rest, |k| &rest[k + 1..]) } else { rest };
+            let decl = after_space.trim_start();
+            if decl.strip_prefix(name).is_some_and(|t| t.trim_start().starts_with(':')) {
+                found = Some(off + v);
+                break;
+            }
+        }
+        off += line.len();
     }
-}
-
-fn locate_var(path: &str, source: &str, name: &str, needle: &str, msg: String) -> ShaderError {
-    let off = source
-        .find(needle)
-        .or_else(|| source.find(&format!(" {name}:")))
-        .or_else(|| source.find(&format!(" {name} :")))
-        .unwrap_or(0);
-    ShaderError::at_offset(path, source, off, msg)
+    ShaderError::at_offset(path, source, found.unwrap_or(0), msg)
 }
 
 /// The binding kind naga sees; filterability is not visible in WGSL, so both float texture

@@ -1,0 +1,52 @@
+//! Shared test helpers: repository paths and one headless GPU per test binary.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use pavilion::gpu::Gpu;
+
+pub fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+pub fn shaders() -> PathBuf {
+    repo().join("shaders")
+}
+
+/// The headless device every GPU test in this binary shares (lavapipe on CI).
+pub fn gpu() -> &'static Gpu {
+    static GPU: OnceLock<Gpu> = OnceLock::new();
+    GPU.get_or_init(|| {
+        if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+            let dir = std::env::temp_dir().join("pavilion-xdg");
+            let _ = std::fs::create_dir_all(&dir);
+            // SAFETY: set once, before any other thread of this binary reads the environment.
+            unsafe { std::env::set_var("XDG_RUNTIME_DIR", dir) };
+        }
+        match Gpu::headless(None) {
+            Ok(g) => g,
+            Err(e) => panic!("GPU tests need an adapter: {e}"),
+        }
+    })
+}
+
+/// Copies the repository's shader folder into a temporary one that a test may break.
+pub fn shader_copy() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("temp dir");
+    copy_dir(&shaders(), dir.path());
+    dir
+}
+
+fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).expect("mkdir");
+    for e in std::fs::read_dir(from).expect("read_dir").flatten() {
+        let p = e.path();
+        let t = to.join(e.file_name());
+        if p.is_dir() {
+            copy_dir(&p, &t);
+        } else {
+            std::fs::copy(&p, &t).expect("copy");
+        }
+    }
+}

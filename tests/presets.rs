@@ -1,0 +1,86 @@
+//! Every preset parses strictly; a corpus of malformed presets gives located errors that name
+//! the field; ranges come from the one schema table.
+
+mod common;
+
+use pavilion::check::check_presets;
+use pavilion::scene::preset::{schema, Preset};
+
+#[test]
+fn every_shipped_preset_parses_and_its_assets_load() {
+    let report = check_presets(&common::repo().join("scenes"));
+    assert!(report.files >= 5, "expected the shipped presets, found {}", report.files);
+    let errors: Vec<String> = report.errors.iter().map(|e| e.to_string()).collect();
+    assert!(errors.is_empty(), "preset errors:\n{}", errors.join("\n"));
+}
+
+#[test]
+fn lakeside_is_the_default_scene() {
+    let lp = Preset::load(common::repo().join("scenes/lakeside.ron")).expect("lakeside parses");
+    assert!(lp.preset.assets.iter().any(|a| a.path.ends_with("pavilion.glb")));
+}
+
+/// Each corpus file starts with `// expect: LINE:COL FIELD | MESSAGE`.
+#[test]
+fn malformed_presets_give_located_errors_naming_the_field() {
+    let dir = common::repo().join("tests/data/presets");
+    let mut files: Vec<_> = std::fs::read_dir(&dir).expect("corpus").flatten().map(|e| e.path()).collect();
+    files.sort();
+    assert!(files.len() >= 8);
+    let mut failures = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).expect("read");
+        let expect = text.lines().next().and_then(|l| l.strip_prefix("// expect: ")).expect("expect line");
+        let (loc_field, message) = expect.split_once(" | ").expect("expect format");
+        let (loc, field) = loc_field.split_once(' ').expect("expect format");
+        let (line, col) = loc.split_once(':').expect("line:col");
+        let (line, col): (usize, usize) = (line.parse().expect("line"), col.parse().expect("col"));
+        let errors = match Preset::load(f) {
+            Ok(_) => {
+                failures.push(format!("{}: parsed, but should fail", f.display()));
+                continue;
+            }
+            Err(e) => e,
+        };
+        let e = &errors[0];
+        let ok = e.line == line && e.col == col && e.field.as_deref() == Some(field) && e.message.contains(message) && e.path.ends_with(f.file_name().and_then(|n| n.to_str()).unwrap_or(""));
+        if !ok {
+            failures.push(format!("{}: expected {line}:{col} `{field}` '{message}', got {e}", f.display()));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_documented_range_contains_its_default() {
+    // The defaults themselves must validate: a preset with nothing in it is valid.
+    let p = Preset::parse("()", "empty.ron").expect("an empty preset is valid");
+    assert!(p.range_errors().is_empty());
+    for (prefix, fields) in schema() {
+        for f in fields {
+            assert!(!f.doc.trim().is_empty(), "{prefix}.{} has no doc comment", f.name);
+            if let Some((lo, hi)) = f.range {
+                assert!(lo < hi, "{prefix}.{}: empty range", f.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn presets_round_trip_through_ron() {
+    let lp = Preset::load(common::repo().join("scenes/lakeside.ron")).expect("lakeside parses");
+    let text = lp.preset.to_ron().expect("serialise");
+    let back = Preset::parse(&text, "roundtrip.ron").expect("reparse");
+    assert_eq!(back, lp.preset);
+}
+
+#[test]
+fn time_of_day_parses_hh_mm() {
+    use pavilion::scene::preset::parse_hhmm;
+    assert_eq!(parse_hhmm("16:30"), Some(16.5));
+    assert_eq!(parse_hhmm("00:00"), Some(0.0));
+    assert_eq!(parse_hhmm("24:00"), Some(24.0));
+    assert_eq!(parse_hhmm("24:01"), None);
+    assert_eq!(parse_hhmm("7:75"), None);
+    assert_eq!(parse_hhmm("noon"), None);
+}
