@@ -120,3 +120,12 @@ fn the_reverse_import_graph_finds_exactly_the_dependent_entries() {
     assert!(!view.iter().any(|d| d == "passes/tonemap.wgsl"));
     assert_eq!(lib.dependents("passes/tonemap.wgsl"), vec!["passes/tonemap.wgsl"]);
 }
+
+#[test]
+fn an_import_only_module_is_checked_even_if_nothing_imports_it() {
+    let dir = common::shader_copy();
+    let line = edit(dir.path(), "lib/color.wgsl", "return dot(", "let unused: u32 = 1.5;\n    return dot(");
+    let errors = errors_of(dir.path());
+    let e = errors.iter().find(|e| e.path.ends_with("lib/color.wgsl")).unwrap_or_else(|| panic!("{errors:?}"));
+    assert_eq!(e.line, line, "{e}");
+}

@@ -270,6 +270,33 @@ impl Preset {
     }
 }
 
+impl Preset {
+    /// Sets numeric field `field` of the settings struct at `key` (a prefix from [`schema`]);
+    /// `materials.*` sets it on every override. False if there is no such field.
+    pub fn set_number(&mut self, key: &str, field: &str, value: f64) -> bool {
+        let p = &mut self.passes;
+        match key {
+            "camera" => self.camera.set_number(field, value),
+            "time" => self.time.set_number(field, value),
+            "sun" => self.sun.set_number(field, value),
+            "exposure" => self.exposure.set_number(field, value),
+            "materials.*" => {
+                let mut any = false;
+                for m in self.materials.values_mut() {
+                    any |= m.set_number(field, value);
+                }
+                any
+            }
+            "passes.shadows" => p.shadows.set_number(field, value),
+            "passes.gbuffer" => p.gbuffer.set_number(field, value),
+            "passes.lighting" => p.lighting.set_number(field, value),
+            "passes.sky" => p.sky.set_number(field, value),
+            "passes.tonemap" => p.tonemap.set_number(field, value),
+            _ => false,
+        }
+    }
+}
+
 /// Every documented setting of the schema: (preset key prefix, fields). The extremes suite
 /// and the workbench read this table, so it lists every settings struct exactly once.
 pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {

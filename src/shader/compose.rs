@@ -27,16 +27,10 @@ pub fn compose(lib: &ShaderLibrary, entry_rel: &str) -> Result<naga::Module, Sha
         }
     }
     if entry.module_name.is_some() {
-        // An import-only module checked on its own: adding it is its validation.
-        let added = composer.add_composable_module(ComposableModuleDescriptor {
-            source: &entry.source,
-            file_path: &entry.display,
-            ..Default::default()
-        });
-        if let Err(e) = added {
-            return Err(locate(&composer, &e));
-        }
-        return Ok(naga::Module::default());
+        // An import-only module checked on its own: naga_oil builds imported items lazily, so
+        // compose the module's own text as a top-level shader to parse and validate all of it.
+        let made = composer.make_naga_module(NagaModuleDescriptor { source: &entry.source, file_path: &entry.display, ..Default::default() });
+        return made.map(|_| naga::Module::default()).map_err(|e| locate(&composer, &e));
     }
     let made = composer.make_naga_module(NagaModuleDescriptor {
         source: &entry.source,

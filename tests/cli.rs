@@ -1,0 +1,99 @@
+//! The command line as a user runs it: `check`, `render` (PNG + EXR + taps), `bake`.
+
+mod common;
+
+use std::process::Command;
+
+fn pavilion() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_pavilion"));
+    c.current_dir(common::repo());
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        let dir = std::env::temp_dir().join("pavilion-xdg");
+        let _ = std::fs::create_dir_all(&dir);
+        c.env("XDG_RUNTIME_DIR", dir);
+    }
+    c
+}
+
+fn run(c: &mut Command) -> (bool, String) {
+    let out = c.output().expect("run pavilion");
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    (out.status.success(), text)
+}
+
+#[test]
+fn check_passes_on_the_repository() {
+    let (ok, text) = run(pavilion().arg("check"));
+    assert!(ok, "{text}");
+    assert!(text.contains("(0 errors)"), "{text}");
+}
+
+#[test]
+fn check_fails_with_located_errors_on_broken_input() {
+    let shaders = common::shader_copy();
+    let path = shaders.path().join("lib/color.wgsl");
+    let text = std::fs::read_to_string(&path).expect("read");
+    std::fs::write(&path, text.replace("0.0722));", "0.0722))")).expect("write");
+    let scenes = tempfile::tempdir().expect("tmp");
+    std::fs::write(scenes.path().join("bad.ron"), "(\n  sun: (illuminance_lux: -3.0),\n)\n").expect("write");
+    let (ok, out) = run(pavilion().arg("check").arg("--shaders").arg(shaders.path()).arg("--scenes").arg(scenes.path()));
+    assert!(!ok, "check must fail:\n{out}");
+    assert!(out.contains("lib/color.wgsl:"), "shader error located in the module:\n{out}");
+    assert!(out.contains("bad.ron:2:9: field `sun.illuminance_lux`"), "preset error located:\n{out}");
+}
+
+#[test]
+fn render_writes_png_exr_and_taps() {
+    let out = tempfile::tempdir().expect("tmp");
+    let (ok, text) = run(pavilion()
+        .args(["render", "scenes/tests/pavilion_afternoon.ron", "--size", "96x54", "--time", "16:45"])
+        .args(["--tap", "gbuffer.normal", "--tap", "shadows.cascade0", "--explain", "--out"])
+        .arg(out.path()));
+    assert!(ok, "{text}");
+    for f in ["pavilion_afternoon.png", "pavilion_afternoon.exr", "pavilion_afternoon.gbuffer.normal.png", "pavilion_afternoon.shadows.cascade0.exr"] {
+        assert!(out.path().join(f).exists(), "{f} missing:\n{text}");
+    }
+    let img = image::open(out.path().join("pavilion_afternoon.png")).expect("png").to_rgba8();
+    assert_eq!((img.width(), img.height()), (96, 54));
+    let (w, h, hdr) = pavilion::capture::read_exr(&out.path().join("pavilion_afternoon.exr")).expect("exr");
+    assert_eq!((w, h), (96, 54));
+    assert!(hdr.iter().all(|v| v.is_finite()) && hdr.iter().any(|&v| v > 0.0));
+    for pass in ["shadows", "gbuffer", "lighting", "sky", "tonemap"] {
+        assert!(text.lines().any(|l| l.starts_with(pass) && l.contains("ran")), "{pass} in the timing table:\n{text}");
+    }
+}
+
+#[test]
+fn render_rejects_bad_arguments_clearly() {
+    let (ok, text) = run(pavilion().args(["render", "scenes/tests/sky_only.ron", "--size", "96x54", "--tap", "gbuffer.nothing", "--out"]).arg(std::env::temp_dir()));
+    assert!(!ok && text.contains("unknown tap 'gbuffer.nothing'") && text.contains("gbuffer.normal"), "{text}");
+    let (ok, text) = run(pavilion().args(["render", "scenes/tests/sky_only.ron", "--time", "25:00"]));
+    assert!(!ok && text.contains("--time"), "{text}");
+    let (ok, text) = run(pavilion().args(["render", "scenes/tests/sky_only.ron", "--size", "0x10"]));
+    assert!(!ok && text.contains("--size"), "{text}");
+    let (ok, text) = run(pavilion().args(["render", "scenes/nowhere.ron"]));
+    assert!(!ok && text.contains("nowhere.ron") && text.contains("cannot read"), "{text}");
+}
+
+#[test]
+fn bake_normals_and_roughness_from_a_height_map() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let height = dir.path().join("height.png");
+    // A flat left half and a ramp rising to the right on the right half.
+    let img = image::GrayImage::from_fn(64, 64, |x, _| image::Luma([if x < 32 { 0 } else { ((x - 32) * 8) as u8 }]));
+    img.save(&height).expect("save");
+    let normal = dir.path().join("normal.png");
+    let (ok, text) = run(pavilion().arg("bake").arg("normals").arg(&height).arg("-o").arg(&normal));
+    assert!(ok, "{text}");
+    let n = image::open(&normal).expect("normal").to_rgba8();
+    let flat = n.get_pixel(10, 32).0;
+    assert!(flat[0].abs_diff(128) <= 1 && flat[1].abs_diff(128) <= 1 && flat[2] == 255, "flat is +Z: {flat:?}");
+    let slope = n.get_pixel(48, 32).0;
+    assert!(slope[0] < 120, "height rising to +X tilts the normal to -X: {slope:?}");
+    let orm = dir.path().join("orm.png");
+    let (ok, text) = run(pavilion().arg("bake").arg("roughness").arg(&height).arg("-o").arg(&orm).args(["--base", "0.4"]));
+    assert!(ok, "{text}");
+    assert!(image::open(&orm).is_ok());
+    let (ok, text) = run(pavilion().arg("bake").arg("normals").arg(dir.path().join("none.png")).arg("-o").arg(&normal));
+    assert!(!ok && text.contains("none.png"), "{text}");
+}

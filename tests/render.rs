@@ -1,0 +1,225 @@
+//! Rendering on the GPU (lavapipe in CI): golden images of the test presets, finite values in
+//! every tap, the passes each preset runs, maps that reach the lighting, and pipelines that
+//! survive broken shaders.
+
+mod common;
+
+use pavilion::capture::golden;
+use pavilion::render::Renderer;
+use pavilion::scene::{self, Preset};
+
+fn renderer() -> Renderer {
+    Renderer::new(common::gpu(), &common::shaders()).expect("renderer")
+}
+
+fn preset(rel: &str) -> scene::LoadedPreset {
+    Preset::load(common::repo().join(rel)).unwrap_or_else(|e| panic!("{e:?}"))
+}
+
+fn test_presets() -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(common::repo().join("scenes/tests"))
+        .expect("scenes/tests")
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Every tap of the last frame that exists, with the names of those that do not.
+fn finite_taps(r: &Renderer, context: &str) {
+    for name in Renderer::tap_names() {
+        let Ok(tap) = r.read_tap(name) else { continue };
+        if let Some((i, v)) = tap.first_non_finite() {
+            let px = i / 4;
+            panic!("{context}: tap {name} has {v} at pixel ({}, {})", px % tap.width as usize, px / tap.width as usize);
+        }
+    }
+}
+
+#[test]
+fn test_presets_match_their_goldens() {
+    let mut r = renderer();
+    let out = common::repo().join("captures/out");
+    let mut failures = Vec::new();
+    for p in test_presets() {
+        let name = p.file_stem().and_then(|s| s.to_str()).unwrap_or_default().to_owned();
+        match golden::render_and_compare(&mut r, &p, &name, &common::repo().join("captures/golden"), &out) {
+            Ok(c) => println!("{name}: FLIP mean {:.5}, failing {:.4}%", c.mean, c.failing_fraction * 100.0),
+            Err(e) => failures.push(format!("{name}: {e}")),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_tap_of_every_test_preset_is_finite() {
+    let mut r = renderer();
+    for p in test_presets() {
+        let lp = Preset::load(&p).expect("preset");
+        let assets = scene::load_assets(&lp).expect("assets");
+        let s = r.upload_scene(&assets, &lp.preset);
+        r.render_frame(&s, &lp.preset, 96, 54);
+        finite_taps(&r, &p.display().to_string());
+    }
+    assert!(common::gpu().uncaptured_errors().is_empty(), "{:?}", common::gpu().uncaptured_errors());
+}
+
+#[test]
+fn each_preset_runs_only_the_passes_it_needs() {
+    let mut r = renderer();
+    let expect = [
+        ("scenes/tests/sky_only.ron", vec!["gbuffer", "lighting", "sky", "tonemap"]),
+        ("scenes/tests/night_still.ron", vec!["gbuffer", "lighting", "sky", "tonemap"]),
+        ("scenes/tests/pavilion_afternoon.ron", vec!["shadows", "gbuffer", "lighting", "sky", "tonemap"]),
+    ];
+    for (rel, want) in expect {
+        let lp = preset(rel);
+        let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+        let report = r.render_frame(&s, &lp.preset, 64, 36);
+        assert_eq!(report.ran(), want, "{rel}: {:?}", report.passes);
+        for p in report.passes.iter().filter(|p| !p.ran) {
+            assert!(!p.reason.is_empty(), "{rel}: {} skipped without a reason", p.name);
+        }
+    }
+    let lp = preset("scenes/tests/sky_only.ron");
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    r.render_frame(&s, &lp.preset, 64, 36);
+    assert!(r.read_tap("shadows.cascade0").is_err(), "a skipped pass has no taps");
+}
+
+fn stddev(v: &[f32]) -> f32 {
+    let n = v.len().max(1) as f32;
+    let mean = v.iter().sum::<f32>() / n;
+    (v.iter().map(|x| (x - mean).powi(2)).sum::<f32>() / n).sqrt()
+}
+
+#[test]
+fn the_lakeside_renders_a_varied_image() {
+    let mut r = renderer();
+    let lp = preset("scenes/lakeside.ron");
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let report = r.render_frame(&s, &lp.preset, 160, 90);
+    assert_eq!(report.ran(), vec!["shadows", "gbuffer", "lighting", "sky", "tonemap"]);
+    let img = r.final_image().expect("final");
+    let luma: Vec<f32> = img.rgba.chunks_exact(4).map(|c| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]).collect();
+    let mean = luma.iter().sum::<f32>() / luma.len() as f32;
+    assert!(mean > 0.02 && mean < 0.9, "mean luminance {mean}: black or blown out");
+    assert!(stddev(&luma) > 0.03, "flat image");
+    // Colour: the red columns and the blue sky make the channels differ.
+    let sat: f32 = img.rgba.chunks_exact(4).map(|c| c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2])).sum::<f32>() / luma.len() as f32;
+    assert!(sat > 0.02, "grey image (mean saturation {sat})");
+    finite_taps(&r, "lakeside");
+}
+
+#[test]
+fn roughness_and_normal_maps_reach_the_lighting() {
+    let mut r = renderer();
+    let mut lp = preset("scenes/tests/pavilion_afternoon.ron");
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    r.render_frame(&s, &lp.preset, 128, 72);
+    let rough_on = r.read_tap("gbuffer.roughness").expect("tap").rgba;
+    let final_on = r.final_image().expect("final").rgba;
+    let geometry: Vec<f32> = r.read_tap("gbuffer.depth").expect("tap").rgba.chunks_exact(4).map(|c| c[0]).collect();
+    let on_geometry = |v: &[f32]| -> Vec<f32> { v.chunks_exact(4).zip(&geometry).filter(|(_, d)| **d > 0.0).map(|(c, _)| c[0]).collect() };
+    assert!(stddev(&on_geometry(&rough_on)) > 0.05, "roughness varies across materials and within them");
+
+    lp.preset.passes.gbuffer.roughness_maps = false;
+    lp.preset.passes.gbuffer.normal_maps = false;
+    r.render_frame(&s, &lp.preset, 128, 72);
+    let rough_off = r.read_tap("gbuffer.roughness").expect("tap").rgba;
+    let final_off = r.final_image().expect("final").rgba;
+    let diff = |a: &[f32], b: &[f32]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum::<f32>() / a.len() as f32;
+    assert!(diff(&rough_on, &rough_off) > 0.01, "the maps change the G-buffer roughness");
+    assert!(diff(&final_on, &final_off) > 0.002, "the maps change the lit image");
+
+    // A material override reaches the G-buffer.
+    lp.preset.passes.gbuffer.roughness_maps = true;
+    lp.preset.materials.insert("white_marble".into(), scene::preset::MaterialOverride { roughness_factor: Some(0.0), ..Default::default() });
+    let s2 = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    r.render_frame(&s2, &lp.preset, 128, 72);
+    let rough_override = r.read_tap("gbuffer.roughness").expect("tap").rgba;
+    assert!(diff(&rough_on, &rough_override) > 0.001, "override changes roughness");
+}
+
+#[test]
+fn a_zero_sized_frame_renders_as_one_pixel() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/sky_only.ron");
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let report = r.render_frame(&s, &lp.preset, 0, 0);
+    assert_eq!((report.width, report.height), (1, 1));
+    assert_eq!(r.final_image().expect("final").rgba.len(), 4);
+}
+
+#[test]
+fn a_broken_shader_keeps_the_last_good_pipeline() {
+    let dir = common::shader_copy();
+    let mut r = Renderer::new(common::gpu(), dir.path()).expect("renderer");
+    let lp = preset("scenes/tests/sky_only.ron");
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    r.render_frame(&s, &lp.preset, 64, 36);
+    let before = r.final_image().expect("final").rgba;
+
+    let path = dir.path().join("passes/tonemap.wgsl");
+    let good = std::fs::read_to_string(&path).expect("read");
+    std::fs::write(&path, good.replace("fn agx(c: vec3<f32>) -> vec3<f32> {", "fn agx(c: vec3<f32>) -> vec3<f32> { let broken: u32 = 1.5;")).expect("write");
+    let (rebuilt, errors) = r.cache.reload("passes/tonemap.wgsl");
+    assert_eq!(rebuilt, 1, "only the tonemap pipeline depends on its file");
+    assert!(errors.iter().any(|e| e.path.ends_with("passes/tonemap.wgsl") && e.line > 0), "{errors:?}");
+    let report = r.render_frame(&s, &lp.preset, 64, 36);
+    assert!(report.ran().contains(&"tonemap"), "the last good tonemap pipeline still runs");
+    assert_eq!(r.final_image().expect("final").rgba, before, "same image with the last good pipeline");
+
+    // Editing a shared module rebuilds exactly its dependents.
+    let (rebuilt, errors) = r.cache.reload("lib/view.wgsl");
+    assert!(errors.is_empty(), "{errors:?}");
+    assert_eq!(rebuilt, 3, "view.wgsl feeds gbuffer, lighting and sky");
+    std::fs::write(&path, good).expect("restore");
+    let (_, errors) = r.cache.reload("passes/tonemap.wgsl");
+    assert!(errors.is_empty());
+    assert!(r.pipeline_errors().is_empty());
+}
+
+/// Every numeric setting at both ends of its documented range (and the special points of the
+/// sun's path) gives finite values in every tap.
+#[test]
+fn every_setting_at_its_extremes_stays_finite() {
+    let mut r = renderer();
+    let mut base = preset("scenes/tests/pavilion_afternoon.ron");
+    base.preset.materials.insert("roof_tiles".into(), Default::default());
+    base.preset.materials.insert("gold".into(), Default::default());
+    let assets = scene::load_assets(&base).expect("assets");
+    let mut cases: Vec<(String, Preset)> = Vec::new();
+    for (key, fields) in scene::preset::schema() {
+        for f in fields {
+            let Some((lo, hi)) = f.range else { continue };
+            // Camera placement extremes put the camera anywhere; keep them but skip the
+            // degenerate position == target pair (rejected as a preset error instead).
+            for v in [lo, hi] {
+                let mut p = base.preset.clone();
+                if p.set_number(key, f.name, v) && p.range_errors().is_empty() {
+                    cases.push((format!("{key}.{} = {v}", f.name), p));
+                }
+            }
+        }
+    }
+    for hour in [0.0, 4.9, 5.2, 12.0, 19.0, 24.0] {
+        let mut p = base.preset.clone();
+        p.time.hour = hour;
+        cases.push((format!("hour {hour}"), p));
+    }
+    let mut zenith = base.preset.clone();
+    (zenith.time.latitude_deg, zenith.time.hour) = (23.44, 12.0);
+    cases.push(("sun at the zenith".into(), zenith));
+    assert!(cases.len() > 40, "the sweep covers the schema ({} cases)", cases.len());
+    let scene_gpu = r.upload_scene(&assets, &base.preset);
+    for (what, p) in &cases {
+        let s = if p.materials == base.preset.materials { &scene_gpu } else { &r.upload_scene(&assets, p) };
+        r.render_frame(s, p, 48, 27);
+        finite_taps(&r, what);
+    }
+    assert!(common::gpu().uncaptured_errors().is_empty(), "{:?}", common::gpu().uncaptured_errors());
+}
+
