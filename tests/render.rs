@@ -223,3 +223,12 @@ fn every_setting_at_its_extremes_stays_finite() {
     assert!(common::gpu().uncaptured_errors().is_empty(), "{:?}", common::gpu().uncaptured_errors());
 }
 
+
+#[test]
+fn an_unknown_adapter_gives_an_error_that_says_what_to_install() {
+    let Err(e) = pavilion::gpu::Gpu::headless(Some("no-such-adapter-anywhere")) else {
+        panic!("an adapter matched a made-up name");
+    };
+    let text = e.to_string();
+    assert!(text.contains("mesa-vulkan-drivers") && text.contains("no-such-adapter-anywhere") && text.contains("Adapters seen"), "{text}");
+}

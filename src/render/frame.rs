@@ -4,6 +4,8 @@
 use glam::{Mat4, Vec3};
 
 use super::passes::sky::{sky_colors, SkyColors};
+use super::pipelines::PipelineCache;
+use crate::gpu::GpuTimer;
 use crate::scene::camera::Camera;
 use crate::scene::preset::{ExposureMode, Preset};
 use crate::scene::sun;
@@ -109,4 +111,23 @@ pub fn auto_ev100(dir_to_sun: Vec3, sun_lux: Vec3, sky: &SkyColors) -> f32 {
     let dim = (10.0 - ev).max(0.0);
     // -0.5 EV: photographers meter sunlit scenes slightly under mid-grey to keep the sky.
     (ev - 0.5 + 0.45 * dim).clamp(-8.0, 18.0)
+}
+
+/// What every pass records with: the device, the pipelines, this frame's `View` uniform, the
+/// command encoder and the GPU timer.
+pub struct Frame<'a> {
+    pub device: &'a wgpu::Device,
+    pub queue: &'a wgpu::Queue,
+    pub cache: &'a PipelineCache,
+    /// The `View` uniform (shaders/lib/view.wgsl) of this frame.
+    pub view: &'a wgpu::Buffer,
+    pub enc: wgpu::CommandEncoder,
+    pub timer: &'a mut GpuTimer,
+}
+
+impl Frame<'_> {
+    /// A timed render pass that draws one full-screen triangle into `target`.
+    pub fn fullscreen_pass(&mut self, name: &'static str, target: &wgpu::TextureView, load: wgpu::LoadOp<wgpu::Color>) -> wgpu::RenderPass<'_> {
+        super::passes::fullscreen_pass(&mut self.enc, name, target, load, self.timer.render_pass(name))
+    }
 }

@@ -16,7 +16,7 @@ use wgpu::util::DeviceExt;
 use crate::gpu::{Gpu, GpuTimer};
 use crate::scene::{Preset, SceneAssets};
 use crate::shader::{ShaderError, ShaderLibrary};
-use frame::FrameSetup;
+use frame::{Frame, FrameSetup};
 use pipelines::{PipelineCache, PipelineId, PipelineKind};
 use scene_gpu::GpuScene;
 use targets::Targets;
@@ -120,18 +120,12 @@ impl Renderer {
         }
         let Some(targets) = self.targets.as_ref() else { unreachable!("targets were just created") };
         self.queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&frame.view_gpu(preset.sun.disc_scale)));
-        let (device, queue, cache) = (&self.device, &self.queue, &self.cache);
-        let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         self.timer.begin_frame();
+        let enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        let mut f = Frame { device: &self.device, queue: &self.queue, cache: &self.cache, view: &self.view_buffer, enc, timer: &mut self.timer };
         let mut runs = Vec::new();
         let mut run = |name: &'static str, ran: bool, why: &str| {
-            let reason = if ran {
-                why.to_owned()
-            } else if why.is_empty() {
-                "its pipeline has not compiled".to_owned()
-            } else {
-                why.to_owned()
-            };
+            let reason = if !ran && why.is_empty() { "its pipeline has not compiled".to_owned() } else { why.to_owned() };
             runs.push(PassRun { name, ran, reason, gpu_ms: None });
         };
 
@@ -139,32 +133,33 @@ impl Renderer {
         let sun_up = frame.sun_visible > 0.0 && frame.sun_lux.max_element() > 0.0;
         let shadows_on = p.shadows.enabled && sun_up;
         if shadows_on {
-            let ok = self.shadows.record(device, queue, &mut enc, &mut self.timer, cache, scene, &frame, &p.shadows);
+            let ok = self.shadows.record(&mut f, scene, &frame, &p.shadows);
             run("shadows", ok, if ok { "sun shadows enabled" } else { "" });
         } else {
-            self.shadows.disable(queue);
+            self.shadows.disable(f.queue);
             run("shadows", false, if p.shadows.enabled { "the sun is below the horizon" } else { "passes.shadows.enabled is false" });
         }
         // 2. gbuffer: materials into the G-buffer.
-        let ok = self.gbuffer.record(device, queue, &mut enc, &mut self.timer, cache, &self.view_buffer, scene, targets, &p.gbuffer);
+        let ok = self.gbuffer.record(&mut f, scene, targets, &p.gbuffer);
         run("gbuffer", ok, if ok { "always" } else { "" });
         // 3. lighting: sun + sky ambient into the HDR target.
-        let ok = self.lighting.record(device, queue, &mut enc, &mut self.timer, cache, &self.view_buffer, &self.shadows, shadows_on, targets, &p.lighting);
+        let ok = self.lighting.record(&mut f, &self.shadows, shadows_on, targets, &p.lighting);
         run("lighting", ok, if ok { "always" } else { "" });
         // 4. sky: behind the geometry.
         if p.sky.enabled {
-            let ok = self.sky.record(device, queue, &mut enc, &mut self.timer, cache, &self.view_buffer, targets, &p.sky);
+            let ok = self.sky.record(&mut f, targets, &p.sky);
             run("sky", ok, if ok { "sky enabled" } else { "" });
         } else {
             run("sky", false, "passes.sky.enabled is false");
         }
         // 5. tonemap: HDR to display.
-        let ok = self.tonemap.record(device, queue, &mut enc, &mut self.timer, cache, targets, &p.tonemap);
+        let ok = self.tonemap.record(&mut f, targets, &p.tonemap);
         run("tonemap", ok, if ok { "always" } else { "" });
 
-        let resolved = self.timer.resolve(device, &mut enc);
+        let Frame { mut enc, timer, device, queue, .. } = f;
+        let resolved = timer.resolve(device, &mut enc);
         queue.submit([enc.finish()]);
-        let timings = self.timer.read(device, queue, resolved);
+        let timings = timer.read(device, queue, resolved);
         for r in runs.iter_mut() {
             r.gpu_ms = timings.iter().find(|t| t.name == r.name).and_then(|t| t.gpu_ms);
         }

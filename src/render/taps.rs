@@ -1,9 +1,7 @@
 //! Debug taps: any intermediate image of the frame by name (`gbuffer.normal`,
 //! `shadows.cascade0`, ...), copied into an Rgba32Float image for readback and display.
 
-use wgpu::util::DeviceExt;
-
-use super::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use super::pipelines::{PipelineCache, PipelineId};
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
 
@@ -97,20 +95,9 @@ pub struct TapPass {
 
 impl TapPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
-        let state = RenderState {
-            scene_vertices: false,
-            position_only: false,
-            targets: vec![Some(wgpu::ColorTargetState { format: wgpu::TextureFormat::Rgba32Float, blend: None, write_mask: wgpu::ColorWrites::ALL })],
-            depth: None,
-            cull: None,
-        };
-        let color = cache.register(&COLOR_PIPELINE, PipelineKind::Render(state.clone()));
-        let depth = cache.register(&DEPTH_PIPELINE, PipelineKind::Render(state));
-        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("tap::params"),
-            contents: &[0u8; 16],
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
+        let color = cache.register(&COLOR_PIPELINE, super::passes::fullscreen(wgpu::TextureFormat::Rgba32Float));
+        let depth = cache.register(&DEPTH_PIPELINE, super::passes::fullscreen(wgpu::TextureFormat::Rgba32Float));
+        let uniform = super::passes::params_uniform(device, "tap::params");
         TapPass { color, depth, uniform }
     }
 
@@ -133,14 +120,8 @@ impl TapPass {
             format!("the tap pipeline did not compile: {why}")
         })?;
         queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
-        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("tap::source"),
-            layout: cache.layout(id, 0),
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: self.uniform.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(view) },
-            ],
-        });
+        let resources = [self.uniform.as_entire_binding(), wgpu::BindingResource::TextureView(view)];
+        let bind = super::passes::bind_group(device, "tap::source", cache.layout(id, 0), &resources);
         let out = super::targets::Target::new(device, "tap::out", w, h, 1, wgpu::TextureFormat::Rgba32Float);
         let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("tap") });
         {

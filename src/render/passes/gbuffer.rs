@@ -5,8 +5,7 @@
 //! gbuffer.emissive, gbuffer.depth.
 //! Shader: shaders/passes/gbuffer.wgsl
 
-use wgpu::util::DeviceExt;
-
+use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::scene_gpu::GpuScene;
 use crate::render::targets::{Targets, ALBEDO_FORMAT, DEPTH_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
@@ -74,38 +73,22 @@ impl GBufferPass {
                 cull: None,
             }),
         );
-        let options = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("gbuffer::options"),
-            contents: &[0u8; 16],
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
+        let options = super::params_uniform(device, "gbuffer::options");
         GBufferPass { pipeline, options }
     }
 
     pub fn record(
         &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        enc: &mut wgpu::CommandEncoder,
-        timer: &mut crate::gpu::GpuTimer,
-        cache: &PipelineCache,
-        view: &wgpu::Buffer,
+        f: &mut Frame,
         scene: &GpuScene,
         targets: &Targets,
         p: &GBufferParams,
     ) -> bool {
         let flag = |b: bool| if b { 1.0f32 } else { 0.0 };
         let flags = [flag(p.normal_maps), flag(p.roughness_maps), flag(p.occlusion_maps), 0.0];
-        queue.write_buffer(&self.options, 0, bytemuck::cast_slice(&flags));
-        let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("gbuffer::frame"),
-            layout: cache.layout(self.pipeline, 0),
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: view.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: scene.objects.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: self.options.as_entire_binding() },
-            ],
-        });
+        f.queue.write_buffer(&self.options, 0, bytemuck::cast_slice(&flags));
+        let resources = [f.view.as_entire_binding(), scene.objects.as_entire_binding(), self.options.as_entire_binding()];
+        let bind = super::bind_group(f.device, "gbuffer::frame", f.cache.layout(self.pipeline, 0), &resources);
         let clear = |view| {
             Some(wgpu::RenderPassColorAttachment {
                 view,
@@ -114,7 +97,7 @@ impl GBufferPass {
                 ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
             })
         };
-        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+        let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("gbuffer"),
             color_attachments: &[clear(&targets.albedo.view), clear(&targets.normal.view), clear(&targets.material.view), clear(&targets.emissive.view)],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
@@ -122,11 +105,11 @@ impl GBufferPass {
                 depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(crate::render::DEPTH_CLEAR), store: wgpu::StoreOp::Store }),
                 stencil_ops: None,
             }),
-            timestamp_writes: timer.render_pass("gbuffer"),
+            timestamp_writes: f.timer.render_pass("gbuffer"),
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let Some(pipeline) = cache.get_render(self.pipeline) else { return false };
+        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &bind, &[]);
         scene.draw(&mut pass, false, Some(1));

@@ -13,6 +13,9 @@ pub use shadows::ShadowParams;
 pub use sky::SkyParams;
 pub use tonemap::{TonemapParams, ToneMapper};
 
+use wgpu::util::DeviceExt;
+
+use crate::render::pipelines::{PipelineKind, RenderState};
 use crate::shader::PipelineDecl;
 
 /// A pass as the UI and reports list it.
@@ -49,13 +52,13 @@ pub const PIPELINES: &[&PipelineDecl] = &[
 ];
 
 /// A render pass that draws one full-screen triangle into `target`.
-pub fn fullscreen_pass<'a>(
-    enc: &'a mut wgpu::CommandEncoder,
+pub fn fullscreen_pass<'e>(
+    enc: &'e mut wgpu::CommandEncoder,
     label: &'static str,
-    target: &'a wgpu::TextureView,
+    target: &wgpu::TextureView,
     load: wgpu::LoadOp<wgpu::Color>,
-    timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
-) -> wgpu::RenderPass<'a> {
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> wgpu::RenderPass<'e> {
     enc.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -69,4 +72,31 @@ pub fn fullscreen_pass<'a>(
         occlusion_query_set: None,
         multiview_mask: None,
     })
+}
+
+/// Pipeline state of a full-screen pass that writes one colour target.
+pub fn fullscreen(format: wgpu::TextureFormat) -> PipelineKind {
+    PipelineKind::Render(RenderState {
+        scene_vertices: false,
+        position_only: false,
+        targets: vec![Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+        depth: None,
+        cull: None,
+    })
+}
+
+/// A one-`vec4` uniform buffer for a pass's parameters.
+pub fn params_uniform(device: &wgpu::Device, label: &'static str) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: &[0u8; 16],
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+    })
+}
+
+/// A bind group with `resources` at bindings 0, 1, 2, ... in order.
+pub fn bind_group(device: &wgpu::Device, label: &'static str, layout: &wgpu::BindGroupLayout, resources: &[wgpu::BindingResource]) -> wgpu::BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry> =
+        resources.iter().enumerate().map(|(i, r)| wgpu::BindGroupEntry { binding: i as u32, resource: r.clone() }).collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
 }

@@ -13,7 +13,7 @@
 use glam::{Vec3, Vec4};
 use wgpu::util::DeviceExt;
 
-use crate::render::frame::FrameSetup;
+use crate::render::frame::{Frame, FrameSetup};
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::scene_gpu::GpuScene;
 use crate::render::targets::{Target, DEPTH_FORMAT};
@@ -153,11 +153,7 @@ impl ShadowsPass {
     /// Fits the cascades for this frame and renders each one's depth.
     pub fn record(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        enc: &mut wgpu::CommandEncoder,
-        timer: &mut crate::gpu::GpuTimer,
-        cache: &PipelineCache,
+        f: &mut Frame,
         scene: &GpuScene,
         frame: &FrameSetup,
         p: &ShadowParams,
@@ -166,25 +162,19 @@ impl ShadowsPass {
         let res = p.resolution.clamp(16, 8192);
         if self.map.as_ref().is_none_or(|(_, c, r)| *c != count || *r != res) {
             // Always at least two layers so the view is an array even for one cascade.
-            self.map = Some((Target::new(device, "shadows::map", res, res, count.max(2), DEPTH_FORMAT), count, res));
+            self.map = Some((Target::new(f.device, "shadows::map", res, res, count.max(2), DEPTH_FORMAT), count, res));
         }
         let cascades = fit_cascades(frame, scene.caster_bounds, p, count, res);
         self.last = cascades;
-        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&cascades));
-        let Some(pipeline) = cache.get_render(self.pipeline) else { return false };
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&cascades));
+        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
         let Some((map, _, _)) = self.map.as_ref() else { return false };
         for i in 0..count as usize {
-            queue.write_buffer(&self.cascade_buffers[i], 0, bytemuck::bytes_of(&cascades.light_from_world[i]));
-            let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("shadows::cascade"),
-                layout: cache.layout(self.pipeline, 0),
-                entries: &[
-                    wgpu::BindGroupEntry { binding: 0, resource: self.cascade_buffers[i].as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 1, resource: scene.objects.as_entire_binding() },
-                ],
-            });
+            f.queue.write_buffer(&self.cascade_buffers[i], 0, bytemuck::bytes_of(&cascades.light_from_world[i]));
+            let resources = [self.cascade_buffers[i].as_entire_binding(), scene.objects.as_entire_binding()];
+            let bind = super::bind_group(f.device, "shadows::cascade", f.cache.layout(self.pipeline, 0), &resources);
             let layer = map.layer_view(i as u32);
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadows"),
                 color_attachments: &[],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
@@ -192,7 +182,7 @@ impl ShadowsPass {
                     depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
                     stencil_ops: None,
                 }),
-                timestamp_writes: timer.span_pass("shadows", i == 0, i + 1 == count as usize),
+                timestamp_writes: f.timer.span_pass("shadows", i == 0, i + 1 == count as usize),
                 occlusion_query_set: None,
                 multiview_mask: None,
             });

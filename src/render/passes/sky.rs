@@ -5,9 +5,8 @@
 //! Shader: shaders/passes/sky.wgsl (model: shaders/lib/sky_model.wgsl)
 
 use glam::Vec3;
-use wgpu::util::DeviceExt;
-
-use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use crate::render::frame::Frame;
+use crate::render::pipelines::{PipelineCache, PipelineId};
 use crate::render::targets::{Targets, HDR_FORMAT};
 use crate::settings;
 use crate::shader::layout::TexDim;
@@ -89,50 +88,25 @@ impl SkyPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
         let pipeline = cache.register(
             &PIPELINE,
-            PipelineKind::Render(RenderState {
-                scene_vertices: false,
-                position_only: false,
-                targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })],
-                depth: None,
-                cull: None,
-            }),
+            super::fullscreen(HDR_FORMAT),
         );
-        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("sky::params"),
-            contents: &[0u8; 16],
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
+        let uniform = super::params_uniform(device, "sky::params");
         SkyPass { pipeline, uniform }
     }
 
     pub fn record(
         &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        enc: &mut wgpu::CommandEncoder,
-        timer: &mut crate::gpu::GpuTimer,
-        cache: &PipelineCache,
-        view: &wgpu::Buffer,
+        f: &mut Frame,
         targets: &Targets,
         p: &SkyParams,
     ) -> bool {
         let params = [if p.sun_disc { 1.0f32 } else { 0.0 }, 1.0, 0.0, 0.0];
-        queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
-        let g0 = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("sky::frame"),
-            layout: cache.layout(self.pipeline, 0),
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: view.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: self.uniform.as_entire_binding() },
-            ],
-        });
-        let g1 = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("sky::depth"),
-            layout: cache.layout(self.pipeline, 1),
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&targets.depth.view) }],
-        });
-        let Some(pipeline) = cache.get_render(self.pipeline) else { return false };
-        let mut pass = super::fullscreen_pass(enc, "sky", &targets.hdr.view, wgpu::LoadOp::Load, timer.render_pass("sky"));
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
+        let g0 = super::bind_group(f.device, "sky::frame", f.cache.layout(self.pipeline, 0), &[f.view.as_entire_binding(), self.uniform.as_entire_binding()]);
+        let depth = [wgpu::BindingResource::TextureView(&targets.depth.view)];
+        let g1 = super::bind_group(f.device, "sky::depth", f.cache.layout(self.pipeline, 1), &depth);
+        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
+        let mut pass = f.fullscreen_pass("sky", &targets.hdr.view, wgpu::LoadOp::Load);
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &g0, &[]);
         pass.set_bind_group(1, &g1, &[]);

@@ -3,9 +3,9 @@
 //! Shader: shaders/passes/tonemap.wgsl
 
 use serde::{Deserialize, Serialize};
-use wgpu::util::DeviceExt;
 
-use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use crate::render::frame::Frame;
+use crate::render::pipelines::{PipelineCache, PipelineId};
 use crate::render::targets::{Targets, LDR_FORMAT};
 use crate::settings;
 use crate::shader::layout::TexDim;
@@ -65,45 +65,25 @@ impl TonemapPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
         let pipeline = cache.register(
             &PIPELINE,
-            PipelineKind::Render(RenderState {
-                scene_vertices: false,
-                position_only: false,
-                targets: vec![Some(wgpu::ColorTargetState { format: LDR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })],
-                depth: None,
-                cull: None,
-            }),
+            super::fullscreen(LDR_FORMAT),
         );
-        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("tonemap::params"),
-            contents: &[0u8; 16],
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
+        let uniform = super::params_uniform(device, "tonemap::params");
         TonemapPass { pipeline, uniform }
     }
 
     pub fn record(
         &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        enc: &mut wgpu::CommandEncoder,
-        timer: &mut crate::gpu::GpuTimer,
-        cache: &PipelineCache,
+        f: &mut Frame,
         targets: &Targets,
         p: &TonemapParams,
     ) -> bool {
         let params = [p.operator.index() as f32, p.gain, 0.0, 0.0];
-        queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
-        let g0 = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("tonemap::frame"),
-            layout: cache.layout(self.pipeline, 0),
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: self.uniform.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&targets.hdr.view) },
-            ],
-        });
-        let Some(pipeline) = cache.get_render(self.pipeline) else { return false };
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
+        let resources = [self.uniform.as_entire_binding(), wgpu::BindingResource::TextureView(&targets.hdr.view)];
+        let g0 = super::bind_group(f.device, "tonemap::frame", f.cache.layout(self.pipeline, 0), &resources);
+        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
         let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
-        let mut pass = super::fullscreen_pass(enc, "tonemap", &targets.ldr.view, clear, timer.render_pass("tonemap"));
+        let mut pass = f.fullscreen_pass("tonemap", &targets.ldr.view, clear);
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &g0, &[]);
         pass.draw(0..3, 0..1);
