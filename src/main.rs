@@ -46,6 +46,10 @@ enum Command {
         /// List the passes that ran and why the others were skipped.
         #[arg(long)]
         explain: bool,
+        /// Render this many frames and report each pass's median GPU time (the first frame
+        /// includes one-off costs such as the driver compiling shaders).
+        #[arg(long, default_value_t = 1)]
+        frames: u32,
     },
     /// Validate every shader and every preset; exit non-zero on any error.
     Check {
@@ -136,13 +140,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
     let shaders = shader_root(cli.shaders);
     match cli.command {
         Command::Check { scenes } => Ok(check(&shaders, &scenes)),
-        Command::Render { scene, size, time, taps, out, explain } => {
+        Command::Render { scene, size, time, taps, out, explain, frames } => {
             let (w, h) = parse_size(&size)?;
             let mut lp = load_preset(&scene)?;
             if let Some(t) = time {
                 lp.preset.time.hour = preset::parse_hhmm(&t).ok_or_else(|| anyhow!("--time must be HH:MM (00:00-24:00), got '{t}'"))?;
             }
-            render(cli.adapter.as_deref(), &shaders, &lp, w, h, &taps, &out, explain)
+            render(cli.adapter.as_deref(), &shaders, &lp, (w, h), &taps, &out, explain, frames.max(1))
         }
         Command::Golden { scenes, golden, update } => {
             if update {
@@ -198,7 +202,16 @@ fn check(shaders: &Path, scenes: &Path) -> ExitCode {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn render(adapter: Option<&str>, shaders: &Path, lp: &scene::LoadedPreset, w: u32, h: u32, taps: &[String], out: &Path, explain: bool) -> Result<ExitCode> {
+fn render(
+    adapter: Option<&str>,
+    shaders: &Path,
+    lp: &scene::LoadedPreset,
+    (w, h): (u32, u32),
+    taps: &[String],
+    out: &Path,
+    explain: bool,
+    frames: u32,
+) -> Result<ExitCode> {
     let gpu = Gpu::headless(adapter)?;
     println!("adapter: {}", gpu.describe());
     let mut renderer = Renderer::new(&gpu, shaders).map_err(|e| anyhow!("{e}"))?;
@@ -211,7 +224,14 @@ fn render(adapter: Option<&str>, shaders: &Path, lp: &scene::LoadedPreset, w: u3
     let assets = scene::load_assets(lp).map_err(|e| anyhow!("{e}"))?;
     let gpu_scene = renderer.upload_scene(&assets, &lp.preset);
     println!("scene: {} draws, {} triangles, loaded in {:.0} ms", gpu_scene.draws.len(), gpu_scene.triangles, t.elapsed().as_secs_f64() * 1e3);
-    let report = renderer.render_frame(&gpu_scene, &lp.preset, w, h);
+    let mut reports: Vec<_> = (0..frames).map(|_| renderer.render_frame(&gpu_scene, &lp.preset, w, h)).collect();
+    let mut report = reports.pop().ok_or_else(|| anyhow!("no frame rendered"))?;
+    reports.push(report.clone());
+    for p in report.passes.iter_mut() {
+        let mut ms: Vec<f64> = reports.iter().filter_map(|r| r.passes.iter().find(|q| q.name == p.name).and_then(|q| q.gpu_ms)).collect();
+        ms.sort_by(f64::total_cmp);
+        p.gpu_ms = ms.get(ms.len() / 2).copied();
+    }
     let stem = lp.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "frame".into());
     let fin = renderer.final_image().map_err(|e| anyhow!(e))?;
     let png = out.join(format!("{stem}.png"));
@@ -229,7 +249,8 @@ fn render(adapter: Option<&str>, shaders: &Path, lp: &scene::LoadedPreset, w: u3
         println!("wrote {} and {}", p.display(), e.display());
     }
     println!("sun elevation {:.1} deg; frame {}x{}, CPU {:.1} ms", report.sun_elevation_deg, report.width, report.height, report.cpu_ms);
-    println!("{:<10} {:>10}  {}", "pass", "GPU ms", if explain { "why" } else { "" });
+    let label = if frames > 1 { format!("GPU ms (median of {frames})") } else { "GPU ms".to_owned() };
+    println!("{:<10} {:>10}  {}", "pass", label, if explain { "why" } else { "" });
     for p in &report.passes {
         let ms = p.gpu_ms.map_or_else(|| if p.ran { "n/a".to_owned() } else { "-".to_owned() }, |m| format!("{m:.3}"));
         let why = if explain { format!("{}: {}", if p.ran { "ran" } else { "skipped" }, p.reason) } else if p.ran { String::new() } else { format!("skipped: {}", p.reason) };

@@ -63,7 +63,7 @@ pub fn sky_colors(dir_to_sun: Vec3, sun_lux: Vec3, p: &SkyParams) -> SkyColors {
     let s = dir_to_sun.y.clamp(-1.0, 1.0);
     let up = s.max(0.0);
     let twilight = smoothstep(-0.2, 0.05, s);
-    let zenith_l = 8000.0 * up.powf(0.65) + 220.0 * twilight * twilight + 0.005;
+    let zenith_l = 6000.0 * up.powf(0.65) + 220.0 * twilight * twilight + 0.005;
     let low_sun = 1.0 - smoothstep(0.0, 0.4, s);
     let blue = unit_luminance(Vec3::new(0.16, 0.36, 1.0));
     let pale = unit_luminance(Vec3::new(0.6, 0.76, 1.0));
