@@ -10,12 +10,15 @@
 //!   `render/passes/`, the pipeline cache (stable IDs, last good pipeline kept) and debug taps.
 //! - [`capture`]: PNG/EXR output and golden comparison with FLIP.
 //! - [`check`]: validation of every shader and preset, as `pavilion check` runs it.
+//! - [`measure`]: `bench` (per-pass timings), `tradeoff` (quality levels: time against error)
+//!   and the sweep of every setting's extremes.
 //!
 //! The renderer never knows about a UI: headless commands and tests use it directly.
 
 pub mod capture;
 pub mod check;
 pub mod gpu;
+pub mod measure;
 pub mod render;
 pub mod scene;
 pub mod shader;

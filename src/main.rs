@@ -51,6 +51,42 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         frames: u32,
     },
+    /// Per-pass GPU time (median and spread over N frames after warm-up), CPU frame time and
+    /// render-target memory.
+    Bench {
+        scene: PathBuf,
+        #[arg(long, default_value = "1280x720")]
+        size: String,
+        /// Measured frames.
+        #[arg(long, default_value_t = 20)]
+        frames: u32,
+        /// Frames rendered before measuring.
+        #[arg(long, default_value_t = 3)]
+        warmup: u32,
+        /// Also write the report as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
+    /// Time against error for every quality level of every pass that has levels.
+    Tradeoff {
+        scene: PathBuf,
+        /// Only these passes (repeatable); default: every pass with quality levels.
+        #[arg(long = "pass")]
+        passes: Vec<String>,
+        #[arg(long, default_value = "640x360")]
+        size: String,
+        /// Measured frames per variant.
+        #[arg(long, default_value_t = 5)]
+        frames: u32,
+        #[arg(long, default_value = "captures/out/tradeoff")]
+        out: PathBuf,
+    },
+    /// Render every numeric setting at both ends of its documented range; fail on any NaN/Inf.
+    Extremes {
+        scene: PathBuf,
+        #[arg(long, default_value = "64x36")]
+        size: String,
+    },
     /// Validate every shader and every preset; exit non-zero on any error.
     Check {
         /// Preset folder to check.
@@ -169,6 +205,83 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
         }
         Command::Bake { what } => bake(what),
+        Command::Bench { scene, size, frames, warmup, json } => {
+            let lp = load_preset(&scene)?;
+            let (gpu, mut renderer, gpu_scene) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
+            let name = scene.display().to_string();
+            let report = pavilion::measure::bench::run(&mut renderer, &gpu_scene, &lp.preset, &name, gpu.describe(), parse_size(&size)?, warmup, frames);
+            print!("{}", report.table());
+            if let Some(path) = json {
+                capture::write_atomic(&path, serde_json::to_string_pretty(&report)?.as_bytes())?;
+                println!("wrote {}", path.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Tradeoff { scene, passes, size, frames, out } => {
+            use pavilion::measure::{plot, tradeoff};
+            let lp = load_preset(&scene)?;
+            let size = parse_size(&size)?;
+            let passes = if passes.is_empty() { tradeoff::PASSES_WITH_LEVELS.iter().map(|s| s.to_string()).collect() } else { passes };
+            let knobs: Vec<_> = passes
+                .iter()
+                .map(|p| {
+                    tradeoff::knobs(&lp.preset, p).ok_or_else(|| {
+                        anyhow!("pass '{p}' has no quality levels; passes with levels: {}", tradeoff::PASSES_WITH_LEVELS.join(", "))
+                    })
+                })
+                .collect::<Result<_>>()?;
+            let (_gpu, mut renderer, gpu_scene) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
+            let total: u64 = knobs.iter().map(|k| k.variants.len() as u64 + 1).sum();
+            let bar = indicatif::ProgressBar::new(total);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed}, ~{eta} left]")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            // Through the bar, so lines and the bar do not overwrite each other on a terminal.
+            let say = |line: String| bar.suspend(|| println!("{line}"));
+            for k in &knobs {
+                let rows = tradeoff::run(&mut renderer, &gpu_scene, k, size, frames, |what| {
+                    bar.set_message(format!("{}: {what}", k.pass));
+                    bar.inc(1);
+                })
+                .map_err(|e| anyhow!(e))?;
+                let csv = out.join(format!("{}.csv", k.pass));
+                capture::write_atomic(&csv, tradeoff::to_csv(&rows).as_bytes())?;
+                let png = out.join(format!("{}.png", k.pass));
+                let img = plot::tradeoff_plot(k.pass, k.cost, &rows, 900, 600).map_err(|e| anyhow!(e))?;
+                capture::write_png(&png, 900, 600, &img)?;
+                say(format!("{}: wrote {} and {}", k.pass, csv.display(), png.display()));
+                say(format!("{:<11} {:<10} {:>9} {:>10} {:>9}  pareto   (time: {})", "knob", "value", "GPU ms", "FLIP mean", "PSNR dB", k.cost.join(" + ")));
+                for r in &rows {
+                    say(format!("{:<11} {:<10} {:>9.3} {:>10.5} {:>9.2}  {}", r.knob, r.value, r.pass_ms, r.flip_mean, r.psnr_db, if r.pareto { "*" } else { "" }));
+                }
+                say(format!("recommended per time budget of {}:", k.cost.join(" + ")));
+                for (budget, what) in tradeoff::recommend(&rows) {
+                    say(format!("  <= {budget:>8.3} ms: {what}"));
+                }
+            }
+            bar.finish_and_clear();
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Extremes { scene, size } => {
+            let lp = load_preset(&scene)?;
+            let size = parse_size(&size)?;
+            let (_gpu, mut renderer, _) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
+            let assets = scene::load_assets(&lp).map_err(|e| anyhow!("{e}"))?;
+            let cases = pavilion::measure::extremes::cases(&lp.preset);
+            let mut failed = 0;
+            for (what, p) in &cases {
+                match pavilion::measure::extremes::check(&mut renderer, &assets, p, size) {
+                    Ok(()) => println!("ok    {what}"),
+                    Err(e) => {
+                        failed += 1;
+                        println!("FAIL  {what}: {e}");
+                    }
+                }
+            }
+            println!("{} passed, {failed} failed", cases.len() - failed);
+            Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+        }
     }
 }
 
@@ -177,6 +290,20 @@ fn load_preset(path: &Path) -> Result<scene::LoadedPreset> {
         let text: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
         anyhow!("invalid preset:\n{}", text.join("\n"))
     })
+}
+
+/// The device, a renderer with every pipeline reported, and the preset's scene on the GPU.
+fn setup(adapter: Option<&str>, shaders: &Path, lp: &scene::LoadedPreset) -> Result<(Gpu, Renderer, pavilion::render::scene_gpu::GpuScene)> {
+    let gpu = Gpu::headless(adapter)?;
+    let renderer = Renderer::new(&gpu, shaders).map_err(|e| anyhow!("{e}"))?;
+    for (label, errs) in renderer.pipeline_errors() {
+        for e in errs {
+            eprintln!("pipeline {label}: {e}\n");
+        }
+    }
+    let assets = scene::load_assets(lp).map_err(|e| anyhow!("{e}"))?;
+    let gpu_scene = renderer.upload_scene(&assets, &lp.preset);
+    Ok((gpu, renderer, gpu_scene))
 }
 
 fn check(shaders: &Path, scenes: &Path) -> ExitCode {
@@ -212,18 +339,10 @@ fn render(
     explain: bool,
     frames: u32,
 ) -> Result<ExitCode> {
-    let gpu = Gpu::headless(adapter)?;
-    println!("adapter: {}", gpu.describe());
-    let mut renderer = Renderer::new(&gpu, shaders).map_err(|e| anyhow!("{e}"))?;
-    for (label, errs) in renderer.pipeline_errors() {
-        for e in errs {
-            eprintln!("pipeline {label}: {e}\n");
-        }
-    }
     let t = std::time::Instant::now();
-    let assets = scene::load_assets(lp).map_err(|e| anyhow!("{e}"))?;
-    let gpu_scene = renderer.upload_scene(&assets, &lp.preset);
-    println!("scene: {} draws, {} triangles, loaded in {:.0} ms", gpu_scene.draws.len(), gpu_scene.triangles, t.elapsed().as_secs_f64() * 1e3);
+    let (gpu, mut renderer, gpu_scene) = setup(adapter, shaders, lp)?;
+    println!("adapter: {}", gpu.describe());
+    println!("scene: {} draws, {} triangles, ready in {:.0} ms", gpu_scene.draws.len(), gpu_scene.triangles, t.elapsed().as_secs_f64() * 1e3);
     let mut reports: Vec<_> = (0..frames).map(|_| renderer.render_frame(&gpu_scene, &lp.preset, w, h)).collect();
     let mut report = reports.pop().ok_or_else(|| anyhow!("no frame rendered"))?;
     reports.push(report.clone());

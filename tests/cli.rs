@@ -2,24 +2,7 @@
 
 mod common;
 
-use std::process::Command;
-
-fn pavilion() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_pavilion"));
-    c.current_dir(common::repo());
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        let dir = std::env::temp_dir().join("pavilion-xdg");
-        let _ = std::fs::create_dir_all(&dir);
-        c.env("XDG_RUNTIME_DIR", dir);
-    }
-    c
-}
-
-fn run(c: &mut Command) -> (bool, String) {
-    let out = c.output().expect("run pavilion");
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    (out.status.success(), text)
-}
+use common::{output as run, pavilion};
 
 #[test]
 fn check_passes_on_the_repository() {

@@ -188,41 +188,20 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
 fn every_setting_at_its_extremes_stays_finite() {
     let mut r = renderer();
     let mut base = preset("scenes/tests/pavilion_afternoon.ron");
-    base.preset.materials.insert("roof_tiles".into(), Default::default());
     base.preset.materials.insert("gold".into(), Default::default());
     let assets = scene::load_assets(&base).expect("assets");
-    let mut cases: Vec<(String, Preset)> = Vec::new();
-    for (key, fields) in scene::preset::schema() {
-        for f in fields {
-            let Some((lo, hi)) = f.range else { continue };
-            // Camera placement extremes put the camera anywhere; keep them but skip the
-            // degenerate position == target pair (rejected as a preset error instead).
-            for v in [lo, hi] {
-                let mut p = base.preset.clone();
-                if p.set_number(key, f.name, v) && p.range_errors().is_empty() {
-                    cases.push((format!("{key}.{} = {v}", f.name), p));
-                }
-            }
-        }
-    }
-    for hour in [0.0, 4.9, 5.2, 12.0, 19.0, 24.0] {
-        let mut p = base.preset.clone();
-        p.time.hour = hour;
-        cases.push((format!("hour {hour}"), p));
-    }
-    let mut zenith = base.preset.clone();
-    (zenith.time.latitude_deg, zenith.time.hour) = (23.44, 12.0);
-    cases.push(("sun at the zenith".into(), zenith));
+    let cases = pavilion::measure::extremes::cases(&base.preset);
     assert!(cases.len() > 40, "the sweep covers the schema ({} cases)", cases.len());
-    let scene_gpu = r.upload_scene(&assets, &base.preset);
-    for (what, p) in &cases {
-        let s = if p.materials == base.preset.materials { &scene_gpu } else { &r.upload_scene(&assets, p) };
-        r.render_frame(s, p, 48, 27);
-        finite_taps(&r, what);
+    for key in ["camera.fov_deg", "time.latitude_deg", "passes.shadows.resolution", "passes.shadows.pcf_radius_texels", "materials.*.roughness_factor", "exposure.ev100"] {
+        assert!(cases.iter().any(|(what, _)| what.starts_with(key)), "{key} is swept");
     }
+    let failures: Vec<String> = cases
+        .iter()
+        .filter_map(|(what, p)| pavilion::measure::extremes::check(&mut r, &assets, p, (48, 27)).err().map(|e| format!("{what}: {e}")))
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert!(common::gpu().uncaptured_errors().is_empty(), "{:?}", common::gpu().uncaptured_errors());
 }
-
 
 #[test]
 fn an_unknown_adapter_gives_an_error_that_says_what_to_install() {

@@ -175,6 +175,15 @@ impl Renderer {
         report
     }
 
+    /// GPU memory held by the frame's render targets and the shadow map (bytes).
+    pub fn target_bytes(&self) -> u64 {
+        let shadows = self.shadows.map_target().map_or(0, |t| {
+            let s = t.texture.size();
+            s.width as u64 * s.height as u64 * s.depth_or_array_layers as u64 * 4
+        });
+        self.targets.as_ref().map_or(0, Targets::bytes) + shadows
+    }
+
     /// Names of every tap.
     pub fn tap_names() -> Vec<&'static str> {
         passes::PASSES.iter().flat_map(|p| p.taps.iter().copied()).collect()

@@ -50,3 +50,21 @@ fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
         }
     }
 }
+
+/// The `pavilion` binary, run from the repository root.
+pub fn pavilion() -> std::process::Command {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_pavilion"));
+    c.current_dir(repo());
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        let dir = std::env::temp_dir().join("pavilion-xdg");
+        let _ = std::fs::create_dir_all(&dir);
+        c.env("XDG_RUNTIME_DIR", dir);
+    }
+    c
+}
+
+/// Runs a command; (succeeded, stdout + stderr).
+pub fn output(c: &mut std::process::Command) -> (bool, String) {
+    let out = c.output().expect("run pavilion");
+    (out.status.success(), format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr)))
+}

@@ -1,0 +1,73 @@
+//! The extremes sweep: every numeric setting of the schema at both ends of its documented
+//! range, plus the special points of the sun's path, rendered small; every tap must be finite.
+
+use crate::render::Renderer;
+use crate::scene::preset::schema;
+use crate::scene::{Preset, SceneAssets};
+
+/// The cases for a base preset: (what changed, the preset).
+pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
+    let mut out = Vec::new();
+    let mut base = base.clone();
+    // Material overrides are swept on every material the preset overrides; make sure there is one.
+    if base.materials.is_empty() {
+        base.materials.insert("roof_tiles".into(), Default::default());
+    }
+    for (key, fields) in schema() {
+        for f in fields {
+            let Some((lo, hi)) = f.range else { continue };
+            for v in [lo, hi] {
+                let mut p = base.clone();
+                // Cross-field rules (near < far, target != position) can reject an extreme
+                // alone; those combinations are preset errors, not renders.
+                if p.set_number(key, f.name, v) && p.range_errors().is_empty() {
+                    out.push((format!("{key}.{} = {v}", f.name), p));
+                }
+            }
+        }
+    }
+    for hour in [0.0, 4.9, 5.2, 12.0, 19.0, 24.0] {
+        let mut p = base.clone();
+        p.time.hour = hour;
+        out.push((format!("time.hour = {hour}"), p));
+    }
+    let mut zenith = base.clone();
+    (zenith.time.latitude_deg, zenith.time.day_of_year, zenith.time.hour) = (23.44, 172, 12.0);
+    out.push(("sun at the zenith".into(), zenith));
+    let mut horizon = base.clone();
+    horizon.time.hour = horizon_hour(&horizon);
+    out.push((format!("sun on the horizon (hour {:.4})", horizon.time.hour), horizon));
+    out
+}
+
+/// The afternoon hour at which the sun's centre crosses the horizon (bisection).
+fn horizon_hour(p: &Preset) -> f32 {
+    let elev = |h: f32| {
+        let mut t = p.time.clone();
+        t.hour = h;
+        crate::scene::sun::dir_to_sun(&t).y
+    };
+    let (mut a, mut b) = (12.0f32, 24.0f32);
+    if elev(a) <= 0.0 || elev(b) >= 0.0 {
+        return 18.0;
+    }
+    for _ in 0..40 {
+        let m = 0.5 * (a + b);
+        if elev(m) > 0.0 { a = m } else { b = m }
+    }
+    0.5 * (a + b)
+}
+
+/// Renders one case and returns the first non-finite value found, as text.
+pub fn check(renderer: &mut Renderer, assets: &SceneAssets, p: &Preset, size: (u32, u32)) -> Result<(), String> {
+    let scene = renderer.upload_scene(assets, p);
+    renderer.render_frame(&scene, p, size.0, size.1);
+    for name in Renderer::tap_names() {
+        let Ok(tap) = renderer.read_tap(name) else { continue };
+        if let Some((i, v)) = tap.first_non_finite() {
+            let px = i / 4;
+            return Err(format!("tap {name} is {v} at pixel ({}, {})", px % tap.width as usize, px / tap.width as usize));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,154 @@
+//! `pavilion tradeoff`: for each pass with quality levels, render the preset at every level
+//! of each knob (the preset's other settings unchanged) and at the pass's reference (every
+//! knob at its most accurate), and record the pass's GPU time and the final image's error
+//! against the reference (FLIP mean and PSNR). The Pareto front and a recommended setting per
+//! time budget follow from the table.
+
+use crate::capture::golden::{flip_compare, Tolerance};
+use crate::render::scene_gpu::GpuScene;
+use crate::render::Renderer;
+use crate::scene::{Preset, Quality};
+
+/// One setting of one knob.
+#[derive(Clone, Debug)]
+pub struct Variant {
+    pub knob: &'static str,
+    pub value: String,
+    pub preset: Preset,
+}
+
+/// The knobs of a pass and its reference.
+pub struct PassKnobs {
+    pub pass: &'static str,
+    /// The passes whose GPU time the knobs change (shadow filtering runs in `lighting`).
+    pub cost: &'static [&'static str],
+    pub reference: Preset,
+    pub variants: Vec<Variant>,
+}
+
+/// Passes that have quality levels, with their knobs. New passes with levels add a row here.
+pub const PASSES_WITH_LEVELS: &[&str] = &["shadows"];
+
+pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
+    match pass {
+        "shadows" => {
+            let mut reference = base.clone();
+            let s = &mut reference.passes.shadows;
+            (s.enabled, s.quality, s.resolution, s.cascades) = (true, Quality::Reference, 4096, 4);
+            let mut variants = Vec::new();
+            let with = |f: &dyn Fn(&mut Preset)| {
+                let mut p = base.clone();
+                p.passes.shadows.enabled = true;
+                f(&mut p);
+                p
+            };
+            for q in Quality::ALL {
+                variants.push(Variant { knob: "quality", value: format!("{q:?}"), preset: with(&|p| p.passes.shadows.quality = q) });
+            }
+            for r in [512u32, 1024, 2048, 4096] {
+                variants.push(Variant { knob: "resolution", value: r.to_string(), preset: with(&|p| p.passes.shadows.resolution = r) });
+            }
+            for c in 1u32..=4 {
+                variants.push(Variant { knob: "cascades", value: c.to_string(), preset: with(&|p| p.passes.shadows.cascades = c) });
+            }
+            Some(PassKnobs { pass: "shadows", cost: &["shadows", "lighting"], reference, variants })
+        }
+        _ => None,
+    }
+}
+
+/// One measured variant.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Row {
+    pub pass: &'static str,
+    pub knob: &'static str,
+    pub value: String,
+    /// Median GPU time of the passes the knob affects (ms): see [`PassKnobs::cost`].
+    pub pass_ms: f64,
+    /// Median GPU time of the whole frame (ms).
+    pub frame_ms: f64,
+    pub flip_mean: f64,
+    pub psnr_db: f64,
+    /// Not beaten by any other variant of the pass in both time and error.
+    pub pareto: bool,
+}
+
+fn measure(renderer: &mut Renderer, scene: &GpuScene, p: &Preset, cost: &[&str], size: (u32, u32), frames: u32) -> Result<(f64, f64, Vec<u8>), String> {
+    let mut pass_ms = Vec::new();
+    let mut frame_ms = Vec::new();
+    // One warm-up frame: the first frame after a change pays for new shadow maps and shaders.
+    renderer.render_frame(scene, p, size.0, size.1);
+    for _ in 0..frames.max(1) {
+        let r = renderer.render_frame(scene, p, size.0, size.1);
+        pass_ms.push(r.passes.iter().filter(|x| cost.contains(&x.name)).filter_map(|x| x.gpu_ms).sum::<f64>());
+        frame_ms.push(r.passes.iter().filter_map(|x| x.gpu_ms).sum::<f64>());
+    }
+    let img = renderer.final_image()?.to_rgba8();
+    let med = |v: &[f64]| super::Stats::of(v).map_or(f64::NAN, |s| s.median);
+    Ok((med(&pass_ms), med(&frame_ms), img))
+}
+
+/// Renders every variant of `pass`; `progress` is called after each render.
+pub fn run(
+    renderer: &mut Renderer,
+    scene: &GpuScene,
+    knobs: &PassKnobs,
+    size: (u32, u32),
+    frames: u32,
+    mut progress: impl FnMut(&str),
+) -> Result<Vec<Row>, String> {
+    let (_, _, reference) = measure(renderer, scene, &knobs.reference, knobs.cost, size, frames)?;
+    progress("reference");
+    let mut rows = Vec::new();
+    for v in &knobs.variants {
+        let (pass_ms, frame_ms, img) = measure(renderer, scene, &v.preset, knobs.cost, size, frames)?;
+        let (cmp, _) = flip_compare(size.0, size.1, &reference, &img, Tolerance::default());
+        rows.push(Row {
+            pass: knobs.pass,
+            knob: v.knob,
+            value: v.value.clone(),
+            pass_ms,
+            frame_ms,
+            flip_mean: cmp.mean as f64,
+            psnr_db: super::psnr(&reference, &img),
+            pareto: false,
+        });
+        progress(&format!("{} = {}", v.knob, v.value));
+    }
+    mark_pareto(&mut rows);
+    Ok(rows)
+}
+
+/// Marks the rows no other row beats in both time and error.
+pub fn mark_pareto(rows: &mut [Row]) {
+    let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.pass_ms, r.flip_mean)).collect();
+    for (i, r) in rows.iter_mut().enumerate() {
+        let (t, e) = pts[i];
+        r.pareto = t.is_finite()
+            && !pts.iter().enumerate().any(|(j, &(t2, e2))| j != i && t2 <= t && e2 <= e && (t2 < t || e2 < e));
+    }
+}
+
+/// For each time budget (ms for the pass), the most accurate variant that fits.
+pub fn recommend(rows: &[Row]) -> Vec<(f64, String)> {
+    let mut budgets: Vec<f64> = rows.iter().filter(|r| r.pareto).map(|r| r.pass_ms).collect();
+    budgets.sort_by(f64::total_cmp);
+    budgets.dedup();
+    budgets
+        .into_iter()
+        .filter_map(|b| {
+            rows.iter()
+                .filter(|r| r.pass_ms <= b)
+                .min_by(|a, c| a.flip_mean.total_cmp(&c.flip_mean))
+                .map(|r| (b, format!("{} = {} (FLIP {:.4}, {:.1} dB)", r.knob, r.value, r.flip_mean, r.psnr_db)))
+        })
+        .collect()
+}
+
+pub fn to_csv(rows: &[Row]) -> String {
+    let mut s = String::from("pass,knob,value,pass_gpu_ms,frame_gpu_ms,flip_mean,psnr_db,pareto\n");
+    for r in rows {
+        s.push_str(&format!("{},{},{},{:.4},{:.4},{:.6},{:.3},{}\n", r.pass, r.knob, r.value, r.pass_ms, r.frame_ms, r.flip_mean, r.psnr_db, r.pareto));
+    }
+    s
+}

@@ -1,0 +1,62 @@
+//! `bench`, `tradeoff` and `extremes` as commands: they produce complete, finite reports.
+//! (Timings are printed and written, never compared against thresholds.)
+
+mod common;
+
+use common::pavilion;
+
+fn run(c: &mut std::process::Command) -> String {
+    let (ok, text) = common::output(c);
+    assert!(ok, "{text}");
+    text
+}
+
+#[test]
+fn bench_writes_a_table_and_json_for_every_pass() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let json = dir.path().join("bench.json");
+    let text = run(pavilion().args(["bench", "scenes/tests/pavilion_afternoon.ron", "--size", "96x54", "--frames", "3", "--warmup", "1", "--json"]).arg(&json));
+    for pass in ["shadows", "gbuffer", "lighting", "sky", "tonemap", "total", "CPU frame", "MiB"] {
+        assert!(text.contains(pass), "{pass} in:\n{text}");
+    }
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("valid json");
+    let passes = v["passes"].as_array().expect("passes");
+    assert_eq!(passes.len(), 5);
+    for p in passes {
+        assert_eq!(p["frames_run"], 3, "{p}");
+        if let Some(m) = p["gpu_ms"]["median"].as_f64() {
+            assert!(m.is_finite() && m >= 0.0);
+        }
+    }
+    assert!(v["target_bytes"].as_u64().unwrap_or(0) > 96 * 54 * 40);
+}
+
+#[test]
+fn tradeoff_writes_csv_plot_and_recommendations() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let text = run(pavilion().args(["tradeoff", "scenes/tests/pavilion_afternoon.ron", "--size", "64x36", "--frames", "1", "--out"]).arg(dir.path()));
+    assert!(text.contains("recommended per time budget"), "{text}");
+    let csv = std::fs::read_to_string(dir.path().join("shadows.csv")).expect("csv");
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 12, "4 quality levels, 4 resolutions, 4 cascade counts:\n{csv}");
+    assert!(rows.iter().any(|r| r.ends_with(",true")), "a Pareto front:\n{csv}");
+    for r in &rows {
+        let cols: Vec<&str> = r.split(',').collect();
+        for c in &cols[3..7] {
+            let v: f64 = c.parse().expect("number");
+            assert!(v.is_finite() && v >= 0.0, "{r}");
+        }
+    }
+    let plot = image::open(dir.path().join("shadows.png")).expect("plot").to_rgba8();
+    let dark = plot.pixels().filter(|p| p.0[0] < 100).count();
+    assert!(dark > 2000, "the plot has axes, points and text");
+    let out = pavilion().args(["tradeoff", "scenes/tests/sky_only.ron", "--pass", "gbuffer"]).output().expect("run");
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("no quality levels"));
+}
+
+#[test]
+fn extremes_command_sweeps_a_users_preset() {
+    let text = run(pavilion().args(["extremes", "scenes/tests/sky_only.ron", "--size", "32x18"]));
+    assert!(text.contains("passes.shadows.resolution = 4096") && text.contains("sun on the horizon"), "{text}");
+    assert!(text.trim_end().ends_with("0 failed"), "{text}");
+}
