@@ -56,7 +56,7 @@ mod tests {
         let a = [10u8, 20, 30, 255];
         assert_eq!(psnr(&a, &a), 100.0);
         let b = [11u8, 20, 30, 255];
-        // MSE = 1/3: 10 log10(255² · 3) = 52.92 dB.
-        assert!((psnr(&a, &b) - 52.92).abs() < 0.01);
+        // MSE = 1/3: 10 log10(255² · 3) = 52.902 dB.
+        assert!((psnr(&a, &b) - 52.902).abs() < 0.001);
     }
 }
