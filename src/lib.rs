@@ -8,6 +8,7 @@
 //!   the sun's ephemeris, and the procedural pavilion, island and rocks.
 //! - [`render`]: `Renderer::render_frame` — the frame recipe — its passes under
 //!   `render/passes/`, the pipeline cache (stable IDs, last good pipeline kept) and debug taps.
+//! - [`live`]: a scene with hot reload of shaders and presets (`watch`, the workbench).
 //! - [`capture`]: PNG/EXR output and golden comparison with FLIP.
 //! - [`check`]: validation of every shader and preset, as `pavilion check` runs it.
 //! - [`measure`]: `bench` (per-pass timings), `tradeoff` (quality levels: time against error)
@@ -18,6 +19,7 @@
 pub mod capture;
 pub mod check;
 pub mod gpu;
+pub mod live;
 pub mod measure;
 pub mod render;
 pub mod scene;

@@ -87,6 +87,16 @@ enum Command {
         #[arg(long, default_value = "64x36")]
         size: String,
     },
+    /// Hot reload headless: re-render on every shader or preset change, write the image, and
+    /// print one JSON line per reload. Stops on Ctrl-C or at the end of standard input.
+    Watch {
+        scene: PathBuf,
+        /// The image rewritten after every successful reload.
+        #[arg(long, default_value = "captures/out/watch.png")]
+        out: PathBuf,
+        #[arg(long, default_value = "640x360")]
+        size: String,
+    },
     /// Validate every shader and every preset; exit non-zero on any error.
     Check {
         /// Preset folder to check.
@@ -263,6 +273,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             bar.finish_and_clear();
             Ok(ExitCode::SUCCESS)
         }
+        Command::Watch { scene, out, size } => watch(cli.adapter.as_deref(), &shaders, &scene, &out, parse_size(&size)?),
         Command::Extremes { scene, size } => {
             let lp = load_preset(&scene)?;
             let size = parse_size(&size)?;
@@ -290,6 +301,65 @@ fn load_preset(path: &Path) -> Result<scene::LoadedPreset> {
         let text: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
         anyhow!("invalid preset:\n{}", text.join("\n"))
     })
+}
+
+fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h): (u32, u32)) -> Result<ExitCode> {
+    use std::io::{BufRead, Write};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    use pavilion::shader::watcher::{Change, Watcher};
+
+    let gpu = Gpu::headless(adapter)?;
+    let mut live = pavilion::live::Live::new(&gpu, shaders, scene).map_err(|e| anyhow!(e))?;
+    for (label, errs) in live.renderer.pipeline_errors() {
+        for e in errs {
+            eprintln!("pipeline {label}: {e}\n");
+        }
+    }
+    let write = |live: &mut pavilion::live::Live| -> Result<()> {
+        live.render(w, h);
+        let img = live.renderer.final_image().map_err(|e| anyhow!(e))?;
+        capture::write_png(out, img.width, img.height, &img.to_rgba8())
+    };
+    write(&mut live)?;
+    let watcher = Watcher::new(shaders, Some(scene)).map_err(|e| anyhow!(e))?;
+    eprintln!("watching {} and {}; writing {} (Ctrl-C or end of input stops)", shaders.display(), scene.display(), out.display());
+
+    let stop = Arc::new(AtomicBool::new(false));
+    let on_signal = stop.clone();
+    ctrlc::set_handler(move || on_signal.store(true, Ordering::SeqCst)).map_err(|e| anyhow!("cannot handle Ctrl-C: {e}"))?;
+    let on_eof = stop.clone();
+    std::thread::spawn(move || {
+        for line in std::io::stdin().lock().lines() {
+            if line.is_err() {
+                break;
+            }
+        }
+        on_eof.store(true, Ordering::SeqCst);
+    });
+    let stdout = std::io::stdout();
+    while !stop.load(Ordering::SeqCst) {
+        let changes = watcher.poll(std::time::Duration::from_millis(50)).map_err(|e| anyhow!(e))?;
+        for c in changes {
+            let mut report = match &c.change {
+                Change::Shader(rel) => live.reload_shader(rel),
+                Change::Preset => live.reload_preset(),
+            };
+            if report.ok {
+                if let Err(e) = write(&mut live) {
+                    report.ok = false;
+                    report.errors.push(pavilion::live::ErrorLoc { path: out.display().to_string(), line: 0, col: 0, message: e.to_string() });
+                }
+            }
+            report.latency_ms = c.at.elapsed().as_secs_f64() * 1e3;
+            let mut lock = stdout.lock();
+            writeln!(lock, "{}", serde_json::to_string(&report)?)?;
+            lock.flush()?;
+        }
+    }
+    // Whoever reads our stderr may be gone already; that is no reason to fail.
+    let _ = writeln!(std::io::stderr(), "stopped");
+    Ok(ExitCode::SUCCESS)
 }
 
 /// The device, a renderer with every pipeline reported, and the preset's scene on the GPU.

@@ -1,0 +1,95 @@
+//! A live scene: a renderer, a preset and its assets on the GPU, with hot reload of shaders
+//! and of the preset. Each reload keeps the last good state when the new one is broken.
+//! `pavilion watch` drives it headless; the workbench drives it from the UI.
+
+use std::path::{Path, PathBuf};
+
+use crate::gpu::Gpu;
+use crate::render::scene_gpu::GpuScene;
+use crate::render::{FrameReport, Renderer};
+use crate::scene::{self, LoadedPreset, Preset};
+
+/// One located error, as `watch` prints it.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct ErrorLoc {
+    pub path: String,
+    pub line: usize,
+    pub col: usize,
+    pub message: String,
+}
+
+/// The outcome of one reload, one JSON line of `pavilion watch`.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Reload {
+    pub file: String,
+    pub ok: bool,
+    pub errors: Vec<ErrorLoc>,
+    pub pipelines_rebuilt: usize,
+    /// From the file event to the new image written (or to the error being known).
+    pub latency_ms: f64,
+}
+
+pub struct Live {
+    pub renderer: Renderer,
+    pub preset: LoadedPreset,
+    pub scene: GpuScene,
+    preset_path: PathBuf,
+}
+
+impl Live {
+    pub fn new(gpu: &Gpu, shaders: &Path, preset_path: &Path) -> Result<Live, String> {
+        let preset = Preset::load(preset_path).map_err(|e| e.iter().map(|x| x.to_string()).collect::<Vec<_>>().join("\n"))?;
+        let renderer = Renderer::new(gpu, shaders).map_err(|e| e.to_string())?;
+        let assets = scene::load_assets(&preset).map_err(|e| e.to_string())?;
+        let scene = renderer.upload_scene(&assets, &preset.preset);
+        Ok(Live { renderer, preset, scene, preset_path: preset_path.to_path_buf() })
+    }
+
+    pub fn render(&mut self, width: u32, height: u32) -> FrameReport {
+        self.renderer.render_frame(&self.scene, &self.preset.preset, width, height)
+    }
+
+    /// Re-reads one shader file and rebuilds the pipelines that depend on it.
+    pub fn reload_shader(&mut self, rel: &str) -> Reload {
+        let (rebuilt, errors) = self.renderer.cache.reload(rel);
+        let file = self.renderer.cache.library().root().join(rel).display().to_string();
+        let errors: Vec<ErrorLoc> =
+            errors.into_iter().map(|e| ErrorLoc { path: e.path, line: e.line, col: e.col, message: e.message }).collect();
+        Reload { file, ok: errors.is_empty(), errors, pipelines_rebuilt: rebuilt, latency_ms: 0.0 }
+    }
+
+    /// Re-reads the preset. A broken preset changes nothing; new assets are loaded only when
+    /// the asset list changed, otherwise only the material overrides are rewritten.
+    pub fn reload_preset(&mut self) -> Reload {
+        let file = self.preset_path.display().to_string();
+        let fail = |errors: Vec<ErrorLoc>| Reload { file: file.clone(), ok: false, errors, pipelines_rebuilt: 0, latency_ms: 0.0 };
+        let next = match Preset::load(&self.preset_path) {
+            Ok(p) => p,
+            Err(errs) => {
+                return fail(
+                    errs.into_iter()
+                        .map(|e| ErrorLoc {
+                            path: e.path,
+                            line: e.line,
+                            col: e.col,
+                            message: match e.field {
+                                Some(f) => format!("field `{f}`: {}", e.message),
+                                None => e.message,
+                            },
+                        })
+                        .collect(),
+                );
+            }
+        };
+        if next.preset.assets != self.preset.preset.assets {
+            match scene::load_assets(&next) {
+                Ok(a) => self.scene = self.renderer.upload_scene(&a, &next.preset),
+                Err(e) => return fail(vec![ErrorLoc { path: e.path, line: 0, col: 0, message: e.message }]),
+            }
+        } else if next.preset.materials != self.preset.preset.materials {
+            self.scene.apply_overrides(&self.renderer.queue, &next.preset.materials);
+        }
+        self.preset = next;
+        Reload { file, ok: true, errors: vec![], pipelines_rebuilt: 0, latency_ms: 0.0 }
+    }
+}

@@ -1,0 +1,118 @@
+//! `pavilion watch`: hot reload headless. A broken shader gives located errors and leaves the
+//! image alone; the fix writes a new image; a shared-module edit rebuilds only its dependents;
+//! preset edits reload the same way; end of input stops it cleanly.
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::process::Stdio;
+use std::sync::mpsc::{channel, Receiver};
+use std::time::{Duration, SystemTime};
+
+fn next_line(rx: &Receiver<String>) -> serde_json::Value {
+    let line = rx.recv_timeout(Duration::from_secs(60)).expect("a JSON line from watch within 60 s");
+    serde_json::from_str(&line).unwrap_or_else(|e| panic!("not JSON ({e}): {line}"))
+}
+
+fn modified(p: &std::path::Path) -> SystemTime {
+    std::fs::metadata(p).and_then(|m| m.modified()).expect("image exists")
+}
+
+/// Rewrites a file the way many editors save: a temporary file renamed over the original.
+fn save_by_rename(path: &std::path::Path, text: &str) {
+    let tmp = path.with_extension("swp");
+    std::fs::write(&tmp, text).expect("write");
+    std::fs::rename(&tmp, path).expect("rename");
+}
+
+#[test]
+fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let preset = dir.path().join("p.ron");
+    let preset_text = std::fs::read_to_string(common::repo().join("scenes/tests/sky_only.ron")).expect("preset");
+    std::fs::write(&preset, &preset_text).expect("write");
+    let out = dir.path().join("frame.png");
+    let mut child = common::pavilion()
+        .arg("watch")
+        .arg(&preset)
+        .arg("--shaders")
+        .arg(shaders.path())
+        .arg("--out")
+        .arg(&out)
+        .args(["--size", "48x27"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn watch");
+    let (tx, rx) = channel();
+    let stdout = child.stdout.take().expect("stdout");
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    let (err_tx, err_rx) = channel();
+    let stderr = child.stderr.take().expect("stderr");
+    std::thread::spawn(move || {
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            let _ = err_tx.send(line);
+        }
+    });
+    // Wait until it is watching (the first image is written before the watcher starts).
+    loop {
+        let line = err_rx.recv_timeout(Duration::from_secs(60)).expect("watch starts within 60 s");
+        if line.starts_with("watching") {
+            break;
+        }
+    }
+    let first = std::fs::read(&out).expect("first image");
+    let t0 = modified(&out);
+
+    // 1. Break the tonemap shader: a located error, one pipeline, the image untouched.
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    let good = std::fs::read_to_string(&tonemap).expect("read");
+    let broken = good.replace("fn agx(c: vec3<f32>) -> vec3<f32> {", "fn agx(c: vec3<f32>) -> vec3<f32> {\n    let oops: u32 = 1.5;");
+    let line = broken.lines().position(|l| l.contains("oops")).map(|i| i + 1).expect("line");
+    save_by_rename(&tonemap, &broken);
+    let r = next_line(&rx);
+    assert_eq!(r["ok"], false, "{r}");
+    assert_eq!(r["pipelines_rebuilt"], 1, "{r}");
+    let e = &r["errors"][0];
+    assert!(e["path"].as_str().unwrap_or("").ends_with("passes/tonemap.wgsl") && e["line"] == line, "{r}");
+    assert!(r["latency_ms"].as_f64().is_some_and(|l| l >= 0.0));
+    assert_eq!(std::fs::read(&out).expect("image"), first, "a broken shader leaves the image as it was");
+    assert_eq!(modified(&out), t0);
+
+    // 2. Fix it: a new image, same pixels as before the break.
+    save_by_rename(&tonemap, &good);
+    let r = next_line(&rx);
+    assert_eq!(r["ok"], true, "{r}");
+    assert!(modified(&out) > t0 || std::fs::read(&out).expect("image") != first, "the image was rewritten");
+    assert_eq!(std::fs::read(&out).expect("image"), first);
+
+    // 3. A shared module, saved in place: exactly the pipelines that import it.
+    let view = shaders.path().join("lib/view.wgsl");
+    let text = std::fs::read_to_string(&view).expect("read");
+    std::fs::write(&view, format!("{text}\n// touched\n")).expect("write");
+    let r = next_line(&rx);
+    assert_eq!((r["ok"].clone(), r["pipelines_rebuilt"].clone()), (true.into(), 3.into()), "view.wgsl feeds gbuffer, lighting, sky: {r}");
+
+    // 4. The preset: a valid edit changes the image, an invalid one is located and ignored.
+    save_by_rename(&preset, &preset_text.replace("hour: 7.0", "hour: 10.0"));
+    let r = next_line(&rx);
+    assert_eq!(r["ok"], true, "{r}");
+    let later = std::fs::read(&out).expect("image");
+    assert_ne!(later, first, "a new sun position changes the sky");
+    save_by_rename(&preset, &preset_text.replace("hour: 7.0", "hour: 31.0"));
+    let r = next_line(&rx);
+    assert_eq!(r["ok"], false, "{r}");
+    assert!(r["errors"][0]["message"].as_str().unwrap_or("").contains("time.hour"), "{r}");
+    assert_eq!(std::fs::read(&out).expect("image"), later);
+
+    // 5. End of input stops it cleanly.
+    drop(child.stdin.take());
+    let status = child.wait().expect("wait");
+    assert!(status.success(), "{status}");
+}
