@@ -23,6 +23,13 @@ const MAX_DEPTH: usize = 64;
 
 pub fn load_gltf(path: impl AsRef<Path>) -> Result<AssetData, GltfError> {
     let path = path.as_ref();
+    // A reader panic on a malformed file becomes an error naming the file.
+    std::panic::catch_unwind(|| load_inner(path)).unwrap_or_else(|_| {
+        Err(GltfError { path: path.display().to_string(), message: "the glTF reader failed on this file (malformed data)".into() })
+    })
+}
+
+fn load_inner(path: &Path) -> Result<AssetData, GltfError> {
     let err = |m: String| GltfError { path: path.display().to_string(), message: m };
     let bytes = std::fs::read(path).map_err(|e| err(format!("cannot read file: {e}")))?;
     // Unsupported required extensions first: their files often fail plain validation too

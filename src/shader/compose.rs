@@ -11,7 +11,15 @@ use super::{ShaderError, ShaderLibrary};
 const SPAN_SHIFT: usize = 21;
 
 /// Composes and validates `entry_rel` (e.g. `passes/gbuffer.wgsl`) into one naga module.
+/// A panic inside the compiler on strange input becomes an error on the file, not a crash.
 pub fn compose(lib: &ShaderLibrary, entry_rel: &str) -> Result<naga::Module, ShaderError> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| compose_inner(lib, entry_rel))).unwrap_or_else(|panic| {
+        let why = panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
+        Err(ShaderError::unlocated(lib.root().join(entry_rel).display().to_string(), format!("the shader compiler failed on this file: {why}")))
+    })
+}
+
+fn compose_inner(lib: &ShaderLibrary, entry_rel: &str) -> Result<naga::Module, ShaderError> {
     let entry = lib
         .file(entry_rel)
         .ok_or_else(|| ShaderError::unlocated(lib.root().join(entry_rel).display().to_string(), "shader file not found"))?;
