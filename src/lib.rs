@@ -14,8 +14,11 @@
 //! - [`measure`]: `bench` (per-pass timings), `tradeoff` (quality levels: time against error)
 //!   and the sweep of every setting's extremes.
 //!
+//! - [`app`]: the egui workbench — the only module that uses egui.
+//!
 //! The renderer never knows about a UI: headless commands and tests use it directly.
 
+pub mod app;
 pub mod capture;
 pub mod check;
 pub mod gpu;

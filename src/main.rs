@@ -22,11 +22,20 @@ struct Cli {
     #[arg(long, global = true)]
     shaders: Option<PathBuf>,
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand)]
 enum Command {
+    /// Open the workbench window on a preset (the default command, on scenes/lakeside.ron).
+    Open {
+        /// Preset file (RON).
+        #[arg(default_value = "scenes/lakeside.ron")]
+        scene: PathBuf,
+        /// Save a screenshot of the window after the first full-resolution frame, then exit.
+        #[arg(long)]
+        screenshot: Option<PathBuf>,
+    },
     /// Render a preset headless: the final PNG, the HDR EXR, and any taps.
     Render {
         /// Preset file (RON), e.g. scenes/lakeside.ron.
@@ -184,7 +193,12 @@ fn parse_size(s: &str) -> Result<(u32, u32)> {
 
 fn run(cli: Cli) -> Result<ExitCode> {
     let shaders = shader_root(cli.shaders);
-    match cli.command {
+    let command = cli.command.unwrap_or(Command::Open { scene: PathBuf::from("scenes/lakeside.ron"), screenshot: None });
+    match command {
+        Command::Open { scene, screenshot } => {
+            pavilion::app::open(pavilion::app::OpenOptions { adapter: cli.adapter, shaders, preset: scene, screenshot })?;
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Check { scenes } => Ok(check(&shaders, &scenes)),
         Command::Render { scene, size, time, taps, out, explain, frames } => {
             let (w, h) = parse_size(&size)?;

@@ -271,29 +271,34 @@ impl Preset {
 }
 
 impl Preset {
+    /// The settings struct at `key` (a prefix from [`schema`], not `materials.*`).
+    pub fn section_mut(&mut self, key: &str) -> Option<&mut dyn Settings> {
+        let p = &mut self.passes;
+        Some(match key {
+            "camera" => &mut self.camera,
+            "time" => &mut self.time,
+            "sun" => &mut self.sun,
+            "exposure" => &mut self.exposure,
+            "passes.shadows" => &mut p.shadows,
+            "passes.gbuffer" => &mut p.gbuffer,
+            "passes.lighting" => &mut p.lighting,
+            "passes.sky" => &mut p.sky,
+            "passes.tonemap" => &mut p.tonemap,
+            _ => return None,
+        })
+    }
+
     /// Sets numeric field `field` of the settings struct at `key` (a prefix from [`schema`]);
     /// `materials.*` sets it on every override. False if there is no such field.
     pub fn set_number(&mut self, key: &str, field: &str, value: f64) -> bool {
-        let p = &mut self.passes;
-        match key {
-            "camera" => self.camera.set_number(field, value),
-            "time" => self.time.set_number(field, value),
-            "sun" => self.sun.set_number(field, value),
-            "exposure" => self.exposure.set_number(field, value),
-            "materials.*" => {
-                let mut any = false;
-                for m in self.materials.values_mut() {
-                    any |= m.set_number(field, value);
-                }
-                any
+        if key == "materials.*" {
+            let mut any = false;
+            for m in self.materials.values_mut() {
+                any |= m.set_number(field, value);
             }
-            "passes.shadows" => p.shadows.set_number(field, value),
-            "passes.gbuffer" => p.gbuffer.set_number(field, value),
-            "passes.lighting" => p.lighting.set_number(field, value),
-            "passes.sky" => p.sky.set_number(field, value),
-            "passes.tonemap" => p.tonemap.set_number(field, value),
-            _ => false,
+            return any;
         }
+        self.section_mut(key).is_some_and(|s| s.set_number(field, value))
     }
 }
 

@@ -21,17 +21,28 @@ pub struct FieldInfo {
 
 /// Implemented by every struct made with [`settings!`].
 pub trait Settings {
-    fn fields() -> Vec<FieldInfo>;
+    fn fields() -> Vec<FieldInfo>
+    where
+        Self: Sized;
     /// Appends every numeric field outside its documented range (or not finite).
     fn check_ranges(&self, path: &str, out: &mut Vec<RangeError>);
     /// Sets every component of numeric field `name` to `value`; false if there is no such field.
     fn set_number(&mut self, name: &str, value: f64) -> bool;
+    /// The components of numeric field `name` (one for scalars, three for colours and points).
+    fn get_numbers(&self, name: &str) -> Option<Vec<f64>>;
+    /// Sets component `i` of numeric field `name`; false if there is no such field.
+    fn set_component(&mut self, name: &str, i: usize, value: f64) -> bool;
 }
 
 /// Numbers inside a field, for range checks and for the extremes suite.
 pub trait Numeric {
     fn components(&self) -> Vec<f64>;
     fn set_all(&mut self, v: f64);
+    fn set_component(&mut self, i: usize, v: f64) {
+        if i == 0 {
+            self.set_all(v);
+        }
+    }
 }
 
 impl Numeric for f32 {
@@ -59,6 +70,11 @@ impl<const N: usize> Numeric for [f32; N] {
     fn set_all(&mut self, v: f64) {
         self.iter_mut().for_each(|x| *x = v as f32);
     }
+    fn set_component(&mut self, i: usize, v: f64) {
+        if let Some(x) = self.get_mut(i) {
+            *x = v as f32;
+        }
+    }
 }
 
 impl<T: Numeric + Default> Numeric for Option<T> {
@@ -69,6 +85,10 @@ impl<T: Numeric + Default> Numeric for Option<T> {
         let mut x = T::default();
         x.set_all(v);
         *self = Some(x);
+    }
+    fn set_component(&mut self, i: usize, v: f64) {
+        let x = self.get_or_insert_with(T::default);
+        x.set_component(i, v);
     }
 }
 
@@ -129,6 +149,18 @@ macro_rules! settings {
                 $( $crate::settings!(@set self, $field, name, value $(, $lo, $hi)?); )*
                 false
             }
+
+            #[allow(unused_variables)]
+            fn get_numbers(&self, name: &str) -> Option<Vec<f64>> {
+                $( $crate::settings!(@get self, $field, name $(, $lo, $hi)?); )*
+                None
+            }
+
+            #[allow(unused_variables)]
+            fn set_component(&mut self, name: &str, i: usize, value: f64) -> bool {
+                $( $crate::settings!(@setc self, $field, name, i, value $(, $lo, $hi)?); )*
+                false
+            }
         }
     };
     (@range) => { None };
@@ -138,6 +170,19 @@ macro_rules! settings {
         $crate::scene::settings::check_numeric(
             &$s.$field, $lo as f64, $hi as f64, format!("{}.{}", $path, stringify!($field)), $out,
         );
+    };
+    (@get $s:ident, $field:ident, $name:ident) => {};
+    (@get $s:ident, $field:ident, $name:ident, $lo:literal, $hi:literal) => {
+        if $name == stringify!($field) {
+            return Some($crate::scene::settings::Numeric::components(&$s.$field));
+        }
+    };
+    (@setc $s:ident, $field:ident, $name:ident, $i:ident, $value:ident) => {};
+    (@setc $s:ident, $field:ident, $name:ident, $i:ident, $value:ident, $lo:literal, $hi:literal) => {
+        if $name == stringify!($field) {
+            $crate::scene::settings::Numeric::set_component(&mut $s.$field, $i, $value);
+            return true;
+        }
     };
     (@set $s:ident, $field:ident, $name:ident, $value:ident) => {};
     (@set $s:ident, $field:ident, $name:ident, $value:ident, $lo:literal, $hi:literal) => {

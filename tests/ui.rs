@@ -1,0 +1,96 @@
+//! The workbench in a real window: under Xvfb (installed by .ci/run) it opens on a preset,
+//! renders, and its own screenshot shows the panels and the rendered sky. Without a display it
+//! says how to run headless.
+
+mod common;
+
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+struct Xvfb(Child);
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// Starts Xvfb on a free display number.
+fn xvfb() -> (Xvfb, String) {
+    for n in 90..140 {
+        if std::path::Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() || std::path::Path::new(&format!("/tmp/.X{n}-lock")).exists() {
+            continue;
+        }
+        let child = Command::new("Xvfb")
+            .arg(format!(":{n}"))
+            .args(["-screen", "0", "1400x900x24", "-nolisten", "tcp"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb is installed (Debian's xvfb; .ci/run installs it)");
+        let mut guard = Xvfb(child);
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(10) {
+            if std::path::Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
+                return (guard, format!(":{n}"));
+            }
+            if let Ok(Some(_)) = guard.0.try_wait() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+    panic!("could not start Xvfb on any display :90..:139");
+}
+
+#[test]
+fn the_workbench_opens_in_a_real_window_and_shows_the_render() {
+    let (_x, display) = xvfb();
+    let dir = tempfile::tempdir().expect("tmp");
+    let shot = dir.path().join("workbench.png");
+    let mut child = common::pavilion()
+        .args(["open", "scenes/tests/sky_only.ron", "--screenshot"])
+        .arg(&shot)
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("wait") {
+            break s;
+        }
+        if start.elapsed() > Duration::from_secs(180) {
+            let _ = child.kill();
+            panic!("the workbench did not take its screenshot within 180 s");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let out = child.wait_with_output().expect("output");
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(status.success(), "{text}");
+    let img = image::open(&shot).unwrap_or_else(|e| panic!("screenshot: {e}\n{text}")).to_rgba8();
+    assert!(img.width() >= 800 && img.height() >= 500, "{}x{}", img.width(), img.height());
+    // The dark panels of the UI and the blue sky of the render are both there.
+    let px: Vec<[u8; 4]> = img.pixels().map(|p| p.0).collect();
+    let dark = px.iter().filter(|p| p[0] < 40 && p[1] < 40 && p[2] < 40).count() as f32 / px.len() as f32;
+    let sky = px.iter().filter(|p| p[2] as i32 > p[0] as i32 + 25 && p[2] > 90).count() as f32 / px.len() as f32;
+    assert!(dark > 0.1, "UI panels visible ({dark:.2} dark)");
+    assert!(sky > 0.2, "the rendered sky fills the viewport ({sky:.2} blue)");
+}
+
+#[test]
+fn without_a_display_it_says_how_to_run_headless() {
+    let out = common::pavilion()
+        .args(["open", "scenes/tests/sky_only.ron"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run");
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(text.contains("no display") && text.contains("pavilion render") && text.contains("xvfb-run"), "{text}");
+}
