@@ -45,6 +45,11 @@ impl Live {
         Ok(Live { renderer, preset, scene, preset_path: preset_path.to_path_buf() })
     }
 
+    /// The file preset reloads read from (after the workbench opened another one).
+    pub fn set_preset_path(&mut self, path: &Path) {
+        self.preset_path = path.to_path_buf();
+    }
+
     pub fn render(&mut self, width: u32, height: u32) -> FrameReport {
         self.renderer.render_frame(&self.scene, &self.preset.preset, width, height)
     }

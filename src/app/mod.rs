@@ -55,7 +55,8 @@ pub fn open(opts: OpenOptions) -> anyhow::Result<()> {
     eframe::run_native("Pavilion", options, Box::new(|_cc| Ok(Box::new(app)))).map_err(|e| anyhow::anyhow!("the window failed: {e}"))
 }
 
-struct Workbench {
+/// The workbench's state; public so UI tests can drive it in a headless harness.
+pub struct Workbench {
     live: Live,
     watcher: Watcher,
     preset_path: PathBuf,
@@ -76,10 +77,25 @@ struct Workbench {
     screenshot: Option<PathBuf>,
     screenshot_requested: bool,
     frames: u32,
+    /// Unsaved edits found from an earlier session, offered back.
+    recovered: Option<Preset>,
+    last_autosave: Instant,
+    /// A/B: show the saved preset beside the current state, split at this fraction.
+    ab_split: Option<f32>,
+    view_b: ViewState,
 }
 
+/// Where unsaved edits are kept until they are saved (not `.ron`, so `check` ignores it).
+pub fn autosave_path(preset: &Path) -> PathBuf {
+    let name = preset.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    preset.with_file_name(format!("{name}.autosave"))
+}
+
+/// How often unsaved edits are written to the autosave file.
+const AUTOSAVE_EVERY: Duration = Duration::from_secs(2);
+
 impl Workbench {
-    fn new(live: Live, watcher: Watcher, preset_path: PathBuf, screenshot: Option<PathBuf>) -> Self {
+    pub fn new(live: Live, watcher: Watcher, preset_path: PathBuf, screenshot: Option<PathBuf>) -> Self {
         let saved = live.preset.preset.clone();
         let mut console = Vec::new();
         for (label, errs) in live.renderer.pipeline_errors() {
@@ -91,8 +107,6 @@ impl Workbench {
             save_as: preset_path.display().to_string(),
             live,
             watcher,
-            preset_path,
-            saved,
             view: ViewState::default(),
             settings: ViewSettings::default(),
             selected: None,
@@ -103,14 +117,57 @@ impl Workbench {
             refine_at: None,
             console,
             disk_changed: false,
+            preset_path: preset_path.clone(),
+            recovered: std::fs::read_to_string(autosave_path(&preset_path))
+                .ok()
+                .and_then(|t| Preset::parse(&t, "autosave").ok())
+                .filter(|p| *p != saved),
             screenshot,
             screenshot_requested: false,
             frames: 0,
+            last_autosave: Instant::now(),
+            ab_split: None,
+            view_b: ViewState::default(),
+            saved,
         }
     }
 
-    fn dirty(&self) -> bool {
+    /// Writes unsaved edits to the autosave file every few seconds; removes it once clean.
+    fn autosave(&mut self) {
+        if self.last_autosave.elapsed() < AUTOSAVE_EVERY {
+            return;
+        }
+        self.last_autosave = Instant::now();
+        let path = autosave_path(&self.preset_path);
+        if self.dirty() {
+            if let Ok(text) = self.live.preset.preset.to_ron() {
+                if let Err(e) = crate::capture::write_atomic(&path, text.as_bytes()) {
+                    self.console.push(format!("autosave {}: {e}", path.display()));
+                }
+            }
+        } else if self.recovered.is_none() && path.exists() {
+            let _ = std::fs::remove_file(&path);
+        }
+    }
+
+    /// Whether the preset has edits that are not saved.
+    pub fn dirty(&self) -> bool {
         self.live.preset.preset != self.saved
+    }
+
+    /// The preset as currently edited.
+    pub fn preset(&self) -> &Preset {
+        &self.live.preset.preset
+    }
+
+    /// Lines of the shader console, oldest first.
+    pub fn console(&self) -> &[String] {
+        &self.console
+    }
+
+    /// The tap in the viewport and its pixels as displayed (RGBA8).
+    pub fn shown(&self) -> (Option<&str>, &[u8]) {
+        (self.view.tap_name(), self.view.pixels())
     }
 
     fn log_reload(&mut self, r: &Reload, at: Instant) {
@@ -150,12 +207,40 @@ impl Workbench {
         match save_preset(path, &self.live.preset.source, &self.live.preset.preset) {
             Ok(()) => {
                 self.saved = self.live.preset.preset.clone();
+                let _ = std::fs::remove_file(autosave_path(&self.preset_path));
                 self.console.push(format!("saved {}", path.display()));
                 if path != self.preset_path {
                     self.preset_path = path.to_path_buf();
                 }
             }
             Err(e) => self.console.push(format!("not saved: {e}")),
+        }
+    }
+
+    /// Switches to another preset file; a broken one is reported and changes nothing.
+    fn open_preset(&mut self, path: &Path) {
+        let next = match Preset::load(path) {
+            Ok(p) => p,
+            Err(errs) => {
+                self.console.extend(errs.iter().map(|e| e.to_string()));
+                return;
+            }
+        };
+        match crate::scene::load_assets(&next) {
+            Ok(assets) => {
+                self.live.scene = self.live.renderer.upload_scene(&assets, &next.preset);
+                self.saved = next.preset.clone();
+                self.live.preset = next;
+                self.preset_path = path.to_path_buf();
+                self.live.set_preset_path(path);
+                match Watcher::new(self.live.renderer.cache.library().root(), Some(path)) {
+                    Ok(w) => self.watcher = w,
+                    Err(e) => self.console.push(format!("not watching {}: {e}", path.display())),
+                }
+                self.console.push(format!("opened {}", path.display()));
+                self.dirty_frame = true;
+            }
+            Err(e) => self.console.push(e.to_string()),
         }
     }
 
@@ -171,6 +256,18 @@ impl Workbench {
         match self.live.renderer.read_tap(name) {
             Ok(tap) => self.view.set(tap),
             Err(e) => self.console.push(format!("view {name}: {e}")),
+        }
+        if self.ab_split.is_some() {
+            // The saved preset with the same camera, so the split compares like with like.
+            let mut b = self.saved.clone();
+            b.camera = self.live.preset.preset.camera.clone();
+            let queue = self.live.renderer.queue.clone();
+            self.live.scene.apply_overrides(&queue, &b.materials);
+            self.live.renderer.render_frame(&self.live.scene, &b, w, h);
+            if let Ok(tap) = self.live.renderer.read_tap(name) {
+                self.view_b.set(tap);
+            }
+            self.live.scene.apply_overrides(&queue, &self.live.preset.preset.materials);
         }
         self.frames += 1;
     }
@@ -196,6 +293,7 @@ pub fn save_preset(path: &Path, previous_source: &str, preset: &Preset) -> Resul
 impl eframe::App for Workbench {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.poll_files();
+        self.autosave();
         let ctx = ui.ctx().clone();
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
         egui::Panel::left("passes").default_size(230.0).show(ui, |ui| self.passes_panel(ui));
@@ -239,21 +337,48 @@ impl Workbench {
                 let p = self.preset_path.clone();
                 self.save(&p);
             }
-            ui.add(egui::TextEdit::singleline(&mut self.save_as).desired_width(260.0));
+            ui.add(egui::TextEdit::singleline(&mut self.save_as).desired_width(260.0)).on_hover_text("Path for Open and Save as.");
             if ui.button("Save as").clicked() {
                 let p = PathBuf::from(self.save_as.trim());
                 self.save(&p);
+            }
+            if ui.button("Open").on_hover_text("Open the preset at the path (unsaved edits stay in the autosave file).").clicked() {
+                let p = PathBuf::from(self.save_as.trim());
+                self.open_preset(&p);
             }
             if ui.button("Revert").clicked() {
                 self.live.preset.preset = self.saved.clone();
                 self.live.scene.apply_overrides(&self.live.renderer.queue, &self.saved.materials);
                 self.dirty_frame = true;
             }
+            let mut ab = self.ab_split.is_some();
+            if ui.checkbox(&mut ab, "A/B vs saved").on_hover_text("Left: the current state. Right: the preset as saved on disk.").changed() {
+                self.ab_split = ab.then_some(0.5);
+                self.dirty_frame = true;
+            }
+            if let Some(split) = &mut self.ab_split {
+                ui.add(egui::Slider::new(split, 0.0..=1.0).show_value(false));
+            }
             ui.separator();
             ui.label(format!("frame {:.0} ms", self.last_frame_ms));
             ui.add(egui::Slider::new(&mut self.render_scale, 0.1..=1.0).text("render scale"))
                 .on_hover_text("Fraction of the viewport's resolution rendered while you interact; the full resolution follows when you stop.");
         });
+        if let Some(p) = self.recovered.clone() {
+            ui.horizontal(|ui| {
+                ui.colored_label(egui::Color32::YELLOW, "Unsaved edits of this preset from an earlier session were kept.");
+                if ui.button("Restore them").clicked() {
+                    self.live.preset.preset = p;
+                    self.live.scene.apply_overrides(&self.live.renderer.queue, &self.live.preset.preset.materials);
+                    self.recovered = None;
+                    self.dirty_frame = true;
+                }
+                if ui.button("Discard them").clicked() {
+                    let _ = std::fs::remove_file(autosave_path(&self.preset_path));
+                    self.recovered = None;
+                }
+            });
+        }
         if self.disk_changed {
             ui.horizontal(|ui| {
                 ui.colored_label(egui::Color32::YELLOW, "The preset changed on disk, and you have unsaved edits.");
@@ -437,6 +562,17 @@ impl Workbench {
         let painter = ui.painter_at(rect);
         if let Some(tex) = self.view.texture(ui.ctx()) {
             painter.image(tex.id(), rect, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+        }
+        if let Some(split) = self.ab_split {
+            self.view_b.refresh_if_needed(&self.settings);
+            if let Some(tex) = self.view_b.texture(ui.ctx()) {
+                let x = rect.left() + rect.width() * split;
+                let right = egui::Rect::from_min_max(egui::pos2(x, rect.top()), rect.max);
+                painter.image(tex.id(), right, egui::Rect::from_min_max(egui::pos2(split, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+                painter.line_segment([egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())], egui::Stroke::new(2.0, egui::Color32::WHITE));
+                painter.text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, "A: current", egui::FontId::proportional(14.0), egui::Color32::WHITE);
+                painter.text(egui::pos2(rect.right() - 8.0, rect.top() + 8.0), egui::Align2::RIGHT_TOP, "B: saved", egui::FontId::proportional(14.0), egui::Color32::WHITE);
+            }
         }
         if let Some(pos) = response.hover_pos() {
             let uv = (pos - rect.min) / rect.size();

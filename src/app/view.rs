@@ -48,6 +48,14 @@ fn ramp(t: f32) -> [u8; 3] {
 }
 
 impl ViewState {
+    pub fn tap_name(&self) -> Option<&str> {
+        self.tap.as_ref().map(|t| t.name.as_str())
+    }
+
+    pub fn pixels(&self) -> &[u8] {
+        &self.rgba
+    }
+
     pub fn set(&mut self, tap: TapImage) {
         self.tap = Some(tap);
         self.stale = true;

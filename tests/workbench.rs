@@ -1,0 +1,78 @@
+//! The workbench driven as a user would, in egui_kittest's headless harness (the renderer runs
+//! on the test GPU): open a preset, select a tap, change a setting and see the render change,
+//! save and reload, and see a broken shader's error in the console.
+
+mod common;
+
+use std::time::Duration;
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use pavilion::app::Workbench;
+use pavilion::live::Live;
+use pavilion::scene::Preset;
+use pavilion::shader::watcher::Watcher;
+
+fn steps(h: &mut Harness<'_, Workbench>, n: usize) {
+    for _ in 0..n {
+        h.step();
+    }
+}
+
+#[test]
+fn a_user_tunes_saves_and_sees_shader_errors() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let preset_path = dir.path().join("afternoon.ron");
+    let text = std::fs::read_to_string(common::repo().join("scenes/tests/pavilion_afternoon.ron")).expect("preset");
+    let assets = common::repo().join("scenes/assets");
+    std::fs::write(&preset_path, text.replace("../assets", &assets.display().to_string())).expect("write");
+
+    let live = Live::new(common::gpu(), shaders.path(), &preset_path).expect("live scene");
+    let watcher = Watcher::new(shaders.path(), Some(&preset_path)).expect("watcher");
+    let app = Workbench::new(live, watcher, preset_path.clone(), None);
+    let mut h = Harness::builder().with_size(egui::vec2(1400.0, 900.0)).build_eframe(|_cc| app);
+    steps(&mut h, 4);
+    let (shown, first) = h.state().shown();
+    assert_eq!(shown, Some("tonemap.ldr"), "the final image is shown first");
+    let first = first.to_vec();
+    assert!(!first.is_empty());
+
+    // Select a tap: the viewport shows it.
+    h.get_by_label_contains("gbuffer.normal").click();
+    steps(&mut h, 3);
+    assert_eq!(h.state().shown().0, Some("gbuffer.normal"));
+    h.get_by_label("final image").click();
+    steps(&mut h, 3);
+
+    // Change a setting: turning the sky off changes the picture and marks the preset dirty.
+    h.get_by_label("sky").click();
+    steps(&mut h, 3);
+    assert!(!h.state().preset().passes.sky.enabled);
+    assert!(h.state().dirty());
+    assert_ne!(h.state().shown().1, &first[..], "the render changed");
+
+    // Save: the file now holds the change, parses, and the dirty marker is gone.
+    h.get_by_label("Save").click();
+    steps(&mut h, 3);
+    assert!(!h.state().dirty());
+    let saved = Preset::load(&preset_path).expect("the saved preset parses");
+    assert!(!saved.preset.passes.sky.enabled);
+    assert_eq!(saved.preset.assets, h.state().preset().assets, "nothing the file had is lost");
+    assert!(preset_path.with_extension("ron.bak").exists(), "the previous file is kept");
+
+    // Break a shader on disk: its located error reaches the console; the frame still renders.
+    let sky = shaders.path().join("passes/sky.wgsl");
+    let good = std::fs::read_to_string(&sky).expect("read");
+    std::fs::write(&sky, good.replace("var l = sky_radiance(view, dir);", "var l: f32 = sky_radiance(view, dir);")).expect("write");
+    let mut found = false;
+    for _ in 0..100 {
+        std::thread::sleep(Duration::from_millis(30));
+        h.step();
+        if h.state().console().iter().any(|l| l.contains("passes/sky.wgsl:") && l.contains("var l")) || h.state().console().iter().any(|l| l.contains("sky.wgsl:")) {
+            found = true;
+            break;
+        }
+    }
+    assert!(found, "console: {:?}", h.state().console());
+}
