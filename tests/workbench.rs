@@ -61,6 +61,21 @@ fn a_user_tunes_saves_and_sees_shader_errors() {
     assert_eq!(saved.preset.assets, h.state().preset().assets, "nothing the file had is lost");
     assert!(preset_path.with_extension("ron.bak").exists(), "the previous file is kept");
 
+    // Edited on disk with no unsaved UI edits: the workbench reloads it.
+    let on_disk = std::fs::read_to_string(&preset_path).expect("read").replace("enabled: false", "enabled: true");
+    std::fs::write(&preset_path, on_disk).expect("write");
+    let mut reloaded = false;
+    for _ in 0..100 {
+        std::thread::sleep(Duration::from_millis(30));
+        h.step();
+        if h.state().preset().passes.sky.enabled {
+            reloaded = true;
+            break;
+        }
+    }
+    assert!(reloaded, "the preset reloads from disk: {:?}", h.state().console());
+    assert!(!h.state().dirty());
+
     // Break a shader on disk: its located error reaches the console; the frame still renders.
     let sky = shaders.path().join("passes/sky.wgsl");
     let good = std::fs::read_to_string(&sky).expect("read");

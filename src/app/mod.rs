@@ -547,6 +547,27 @@ impl Workbench {
                 moved = true;
             }
         }
+        // Fly with W/A/S/D (forward, left, back, right) and Q/E (down, up) while hovered;
+        // Shift is faster. Camera and target move together.
+        if response.hovered() {
+            let (keys, dt, fast) = ui.input(|i| {
+                let k = [egui::Key::W, egui::Key::S, egui::Key::A, egui::Key::D, egui::Key::E, egui::Key::Q].map(|k| i.key_down(k));
+                (k, i.stable_dt.min(0.1), i.modifiers.shift)
+            });
+            if keys.iter().any(|&k| k) {
+                let pos = glam::Vec3::from(cam.position);
+                let target = glam::Vec3::from(cam.target);
+                let fwd = (target - pos).normalize_or(-glam::Vec3::Z);
+                let right = fwd.cross(glam::Vec3::Y).normalize_or(glam::Vec3::X);
+                let axis = |p: bool, n: bool| (p as i32 - n as i32) as f32;
+                let step = fwd * axis(keys[0], keys[1]) + right * axis(keys[3], keys[2]) + glam::Vec3::Y * axis(keys[4], keys[5]);
+                // The seed's speed: 10 m/s.
+                let d = step * dt * if fast { 40.0 } else { 10.0 };
+                cam.position = (pos + d).to_array();
+                cam.target = (target + d).to_array();
+                moved = true;
+            }
+        }
         if moved {
             self.dirty_frame = true;
         }
