@@ -87,6 +87,11 @@ fn each_preset_runs_only_the_passes_it_needs() {
     let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
     r.render_frame(&s, &lp.preset, 64, 36);
     assert!(r.read_tap("shadows.cascade0").is_err(), "a skipped pass has no taps");
+    assert!(!r.tap_exists("shadows.cascade0") && r.tap_exists("gbuffer.normal"));
+    let lp = preset("scenes/tests/pavilion_afternoon.ron");
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    r.render_frame(&s, &lp.preset, 64, 36);
+    assert!(r.tap_exists("shadows.cascade2") && !r.tap_exists("shadows.cascade3"), "three cascades by default");
 }
 
 fn stddev(v: &[f32]) -> f32 {

@@ -412,7 +412,7 @@ impl Workbench {
                 None => String::new(),
             };
             ui.label(egui::RichText::new(format!("{}  {timing}", pass.name)).strong()).on_hover_text(pass.doc);
-            for &tap in pass.taps {
+            for &tap in pass.taps.iter().filter(|t| self.live.renderer.tap_exists(t)) {
                 if ui.selectable_label(self.selected == Some(tap), format!("   {tap}")).clicked() {
                     self.selected = Some(tap);
                     self.dirty_frame = true;

@@ -184,6 +184,14 @@ impl Renderer {
         self.targets.as_ref().map_or(0, Targets::bytes) + shadows
     }
 
+    /// Whether the last frame has tap `name` (shadow cascades exist only as many as were used).
+    pub fn tap_exists(&self, name: &str) -> bool {
+        match name.strip_prefix("shadows.cascade") {
+            Some(i) => i.parse::<u32>().is_ok_and(|i| i < self.shadows.cascades().params[0] as u32),
+            None => Self::tap_names().contains(&name),
+        }
+    }
+
     /// Names of every tap.
     pub fn tap_names() -> Vec<&'static str> {
         passes::PASSES.iter().flat_map(|p| p.taps.iter().copied()).collect()
