@@ -84,3 +84,25 @@ fn time_of_day_parses_hh_mm() {
     assert_eq!(parse_hhmm("7:75"), None);
     assert_eq!(parse_hhmm("noon"), None);
 }
+
+#[test]
+fn saving_keeps_comments_and_layout_and_loses_nothing() {
+    use pavilion::scene::preset::{save, MaterialOverride};
+    let dir = tempfile::tempdir().expect("tmp");
+    for name in ["lakeside.ron", "tests/pavilion_afternoon.ron", "tests/sky_only.ron"] {
+        let src = common::repo().join("scenes").join(name);
+        let original = std::fs::read_to_string(&src).expect("read");
+        let mut p = Preset::parse(&original, name).expect("parse");
+        p.time.hour = 9.25;
+        p.passes.sky.enabled = false;
+        p.passes.shadows.pcf_radius_texels = 2.5;
+        p.materials.insert("gold".into(), MaterialOverride { roughness_factor: Some(0.1), ..Default::default() });
+        let out = dir.path().join(name.replace('/', "_"));
+        save(&out, &original, &p).expect("save");
+        let text = std::fs::read_to_string(&out).expect("read back");
+        assert_eq!(Preset::parse(&text, name).expect("reparse"), p, "{name}:\n{text}");
+        let comments = |t: &str| t.lines().filter(|l| l.trim_start().starts_with("//")).map(str::to_owned).collect::<Vec<_>>();
+        assert_eq!(comments(&text), comments(&original), "{name}: comments survive:\n{text}");
+        assert!(!out.with_extension("ron.bak").exists(), "{name}: patched in place, no full rewrite");
+    }
+}

@@ -59,7 +59,9 @@ fn a_user_tunes_saves_and_sees_shader_errors() {
     let saved = Preset::load(&preset_path).expect("the saved preset parses");
     assert!(!saved.preset.passes.sky.enabled);
     assert_eq!(saved.preset.assets, h.state().preset().assets, "nothing the file had is lost");
-    assert!(preset_path.with_extension("ron.bak").exists(), "the previous file is kept");
+    let saved_text = std::fs::read_to_string(&preset_path).expect("read");
+    assert!(saved_text.starts_with("// The pavilion alone"), "comments and layout survive a save:\n{saved_text}");
+    assert!(saved_text.lines().count() <= text.lines().count() + 1, "only the change was written:\n{saved_text}");
 
     // Edited on disk with no unsaved UI edits: the workbench reloads it.
     let on_disk = std::fs::read_to_string(&preset_path).expect("read").replace("enabled: false", "enabled: true");

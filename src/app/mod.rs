@@ -204,9 +204,12 @@ impl Workbench {
     }
 
     fn save(&mut self, path: &Path) {
-        match save_preset(path, &self.live.preset.source, &self.live.preset.preset) {
+        match crate::scene::preset::save(path, &self.live.preset.source, &self.live.preset.preset) {
             Ok(()) => {
                 self.saved = self.live.preset.preset.clone();
+                if let Ok(text) = std::fs::read_to_string(path) {
+                    self.live.preset.source = text;
+                }
                 let _ = std::fs::remove_file(autosave_path(&self.preset_path));
                 self.console.push(format!("saved {}", path.display()));
                 if path != self.preset_path {
@@ -271,23 +274,6 @@ impl Workbench {
         }
         self.frames += 1;
     }
-}
-
-/// Saves a preset atomically without dropping anything the file had: the new text is the
-/// full serialisation of the preset (every field the file could hold), so no value is lost;
-/// comments are the only thing a rewrite cannot keep, and the previous file stays as `.bak`.
-pub fn save_preset(path: &Path, previous_source: &str, preset: &Preset) -> Result<(), String> {
-    let text = preset.to_ron().map_err(|e| e.to_string())?;
-    // The text must parse back to the same preset before it replaces anything.
-    let back = Preset::parse(&text, &path.display().to_string()).map_err(|e| format!("{e:?}"))?;
-    if &back != preset {
-        return Err("the preset did not survive a round trip; nothing written".into());
-    }
-    if path.exists() && !previous_source.is_empty() {
-        let bak = path.with_extension("ron.bak");
-        crate::capture::write_atomic(&bak, previous_source.as_bytes()).map_err(|e| e.to_string())?;
-    }
-    crate::capture::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
 }
 
 impl eframe::App for Workbench {

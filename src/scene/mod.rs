@@ -9,6 +9,7 @@ pub mod noise;
 pub mod preset;
 pub mod procedural;
 pub mod ron_locate;
+pub mod ron_patch;
 pub mod settings;
 pub mod sun;
 

@@ -319,6 +319,35 @@ pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {
     ]
 }
 
+/// Saves a preset atomically without dropping anything the file had. The changed values are
+/// patched into the existing text (comments and layout survive, so git diffs stay small); if
+/// the file's structure cannot be patched, the whole preset is written in canonical form and
+/// the previous file is kept as `.ron.bak`. Either way the text must parse back to exactly
+/// `preset` before it replaces anything.
+pub fn save(path: &Path, previous_source: &str, preset: &Preset) -> Result<(), String> {
+    let canonical = preset.to_ron().map_err(|e| e.to_string())?;
+    let display = path.display().to_string();
+    let round_trips = |text: &str| Preset::parse(text, &display).is_ok_and(|p| &p == preset);
+    let old_canonical = Preset::parse(previous_source, &display).ok().and_then(|p| p.to_ron().ok());
+    let patched = old_canonical
+        .and_then(|oc| super::ron_patch::patch(previous_source, &oc, &canonical))
+        .filter(|t| round_trips(t));
+    let text = match patched {
+        Some(t) => t,
+        None => {
+            if !round_trips(&canonical) {
+                return Err("the preset did not survive a round trip; nothing written".into());
+            }
+            if path.exists() && !previous_source.is_empty() {
+                let bak = path.with_extension("ron.bak");
+                crate::capture::write_atomic(&bak, previous_source.as_bytes()).map_err(|e| e.to_string())?;
+            }
+            canonical
+        }
+    };
+    crate::capture::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
+}
+
 /// Parses `HH:MM` into hours.
 pub fn parse_hhmm(s: &str) -> Option<f32> {
     let (h, m) = s.split_once(':')?;
