@@ -16,6 +16,10 @@ fn preset(rel: &str) -> scene::LoadedPreset {
     Preset::load(common::repo().join(rel)).unwrap_or_else(|e| panic!("{e:?}"))
 }
 
+fn assets_of(lp: &scene::LoadedPreset) -> scene::SceneAssets {
+    scene::load_assets(lp).unwrap_or_else(|e| panic!("{e}"))
+}
+
 fn test_presets() -> Vec<std::path::PathBuf> {
     let mut v: Vec<_> = std::fs::read_dir(common::repo().join("scenes/tests"))
         .expect("scenes/tests")
@@ -76,7 +80,7 @@ fn each_preset_runs_only_the_passes_it_needs() {
     ];
     for (rel, want) in expect {
         let lp = preset(rel);
-        let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+        let s = r.upload_scene(&assets_of(&lp), &lp.preset);
         let report = r.render_frame(&s, &lp.preset, 64, 36);
         assert_eq!(report.ran(), want, "{rel}: {:?}", report.passes);
         for p in report.passes.iter().filter(|p| !p.ran) {
@@ -84,12 +88,12 @@ fn each_preset_runs_only_the_passes_it_needs() {
         }
     }
     let lp = preset("scenes/tests/sky_only.ron");
-    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     r.render_frame(&s, &lp.preset, 64, 36);
     assert!(r.read_tap("shadows.cascade0").is_err(), "a skipped pass has no taps");
     assert!(!r.tap_exists("shadows.cascade0") && r.tap_exists("gbuffer.normal"));
     let lp = preset("scenes/tests/pavilion_afternoon.ron");
-    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     r.render_frame(&s, &lp.preset, 64, 36);
     assert!(r.tap_exists("shadows.cascade2") && !r.tap_exists("shadows.cascade3"), "three cascades by default");
 }
@@ -104,7 +108,7 @@ fn stddev(v: &[f32]) -> f32 {
 fn the_lakeside_renders_a_varied_image() {
     let mut r = renderer();
     let lp = preset("scenes/lakeside.ron");
-    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     let report = r.render_frame(&s, &lp.preset, 160, 90);
     assert_eq!(report.ran(), vec!["shadows", "gbuffer", "lighting", "sky", "tonemap"]);
     let img = r.final_image().expect("final");
@@ -122,7 +126,7 @@ fn the_lakeside_renders_a_varied_image() {
 fn roughness_and_normal_maps_reach_the_lighting() {
     let mut r = renderer();
     let mut lp = preset("scenes/tests/pavilion_afternoon.ron");
-    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     r.render_frame(&s, &lp.preset, 128, 72);
     let rough_on = r.read_tap("gbuffer.roughness").expect("tap").rgba;
     let final_on = r.final_image().expect("final").rgba;
@@ -142,7 +146,7 @@ fn roughness_and_normal_maps_reach_the_lighting() {
     // A material override reaches the G-buffer.
     lp.preset.passes.gbuffer.roughness_maps = true;
     lp.preset.materials.insert("white_marble".into(), scene::preset::MaterialOverride { roughness_factor: Some(0.0), ..Default::default() });
-    let s2 = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let s2 = r.upload_scene(&assets_of(&lp), &lp.preset);
     r.render_frame(&s2, &lp.preset, 128, 72);
     let rough_override = r.read_tap("gbuffer.roughness").expect("tap").rgba;
     assert!(diff(&rough_on, &rough_override) > 0.001, "override changes roughness");
@@ -152,7 +156,7 @@ fn roughness_and_normal_maps_reach_the_lighting() {
 fn a_zero_sized_frame_renders_as_one_pixel() {
     let mut r = renderer();
     let lp = preset("scenes/tests/sky_only.ron");
-    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     let report = r.render_frame(&s, &lp.preset, 0, 0);
     assert_eq!((report.width, report.height), (1, 1));
     assert_eq!(r.final_image().expect("final").rgba.len(), 4);
@@ -163,7 +167,7 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     let dir = common::shader_copy();
     let mut r = Renderer::new(common::gpu(), dir.path()).expect("renderer");
     let lp = preset("scenes/tests/sky_only.ron");
-    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     r.render_frame(&s, &lp.preset, 64, 36);
     let before = r.final_image().expect("final").rgba;
 

@@ -115,10 +115,10 @@ impl Renderer {
         let t0 = std::time::Instant::now();
         let p = &preset.passes;
         let frame = FrameSetup::new(preset, width, height);
-        if self.targets.as_ref().is_none_or(|t| t.width != frame.width || t.height != frame.height) {
-            self.targets = Some(Targets::new(&self.device, frame.width, frame.height));
-        }
-        let Some(targets) = self.targets.as_ref() else { unreachable!("targets were just created") };
+        let targets: &Targets = match &mut self.targets {
+            Some(t) if t.width == frame.width && t.height == frame.height => t,
+            slot => slot.insert(Targets::new(&self.device, frame.width, frame.height)),
+        };
         self.queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&frame.view_gpu(preset.sun.disc_scale)));
         self.timer.begin_frame();
         let enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
