@@ -59,6 +59,10 @@ enum Command {
         /// includes one-off costs such as the driver compiling shaders).
         #[arg(long, default_value_t = 1)]
         frames: u32,
+        /// Write N frames across 24 hours (00:00, 24/N h, ...) as SCENE.timelapse.NNN.png
+        /// plus a contact sheet SCENE.timelapse.png, instead of one frame.
+        #[arg(long)]
+        timelapse: Option<u32>,
     },
     /// Per-pass GPU time (median and spread over N frames after warm-up), CPU frame time and
     /// render-target memory.
@@ -200,9 +204,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenes } => Ok(check(&shaders, &scenes)),
-        Command::Render { scene, size, time, taps, out, explain, frames } => {
+        Command::Render { scene, size, time, taps, out, explain, frames, timelapse } => {
             let (w, h) = parse_size(&size)?;
             let mut lp = load_preset(&scene)?;
+            if let Some(n) = timelapse {
+                return render_timelapse(cli.adapter.as_deref(), &shaders, &lp, (w, h), &out, n);
+            }
             if let Some(t) = time {
                 lp.preset.time.hour = preset::parse_hhmm(&t).ok_or_else(|| anyhow!("--time must be HH:MM (00:00-24:00), got '{t}'"))?;
             }
@@ -459,6 +466,38 @@ fn render(
         let why = if explain { format!("{}: {}", if p.ran { "ran" } else { "skipped" }, p.reason) } else if p.ran { String::new() } else { format!("skipped: {}", p.reason) };
         println!("{:<10} {:>10}  {why}", p.name, ms);
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `render --timelapse N`: the preset at N evenly spaced hours of its day, one PNG each and a
+/// contact sheet; the clouds drift and the exposure follows as they would in a real day.
+fn render_timelapse(adapter: Option<&str>, shaders: &Path, lp: &scene::LoadedPreset, (w, h): (u32, u32), out: &Path, n: u32) -> Result<ExitCode> {
+    if n == 0 || n > 1440 {
+        bail!("--timelapse needs 1 to 1440 frames, got {n}");
+    }
+    let (_gpu, mut renderer, gpu_scene) = setup(adapter, shaders, lp)?;
+    let stem = lp.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "frame".into());
+    let cols = (n as f64).sqrt().ceil() as u32;
+    let rows = n.div_ceil(cols);
+    let mut sheet = image::RgbaImage::new(cols * w, rows * h);
+    for i in 0..n {
+        let mut p = lp.preset.clone();
+        p.time.hour = 24.0 * i as f32 / n as f32;
+        let report = renderer.render_frame(&gpu_scene, &p, w, h);
+        let fin = renderer.final_image().map_err(|e| anyhow!(e))?;
+        let rgba = fin.to_rgba8();
+        let path = out.join(format!("{stem}.timelapse.{i:03}.png"));
+        capture::write_png(&path, fin.width, fin.height, &rgba)?;
+        let hh = p.time.hour.floor() as u32;
+        let mm = ((p.time.hour - hh as f32) * 60.0).round() as u32;
+        println!("{} {hh:02}:{mm:02} sun {:+.1} deg, light {:?}, EV100 {:.2}", path.display(), report.sun_elevation_deg, report.light, report.ev100);
+        if let Some(img) = image::RgbaImage::from_raw(fin.width, fin.height, rgba) {
+            image::imageops::overlay(&mut sheet, &img, ((i % cols) * w) as i64, ((i / cols) * h) as i64);
+        }
+    }
+    let sheet_path = out.join(format!("{stem}.timelapse.png"));
+    capture::write_png(&sheet_path, sheet.width(), sheet.height(), sheet.as_raw())?;
+    println!("wrote {} ({cols}x{rows} contact sheet)", sheet_path.display());
     Ok(ExitCode::SUCCESS)
 }
 

@@ -21,9 +21,13 @@ fn bench_writes_a_table_and_json_for_every_pass() {
     }
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("valid json");
     let passes = v["passes"].as_array().expect("passes");
-    assert_eq!(passes.len(), 5);
+    assert_eq!(passes.len(), pavilion::render::passes::PASSES.len());
     for p in passes {
-        assert_eq!(p["frames_run"], 3, "{p}");
+        // The preset has no clouds or fog; the environment is captured once and then reused.
+        let always = ["shadows", "gbuffer", "lighting", "sky", "tonemap"].contains(&p["name"].as_str().unwrap_or_default());
+        if always {
+            assert_eq!(p["frames_run"], 3, "{p}");
+        }
         if let Some(m) = p["gpu_ms"]["median"].as_f64() {
             assert!(m.is_finite() && m >= 0.0);
         }
@@ -46,6 +50,10 @@ fn tradeoff_writes_csv_plot_and_recommendations() {
             let v: f64 = c.parse().expect("number");
             assert!(v.is_finite() && v >= 0.0, "{r}");
         }
+    }
+    for pass in ["sky", "clouds", "volumetrics"] {
+        let csv = std::fs::read_to_string(dir.path().join(format!("{pass}.csv"))).unwrap_or_else(|e| panic!("{pass}.csv: {e}"));
+        assert!(csv.lines().count() > 4 && csv.lines().skip(1).any(|r| r.ends_with(",true")), "{pass}:\n{csv}");
     }
     let plot = image::open(dir.path().join("shadows.png")).expect("plot").to_rgba8();
     let dark = plot.pixels().filter(|p| p.0[0] < 100).count();

@@ -74,9 +74,11 @@ fn every_tap_of_every_test_preset_is_finite() {
 fn each_preset_runs_only_the_passes_it_needs() {
     let mut r = renderer();
     let expect = [
-        ("scenes/tests/sky_only.ron", vec!["gbuffer", "lighting", "sky", "tonemap"]),
-        ("scenes/tests/night_still.ron", vec!["gbuffer", "lighting", "sky", "tonemap"]),
-        ("scenes/tests/pavilion_afternoon.ron", vec!["shadows", "gbuffer", "lighting", "sky", "tonemap"]),
+        ("scenes/tests/sky_only.ron", vec!["environment", "gbuffer", "lighting", "sky", "tonemap"]),
+        ("scenes/tests/night_still.ron", vec!["environment", "gbuffer", "lighting", "sky", "tonemap"]),
+        ("scenes/tests/pavilion_afternoon.ron", vec!["environment", "shadows", "gbuffer", "lighting", "sky", "tonemap"]),
+        ("scenes/tests/clouds_only.ron", vec!["environment", "gbuffer", "lighting", "sky", "clouds", "tonemap"]),
+        ("scenes/dawn.ron", vec!["environment", "shadows", "gbuffer", "lighting", "sky", "clouds", "volumetrics", "tonemap"]),
     ];
     for (rel, want) in expect {
         let lp = preset(rel);
@@ -110,7 +112,7 @@ fn the_lakeside_renders_a_varied_image() {
     let lp = preset("scenes/lakeside.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     let report = r.render_frame(&s, &lp.preset, 160, 90);
-    assert_eq!(report.ran(), vec!["shadows", "gbuffer", "lighting", "sky", "tonemap"]);
+    assert_eq!(report.ran(), vec!["environment", "shadows", "gbuffer", "lighting", "sky", "clouds", "tonemap"]);
     let img = r.final_image().expect("final");
     let luma: Vec<f32> = img.rgba.chunks_exact(4).map(|c| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]).collect();
     let mean = luma.iter().sum::<f32>() / luma.len() as f32;
@@ -184,7 +186,9 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     // Editing a shared module rebuilds exactly its dependents.
     let (rebuilt, errors) = r.cache.reload("lib/view.wgsl");
     assert!(errors.is_empty(), "{errors:?}");
-    assert_eq!(rebuilt, 3, "view.wgsl feeds gbuffer, lighting and sky");
+    let importers = pavilion::render::passes::PIPELINES.iter().filter(|d| r.cache.library().dependents("lib/view.wgsl").iter().any(|x| x == d.shader)).count();
+    assert_eq!(rebuilt, importers, "view.wgsl feeds exactly the pipelines whose shaders import it");
+    assert!(rebuilt >= 8, "gbuffer, lighting, the sky's LUTs and main pass, environment, clouds, volumetrics: {rebuilt}");
     std::fs::write(&path, good).expect("restore");
     let (_, errors) = r.cache.reload("passes/tonemap.wgsl");
     assert!(errors.is_empty());

@@ -97,7 +97,9 @@ fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
     let text = std::fs::read_to_string(&view).expect("read");
     std::fs::write(&view, format!("{text}\n// touched\n")).expect("write");
     let r = next_line(&rx);
-    assert_eq!((r["ok"].clone(), r["pipelines_rebuilt"].clone()), (true.into(), 3.into()), "view.wgsl feeds gbuffer, lighting, sky: {r}");
+    let lib = pavilion::shader::ShaderLibrary::load(shaders.path()).expect("library");
+    let importers = pavilion::render::passes::PIPELINES.iter().filter(|d| lib.dependents("lib/view.wgsl").iter().any(|x| x == d.shader)).count();
+    assert_eq!((r["ok"].clone(), r["pipelines_rebuilt"].clone()), (true.into(), importers.into()), "exactly the pipelines that import view.wgsl: {r}");
 
     // 4. The preset: a valid edit changes the image, an invalid one is located and ignored.
     save_by_rename(&preset, &preset_text.replace("hour: 7.0", "hour: 10.0"));

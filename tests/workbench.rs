@@ -81,7 +81,7 @@ fn a_user_tunes_saves_and_sees_shader_errors() {
     // Break a shader on disk: its located error reaches the console; the frame still renders.
     let sky = shaders.path().join("passes/sky.wgsl");
     let good = std::fs::read_to_string(&sky).expect("read");
-    std::fs::write(&sky, good.replace("var l = sky_radiance(view, dir);", "var l: f32 = sky_radiance(view, dir);")).expect("write");
+    std::fs::write(&sky, good.replace("var l: vec3<f32>;", "var l: f32;")).expect("write");
     let mut found = false;
     for _ in 0..100 {
         std::thread::sleep(Duration::from_millis(30));

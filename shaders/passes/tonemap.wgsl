@@ -2,9 +2,11 @@
 // the RRT+ODT) or AgX (Sobotka; polynomial fit of the default look).
 // Reads: lighting.hdr. Writes: tonemap.ldr (Rgba8UnormSrgb). Taps: tonemap.ldr.
 #import pavilion::math::fullscreen_position
+#import pavilion::color::{linear_to_srgb, srgb_to_linear}
+#import pavilion::noise::hash_u32
 
 struct TonemapParams {
-    // x operator (0 Reinhard, 1 ACES, 2 AgX, 3 none/clamp), y white-balance-free gain, z/w unused.
+    // x operator (0 Reinhard, 1 ACES, 2 AgX, 3 none/clamp), y white-balance-free gain, z 1 = dither, w unused.
     params: vec4<f32>,
 };
 
@@ -73,6 +75,15 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         case 1u: { m = aces(c); }
         case 2u: { m = agx(c); }
         default: { m = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)); }
+    }
+    if tonemap.params.z > 0.5 {
+        // Triangular-PDF noise of +-1 LSB in the encoded (sRGB) domain, where the 8-bit steps are.
+        let p = vec2<u32>(frag.xy);
+        let h0 = f32(hash_u32(p.x * 1973u + p.y * 9277u) >> 8u) / 16777216.0;
+        let h1 = f32(hash_u32(p.x * 26699u + p.y * 3011u + 1u) >> 8u) / 16777216.0;
+        let n = (h0 + h1 - 1.0) / 255.0;
+        let enc = clamp(linear_to_srgb(m) + vec3<f32>(n), vec3<f32>(0.0), vec3<f32>(1.0));
+        m = srgb_to_linear(enc);
     }
     return vec4<f32>(m, 1.0);
 }

@@ -425,14 +425,26 @@ impl Workbench {
                 changed |= ui.selectable_value(&mut preset.exposure.mode, m, format!("{m:?}")).changed();
             }
         });
-        egui::ComboBox::from_label("shadow quality").selected_text(format!("{:?}", preset.passes.shadows.quality)).show_ui(ui, |ui| {
-            for q in Quality::ALL {
-                changed |= ui.selectable_value(&mut preset.passes.shadows.quality, q, format!("{q:?}")).changed();
-            }
-        });
-        changed |= ui.checkbox(&mut preset.passes.shadows.enabled, "shadows").changed();
-        changed |= ui.checkbox(&mut preset.passes.sky.enabled, "sky").changed();
-        changed |= ui.checkbox(&mut preset.passes.sky.sun_disc, "sun disc").changed();
+        let passes = &mut preset.passes;
+        for (label, q) in [
+            ("shadow quality", &mut passes.shadows.quality),
+            ("sky quality", &mut passes.sky.quality),
+            ("cloud quality", &mut passes.clouds.quality),
+            ("volumetrics quality", &mut passes.volumetrics.quality),
+        ] {
+            egui::ComboBox::from_label(label).selected_text(format!("{q:?}")).show_ui(ui, |ui| {
+                for level in Quality::ALL {
+                    changed |= ui.selectable_value(q, level, format!("{level:?}")).changed();
+                }
+            });
+        }
+        changed |= ui.checkbox(&mut passes.shadows.enabled, "shadows").changed();
+        changed |= ui.checkbox(&mut passes.sky.enabled, "sky").changed();
+        changed |= ui.checkbox(&mut passes.sky.sun_disc, "sun disc").changed();
+        changed |= ui.checkbox(&mut passes.sky.moon_disc, "moon").changed();
+        changed |= ui.checkbox(&mut passes.environment.enabled, "sky lighting (environment)").changed();
+        changed |= ui.checkbox(&mut passes.clouds.enabled, "clouds").changed();
+        changed |= ui.checkbox(&mut passes.volumetrics.enabled, "volumetrics").changed();
         changed |= ui.checkbox(&mut preset.passes.gbuffer.normal_maps, "normal maps").changed();
         changed |= ui.checkbox(&mut preset.passes.gbuffer.roughness_maps, "roughness maps").changed();
         for (key, fields) in schema() {

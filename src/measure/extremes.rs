@@ -13,6 +13,9 @@ pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
     if base.materials.is_empty() {
         base.materials.insert("roof_tiles".into(), Default::default());
     }
+    // Every pass on, so each pass's settings are exercised.
+    base.passes.clouds.enabled = true;
+    base.passes.volumetrics.enabled = true;
     for (key, fields) in schema() {
         for f in fields {
             let Some((lo, hi)) = f.range else { continue };
@@ -34,6 +37,19 @@ pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
     let mut zenith = base.clone();
     (zenith.time.latitude_deg, zenith.time.day_of_year, zenith.time.hour) = (23.44, 172, 12.0);
     out.push(("sun at the zenith".into(), zenith));
+    let mut inside = base.clone();
+    inside.camera.position[1] = inside.passes.clouds.bottom_m + inside.passes.clouds.thickness_m * 0.5;
+    out.push(("camera inside the cloud layer".into(), inside));
+    let mut high = base.clone();
+    (high.camera.position[1], high.camera.target[1]) = (60000.0, 59990.0);
+    out.push(("camera at 60 km looking down".into(), high));
+    let mut reference = base.clone();
+    (reference.passes.sky.quality, reference.passes.clouds.quality, reference.passes.volumetrics.quality) =
+        (crate::scene::Quality::Reference, crate::scene::Quality::Reference, crate::scene::Quality::Reference);
+    out.push(("sky, clouds and volumetrics at Reference".into(), reference));
+    let mut full_moon = base.clone();
+    (full_moon.time.day_of_year, full_moon.time.hour) = (180, 23.5);
+    out.push(("full-moon night (the moon is the light)".into(), full_moon));
     let mut horizon = base.clone();
     horizon.time.hour = horizon_hour(&horizon);
     out.push((format!("sun on the horizon (hour {:.4})", horizon.time.hour), horizon));

@@ -27,7 +27,7 @@ pub struct PassKnobs {
 }
 
 /// Passes that have quality levels, with their knobs. New passes with levels add a row here.
-pub const PASSES_WITH_LEVELS: &[&str] = &["shadows"];
+pub const PASSES_WITH_LEVELS: &[&str] = &["shadows", "sky", "clouds", "volumetrics"];
 
 pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
     match pass {
@@ -52,6 +52,54 @@ pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
                 variants.push(Variant { knob: "cascades", value: c.to_string(), preset: with(&|p| p.passes.shadows.cascades = c) });
             }
             Some(PassKnobs { pass: "shadows", cost: &["shadows", "lighting"], reference, variants })
+        }
+        "sky" => {
+            let mut reference = base.clone();
+            reference.passes.sky.quality = Quality::Reference;
+            let variants = Quality::ALL
+                .iter()
+                .map(|&q| {
+                    let mut p = base.clone();
+                    p.passes.sky.quality = q;
+                    Variant { knob: "quality", value: format!("{q:?}"), preset: p }
+                })
+                .collect();
+            Some(PassKnobs { pass: "sky", cost: &["sky"], reference, variants })
+        }
+        "clouds" => {
+            let on = |f: &dyn Fn(&mut crate::render::passes::CloudParams)| {
+                let mut p = base.clone();
+                p.passes.clouds.enabled = true;
+                // Single frames: temporal accumulation is measured in the workbench, not here.
+                p.passes.clouds.temporal = false;
+                f(&mut p.passes.clouds);
+                p
+            };
+            let reference = on(&|c| c.quality = Quality::Reference);
+            let mut variants: Vec<Variant> =
+                Quality::ALL.iter().map(|&q| Variant { knob: "quality", value: format!("{q:?}"), preset: on(&|c| c.quality = q) }).collect();
+            for steps in [16u32, 32, 64, 128] {
+                variants.push(Variant { knob: "steps (High)", value: steps.to_string(), preset: on(&|c| (c.quality, c.steps) = (Quality::High, steps)) });
+            }
+            for scale in [0.25f32, 0.5, 0.75] {
+                variants.push(Variant { knob: "resolution (High)", value: format!("{scale}"), preset: on(&|c| (c.quality, c.resolution_scale) = (Quality::High, scale)) });
+            }
+            Some(PassKnobs { pass: "clouds", cost: &["clouds"], reference, variants })
+        }
+        "volumetrics" => {
+            let on = |f: &dyn Fn(&mut crate::render::passes::VolumetricsParams)| {
+                let mut p = base.clone();
+                p.passes.volumetrics.enabled = true;
+                f(&mut p.passes.volumetrics);
+                p
+            };
+            let reference = on(&|v| v.quality = Quality::Reference);
+            let mut variants: Vec<Variant> =
+                Quality::ALL.iter().map(|&q| Variant { knob: "quality", value: format!("{q:?}"), preset: on(&|v| v.quality = q) }).collect();
+            for steps in [8u32, 16, 32, 64, 128] {
+                variants.push(Variant { knob: "steps (High)", value: steps.to_string(), preset: on(&|v| (v.quality, v.steps) = (Quality::High, steps)) });
+            }
+            Some(PassKnobs { pass: "volumetrics", cost: &["volumetrics"], reference, variants })
         }
         _ => None,
     }

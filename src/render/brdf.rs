@@ -88,3 +88,12 @@ pub const PROBE_PIPELINE: PipelineDecl = PipelineDecl {
         BindingDecl::new(1, BindingKind::Storage { read_only: false }, wgpu::ShaderStages::COMPUTE),
     ]],
 };
+
+/// The phase-function probe (shaders/debug/phase_probe.wgsl): input (g, cos θ, 0, 0),
+/// output (Rayleigh, Henyey–Greenstein, Cornette–Shanks, 0).
+pub const PHASE_PROBE_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "phase_probe::main",
+    shader: "debug/phase_probe.wgsl",
+    entries: &[EntryDecl { name: "cs_main", stage: Stage::Compute }],
+    groups: PROBE_PIPELINE.groups,
+};

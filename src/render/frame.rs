@@ -1,13 +1,14 @@
-//! What one frame is rendered from: the camera, the sun, the sky colours and the exposure, all
+//! What one frame is rendered from: the camera, the sun and moon, the light and the exposure, all
 //! derived from the preset on the CPU, and the `View` uniform that carries them to the GPU.
 
-use glam::{Mat4, Vec3};
+use glam::{Mat3, Mat4, Vec3};
 
-use super::passes::sky::{sky_colors, SkyColors};
 use super::pipelines::PipelineCache;
 use crate::gpu::GpuTimer;
 use crate::scene::camera::Camera;
 use crate::scene::preset::{ExposureMode, Preset};
+use crate::scene::atmosphere::Atmosphere;
+use crate::scene::moon::{self, MoonState};
 use crate::scene::sun;
 
 /// Mirrors `View` in shaders/lib/view.wgsl.
@@ -17,14 +18,26 @@ pub struct ViewGpu {
     pub clip_from_world: [[f32; 4]; 4],
     pub world_from_clip: [[f32; 4]; 4],
     pub view_from_world: [[f32; 4]; 4],
+    pub prev_clip_from_world: [[f32; 4]; 4],
+    pub celestial_from_world: [[f32; 4]; 4],
     pub camera_pos: [f32; 4],
     pub viewport: [f32; 4],
     pub dir_to_sun: [f32; 4],
-    pub sun_illuminance: [f32; 4],
-    pub sky_zenith: [f32; 4],
-    pub sky_horizon: [f32; 4],
-    pub ground_radiance: [f32; 4],
+    pub sun_top: [f32; 4],
+    pub dir_to_moon: [f32; 4],
+    pub moon_top: [f32; 4],
+    pub light_dir: [f32; 4],
+    pub light_illuminance: [f32; 4],
     pub near_far: [f32; 4],
+    pub sky: [f32; 4],
+}
+
+/// Which body lights the scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum LightSource {
+    Sun,
+    Moon,
+    None,
 }
 
 /// Everything the passes need to know about the frame, in physical units.
@@ -34,58 +47,110 @@ pub struct FrameSetup {
     pub height: u32,
     pub camera: Camera,
     pub dir_to_sun: Vec3,
-    /// Sunlight at the ground, lux (linear RGB), on a surface facing the sun.
+    /// Sun illuminance above the atmosphere (lux, tint applied).
+    pub sun_top: Vec3,
+    /// Sunlight at the scene on a surface facing the sun (lux, linear RGB).
     pub sun_lux: Vec3,
     pub sun_visible: f32,
-    pub sky: SkyColors,
+    pub moon: MoonState,
+    /// Moonlight above the atmosphere (lux, phase applied).
+    pub moon_top: Vec3,
+    pub moon_lux: Vec3,
+    /// The directional light: the sun by day, the moon by night.
+    pub light: LightSource,
+    pub light_dir: Vec3,
+    pub light_lux: Vec3,
+    /// Average sky luminance estimated on the CPU (cd/m^2), for exposure.
+    pub sky_luminance: f32,
+    pub celestial_from_world: Mat3,
     /// Exposure value at ISO 100 actually used.
     pub ev100: f32,
     /// Multiplier from physical radiance (cd/m^2) to the HDR target's pre-exposed values.
     pub pre_exposure: f32,
     pub time_s: f32,
     pub frame_index: u32,
+    pub prev_clip_from_world: Mat4,
 }
 
 impl FrameSetup {
     pub fn new(p: &Preset, width: u32, height: u32) -> FrameSetup {
         let camera = Camera::from_params(&p.camera, width, height);
+        let atmosphere = Atmosphere::from_params(&p.passes.sky);
+        let cam_km = (camera.position.y * 1e-3).max(0.0005);
+        let at_scene = |dir: Vec3| atmosphere.transmittance(atmosphere.ground_radius + cam_km, dir.y, 64);
         let dir = sun::dir_to_sun(&p.time);
-        let (sun_lux, visible) = sun::sun_at_ground(&p.sun, dir);
-        let sky = sky_colors(dir, sun_lux, &p.passes.sky);
+        let sun_top = Vec3::from(p.sun.tint) * p.sun.illuminance_lux;
+        let sun_visible = sun::disc_visible(dir);
+        let sun_lux = at_scene(dir) * sun_top * sun_visible;
+        let moon = moon::moon_state(&p.time);
+        let moon_top = Vec3::from(p.moon.tint) * p.moon.illuminance_lux * moon::relative_brightness(moon.phase_angle);
+        let moon_lux = at_scene(moon.dir) * moon_top * sun::disc_above_horizon(moon.dir, moon::MOON_ANGULAR_RADIUS);
+        let through_clouds = |d: Vec3| crate::render::passes::clouds::light_through_clouds(&p.passes.clouds, d);
+        let sun_lux = sun_lux * through_clouds(dir);
+        let moon_lux = moon_lux * through_clouds(moon.dir);
+        let (light, light_dir, light_lux) = if sun_lux.max_element() >= moon_lux.max_element() && sun_lux.max_element() > 0.0 {
+            (LightSource::Sun, dir, sun_lux)
+        } else if moon_lux.max_element() > 0.0 {
+            (LightSource::Moon, moon.dir, moon_lux)
+        } else {
+            (LightSource::None, Vec3::Y, Vec3::ZERO)
+        };
+        let sky_luminance =
+            (estimate_sky_luminance(&atmosphere, cam_km, &[(dir, sun_top), (moon.dir, moon_top)]) + p.passes.sky.airglow * 0.7) * p.passes.sky.intensity;
         let ev100 = match p.exposure.mode {
             ExposureMode::Manual => p.exposure.ev100,
-            ExposureMode::Auto => auto_ev100(dir, sun_lux, &sky),
+            ExposureMode::Auto => auto_ev100(light_dir, light_lux, sky_luminance),
         } - p.exposure.compensation_ev;
+        let clip = camera.clip_from_world();
         FrameSetup {
             width: width.max(1),
             height: height.max(1),
             camera,
             dir_to_sun: dir,
+            sun_top,
             sun_lux,
-            sun_visible: visible,
-            sky,
+            sun_visible,
+            moon,
+            moon_top,
+            moon_lux,
+            light,
+            light_dir,
+            light_lux,
+            sky_luminance,
+            celestial_from_world: sun::celestial_from_world(&p.time),
             ev100,
             pre_exposure: pre_exposure(ev100),
             time_s: p.time.hour * 3600.0,
             frame_index: 0,
+            prev_clip_from_world: clip,
         }
     }
 
-    pub fn view_gpu(&self, sun_disc_scale: f32) -> ViewGpu {
+    pub fn view_gpu(&self, p: &Preset) -> ViewGpu {
         let clip_from_world = self.camera.clip_from_world();
         let v4 = |v: Vec3, w: f32| [v.x, v.y, v.z, w];
+        let pixel_angle = 2.0 * (self.camera.fov_y_rad * 0.5).tan() / self.height as f32;
+        let light_kind = match self.light {
+            LightSource::None => 0.0,
+            LightSource::Sun => 1.0,
+            LightSource::Moon => 2.0,
+        };
         ViewGpu {
             clip_from_world: clip_from_world.to_cols_array_2d(),
             world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
             view_from_world: self.camera.view_from_world.to_cols_array_2d(),
+            prev_clip_from_world: self.prev_clip_from_world.to_cols_array_2d(),
+            celestial_from_world: Mat4::from_mat3(self.celestial_from_world).to_cols_array_2d(),
             camera_pos: v4(self.camera.position, self.pre_exposure),
             viewport: [self.width as f32, self.height as f32, 1.0 / self.width as f32, 1.0 / self.height as f32],
-            dir_to_sun: v4(self.dir_to_sun, sun::SUN_ANGULAR_RADIUS * sun_disc_scale),
-            sun_illuminance: v4(self.sun_lux, self.sun_visible),
-            sky_zenith: v4(self.sky.zenith, 0.0),
-            sky_horizon: v4(self.sky.horizon, 0.0),
-            ground_radiance: v4(self.sky.ground, 0.0),
+            dir_to_sun: v4(self.dir_to_sun, sun::SUN_ANGULAR_RADIUS * p.sun.disc_scale),
+            sun_top: v4(self.sun_top, self.sun_visible),
+            dir_to_moon: v4(self.moon.dir, moon::MOON_ANGULAR_RADIUS * p.moon.disc_scale),
+            moon_top: v4(self.moon_top, self.moon.illuminated),
+            light_dir: v4(self.light_dir, light_kind),
+            light_illuminance: v4(self.light_lux, 0.0),
             near_far: [self.camera.near_m, self.camera.far_m, self.time_s, self.frame_index as f32],
+            sky: [p.passes.sky.stars, pixel_angle, p.moon.albedo, p.passes.sky.airglow],
         }
     }
 
@@ -94,23 +159,43 @@ impl FrameSetup {
     }
 }
 
+/// Average sky luminance (cd/m^2) from the zenith and four directions 10 degrees above the
+/// horizon, single scattering with a multiple-scattering factor, for each light.
+pub fn estimate_sky_luminance(a: &Atmosphere, cam_km: f32, lights: &[(Vec3, Vec3)]) -> f32 {
+    let lum = |c: Vec3| c.dot(Vec3::new(0.2126, 0.7152, 0.0722));
+    let e = 10f32.to_radians();
+    let dirs = [
+        Vec3::Y,
+        Vec3::new(e.cos(), e.sin(), 0.0),
+        Vec3::new(-e.cos(), e.sin(), 0.0),
+        Vec3::new(0.0, e.sin(), e.cos()),
+        Vec3::new(0.0, e.sin(), -e.cos()),
+    ];
+    let mut total = 0.0;
+    for d in dirs {
+        for &(l, e_top) in lights {
+            total += lum(a.sky_luminance(cam_km, d, l, e_top, 12));
+        }
+    }
+    total / dirs.len() as f32
+}
+
 /// Exposure scale for an EV100 (Lagarde & de Rousiers 2014: saturation-based, q = 0.65).
 pub fn pre_exposure(ev100: f32) -> f32 {
     1.0 / (1.2 * 2f32.powf(ev100))
 }
 
 /// EV100 from an estimate of the frame's average luminance (reflected-light meter, K = 12.5),
-/// with dim scenes exposed darker than mid-grey so night still reads as night.
-pub fn auto_ev100(dir_to_sun: Vec3, sun_lux: Vec3, sky: &SkyColors) -> f32 {
+/// with dim scenes exposed darker than mid-grey so night still reads as night: up to three
+/// stops darker for a moonlit scene, which spans the ~1e5 between noon and moonlight.
+pub fn auto_ev100(light_dir: Vec3, light_lux: Vec3, sky_luminance: f32) -> f32 {
     let lum = |c: Vec3| c.dot(Vec3::new(0.2126, 0.7152, 0.0722));
-    let sky_l = lum(sky.zenith * 0.4 + sky.horizon * 0.6);
-    let e_sun = lum(sun_lux) * dir_to_sun.y.max(0.0).sqrt() * 0.6;
-    let e_total = e_sun + std::f32::consts::PI * sky_l;
-    let l_avg = 0.18 * e_total / std::f32::consts::PI + 0.3 * sky_l;
-    let ev = (l_avg.max(1e-6) * 100.0 / 12.5).log2();
-    let dim = (10.0 - ev).max(0.0);
+    let e_direct = lum(light_lux) * light_dir.y.max(0.0).sqrt() * 0.6;
+    let e_total = e_direct + std::f32::consts::PI * sky_luminance;
+    let l_avg = 0.18 * e_total / std::f32::consts::PI + 0.3 * sky_luminance;
+    let ev = (l_avg.max(1e-7) * 100.0 / 12.5).log2();
     // -0.5 EV: photographers meter sunlit scenes slightly under mid-grey to keep the sky.
-    (ev - 0.5 + 0.45 * dim).clamp(-8.0, 18.0)
+    (ev - 0.5 + 0.2 * (10.0 - ev).clamp(0.0, 15.0)).clamp(-10.0, 20.0)
 }
 
 /// What every pass records with: the device, the pipelines, this frame's `View` uniform, the

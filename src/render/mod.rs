@@ -1,6 +1,7 @@
 //! The renderer. `Renderer::render_frame` is THE RECIPE: every pass of the frame, in order,
 //! with its inputs and outputs; a pass the preset does not need records nothing.
 
+pub mod blue_noise;
 pub mod brdf;
 pub mod frame;
 pub mod passes;
@@ -45,6 +46,8 @@ pub struct FrameReport {
     pub passes: Vec<PassRun>,
     pub ev100: f32,
     pub sun_elevation_deg: f32,
+    /// Which body was the directional light.
+    pub light: frame::LightSource,
     pub cpu_ms: f64,
 }
 
@@ -63,12 +66,41 @@ pub struct Renderer {
     shadows: passes::shadows::ShadowsPass,
     gbuffer: passes::gbuffer::GBufferPass,
     lighting: passes::lighting::LightingPass,
-    sky: passes::sky::SkyPass,
+    pub sky: passes::sky::SkyPass,
+    pub environment: passes::environment::EnvironmentPass,
+    pub clouds: passes::clouds::CloudsPass,
+    volumetrics: passes::volumetrics::VolumetricsPass,
     tonemap: passes::tonemap::TonemapPass,
     taps: TapPass,
     probe: Option<PipelineId>,
+    phase_probe: Option<PipelineId>,
     targets: Option<Targets>,
     last: Option<FrameSetup>,
+    /// Passes that ran in the last frame.
+    last_ran: Vec<&'static str>,
+}
+
+fn frame_ran(r: &Renderer, pass: &str) -> bool {
+    r.last_ran.contains(&pass)
+}
+
+/// What the environment capture depends on, as bits: a new capture only when it changes.
+fn environment_key(v: &frame::ViewGpu, sky: &passes::sky::SkyPass, clouds: &passes::clouds::CloudsGpu, p: &crate::scene::preset::Passes) -> Vec<u32> {
+    let _ = sky;
+    let mut key: Vec<u32> = Vec::new();
+    let mut push = |xs: &[f32]| key.extend(xs.iter().map(|x| x.to_bits()));
+    push(&v.dir_to_sun);
+    push(&v.sun_top);
+    push(&v.dir_to_moon);
+    push(&v.moon_top);
+    push(&[v.camera_pos[1], v.camera_pos[3]]);
+    let atmosphere = crate::scene::atmosphere::Atmosphere::from_params(&p.sky).gpu();
+    push(bytemuck::cast_slice(&[atmosphere]));
+    push(&[p.sky.intensity, if p.sky.quality == crate::scene::Quality::Low { 0.0 } else { 1.0 }]);
+    if p.clouds.enabled {
+        push(bytemuck::cast_slice(&[*clouds]));
+    }
+    key
 }
 
 impl Renderer {
@@ -88,12 +120,17 @@ impl Renderer {
             gbuffer: passes::gbuffer::GBufferPass::new(&device, &mut cache),
             lighting: passes::lighting::LightingPass::new(&device, &mut cache),
             sky: passes::sky::SkyPass::new(&device, &mut cache),
+            environment: passes::environment::EnvironmentPass::new(&device, &mut cache),
+            clouds: passes::clouds::CloudsPass::new(&device, &queue, &mut cache),
+            volumetrics: passes::volumetrics::VolumetricsPass::new(&device, &mut cache),
             tonemap: passes::tonemap::TonemapPass::new(&device, &mut cache),
             taps: TapPass::new(&device, &mut cache),
             timer: GpuTimer::new(&device, gpu.timestamps),
             probe: None,
+            phase_probe: None,
             targets: None,
             last: None,
+            last_ran: Vec::new(),
             view_buffer,
             cache,
             device,
@@ -114,12 +151,17 @@ impl Renderer {
     pub fn render_frame(&mut self, scene: &GpuScene, preset: &Preset, width: u32, height: u32) -> FrameReport {
         let t0 = std::time::Instant::now();
         let p = &preset.passes;
-        let frame = FrameSetup::new(preset, width, height);
+        let mut frame = FrameSetup::new(preset, width, height);
+        if let Some(last) = &self.last {
+            frame.frame_index = last.frame_index.wrapping_add(1);
+            frame.prev_clip_from_world = last.clip_from_world();
+        }
         let targets: &Targets = match &mut self.targets {
             Some(t) if t.width == frame.width && t.height == frame.height => t,
             slot => slot.insert(Targets::new(&self.device, frame.width, frame.height)),
         };
-        self.queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&frame.view_gpu(preset.sun.disc_scale)));
+        let view_gpu = frame.view_gpu(preset);
+        self.queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&view_gpu));
         self.timer.begin_frame();
         let enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         let mut f = Frame { device: &self.device, queue: &self.queue, cache: &self.cache, view: &self.view_buffer, enc, timer: &mut self.timer };
@@ -128,31 +170,77 @@ impl Renderer {
             let reason = if !ran && why.is_empty() { "its pipeline has not compiled".to_owned() } else { why.to_owned() };
             runs.push(PassRun { name, ran, reason, gpu_ms: None });
         };
+        let atmosphere = crate::scene::atmosphere::Atmosphere::from_params(&p.sky);
+        let clouds_gpu = passes::clouds::CloudsGpu::new(&p.clouds, &frame, &atmosphere, p.clouds.enabled);
 
-        // 1. shadows: sun depth per cascade (only with the sun up and shadows on).
-        let sun_up = frame.sun_visible > 0.0 && frame.sun_lux.max_element() > 0.0;
-        let shadows_on = p.shadows.enabled && sun_up;
+        // 1. sky LUTs: transmittance and multiple scattering (only when the atmosphere
+        //    changed), sky view and aerial perspective; everything below that sees the sky reads them.
+        let sky_needed = p.sky.enabled || p.sky.aerial_perspective || p.environment.enabled || p.clouds.enabled;
+        let luts_ok = sky_needed && self.sky.prepare(&mut f, &p.sky);
+        // 2. environment: the sky (and clouds) into cube maps for image-based light.
+        let mut env_ok = false;
+        if p.environment.enabled && luts_ok {
+            let key = environment_key(&view_gpu, &self.sky, &clouds_gpu, p);
+            let cover = passes::clouds::environment_cover(&p.clouds, &clouds_gpu, &atmosphere);
+            match self.environment.record(&mut f, &p.environment, &self.sky, cover, key) {
+                Ok(true) => {
+                    env_ok = true;
+                    run("environment", true, "the sky it captures changed");
+                }
+                Ok(false) => {
+                    env_ok = true;
+                    run("environment", false, "the sky it captured is unchanged; the maps are reused");
+                }
+                Err(()) => run("environment", false, ""),
+            }
+        } else {
+            run("environment", false, if p.environment.enabled { "the sky LUTs are missing" } else { "passes.environment.enabled is false" });
+        }
+        // 3. shadows: depth per cascade from the directional light (the sun, or the moon at night).
+        let light_up = frame.light != frame::LightSource::None;
+        let shadows_on = p.shadows.enabled && light_up;
         if shadows_on {
             let ok = self.shadows.record(&mut f, scene, &frame, &p.shadows);
-            run("shadows", ok, if ok { "sun shadows enabled" } else { "" });
+            run("shadows", ok, if ok { "shadows enabled" } else { "" });
         } else {
             self.shadows.disable(f.queue);
-            run("shadows", false, if p.shadows.enabled { "the sun is below the horizon" } else { "passes.shadows.enabled is false" });
+            run("shadows", false, if p.shadows.enabled { "neither the sun nor the moon is above the horizon" } else { "passes.shadows.enabled is false" });
         }
-        // 2. gbuffer: materials into the G-buffer.
+        // 4. gbuffer: materials into the G-buffer.
         let ok = self.gbuffer.record(&mut f, scene, targets, &p.gbuffer);
         run("gbuffer", ok, if ok { "always" } else { "" });
-        // 3. lighting: sun + sky ambient into the HDR target.
-        let ok = self.lighting.record(&mut f, &self.shadows, shadows_on, targets, &p.lighting);
+        // 5. lighting: directional light + image-based sky light into the HDR target.
+        let env = if env_ok { &self.environment.maps } else { &self.environment.black };
+        let ok = self.lighting.record(&mut f, &self.shadows, shadows_on, env, self.environment.sampler(), targets, &p.lighting);
         run("lighting", ok, if ok { "always" } else { "" });
-        // 4. sky: behind the geometry.
-        if p.sky.enabled {
-            let ok = self.sky.record(&mut f, targets, &p.sky);
-            run("sky", ok, if ok { "sky enabled" } else { "" });
+        // 6. sky: the sky behind the geometry and aerial perspective over it.
+        if p.sky.enabled || p.sky.aerial_perspective {
+            let ok = luts_ok && self.sky.record(&mut f, targets, &p.sky);
+            let why = if p.sky.enabled { "sky enabled" } else { "aerial perspective only (passes.sky.enabled is false)" };
+            run("sky", ok, if ok { why } else { "" });
+        } else if luts_ok {
+            run("sky", true, "LUTs only, for the environment and clouds (background and aerial perspective off)");
         } else {
-            run("sky", false, "passes.sky.enabled is false");
+            run("sky", false, "passes.sky.enabled and aerial_perspective are false and nothing else needs the atmosphere");
         }
-        // 5. tonemap: HDR to display.
+        // 7. clouds: marched and blended over the scene and sky.
+        if p.clouds.enabled && luts_ok {
+            f.queue.write_buffer(&self.clouds.uniform, 0, bytemuck::bytes_of(&clouds_gpu));
+            let ok = self.clouds.record(&mut f, targets, &self.sky, &p.clouds, &clouds_gpu);
+            run("clouds", ok, if ok { "clouds enabled" } else { "" });
+        } else {
+            self.clouds.reset_history();
+            run("clouds", false, if p.clouds.enabled { "the sky LUTs are missing" } else { "passes.clouds.enabled is false" });
+        }
+        // 8. volumetrics: light shafts in the fog over everything.
+        if p.volumetrics.enabled {
+            let ambient = glam::Vec3::splat(frame.sky_luminance);
+            let ok = self.volumetrics.record(&mut f, targets, &self.shadows, shadows_on, self.clouds.blue_noise(), ambient, frame.pre_exposure, &p.volumetrics);
+            run("volumetrics", ok, if ok { "volumetrics enabled" } else { "" });
+        } else {
+            run("volumetrics", false, "passes.volumetrics.enabled is false");
+        }
+        // 9. tonemap: HDR to display.
         let ok = self.tonemap.record(&mut f, targets, &p.tonemap);
         run("tonemap", ok, if ok { "always" } else { "" });
 
@@ -161,7 +249,9 @@ impl Renderer {
         queue.submit([enc.finish()]);
         let timings = timer.read(device, queue, resolved);
         for r in runs.iter_mut() {
-            r.gpu_ms = timings.iter().find(|t| t.name == r.name).and_then(|t| t.gpu_ms);
+            // A pass may record several wgpu passes under its name (LUTs, march, composite).
+            let ms: Vec<f64> = timings.iter().filter(|t| t.name == r.name).filter_map(|t| t.gpu_ms).collect();
+            r.gpu_ms = (!ms.is_empty()).then(|| ms.iter().sum());
         }
         let report = FrameReport {
             width: frame.width,
@@ -169,9 +259,11 @@ impl Renderer {
             passes: runs,
             ev100: frame.ev100,
             sun_elevation_deg: frame.dir_to_sun.y.clamp(-1.0, 1.0).asin().to_degrees(),
+            light: frame.light,
             cpu_ms: t0.elapsed().as_secs_f64() * 1e3,
         };
         self.last = Some(frame);
+        self.last_ran = report.ran();
         report
     }
 
@@ -206,6 +298,7 @@ impl Renderer {
         let (w, h) = (targets.width, targets.height);
         let depth_array;
         let shadow_array;
+        let aerial_layer;
         let (source, kind, size) = match name {
             "gbuffer.albedo" => (TapSource::Color(&targets.albedo.view, 0), TapKind::Color, (w, h)),
             "gbuffer.normal" => (TapSource::Color(&targets.normal.view, 0), TapKind::Normal, (w, h)),
@@ -219,6 +312,36 @@ impl Renderer {
                 (TapSource::Depth(&depth_array, 0), kind, (w, h))
             }
             "lighting.hdr" => (TapSource::Color(&targets.hdr.view, 0), TapKind::Hdr, (w, h)),
+            "lighting.brdf_lut" => {
+                let n = passes::lighting::BRDF_LUT_SIZE;
+                (TapSource::Color(&self.lighting.brdf_lut_view, 0), TapKind::Data, (n, n))
+            }
+            "sky.transmittance" => (TapSource::Color(&self.sky.transmittance.view, 0), TapKind::Color, passes::sky::TRANSMITTANCE_SIZE),
+            "sky.multiscatter" => {
+                let n = passes::sky::MULTISCATTER_SIZE;
+                (TapSource::Color(&self.sky.multiscatter.view, 0), TapKind::Hdr, (n, n))
+            }
+            "sky.view" => (TapSource::Color(&self.sky.sky_view.view, 0), TapKind::Hdr, passes::sky::SKY_VIEW_SIZE),
+            "sky.aerial" => {
+                aerial_layer = self.sky.aerial.layer_view(8);
+                let n = passes::sky::AERIAL_SIZE;
+                (TapSource::Color(&aerial_layer, 0), TapKind::Hdr, (n, n))
+            }
+            "clouds.transmittance" | "clouds.density" => {
+                let (color, data) = self.clouds.march_targets().filter(|_| frame_ran(self, "clouds")).ok_or("the clouds pass did not run in the last frame")?;
+                let (t, ch) = if name == "clouds.density" { (data, 1) } else { (color, 4) };
+                (TapSource::Color(&t.view, ch), TapKind::Data, (t.texture.width(), t.texture.height()))
+            }
+            "clouds.weather" => {
+                let noise = self.clouds.noise_ref().ok_or("the clouds have not been generated yet")?;
+                (TapSource::Color(&noise.weather, 0), TapKind::Color, (256, 256))
+            }
+            "volumetrics.inscatter" | "volumetrics.transmittance" => {
+                let t = self.volumetrics.march_target().filter(|_| frame_ran(self, "volumetrics")).ok_or("the volumetrics pass did not run in the last frame")?;
+                let ch = if name == "volumetrics.transmittance" { 4 } else { 0 };
+                let kind = if ch == 4 { TapKind::Data } else { TapKind::Hdr };
+                (TapSource::Color(&t.view, ch), kind, (t.texture.width(), t.texture.height()))
+            }
             "tonemap.ldr" => (TapSource::Color(&targets.ldr.view, 0), TapKind::Color, (w, h)),
             n if n.starts_with("shadows.cascade") => {
                 let i: u32 = n["shadows.cascade".len()..].parse().map_err(|_| format!("unknown tap '{n}'"))?;
@@ -246,13 +369,27 @@ impl Renderer {
     /// Evaluates the shader BRDF for each probe on the GPU (returns rgb per probe).
     pub fn brdf_probe(&mut self, probes: &[brdf::ProbeGpu]) -> Result<Vec<[f32; 3]>, String> {
         let id = *self.probe.get_or_insert_with(|| self.cache.register(&brdf::PROBE_PIPELINE, PipelineKind::Compute));
+        let v = self.run_probe(id, bytemuck::cast_slice(probes), probes.len())?;
+        Ok(v.iter().map(|c| [c[0], c[1], c[2]]).collect())
+    }
+
+    /// Evaluates the shaders' phase functions at (g, cos θ) pairs: (Rayleigh, HG, Cornette–Shanks) each.
+    pub fn phase_probe(&mut self, inputs: &[(f32, f32)]) -> Result<Vec<[f32; 3]>, String> {
+        let id = *self.phase_probe.get_or_insert_with(|| self.cache.register(&brdf::PHASE_PROBE_PIPELINE, PipelineKind::Compute));
+        let data: Vec<[f32; 4]> = inputs.iter().map(|&(g, c)| [g, c, 0.0, 0.0]).collect();
+        let v = self.run_probe(id, bytemuck::cast_slice(&data), data.len())?;
+        Ok(v.iter().map(|c| [c[0], c[1], c[2]]).collect())
+    }
+
+    /// Runs a probe compute pipeline: storage input at binding 0, one vec4 out per item at binding 1.
+    fn run_probe(&self, id: PipelineId, input_bytes: &[u8], count: usize) -> Result<Vec<[f32; 4]>, String> {
         let pipeline = self.cache.get_compute(id).ok_or_else(|| format!("{:?}", self.cache.errors(id)))?;
         let input = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("brdf_probe::in"),
-            contents: bytemuck::cast_slice(probes),
+            label: Some("probe::in"),
+            contents: input_bytes,
             usage: wgpu::BufferUsages::STORAGE,
         });
-        let size = (probes.len() * 16) as u64;
+        let size = (count * 16) as u64;
         let output = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("brdf_probe::out"),
             size,
@@ -278,7 +415,7 @@ impl Renderer {
             let mut pass = enc.begin_compute_pass(&Default::default());
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups((probes.len() as u32).div_ceil(64), 1, 1);
+            pass.dispatch_workgroups((count as u32).div_ceil(64), 1, 1);
         }
         enc.copy_buffer_to_buffer(&output, 0, &read, 0, size);
         self.queue.submit([enc.finish()]);
@@ -291,6 +428,6 @@ impl Renderer {
         rx.recv().map_err(|e| e.to_string())?.map_err(|e| e.to_string())?;
         let data = slice.get_mapped_range().map_err(|e| e.to_string())?;
         let v: &[[f32; 4]] = bytemuck::cast_slice(&data);
-        Ok(v.iter().map(|c| [c[0], c[1], c[2]]).collect())
+        Ok(v.to_vec())
     }
 }

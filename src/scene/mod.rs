@@ -1,10 +1,12 @@
-//! Scenes: presets (RON), glTF assets, camera, the sun's ephemeris and the procedural assets.
+//! Scenes: presets (RON), glTF assets, camera, the sun and moon ephemerides, the atmosphere model and the procedural assets.
 
+pub mod atmosphere;
 pub mod bake;
 pub mod camera;
 pub mod glb_write;
 pub mod gltf_load;
 pub mod mesh;
+pub mod moon;
 pub mod noise;
 pub mod preset;
 pub mod procedural;

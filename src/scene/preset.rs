@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ron_locate;
 use super::settings::{FieldInfo, RangeError, Settings};
-use crate::render::passes::{LightingParams, ShadowParams, SkyParams, TonemapParams, GBufferParams};
+use crate::render::passes::{CloudParams, EnvironmentParams, GBufferParams, LightingParams, ShadowParams, SkyParams, TonemapParams, VolumetricsParams};
 use crate::settings;
 
 /// The quality level of an expensive pass. `Reference` is the slow ground truth that lower
@@ -46,12 +46,16 @@ settings! {
 settings! {
     /// When and where the scene is: drives the sun's direction.
     pub struct TimeParams {
-        /// Local solar time in hours (default 16.5 = 16:30, range 0-24). `--time HH:MM` overrides it.
+        /// Local apparent solar time in hours (default 16.5 = 16:30, range 0-24; the sun crosses the meridian at 12:00). `--time HH:MM` overrides it.
         hour: f32 = 16.5 => 0.0..=24.0,
+        /// Year (default 2026, range 1900-2100): with the day, it sets the moon's phase and position.
+        year: u32 = 2026 => 1900..=2100,
         /// Day of the year (default 172, the June solstice; range 1-366).
         day_of_year: u32 = 172 => 1..=366,
         /// Latitude in degrees north (default 30.25, Hangzhou's West Lake; range -90 to 90).
         latitude_deg: f32 = 30.25 => -90.0..=90.0,
+        /// Longitude in degrees east (default 120.16, West Lake; range -180 to 180): converts solar time to the universal time the moon needs.
+        longitude_deg: f32 = 120.16 => -180.0..=180.0,
         /// Compass rotation of the scene in degrees: world -Z points this many degrees east of north (default 0, range -180 to 180).
         north_offset_deg: f32 = 0.0 => -180.0..=180.0,
     }
@@ -60,7 +64,7 @@ settings! {
 settings! {
     /// The sun as a light.
     pub struct SunParams {
-        /// Illuminance of the sun above the atmosphere on a surface facing it, lux (default 120000, range 0-200000). Ground values follow from the air-mass transmittance.
+        /// Illuminance of the sun above the atmosphere on a surface facing it, lux (default 120000, range 0-200000). The light at the scene follows from the atmosphere's transmittance.
         illuminance_lux: f32 = 120000.0 => 0.0..=200000.0,
         /// Multiplier on the sun's real angular radius for the visible disc (default 1, range 0.1-20). Looks only; light and shadows are unchanged.
         disc_scale: f32 = 1.0 => 0.1..=20.0,
@@ -69,10 +73,24 @@ settings! {
     }
 }
 
+settings! {
+    /// The moon as a light and as a disc in the sky.
+    pub struct MoonParams {
+        /// Illuminance of the full moon above the atmosphere, lux (default 0.26, range 0-100). Other phases follow Allen's magnitude law; raise it for looks.
+        illuminance_lux: f32 = 0.26 => 0.0..=100.0,
+        /// Multiplier on the moon's real angular radius for the visible disc (default 1, range 0.1-20). Looks only.
+        disc_scale: f32 = 1.0 => 0.1..=20.0,
+        /// Mean albedo of the lunar surface for the disc (default 0.12, range 0-1).
+        albedo: f32 = 0.12 => 0.0..=1.0,
+        /// Colour multiplier of the moonlight (default slightly warm 1, 0.96, 0.9; range 0-4 per channel).
+        tint: [f32; 3] = [1.0, 0.96, 0.9] => 0.0..=4.0,
+    }
+}
+
 /// How the exposure is chosen.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ExposureMode {
-    /// From the scene's average luminance, estimated from the sun and sky (EV100 with K = 12.5).
+    /// From the scene's average luminance, estimated from the light and the atmosphere's sky (EV100 with K = 12.5).
     #[default]
     Auto,
     /// `ev100` as given.
@@ -127,6 +145,9 @@ pub struct Passes {
     pub gbuffer: GBufferParams,
     pub lighting: LightingParams,
     pub sky: SkyParams,
+    pub environment: EnvironmentParams,
+    pub clouds: CloudParams,
+    pub volumetrics: VolumetricsParams,
     pub tonemap: TonemapParams,
 }
 
@@ -142,6 +163,7 @@ pub struct Preset {
     pub camera: CameraParams,
     pub time: TimeParams,
     pub sun: SunParams,
+    pub moon: MoonParams,
     pub exposure: ExposureParams,
     /// Overrides by material name (names as in the glTF files).
     pub materials: BTreeMap<String, MaterialOverride>,
@@ -238,6 +260,7 @@ impl Preset {
         self.camera.check_ranges("camera", &mut out);
         self.time.check_ranges("time", &mut out);
         self.sun.check_ranges("sun", &mut out);
+        self.moon.check_ranges("moon", &mut out);
         self.exposure.check_ranges("exposure", &mut out);
         for (i, a) in self.assets.iter().enumerate() {
             a.check_ranges(&format!("assets[{i}]"), &mut out);
@@ -253,6 +276,9 @@ impl Preset {
         p.gbuffer.check_ranges("passes.gbuffer", &mut out);
         p.lighting.check_ranges("passes.lighting", &mut out);
         p.sky.check_ranges("passes.sky", &mut out);
+        p.environment.check_ranges("passes.environment", &mut out);
+        p.clouds.check_ranges("passes.clouds", &mut out);
+        p.volumetrics.check_ranges("passes.volumetrics", &mut out);
         p.tonemap.check_ranges("passes.tonemap", &mut out);
         if self.camera.near_m >= self.camera.far_m {
             out.push(RangeError { path: "camera.far_m".into(), message: "far_m must be greater than near_m".into() });
@@ -278,11 +304,15 @@ impl Preset {
             "camera" => &mut self.camera,
             "time" => &mut self.time,
             "sun" => &mut self.sun,
+            "moon" => &mut self.moon,
             "exposure" => &mut self.exposure,
             "passes.shadows" => &mut p.shadows,
             "passes.gbuffer" => &mut p.gbuffer,
             "passes.lighting" => &mut p.lighting,
             "passes.sky" => &mut p.sky,
+            "passes.environment" => &mut p.environment,
+            "passes.clouds" => &mut p.clouds,
+            "passes.volumetrics" => &mut p.volumetrics,
             "passes.tonemap" => &mut p.tonemap,
             _ => return None,
         })
@@ -309,12 +339,16 @@ pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {
         ("camera", CameraParams::fields()),
         ("time", TimeParams::fields()),
         ("sun", SunParams::fields()),
+        ("moon", MoonParams::fields()),
         ("exposure", ExposureParams::fields()),
         ("materials.*", MaterialOverride::fields()),
         ("passes.shadows", ShadowParams::fields()),
         ("passes.gbuffer", GBufferParams::fields()),
         ("passes.lighting", LightingParams::fields()),
         ("passes.sky", SkyParams::fields()),
+        ("passes.environment", EnvironmentParams::fields()),
+        ("passes.clouds", CloudParams::fields()),
+        ("passes.volumetrics", VolumetricsParams::fields()),
         ("passes.tonemap", TonemapParams::fields()),
     ]
 }

@@ -31,6 +31,8 @@ pub enum BindingKind {
     DepthTexture { dim: TexDim },
     Sampler,
     ComparisonSampler,
+    /// A write-only storage texture (compute outputs such as lookup tables).
+    StorageTexture { format: wgpu::TextureFormat, dim: TexDim },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,6 +78,9 @@ impl BindingDecl {
             BindingKind::DepthTexture { dim } => B::Texture { sample_type: S::Depth, view_dimension: view(dim), multisampled: false },
             BindingKind::Sampler => B::Sampler(wgpu::SamplerBindingType::Filtering),
             BindingKind::ComparisonSampler => B::Sampler(wgpu::SamplerBindingType::Comparison),
+            BindingKind::StorageTexture { format, dim } => {
+                B::StorageTexture { access: wgpu::StorageTextureAccess::WriteOnly, format, view_dimension: view(dim) }
+            }
         };
         wgpu::BindGroupLayoutEntry { binding: self.binding, visibility: self.visibility, ty, count: None }
     }
@@ -222,6 +227,16 @@ fn reflect_kind(module: &naga::Module, var: &naga::GlobalVariable) -> Option<Bin
         (_, TypeInner::Image { dim: d, arrayed, class }) => match class {
             ImageClass::Sampled { kind: ScalarKind::Float, .. } => Some(BindingKind::Texture { dim: dim(*d, *arrayed)? }),
             ImageClass::Depth { .. } => Some(BindingKind::DepthTexture { dim: dim(*d, *arrayed)? }),
+            ImageClass::Storage { format, .. } => {
+                let format = match format {
+                    naga::StorageFormat::Rgba16Float => wgpu::TextureFormat::Rgba16Float,
+                    naga::StorageFormat::Rgba32Float => wgpu::TextureFormat::Rgba32Float,
+                    naga::StorageFormat::Rgba8Unorm => wgpu::TextureFormat::Rgba8Unorm,
+                    naga::StorageFormat::R32Float => wgpu::TextureFormat::R32Float,
+                    _ => return None,
+                };
+                Some(BindingKind::StorageTexture { format, dim: dim(*d, *arrayed)? })
+            }
             _ => None,
         },
         _ => None,

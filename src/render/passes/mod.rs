@@ -1,16 +1,22 @@
 //! The passes, in frame order. Each pass is one module here, one shader under
 //! `shaders/passes/`, one preset key `passes.<name>`, one timer label and the prefix of its taps.
 
+pub mod clouds;
+pub mod environment;
 pub mod gbuffer;
 pub mod lighting;
 pub mod shadows;
 pub mod sky;
 pub mod tonemap;
+pub mod volumetrics;
 
+pub use clouds::CloudParams;
+pub use environment::EnvironmentParams;
 pub use gbuffer::GBufferParams;
 pub use lighting::LightingParams;
 pub use shadows::ShadowParams;
 pub use sky::SkyParams;
+pub use volumetrics::VolumetricsParams;
 pub use tonemap::{TonemapParams, ToneMapper};
 
 use wgpu::util::DeviceExt;
@@ -28,14 +34,25 @@ pub struct PassInfo {
 
 /// Every pass in frame order.
 pub const PASSES: &[PassInfo] = &[
-    PassInfo { name: "shadows", doc: "cascaded sun shadow maps", taps: &["shadows.cascade0", "shadows.cascade1", "shadows.cascade2", "shadows.cascade3"] },
+    PassInfo {
+        name: "sky",
+        doc: "atmosphere LUTs (Hillaire 2020); later the sky, sun, moon, stars and aerial perspective",
+        taps: &["sky.transmittance", "sky.multiscatter", "sky.view", "sky.aerial"],
+    },
+    PassInfo { name: "environment", doc: "sky and clouds captured into a cube map, filtered for image-based light", taps: &[] },
+    PassInfo {
+        name: "shadows",
+        doc: "cascaded shadow maps of the sun (or the moon at night)",
+        taps: &["shadows.cascade0", "shadows.cascade1", "shadows.cascade2", "shadows.cascade3"],
+    },
     PassInfo {
         name: "gbuffer",
         doc: "materials into the G-buffer",
         taps: &["gbuffer.albedo", "gbuffer.normal", "gbuffer.roughness", "gbuffer.metalness", "gbuffer.ao", "gbuffer.emissive", "gbuffer.depth"],
     },
-    PassInfo { name: "lighting", doc: "sun (PBR, shadowed) and sky ambient light", taps: &["lighting.hdr"] },
-    PassInfo { name: "sky", doc: "sky gradient and sun disc behind the scene", taps: &[] },
+    PassInfo { name: "lighting", doc: "directional light (PBR, shadowed) and image-based sky light", taps: &["lighting.hdr", "lighting.brdf_lut"] },
+    PassInfo { name: "clouds", doc: "ray-marched volumetric clouds and the 2D layer", taps: &["clouds.transmittance", "clouds.density", "clouds.weather"] },
+    PassInfo { name: "volumetrics", doc: "light shafts in height fog through the shadow map", taps: &["volumetrics.inscatter", "volumetrics.transmittance"] },
     PassInfo { name: "tonemap", doc: "HDR to display sRGB", taps: &["tonemap.ldr"] },
 ];
 
@@ -44,11 +61,26 @@ pub const PIPELINES: &[&PipelineDecl] = &[
     &shadows::PIPELINE,
     &gbuffer::PIPELINE,
     &lighting::PIPELINE,
+    &lighting::BRDF_LUT_PIPELINE,
+    &sky::TRANSMITTANCE_PIPELINE,
+    &sky::MULTISCATTER_PIPELINE,
+    &sky::VIEW_PIPELINE,
+    &sky::AERIAL_PIPELINE,
     &sky::PIPELINE,
+    &environment::CAPTURE_PIPELINE,
+    &environment::FILTER_PIPELINE,
+    &clouds::NOISE_SHAPE_PIPELINE,
+    &clouds::NOISE_DETAIL_PIPELINE,
+    &clouds::NOISE_WEATHER_PIPELINE,
+    &clouds::PIPELINE,
+    &clouds::COMPOSITE_PIPELINE,
+    &volumetrics::PIPELINE,
+    &volumetrics::COMPOSITE_PIPELINE,
     &tonemap::PIPELINE,
     &crate::render::taps::COLOR_PIPELINE,
     &crate::render::taps::DEPTH_PIPELINE,
     &crate::render::brdf::PROBE_PIPELINE,
+    &crate::render::brdf::PHASE_PROBE_PIPELINE,
 ];
 
 /// A render pass that draws one full-screen triangle into `target`.

@@ -218,7 +218,7 @@ pub fn fit_cascades(frame: &FrameSetup, casters: (Vec3, Vec3), p: &ShadowParams,
     let near = cam.near_m.max(0.05);
     let far = p.distance_m.min(cam.far_m).max(near * 2.0);
     let splits = split_distances(near, far, count, p.split_lambda);
-    let dir = frame.dir_to_sun.normalize_or(Vec3::Y);
+    let dir = frame.light_dir.normalize_or(Vec3::Y);
     let up = if dir.cross(Vec3::Y).length_squared() < 1e-6 { Vec3::Z } else { Vec3::Y };
     // A fixed light orientation; only the translation changes with the camera.
     let light_rot = glam::camera::rh::view::look_to_mat4(Vec3::ZERO, -dir, up);

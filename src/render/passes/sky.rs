@@ -1,110 +1,359 @@
-//! sky: the sky behind the scene — a placeholder analytic gradient whose zenith and horizon
-//! colours follow the sun's elevation, a glow around the sun, and the sun disc with limb
-//! darkening at its real angular size.
-//! Reads: gbuffer.depth. Writes: lighting.hdr where there is no geometry. Taps: lighting.hdr.
-//! Shader: shaders/passes/sky.wgsl (model: shaders/lib/sky_model.wgsl)
+//! sky: the physical atmosphere after Hillaire 2020. Four lookup tables — transmittance
+//! (256×64) and multiple scattering (32×32), recomputed only when the atmosphere's parameters
+//! change; the sky view (192×108) and aerial perspective (32×32×32), recomputed each frame from
+//! the sun, moon and camera — then a full-screen pass that draws the sky, sun, moon and stars
+//! where there is no geometry and applies aerial perspective where there is. The Reference
+//! level ray-marches the same model per pixel, integrating the light's transmittance directly.
+//! Reads: gbuffer.depth. Writes: lighting.hdr. Taps: sky.transmittance, sky.multiscatter,
+//! sky.view, sky.aerial.
+//! Shaders: shaders/passes/sky*.wgsl (model: shaders/lib/atmosphere.wgsl, sky_model.wgsl)
 
-use glam::Vec3;
 use crate::render::frame::Frame;
-use crate::render::pipelines::{PipelineCache, PipelineId};
+use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::targets::{Targets, HDR_FORMAT};
+use crate::scene::atmosphere::{Atmosphere, AtmosphereGpu};
+use crate::scene::Quality;
 use crate::settings;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
 
 settings! {
-    /// Tunables under `passes.sky`.
+    /// Tunables under `passes.sky`: the atmosphere model (defaults from Hillaire 2020) and
+    /// what is drawn.
     pub struct SkyParams {
-        /// Draw the sky (default true). Off leaves the background black (and the ambient light still uses the sky colours).
+        /// Draw the sky behind the scene (default true). Off leaves the background black; the atmosphere still lights the scene and the environment.
         enabled: bool = true,
+        /// Low/Medium/High: sky-view LUT with 16/24/32 march steps; Reference: a per-pixel march of 256 steps with the light's transmittance integrated directly (slow; the ground truth).
+        quality: Quality = Quality::High,
         /// Draw the sun disc (default true).
         sun_disc: bool = true,
+        /// Draw the moon (default true).
+        moon_disc: bool = true,
+        /// Brightness multiplier of the stars (default 1, range 0-100; 0 hides them). Real magnitudes at 1.
+        stars: f32 = 1.0 => 0.0..=100.0,
+        /// Luminance of the night sky's airglow and unresolved starlight above the atmosphere, cd/m^2 (default 0.0002, a dark rural site; range 0-0.1). Raise it to mimic light pollution.
+        airglow: f32 = 0.0002 => 0.0..=0.1,
         /// Multiplier on the sky's luminance (default 1, range 0-10), for looks.
         intensity: f32 = 1.0 => 0.0..=10.0,
-        /// Albedo of the ground and water seen below the horizon and lighting surfaces from below (default 0.1, range 0-1).
+        /// Apply aerial perspective (the atmosphere between the camera and the scene) to geometry (default true).
+        aerial_perspective: bool = true,
+        /// Multiplier on distances for aerial perspective (default 1, range 0-100), to exaggerate haze for looks.
+        aerial_distance_scale: f32 = 1.0 => 0.0..=100.0,
+        /// Include multiple scattering (Hillaire's LUT) (default true). Off darkens twilight and the horizon.
+        multiple_scattering: bool = true,
+        /// Albedo of the planet's ground seen below the horizon and bouncing light into the sky (default 0.1, range 0-1).
         ground_albedo: f32 = 0.1 => 0.0..=1.0,
+        /// Rayleigh scattering at sea level, 1/Mm (1e-6/m) per RGB channel (default 5.802, 13.558, 33.1; range 0-1000).
+        rayleigh_scattering: [f32; 3] = [5.802, 13.558, 33.1] => 0.0..=1000.0,
+        /// Rayleigh scale height in km (default 8, range 0.1-100).
+        rayleigh_scale_height_km: f32 = 8.0 => 0.1..=100.0,
+        /// Mie (aerosol) scattering at sea level, 1/Mm (default 3.996, range 0-10000). Raise for haze.
+        mie_scattering: f32 = 3.996 => 0.0..=10000.0,
+        /// Mie absorption at sea level, 1/Mm (default 0.444, so extinction is 4.44; range 0-10000).
+        mie_absorption: f32 = 0.444 => 0.0..=10000.0,
+        /// Mie scale height in km (default 1.2, range 0.1-100).
+        mie_scale_height_km: f32 = 1.2 => 0.1..=100.0,
+        /// Mie phase asymmetry g (Cornette–Shanks; default 0.8, range -0.999 to 0.999). Higher concentrates the glow around the sun.
+        mie_g: f32 = 0.8 => -0.999..=0.999,
+        /// Ozone absorption at its peak, 1/Mm per RGB channel (default 0.650, 1.881, 0.085; range 0-1000). Ozone keeps the twilight zenith blue.
+        ozone_absorption: [f32; 3] = [0.650, 1.881, 0.085] => 0.0..=1000.0,
+        /// Altitude of the ozone tent's peak in km (default 25, range 0-1000).
+        ozone_peak_km: f32 = 25.0 => 0.0..=1000.0,
+        /// Half width of the ozone tent in km (default 15: from 10 to 40 km; range 0.1-1000).
+        ozone_half_width_km: f32 = 15.0 => 0.1..=1000.0,
+        /// Planet radius in km (default 6360, range 100-100000).
+        ground_radius_km: f32 = 6360.0 => 100.0..=100000.0,
+        /// Thickness of the atmosphere in km (default 100, range 1-1000).
+        atmosphere_height_km: f32 = 100.0 => 1.0..=1000.0,
     }
 }
+
+pub const TRANSMITTANCE_SIZE: (u32, u32) = (256, 64);
+pub const MULTISCATTER_SIZE: u32 = 32;
+pub const SKY_VIEW_SIZE: (u32, u32) = (192, 108);
+pub const AERIAL_SIZE: u32 = 32;
+pub const LUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
+const C: wgpu::ShaderStages = wgpu::ShaderStages::COMPUTE;
+const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
+const STORE_2D: BindingKind = BindingKind::StorageTexture { format: LUT_FORMAT, dim: TexDim::D2 };
+const TEX_2D: BindingKind = BindingKind::Texture { dim: TexDim::D2 };
+
+const CS: &[EntryDecl] = &[EntryDecl { name: "cs_main", stage: Stage::Compute }];
+
+pub const TRANSMITTANCE_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "sky::transmittance",
+    shader: "passes/sky_transmittance.wgsl",
+    entries: CS,
+    groups: &[&[BindingDecl::new(0, BindingKind::Uniform, C), BindingDecl::new(1, STORE_2D, C)]],
+};
+
+pub const MULTISCATTER_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "sky::multiscatter",
+    shader: "passes/sky_multiscatter.wgsl",
+    entries: CS,
+    groups: &[&[
+        BindingDecl::new(0, BindingKind::Uniform, C),
+        BindingDecl::new(1, TEX_2D, C),
+        BindingDecl::new(2, BindingKind::Sampler, C),
+        BindingDecl::new(3, STORE_2D, C),
+    ]],
+};
+
+const LUT_INPUTS_VIEW: &[BindingDecl] = &[
+    BindingDecl::new(0, TEX_2D, C),
+    BindingDecl::new(1, TEX_2D, C),
+    BindingDecl::new(2, BindingKind::Sampler, C),
+    BindingDecl::new(3, STORE_2D, C),
+];
+const LUT_FRAME: &[BindingDecl] =
+    &[BindingDecl::new(0, BindingKind::Uniform, C), BindingDecl::new(1, BindingKind::Uniform, C), BindingDecl::new(2, BindingKind::Uniform, C)];
+
+pub const VIEW_PIPELINE: PipelineDecl =
+    PipelineDecl { label: "sky::view", shader: "passes/sky_view.wgsl", entries: CS, groups: &[LUT_FRAME, LUT_INPUTS_VIEW] };
+
+pub const AERIAL_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "sky::aerial",
+    shader: "passes/sky_aerial.wgsl",
+    entries: CS,
+    groups: &[
+        LUT_FRAME,
+        &[
+            BindingDecl::new(0, TEX_2D, C),
+            BindingDecl::new(1, TEX_2D, C),
+            BindingDecl::new(2, BindingKind::Sampler, C),
+            BindingDecl::new(3, BindingKind::StorageTexture { format: LUT_FORMAT, dim: TexDim::D2Array }, C),
+        ],
+    ],
+};
 
 pub const PIPELINE: PipelineDecl = PipelineDecl {
     label: "sky::main",
     shader: "passes/sky.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
+        &[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::Uniform, F), BindingDecl::new(2, BindingKind::Uniform, F)],
         &[
-            BindingDecl::new(0, BindingKind::Uniform, wgpu::ShaderStages::FRAGMENT),
-            BindingDecl::new(1, BindingKind::Uniform, wgpu::ShaderStages::FRAGMENT),
+            BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
+            BindingDecl::new(1, TEX_2D, F),
+            BindingDecl::new(2, TEX_2D, F),
+            BindingDecl::new(3, TEX_2D, F),
+            BindingDecl::new(4, BindingKind::Texture { dim: TexDim::D2Array }, F),
+            BindingDecl::new(5, BindingKind::Sampler, F),
+            BindingDecl::new(6, BindingKind::Sampler, F),
         ],
-        &[BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, wgpu::ShaderStages::FRAGMENT)],
     ],
 };
 
-/// The gradient sky's colours (cd/m², linear RGB).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SkyColors {
-    pub zenith: Vec3,
-    pub horizon: Vec3,
-    pub ground: Vec3,
+/// A lookup table: its texture, the view passes sample, and (for arrays) the storage view.
+pub struct Lut {
+    pub texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
 }
 
-fn smoothstep(a: f32, b: f32, x: f32) -> f32 {
-    let t = ((x - a) / (b - a)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
+impl Lut {
+    fn new(device: &wgpu::Device, label: &str, w: u32, h: u32, layers: u32) -> Lut {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: layers },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: LUT_FORMAT,
+            usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let dim = if layers > 1 { wgpu::TextureViewDimension::D2Array } else { wgpu::TextureViewDimension::D2 };
+        let view = texture.create_view(&wgpu::TextureViewDescriptor { dimension: Some(dim), ..Default::default() });
+        Lut { texture, view }
+    }
+
+    /// A 2D view of one layer, for taps.
+    pub fn layer_view(&self, layer: u32) -> wgpu::TextureView {
+        self.texture.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2),
+            base_array_layer: layer,
+            array_layer_count: Some(1),
+            ..Default::default()
+        })
+    }
 }
 
-fn unit_luminance(c: Vec3) -> Vec3 {
-    c / c.dot(Vec3::new(0.2126, 0.7152, 0.0722)).max(1e-6)
+/// Steps of the sky-view march per quality level, and of the per-pixel reference.
+pub fn view_steps(q: Quality) -> u32 {
+    match q {
+        Quality::Low => 16,
+        Quality::Medium => 24,
+        Quality::High | Quality::Reference => 32,
+    }
 }
-
-/// Zenith, horizon and ground luminance for a sun direction: clear-sky zenith luminance of a
-/// few thousand cd/m² by day, warm horizons when the sun is low, twilight fading to a dark
-/// night sky.
-pub fn sky_colors(dir_to_sun: Vec3, sun_lux: Vec3, p: &SkyParams) -> SkyColors {
-    let s = dir_to_sun.y.clamp(-1.0, 1.0);
-    let up = s.max(0.0);
-    let twilight = smoothstep(-0.2, 0.05, s);
-    let zenith_l = 6000.0 * up.powf(0.65) + 220.0 * twilight * twilight + 0.005;
-    let low_sun = 1.0 - smoothstep(0.0, 0.4, s);
-    let blue = unit_luminance(Vec3::new(0.16, 0.36, 1.0));
-    let pale = unit_luminance(Vec3::new(0.6, 0.76, 1.0));
-    let sun_colour = unit_luminance(crate::scene::sun::transmittance(Vec3::new(0.0, s.max(0.02), 1.0).normalize()) + Vec3::splat(0.02));
-    let dusk_zenith = unit_luminance(Vec3::new(0.25, 0.3, 0.6));
-    let night = unit_luminance(Vec3::new(0.35, 0.45, 1.0));
-    let zenith_c = blue.lerp(dusk_zenith, low_sun * 0.6).lerp(night, 1.0 - twilight);
-    let horizon_c = pale.lerp(sun_colour, low_sun * 0.8).lerp(night, 1.0 - twilight);
-    let zenith = zenith_c * zenith_l * p.intensity;
-    let horizon = horizon_c * zenith_l * (1.3 + 0.9 * low_sun * twilight) * p.intensity;
-    let e_sky = std::f32::consts::PI * (zenith * 0.4 + horizon * 0.6);
-    let ground = (sun_lux * up + e_sky) * p.ground_albedo / std::f32::consts::PI;
-    SkyColors { zenith, horizon, ground }
-}
+pub const REFERENCE_STEPS: u32 = 256;
 
 pub struct SkyPass {
+    transmittance_pipeline: PipelineId,
+    multiscatter_pipeline: PipelineId,
+    view_pipeline: PipelineId,
+    aerial_pipeline: PipelineId,
     pipeline: PipelineId,
+    pub atmosphere_buffer: wgpu::Buffer,
+    lut_uniform: wgpu::Buffer,
+    aerial_uniform: wgpu::Buffer,
     uniform: wgpu::Buffer,
+    pub transmittance: Lut,
+    pub multiscatter: Lut,
+    pub sky_view: Lut,
+    pub aerial: Lut,
+    pub clamp_sampler: wgpu::Sampler,
+    pub wrap_sampler: wgpu::Sampler,
+    /// The atmosphere the transmittance and multiple-scattering LUTs hold.
+    baked: Option<AtmosphereGpu>,
+    /// How many times those two LUTs have been computed (for tests and `--explain`).
+    pub bakes: u32,
 }
 
 impl SkyPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
-        let pipeline = cache.register(
-            &PIPELINE,
-            super::fullscreen(HDR_FORMAT),
-        );
-        let uniform = super::params_uniform(device, "sky::params");
-        SkyPass { pipeline, uniform }
+        let blend = wgpu::BlendState {
+            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::SrcAlpha, operation: wgpu::BlendOperation::Add },
+            alpha: wgpu::BlendComponent::REPLACE,
+        };
+        let state = PipelineKind::Render(RenderState {
+            scene_vertices: false,
+            position_only: false,
+            targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(blend), write_mask: wgpu::ColorWrites::COLOR })],
+            depth: None,
+            cull: None,
+        });
+        let sampler = |label, u| {
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some(label),
+                address_mode_u: u,
+                mag_filter: wgpu::FilterMode::Linear,
+                min_filter: wgpu::FilterMode::Linear,
+                ..Default::default()
+            })
+        };
+        let uniform = |label, size: usize| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        SkyPass {
+            transmittance_pipeline: cache.register(&TRANSMITTANCE_PIPELINE, PipelineKind::Compute),
+            multiscatter_pipeline: cache.register(&MULTISCATTER_PIPELINE, PipelineKind::Compute),
+            view_pipeline: cache.register(&VIEW_PIPELINE, PipelineKind::Compute),
+            aerial_pipeline: cache.register(&AERIAL_PIPELINE, PipelineKind::Compute),
+            pipeline: cache.register(&PIPELINE, state),
+            atmosphere_buffer: uniform("sky::atmosphere", std::mem::size_of::<AtmosphereGpu>()),
+            lut_uniform: uniform("sky::view_params", 16),
+            aerial_uniform: uniform("sky::aerial_params", 16),
+            uniform: uniform("sky::params", 32),
+            transmittance: Lut::new(device, "sky::transmittance", TRANSMITTANCE_SIZE.0, TRANSMITTANCE_SIZE.1, 1),
+            multiscatter: Lut::new(device, "sky::multiscatter", MULTISCATTER_SIZE, MULTISCATTER_SIZE, 1),
+            sky_view: Lut::new(device, "sky::view", SKY_VIEW_SIZE.0, SKY_VIEW_SIZE.1, 1),
+            aerial: Lut::new(device, "sky::aerial", AERIAL_SIZE, AERIAL_SIZE, AERIAL_SIZE),
+            clamp_sampler: sampler("sky::clamp", wgpu::AddressMode::ClampToEdge),
+            wrap_sampler: sampler("sky::wrap", wgpu::AddressMode::Repeat),
+            baked: None,
+            bakes: 0,
+        }
     }
 
-    pub fn record(
-        &self,
-        f: &mut Frame,
-        targets: &Targets,
-        p: &SkyParams,
-    ) -> bool {
-        let params = [if p.sun_disc { 1.0f32 } else { 0.0 }, 1.0, 0.0, 0.0];
+    /// Computes the LUTs the frame needs: transmittance and multiple scattering only if the
+    /// atmosphere changed, then the sky view and aerial perspective. False if a pipeline is missing.
+    pub fn prepare(&mut self, f: &mut Frame, p: &SkyParams) -> bool {
+        let atmosphere = Atmosphere::from_params(p).gpu();
+        let rebake = self.baked != Some(atmosphere);
+        let ids = [self.transmittance_pipeline, self.multiscatter_pipeline, self.view_pipeline, self.aerial_pipeline];
+        let Some(pipes) = ids.iter().map(|&id| f.cache.get_compute(id)).collect::<Option<Vec<_>>>() else { return false };
+        f.queue.write_buffer(&self.atmosphere_buffer, 0, bytemuck::bytes_of(&atmosphere));
+        f.queue.write_buffer(&self.lut_uniform, 0, bytemuck::cast_slice(&[view_steps(p.quality) as f32, p.intensity, 1.0, 0.0]));
+        f.queue.write_buffer(&self.aerial_uniform, 0, bytemuck::cast_slice(&[4.0f32, p.intensity, p.aerial_distance_scale, 0.0]));
+        let tex = wgpu::BindingResource::TextureView;
+        let samp = wgpu::BindingResource::Sampler(&self.clamp_sampler);
+        let atm = self.atmosphere_buffer.as_entire_binding();
+        let t_bind = super::bind_group(f.device, "sky::transmittance", f.cache.layout(ids[0], 0), &[atm.clone(), tex(&self.transmittance.view)]);
+        let m_bind = super::bind_group(
+            f.device,
+            "sky::multiscatter",
+            f.cache.layout(ids[1], 0),
+            &[atm.clone(), tex(&self.transmittance.view), samp.clone(), tex(&self.multiscatter.view)],
+        );
+        let v0_res = [f.view.as_entire_binding(), atm.clone(), self.lut_uniform.as_entire_binding()];
+        let v0 = super::bind_group(f.device, "sky::view_frame", f.cache.layout(ids[2], 0), &v0_res);
+        let v1 = super::bind_group(
+            f.device,
+            "sky::view_inputs",
+            f.cache.layout(ids[2], 1),
+            &[tex(&self.transmittance.view), tex(&self.multiscatter.view), samp.clone(), tex(&self.sky_view.view)],
+        );
+        let a0_res = [f.view.as_entire_binding(), atm.clone(), self.aerial_uniform.as_entire_binding()];
+        let a0 = super::bind_group(f.device, "sky::aerial_frame", f.cache.layout(ids[3], 0), &a0_res);
+        let a1 = super::bind_group(
+            f.device,
+            "sky::aerial_inputs",
+            f.cache.layout(ids[3], 1),
+            &[tex(&self.transmittance.view), tex(&self.multiscatter.view), samp, tex(&self.aerial.view)],
+        );
+        let mut pass = f.enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("sky::luts"), timestamp_writes: f.timer.compute_pass("sky") });
+        if rebake {
+            pass.set_pipeline(pipes[0]);
+            pass.set_bind_group(0, &t_bind, &[]);
+            pass.dispatch_workgroups(TRANSMITTANCE_SIZE.0.div_ceil(8), TRANSMITTANCE_SIZE.1.div_ceil(8), 1);
+            pass.set_pipeline(pipes[1]);
+            pass.set_bind_group(0, &m_bind, &[]);
+            pass.dispatch_workgroups(MULTISCATTER_SIZE.div_ceil(8), MULTISCATTER_SIZE.div_ceil(8), 1);
+        }
+        pass.set_pipeline(pipes[2]);
+        pass.set_bind_group(0, &v0, &[]);
+        pass.set_bind_group(1, &v1, &[]);
+        pass.dispatch_workgroups(SKY_VIEW_SIZE.0.div_ceil(8), SKY_VIEW_SIZE.1.div_ceil(8), 1);
+        pass.set_pipeline(pipes[3]);
+        pass.set_bind_group(0, &a0, &[]);
+        pass.set_bind_group(1, &a1, &[]);
+        pass.dispatch_workgroups(AERIAL_SIZE.div_ceil(8), AERIAL_SIZE.div_ceil(8), 1);
+        drop(pass);
+        if rebake {
+            self.baked = Some(atmosphere);
+            self.bakes += 1;
+        }
+        true
+    }
+
+    /// Draws the sky and applies aerial perspective over the lit scene.
+    pub fn record(&self, f: &mut Frame, targets: &Targets, p: &SkyParams) -> bool {
+        let b = |x: bool| if x { 1.0f32 } else { 0.0 };
+        let params = [
+            b(p.sun_disc),
+            p.intensity,
+            b(p.moon_disc),
+            b(p.quality == Quality::Reference),
+            REFERENCE_STEPS as f32,
+            b(p.aerial_perspective),
+            b(p.enabled),
+            0.0,
+        ];
         f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
-        let g0 = super::bind_group(f.device, "sky::frame", f.cache.layout(self.pipeline, 0), &[f.view.as_entire_binding(), self.uniform.as_entire_binding()]);
-        let depth = [wgpu::BindingResource::TextureView(&targets.depth.view)];
-        let g1 = super::bind_group(f.device, "sky::depth", f.cache.layout(self.pipeline, 1), &depth);
+        let g0 = super::bind_group(
+            f.device,
+            "sky::frame",
+            f.cache.layout(self.pipeline, 0),
+            &[f.view.as_entire_binding(), self.atmosphere_buffer.as_entire_binding(), self.uniform.as_entire_binding()],
+        );
+        let tex = wgpu::BindingResource::TextureView;
+        let inputs = [
+            tex(&targets.depth.view),
+            tex(&self.transmittance.view),
+            tex(&self.multiscatter.view),
+            tex(&self.sky_view.view),
+            tex(&self.aerial.view),
+            wgpu::BindingResource::Sampler(&self.clamp_sampler),
+            wgpu::BindingResource::Sampler(&self.wrap_sampler),
+        ];
+        let g1 = super::bind_group(f.device, "sky::inputs", f.cache.layout(self.pipeline, 1), &inputs);
         let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
         let mut pass = f.fullscreen_pass("sky", &targets.hdr.view, wgpu::LoadOp::Load);
         pass.set_pipeline(pipeline);

@@ -43,6 +43,8 @@ settings! {
         operator: ToneMapper = ToneMapper::Agx,
         /// Linear gain before the curve (default 1, range 0-16); exposure proper lives in `exposure`.
         gain: f32 = 1.0 => 0.0..=16.0,
+        /// Add triangular noise of one 8-bit step after the curve (default true), so smooth skies do not band.
+        dither: bool = true,
     }
 }
 
@@ -77,7 +79,7 @@ impl TonemapPass {
         targets: &Targets,
         p: &TonemapParams,
     ) -> bool {
-        let params = [p.operator.index() as f32, p.gain, 0.0, 0.0];
+        let params = [p.operator.index() as f32, p.gain, if p.dither { 1.0 } else { 0.0 }, 0.0];
         f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
         let resources = [self.uniform.as_entire_binding(), wgpu::BindingResource::TextureView(&targets.hdr.view)];
         let g0 = super::bind_group(f.device, "tonemap::frame", f.cache.layout(self.pipeline, 0), &resources);

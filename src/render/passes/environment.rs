@@ -1,0 +1,266 @@
+//! environment: image-based sky lighting. The sky (atmosphere and clouds) is captured into a
+//! cube map, then filtered into diffuse irradiance and a specular map with one GGX roughness
+//! per mip (split sum, Karis 2013; the BRDF half is the lighting pass's table). Refreshed only
+//! when what it sees changes: the sun, moon, exposure, atmosphere or clouds.
+//! Reads: sky.view. Writes: environment.cube,
+//! environment.irradiance, environment.specular. Taps: environment.cube (+X face … as a strip).
+//! Shaders: shaders/passes/environment_capture.wgsl, environment_filter.wgsl
+
+use crate::render::frame::Frame;
+use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind};
+use crate::settings;
+use crate::shader::layout::TexDim;
+use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
+
+settings! {
+    /// Tunables under `passes.environment`.
+    pub struct EnvironmentParams {
+        /// Light the scene from the captured sky (default true). Off: no ambient or reflected sky light (black environment).
+        enabled: bool = true,
+        /// Face size of the captured cube map in texels (default 32, range 8-256). The specular map has one mip per halving.
+        resolution: u32 = 32 => 8..=256,
+        /// Include the clouds' average cover in the capture (default true; only when the clouds pass is enabled).
+        clouds: bool = true,
+    }
+}
+
+pub const IRRADIANCE_SIZE: u32 = 8;
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+const C: wgpu::ShaderStages = wgpu::ShaderStages::COMPUTE;
+const U: BindingKind = BindingKind::Uniform;
+const STORE_ARRAY: BindingKind = BindingKind::StorageTexture { format: FORMAT, dim: TexDim::D2Array };
+const CS: &[EntryDecl] = &[EntryDecl { name: "cs_main", stage: Stage::Compute }];
+const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
+
+pub const CAPTURE_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "environment::capture",
+    shader: "passes/environment_capture.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[
+        &[BindingDecl::new(0, U, F), BindingDecl::new(1, U, F), BindingDecl::new(2, U, F)],
+        &[BindingDecl::new(0, BindingKind::Texture { dim: TexDim::D2 }, F), BindingDecl::new(1, BindingKind::Sampler, F)],
+    ],
+};
+
+pub const FILTER_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "environment::filter",
+    shader: "passes/environment_filter.wgsl",
+    entries: CS,
+    groups: &[&[
+        BindingDecl::new(0, U, C),
+        BindingDecl::new(1, BindingKind::Texture { dim: TexDim::Cube }, C),
+        BindingDecl::new(2, BindingKind::Sampler, C),
+        BindingDecl::new(3, STORE_ARRAY, C),
+    ]],
+};
+
+/// A cube map with a cube view for sampling.
+pub struct Cube {
+    pub texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
+    pub size: u32,
+    pub mips: u32,
+}
+
+impl Cube {
+    fn new(device: &wgpu::Device, label: &str, size: u32, mips: u32) -> Cube {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 6 },
+            mip_level_count: mips,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FORMAT,
+            usage: wgpu::TextureUsages::STORAGE_BINDING
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor { dimension: Some(wgpu::TextureViewDimension::Cube), ..Default::default() });
+        Cube { texture, view, size, mips }
+    }
+
+    /// All six faces of one mip as a 2D array (for writing or for taps).
+    pub fn faces(&self, mip: u32) -> wgpu::TextureView {
+        self.texture.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            base_mip_level: mip,
+            mip_level_count: Some(1),
+            ..Default::default()
+        })
+    }
+
+    /// One face of one mip as a 2D view (for taps).
+    pub fn face(&self, face: u32, mip: u32) -> wgpu::TextureView {
+        self.texture.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2),
+            base_mip_level: mip,
+            mip_level_count: Some(1),
+            base_array_layer: face,
+            array_layer_count: Some(1),
+            ..Default::default()
+        })
+    }
+}
+
+/// The maps the lighting pass samples.
+pub struct EnvMaps {
+    pub cube: Cube,
+    pub irradiance: Cube,
+    pub specular: Cube,
+}
+
+pub struct EnvironmentPass {
+    capture: PipelineId,
+    filter: PipelineId,
+    face_uniforms: Vec<wgpu::Buffer>,
+    filter_uniforms: Vec<wgpu::Buffer>,
+    pub maps: EnvMaps,
+    /// A black environment for when the pass is off.
+    pub black: EnvMaps,
+    sampler: wgpu::Sampler,
+    /// What the maps were captured from; a new capture only when this changes.
+    key: Option<Vec<u32>>,
+    pub captures: u32,
+}
+
+fn mips_for(size: u32) -> u32 {
+    (32 - size.leading_zeros()).clamp(1, 6)
+}
+
+impl EnvironmentPass {
+    pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
+        let maps = |label: &str, size: u32| EnvMaps {
+            cube: Cube::new(device, &format!("{label}::cube"), size, 1),
+            irradiance: Cube::new(device, &format!("{label}::irradiance"), IRRADIANCE_SIZE, 1),
+            specular: Cube::new(device, &format!("{label}::specular"), size, mips_for(size)),
+        };
+        EnvironmentPass {
+            capture: cache.register(&CAPTURE_PIPELINE, super::fullscreen(FORMAT)),
+            filter: cache.register(&FILTER_PIPELINE, PipelineKind::Compute),
+            face_uniforms: (0..6)
+                .map(|_| {
+                    device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some("environment::face_params"),
+                        size: 32,
+                        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                        mapped_at_creation: false,
+                    })
+                })
+                .collect(),
+            filter_uniforms: Vec::new(),
+            maps: maps("environment", 32),
+            black: maps("environment::black", 8),
+            sampler: device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("environment::sampler"),
+                mag_filter: wgpu::FilterMode::Linear,
+                min_filter: wgpu::FilterMode::Linear,
+                mipmap_filter: wgpu::MipmapFilterMode::Linear,
+                ..Default::default()
+            }),
+            key: None,
+            captures: 0,
+        }
+    }
+
+    /// Captures and filters the environment if what it sees changed. `key` identifies that
+    /// (the view uniform's sky fields, atmosphere and clouds); returns whether it ran.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &mut self,
+        f: &mut Frame,
+        p: &EnvironmentParams,
+        sky: &super::sky::SkyPass,
+        cloud_cover: [f32; 4],
+        key: Vec<u32>,
+    ) -> Result<bool, ()> {
+        let size = p.resolution.clamp(8, 256).next_power_of_two().min(256);
+        if self.maps.cube.size != size {
+            self.maps = EnvMaps {
+                cube: Cube::new(f.device, "environment::cube", size, 1),
+                irradiance: Cube::new(f.device, "environment::irradiance", IRRADIANCE_SIZE, 1),
+                specular: Cube::new(f.device, "environment::specular", size, mips_for(size)),
+            };
+            self.key = None;
+        }
+        let mut key = key;
+        key.extend([size]);
+        key.extend(cloud_cover.iter().map(|x| x.to_bits()));
+        if self.key.as_ref() == Some(&key) {
+            return Ok(false);
+        }
+        let cloud_cover = if p.clouds { cloud_cover } else { [0.0; 4] };
+        let (Some(capture), Some(filter)) = (f.cache.get_render(self.capture), f.cache.get_compute(self.filter)) else { return Err(()) };
+        let tex = wgpu::BindingResource::TextureView;
+        let face_binds: Vec<wgpu::BindGroup> = (0..6)
+            .map(|face| {
+                let params = [size as f32, 0.0, 0.0, face as f32, cloud_cover[0], cloud_cover[1], cloud_cover[2], cloud_cover[3]];
+                f.queue.write_buffer(&self.face_uniforms[face], 0, bytemuck::cast_slice(&params));
+                super::bind_group(
+                    f.device,
+                    "environment::frame",
+                    f.cache.layout(self.capture, 0),
+                    &[f.view.as_entire_binding(), sky.atmosphere_buffer.as_entire_binding(), self.face_uniforms[face].as_entire_binding()],
+                )
+            })
+            .collect();
+        let g1 = super::bind_group(
+            f.device,
+            "environment::inputs",
+            f.cache.layout(self.capture, 1),
+            &[tex(&sky.sky_view.view), wgpu::BindingResource::Sampler(&sky.wrap_sampler)],
+        );
+        // One filter dispatch per specular mip plus one for the irradiance.
+        let spec_mips = self.maps.specular.mips;
+        let jobs: Vec<(f32, f32, u32, u32, bool)> = (0..spec_mips)
+            .map(|m| {
+                let rough = if spec_mips > 1 { m as f32 / (spec_mips - 1) as f32 } else { 0.0 };
+                let mode = if m == 0 { 2.0 } else { 0.0 };
+                (mode, rough, size >> m, m, false)
+            })
+            .chain(std::iter::once((1.0, 1.0, IRRADIANCE_SIZE, 0, true)))
+            .collect();
+        while self.filter_uniforms.len() < jobs.len() {
+            self.filter_uniforms.push(super::params_uniform(f.device, "environment::filter_params"));
+        }
+        let grid = size.min(16) as f32;
+        let outs: Vec<wgpu::TextureView> =
+            jobs.iter().map(|j| if j.4 { self.maps.irradiance.faces(0) } else { self.maps.specular.faces(j.3) }).collect();
+        let mut binds = Vec::new();
+        for (i, (&(mode, rough, out_size, _, _), out)) in jobs.iter().zip(&outs).enumerate() {
+            f.queue.write_buffer(&self.filter_uniforms[i], 0, bytemuck::cast_slice(&[mode, rough, out_size as f32, grid]));
+            binds.push((
+                super::bind_group(
+                    f.device,
+                    "environment::filter",
+                    f.cache.layout(self.filter, 0),
+                    &[self.filter_uniforms[i].as_entire_binding(), tex(&self.maps.cube.view), wgpu::BindingResource::Sampler(&self.sampler), tex(out)],
+                ),
+                out_size,
+            ));
+        }
+        for (face, bind) in face_binds.iter().enumerate() {
+            let view = self.maps.cube.face(face as u32, 0);
+            let mut pass = f.fullscreen_pass("environment", &view, wgpu::LoadOp::Clear(wgpu::Color::BLACK));
+            pass.set_pipeline(capture);
+            pass.set_bind_group(0, bind, &[]);
+            pass.set_bind_group(1, &g1, &[]);
+            pass.draw(0..3, 0..1);
+        }
+        let mut pass = f.enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("environment"), timestamp_writes: f.timer.compute_pass("environment") });
+        pass.set_pipeline(filter);
+        for (bind, out_size) in &binds {
+            pass.set_bind_group(0, bind, &[]);
+            pass.dispatch_workgroups(out_size.div_ceil(8), out_size.div_ceil(8), 6);
+        }
+        drop(pass);
+        self.key = Some(key);
+        self.captures += 1;
+        Ok(true)
+    }
+
+    pub fn sampler(&self) -> &wgpu::Sampler {
+        &self.sampler
+    }
+}

@@ -1,0 +1,199 @@
+//! The physical sky: phase functions on the GPU against the CPU, the transmittance LUT against
+//! a direct integral, the sky-view LUT path against the per-pixel reference march, LUTs and the
+//! environment recomputed only when their inputs change, and the moon lighting the night.
+
+mod common;
+
+use pavilion::render::frame::LightSource;
+use pavilion::render::Renderer;
+use pavilion::scene::atmosphere::{self, Atmosphere};
+use pavilion::scene::{self, Preset, Quality};
+
+fn renderer() -> Renderer {
+    Renderer::new(common::gpu(), &common::shaders()).expect("renderer")
+}
+
+fn preset(rel: &str) -> scene::LoadedPreset {
+    Preset::load(common::repo().join(rel)).unwrap_or_else(|e| panic!("{e:?}"))
+}
+
+#[test]
+fn gpu_phase_functions_match_the_cpu_and_integrate_to_one() {
+    let mut r = renderer();
+    let gs = [-0.999f32, -0.5, 0.0, 0.3, 0.8, 0.999];
+    let n = 4000;
+    let mut inputs = Vec::new();
+    for &g in &gs {
+        for i in 0..n {
+            inputs.push((g, -1.0 + (i as f32 + 0.5) * 2.0 / n as f32));
+        }
+    }
+    let out = r.phase_probe(&inputs).expect("probe");
+    for (k, &g) in gs.iter().enumerate() {
+        let mut integral = [0.0f64; 3];
+        for i in 0..n {
+            let (_, c) = inputs[k * n + i];
+            let gpu = out[k * n + i];
+            let cpu = [atmosphere::rayleigh_phase(c), atmosphere::hg_phase(g, c), atmosphere::cornette_shanks_phase(g, c)];
+            for j in 0..3 {
+                let rel = (gpu[j] - cpu[j]).abs() / cpu[j].abs().max(1e-3);
+                assert!(rel < 1e-3, "g={g} cos={c} phase {j}: GPU {} CPU {}", gpu[j], cpu[j]);
+                integral[j] += gpu[j] as f64 * 2.0 * std::f64::consts::PI * 2.0 / n as f64;
+            }
+        }
+        // The spikes at g = +-0.999 are narrower than this grid; they are checked on the CPU.
+        if g.abs() < 0.99 {
+            for (j, v) in integral.iter().enumerate() {
+                assert!((v - 1.0).abs() < 2e-3, "g={g}: phase {j} integrates to {v}");
+            }
+        }
+    }
+}
+
+#[test]
+fn transmittance_lut_matches_the_direct_integral() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/sky_only.ron");
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    r.render_frame(&s, &lp.preset, 32, 18);
+    let tap = r.read_tap("sky.transmittance").expect("tap");
+    let a = Atmosphere::from_params(&lp.preset.passes.sky);
+    let mut worst = 0.0f32;
+    for y in 0..tap.height {
+        for x in 0..tap.width {
+            let (radius, mu) = a.transmittance_lut_r_mu(x, y, (tap.width, tap.height));
+            // The LUT stores transmittance to the top whether or not the ground is in the way.
+            let reference = direct_to_top(&a, radius, mu);
+            let i = ((y * tap.width + x) * 4) as usize;
+            for c in 0..3 {
+                worst = worst.max((tap.rgba[i + c] - reference[c]).abs());
+            }
+        }
+    }
+    println!("transmittance LUT: max abs error {worst:.5} against a 2000-step integral");
+    assert!(worst < 5e-3, "transmittance LUT error {worst}");
+}
+
+/// Transmittance to the top of the atmosphere ignoring the ground (the LUT's definition).
+fn direct_to_top(a: &Atmosphere, r: f32, mu: f32) -> [f32; 3] {
+    let (r64, mu64) = (r as f64, mu as f64);
+    let rt = a.top_radius as f64;
+    let len = (-r64 * mu64 + (r64 * r64 * (mu64 * mu64 - 1.0) + rt * rt).max(0.0).sqrt()).max(0.0);
+    let steps = 2000;
+    let dt = len / steps as f64;
+    let mut depth = glam::DVec3::ZERO;
+    for i in 0..steps {
+        let t = (i as f64 + 0.5) * dt;
+        let h = (r64 * r64 + t * t + 2.0 * r64 * mu64 * t).sqrt() - a.ground_radius as f64;
+        depth += a.extinction(h as f32).as_dvec3() * dt;
+    }
+    [(-depth.x).exp() as f32, (-depth.y).exp() as f32, (-depth.z).exp() as f32]
+}
+
+/// Mean relative error of the sky pixels of the LUT path against the per-pixel reference.
+fn lut_vs_reference(rel: &str, q: Quality) -> f32 {
+    let mut r = renderer();
+    let lp = preset(rel);
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let mut p = lp.preset.clone();
+    p.passes.sky.sun_disc = false;
+    p.passes.sky.stars = 0.0;
+    p.passes.sky.quality = Quality::Reference;
+    r.render_frame(&s, &p, 96, 54);
+    let reference = r.read_tap("lighting.hdr").expect("hdr");
+    p.passes.sky.quality = q;
+    r.render_frame(&s, &p, 96, 54);
+    let lut = r.read_tap("lighting.hdr").expect("hdr");
+    let lum = |v: &[f32]| 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2];
+    let (mut sum, mut n) = (0.0f64, 0usize);
+    for (a, b) in lut.rgba.chunks(4).zip(reference.rgba.chunks(4)) {
+        let (la, lb) = (lum(a), lum(b));
+        if lb > 1e-4 {
+            sum += ((la - lb).abs() / lb) as f64;
+            n += 1;
+        }
+    }
+    assert!(n > 1000, "{rel}: the reference image is black");
+    (sum / n as f64) as f32
+}
+
+#[test]
+fn sky_view_lut_matches_the_reference_march() {
+    for (rel, limit) in [("scenes/tests/sky_only.ron", 0.05f32), ("scenes/tests/sky_dusk.ron", 0.10)] {
+        for q in [Quality::High, Quality::Low] {
+            let e = lut_vs_reference(rel, q);
+            println!("{rel} {q:?}: mean relative luminance error {:.2}% against the reference", e * 100.0);
+            let limit = if q == Quality::Low { limit * 2.0 } else { limit };
+            assert!(e < limit, "{rel} {q:?}: LUT error {e} exceeds {limit}");
+        }
+    }
+}
+
+#[test]
+fn luts_and_environment_recompute_only_when_their_inputs_change() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/sky_only.ron");
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let mut p = lp.preset.clone();
+    r.render_frame(&s, &p, 32, 18);
+    r.render_frame(&s, &p, 32, 18);
+    assert_eq!((r.sky.bakes, r.environment.captures), (1, 1), "a still frame reuses the LUTs and the environment");
+    p.time.hour += 1.0;
+    let report = r.render_frame(&s, &p, 32, 18);
+    assert_eq!(r.sky.bakes, 1, "the sun moving does not rebake the transmittance and multiple-scattering LUTs");
+    assert_eq!(r.environment.captures, 2, "the environment follows the time of day");
+    assert!(report.ran().contains(&"environment"));
+    p.passes.sky.mie_scattering *= 4.0;
+    r.render_frame(&s, &p, 32, 18);
+    assert_eq!(r.sky.bakes, 2, "new atmosphere parameters rebake the LUTs");
+}
+
+#[test]
+fn the_full_moon_lights_the_night_and_casts_shadows() {
+    let mut r = renderer();
+    let lp = preset("scenes/night.ron");
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    let report = r.render_frame(&s, &lp.preset, 64, 36);
+    assert_eq!(report.light, LightSource::Moon, "{report:?}");
+    assert!(report.ran().contains(&"shadows"), "the moon casts shadows: {:?}", report.passes);
+    // About 1e5 between noon and moonlight: at least 14 stops between the auto exposures.
+    let noon = preset("scenes/noon.ron");
+    let s2 = r.upload_scene(&scene::load_assets(&noon).expect("assets"), &noon.preset);
+    let day = r.render_frame(&s2, &noon.preset, 64, 36);
+    assert!(day.ev100 - report.ev100 > 14.0, "noon EV {} vs night EV {}", day.ev100, report.ev100);
+}
+
+#[test]
+fn sunlight_reddens_towards_the_horizon_through_the_atmosphere() {
+    let lp = preset("scenes/lakeside.ron");
+    let mut p = lp.preset.clone();
+    p.time.hour = 12.0;
+    let noon = pavilion::render::frame::FrameSetup::new(&p, 64, 36);
+    p.time.hour = 18.9;
+    let low = pavilion::render::frame::FrameSetup::new(&p, 64, 36);
+    let ratio = |v: glam::Vec3| v.x / v.z.max(1e-9);
+    assert!(ratio(low.sun_lux) > 3.0 * ratio(noon.sun_lux), "low sun {} noon {}", low.sun_lux, noon.sun_lux);
+    assert!(noon.sun_lux.y > 80_000.0 && noon.sun_lux.y < 120_000.0, "noon sunlight {}", noon.sun_lux);
+}
+
+#[test]
+fn brdf_table_is_bounded_and_matches_the_directional_albedo() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/sky_only.ron");
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    r.render_frame(&s, &lp.preset, 16, 9);
+    let tap = r.read_tap("lighting.brdf_lut").expect("tap");
+    let n = tap.width as usize;
+    for y in 0..n {
+        for x in 0..n {
+            let i = (y * n + x) * 4;
+            let (a, b) = (tap.rgba[i], tap.rgba[i + 1]);
+            assert!(a >= 0.0 && b >= 0.0 && a + b <= 1.001, "texel ({x},{y}): A {a} B {b}");
+        }
+    }
+    // Roughness 1 at normal incidence with F = 1: albedo 1 - ln 2 with exact Smith G; the
+    // height-correlated V and 512 samples land within 3 %.
+    let last = ((n - 1) * n + (n - 1)) * 4;
+    let albedo = tap.rgba[last] + tap.rgba[last + 1];
+    assert!((albedo - (1.0 - std::f32::consts::LN_2)).abs() < 0.03, "albedo at N.V ~ 1, roughness ~ 1: {albedo}");
+}
