@@ -79,7 +79,14 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     }
     // Discs and stars behind the whole atmosphere: dimmed by its transmittance along the ray.
     let t = light_transmittance(atmosphere, transmittance_lut, clamp_sampler, r, dot(origin, dir) / r);
-    var behind = stars(view, dir) + vec3<f32>(0.8, 1.0, 0.9) * view.sky.w;
+    // Stars only where the brightest (magnitude -1.5) could show against the sky: skips the
+    // star search by day.
+    let sigma = max(view.sky.y * 0.8, 1e-5);
+    let brightest = 2.08e-6 * 3.98 / (6.2832 * sigma * sigma) * view.sky.x * view.camera_pos.w;
+    var behind = vec3<f32>(0.8, 1.0, 0.9) * view.sky.w;
+    if brightest > 0.002 * dot(l, vec3<f32>(0.2126, 0.7152, 0.0722)) {
+        behind += stars(view, dir);
+    }
     if sky.params.x > 0.5 {
         behind += sun_disc(view, dir);
     }

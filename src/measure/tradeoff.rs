@@ -131,6 +131,10 @@ fn measure(renderer: &mut Renderer, scene: &GpuScene, p: &Preset, cost: &[&str],
         pass_ms.push(r.passes.iter().filter(|x| cost.contains(&x.name)).filter_map(|x| x.gpu_ms).sum::<f64>());
         frame_ms.push(r.passes.iter().filter_map(|x| x.gpu_ms).sum::<f64>());
     }
+    // The image compared is a fresh sequence's first frame: other passes' per-frame jitter and
+    // temporal history would otherwise add noise that is not this knob's error.
+    renderer.restart_sequence();
+    renderer.render_frame(scene, p, size.0, size.1);
     let img = renderer.final_image()?.to_rgba8();
     let med = |v: &[f64]| super::Stats::of(v).map_or(f64::NAN, |s| s.median);
     Ok((med(&pass_ms), med(&frame_ms), img))

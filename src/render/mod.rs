@@ -267,6 +267,13 @@ impl Renderer {
         report
     }
 
+    /// Starts a new frame sequence: frame index 0 and no temporal history, so the next frame
+    /// is the same for the same settings whatever was rendered before (jitter is per frame).
+    pub fn restart_sequence(&mut self) {
+        self.last = None;
+        self.clouds.reset_history();
+    }
+
     /// GPU memory held by the frame's render targets and the shadow map (bytes).
     pub fn target_bytes(&self) -> u64 {
         let shadows = self.shadows.map_target().map_or(0, |t| {
