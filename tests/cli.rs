@@ -80,3 +80,22 @@ fn bake_normals_and_roughness_from_a_height_map() {
     let (ok, text) = run(pavilion().arg("bake").arg("normals").arg(dir.path().join("none.png")).arg("-o").arg(&normal));
     assert!(!ok && text.contains("none.png"), "{text}");
 }
+
+#[test]
+fn render_timelapse_writes_a_day_of_frames_and_a_contact_sheet() {
+    let out = tempfile::tempdir().expect("tmp");
+    let (ok, text) = run(pavilion().args(["render", "scenes/tests/sky_only.ron", "--size", "32x18", "--timelapse", "4", "--out"]).arg(out.path()));
+    assert!(ok, "{text}");
+    let mut means = Vec::new();
+    for i in 0..4 {
+        let img = image::open(out.path().join(format!("sky_only.timelapse.{i:03}.png"))).expect("frame").to_rgb8();
+        means.push(img.pixels().map(|p| p.0.iter().map(|&c| c as u32).sum::<u32>()).sum::<u32>() as f32 / img.pixels().len() as f32);
+    }
+    // 00:00, 06:00, 12:00, 18:00: noon is brighter than midnight (the exposure cannot hide a day).
+    assert!(means[2] > means[0], "{means:?}");
+    assert!(text.contains("12:00") && text.contains("light Sun"), "{text}");
+    let sheet = image::open(out.path().join("sky_only.timelapse.png")).expect("sheet");
+    assert_eq!((sheet.width(), sheet.height()), (64, 36), "2x2 contact sheet");
+    let (bad, text) = run(pavilion().args(["render", "scenes/tests/sky_only.ron", "--timelapse", "0"]));
+    assert!(!bad && text.contains("--timelapse"), "{text}");
+}
