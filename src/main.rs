@@ -94,6 +94,16 @@ enum Command {
         #[arg(long, default_value = "captures/out/tradeoff")]
         out: PathBuf,
     },
+    /// The FFT ocean, GPU against the rustfft CPU path, at every FFT size: the inverse FFTs of
+    /// one cascade and the whole ocean step (three cascades: evolve, 4 complex 2D FFTs, resolve).
+    OceanBench {
+        /// The preset whose `passes.ocean` is measured (default: the lakeside's).
+        #[arg(default_value = "scenes/lakeside.ron")]
+        scene: PathBuf,
+        /// Measured steps per size.
+        #[arg(long, default_value_t = 5)]
+        frames: u32,
+    },
     /// Render every numeric setting at both ends of its documented range; fail on any NaN/Inf.
     Extremes {
         scene: PathBuf,
@@ -295,6 +305,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Watch { scene, out, size } => watch(cli.adapter.as_deref(), &shaders, &scene, &out, parse_size(&size)?),
+        Command::OceanBench { scene, frames } => ocean_bench(cli.adapter.as_deref(), &shaders, &scene, frames.max(1)),
         Command::Extremes { scene, size } => {
             let lp = load_preset(&scene)?;
             let size = parse_size(&size)?;
@@ -498,6 +509,51 @@ fn render_timelapse(adapter: Option<&str>, shaders: &Path, lp: &scene::LoadedPre
     let sheet_path = out.join(format!("{stem}.timelapse.png"));
     capture::write_png(&sheet_path, sheet.width(), sheet.height(), sheet.as_raw())?;
     println!("wrote {} ({cols}x{rows} contact sheet)", sheet_path.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `pavilion ocean-bench`: GPU and CPU time of the ocean at each FFT size, in one run.
+fn ocean_bench(adapter: Option<&str>, shaders: &Path, scene: &Path, frames: u32) -> Result<ExitCode> {
+    use pavilion::measure::Stats;
+    use pavilion::scene::ocean;
+    let lp = load_preset(scene)?;
+    let gpu = Gpu::headless(adapter)?;
+    let mut renderer = Renderer::new(&gpu, shaders).map_err(|e| anyhow!("{e}"))?;
+    println!("ocean on {} ({frames} steps per size, medians; CPU: rustfft on this machine's cores, one thread)", gpu.describe());
+    println!("{:>5} {:>16} {:>18} {:>16} {:>18}", "N", "GPU ocean ms", "CPU ocean ms", "CPU 1 FFT ms", "GPU/CPU speed-up");
+    for q in pavilion::scene::Quality::ALL {
+        let mut p = lp.preset.passes.ocean.clone();
+        p.quality = q;
+        p.enabled = true;
+        let n = pavilion::render::passes::ocean::fft_size(q);
+        // Warm-up: uploads the spectrum and compiles the driver's shaders.
+        renderer.ocean_step(&p, 0.0).map_err(|e| anyhow!(e))?;
+        let mut gpu_ms = Vec::new();
+        for i in 0..frames {
+            if let Some(ms) = renderer.ocean_step(&p, 0.1 * (i + 1) as f32).map_err(|e| anyhow!(e))? {
+                gpu_ms.push(ms);
+            }
+        }
+        let cascades: Vec<ocean::Cascade> = (0..ocean::PATCH_LENGTHS.len()).map(|i| ocean::Cascade::new(&p, i, n)).collect();
+        let mut cpu_ms = Vec::new();
+        let mut fft_ms = Vec::new();
+        for i in 0..frames {
+            let t0 = std::time::Instant::now();
+            for c in &cascades {
+                std::hint::black_box(ocean::reference_fields(c, 0.1 * (i + 1) as f32, p.choppiness));
+            }
+            cpu_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+            let [mut data, ..] = ocean::packed_spectra(&cascades[0], 0.1, p.choppiness);
+            let t1 = std::time::Instant::now();
+            ocean::inverse_fft_2d(&mut data, n);
+            fft_ms.push(t1.elapsed().as_secs_f64() * 1e3);
+        }
+        let med = |v: &[f64]| Stats::of(v).map_or(f64::NAN, |s| s.median);
+        let g = med(&gpu_ms);
+        let c = med(&cpu_ms);
+        let gs = if g.is_finite() { format!("{g:.3}") } else { "n/a".into() };
+        println!("{n:>5} {gs:>16} {c:>18.3} {:>16.3} {:>17.1}x", med(&fft_ms), c / g);
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -51,7 +51,7 @@ fn tradeoff_writes_csv_plot_and_recommendations() {
             assert!(v.is_finite() && v >= 0.0, "{r}");
         }
     }
-    for pass in ["sky", "clouds", "volumetrics"] {
+    for pass in ["sky", "ocean", "clouds", "volumetrics"] {
         let csv = std::fs::read_to_string(dir.path().join(format!("{pass}.csv"))).unwrap_or_else(|e| panic!("{pass}.csv: {e}"));
         assert!(csv.lines().count() > 4 && csv.lines().skip(1).any(|r| r.ends_with(",true")), "{pass}:\n{csv}");
     }
@@ -67,4 +67,15 @@ fn extremes_command_sweeps_a_users_preset() {
     let text = run(pavilion().args(["extremes", "scenes/tests/sky_only.ron", "--size", "32x18"]));
     assert!(text.contains("passes.shadows.resolution = 4096") && text.contains("sun on the horizon"), "{text}");
     assert!(text.trim_end().ends_with("0 failed"), "{text}");
+}
+
+#[test]
+fn ocean_bench_times_gpu_and_cpu_at_every_size() {
+    let text = run(pavilion().args(["ocean-bench", "scenes/tests/ocean_breeze.ron", "--frames", "1"]));
+    for n in ["64", "128", "256", "512"] {
+        let line = text.lines().find(|l| l.trim_start().starts_with(n)).unwrap_or_else(|| panic!("no row for N = {n}:\n{text}"));
+        let cols: Vec<&str> = line.split_whitespace().collect();
+        let cpu: f64 = cols[2].parse().expect("CPU ms");
+        assert!(cpu.is_finite() && cpu > 0.0, "{line}");
+    }
 }

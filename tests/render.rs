@@ -78,7 +78,8 @@ fn each_preset_runs_only_the_passes_it_needs() {
         ("scenes/tests/night_still.ron", vec!["environment", "gbuffer", "lighting", "sky", "tonemap"]),
         ("scenes/tests/pavilion_afternoon.ron", vec!["environment", "shadows", "gbuffer", "lighting", "sky", "tonemap"]),
         ("scenes/tests/clouds_only.ron", vec!["environment", "gbuffer", "lighting", "sky", "clouds", "tonemap"]),
-        ("scenes/dawn.ron", vec!["environment", "shadows", "gbuffer", "lighting", "sky", "clouds", "volumetrics", "tonemap"]),
+        ("scenes/dawn.ron", vec!["environment", "ocean", "shadows", "gbuffer", "lighting", "water", "sky", "clouds", "volumetrics", "tonemap"]),
+        ("scenes/tests/ocean_breeze.ron", vec!["environment", "ocean", "gbuffer", "lighting", "water", "sky", "tonemap"]),
     ];
     for (rel, want) in expect {
         let lp = preset(rel);
@@ -112,7 +113,7 @@ fn the_lakeside_renders_a_varied_image() {
     let lp = preset("scenes/lakeside.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     let report = r.render_frame(&s, &lp.preset, 160, 90);
-    assert_eq!(report.ran(), vec!["environment", "shadows", "gbuffer", "lighting", "sky", "clouds", "tonemap"]);
+    assert_eq!(report.ran(), vec!["environment", "ocean", "shadows", "gbuffer", "lighting", "water", "sky", "clouds", "tonemap"]);
     let img = r.final_image().expect("final");
     let luma: Vec<f32> = img.rgba.chunks_exact(4).map(|c| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]).collect();
     let mean = luma.iter().sum::<f32>() / luma.len() as f32;

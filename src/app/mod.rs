@@ -429,6 +429,7 @@ impl Workbench {
         for (label, q) in [
             ("shadow quality", &mut passes.shadows.quality),
             ("sky quality", &mut passes.sky.quality),
+            ("ocean FFT size", &mut passes.ocean.quality),
             ("cloud quality", &mut passes.clouds.quality),
             ("volumetrics quality", &mut passes.volumetrics.quality),
         ] {
@@ -443,6 +444,7 @@ impl Workbench {
         changed |= ui.checkbox(&mut passes.sky.sun_disc, "sun disc").changed();
         changed |= ui.checkbox(&mut passes.sky.moon_disc, "moon").changed();
         changed |= ui.checkbox(&mut passes.environment.enabled, "sky lighting (environment)").changed();
+        changed |= ui.checkbox(&mut passes.ocean.enabled, "ocean (FFT water)").changed();
         changed |= ui.checkbox(&mut passes.clouds.enabled, "clouds").changed();
         changed |= ui.checkbox(&mut passes.volumetrics.enabled, "volumetrics").changed();
         changed |= ui.checkbox(&mut preset.passes.gbuffer.normal_maps, "normal maps").changed();

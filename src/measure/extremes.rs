@@ -16,6 +16,8 @@ pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
     // Every pass on, so each pass's settings are exercised.
     base.passes.clouds.enabled = true;
     base.passes.volumetrics.enabled = true;
+    base.passes.ocean.enabled = true;
+    base.passes.ocean.quality = crate::scene::Quality::Low;
     for (key, fields) in schema() {
         for f in fields {
             let Some((lo, hi)) = f.range else { continue };

@@ -27,7 +27,7 @@ pub struct PassKnobs {
 }
 
 /// Passes that have quality levels, with their knobs. New passes with levels add a row here.
-pub const PASSES_WITH_LEVELS: &[&str] = &["shadows", "sky", "clouds", "volumetrics"];
+pub const PASSES_WITH_LEVELS: &[&str] = &["shadows", "sky", "ocean", "clouds", "volumetrics"];
 
 pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
     match pass {
@@ -65,6 +65,15 @@ pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
                 })
                 .collect();
             Some(PassKnobs { pass: "sky", cost: &["sky"], reference, variants })
+        }
+        "ocean" => {
+            let with = |q: Quality| {
+                let mut p = base.clone();
+                (p.passes.ocean.enabled, p.passes.ocean.quality) = (true, q);
+                p
+            };
+            let variants = Quality::ALL.iter().map(|&q| Variant { knob: "quality (FFT size)", value: format!("{q:?}"), preset: with(q) }).collect();
+            Some(PassKnobs { pass: "ocean", cost: &["ocean", "water"], reference: with(Quality::Reference), variants })
         }
         "clouds" => {
             let on = |f: &dyn Fn(&mut crate::render::passes::CloudParams)| {

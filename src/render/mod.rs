@@ -70,6 +70,8 @@ pub struct Renderer {
     pub environment: passes::environment::EnvironmentPass,
     pub clouds: passes::clouds::CloudsPass,
     volumetrics: passes::volumetrics::VolumetricsPass,
+    pub ocean: passes::ocean::OceanPass,
+    water: passes::water::WaterPass,
     tonemap: passes::tonemap::TonemapPass,
     taps: TapPass,
     probe: Option<PipelineId>,
@@ -123,6 +125,8 @@ impl Renderer {
             environment: passes::environment::EnvironmentPass::new(&device, &mut cache),
             clouds: passes::clouds::CloudsPass::new(&device, &queue, &mut cache),
             volumetrics: passes::volumetrics::VolumetricsPass::new(&device, &mut cache),
+            ocean: passes::ocean::OceanPass::new(&device, &mut cache),
+            water: passes::water::WaterPass::new(&device, &mut cache),
             tonemap: passes::tonemap::TonemapPass::new(&device, &mut cache),
             taps: TapPass::new(&device, &mut cache),
             timer: GpuTimer::new(&device, gpu.timestamps),
@@ -196,6 +200,13 @@ impl Renderer {
         } else {
             run("environment", false, if p.environment.enabled { "the sky LUTs are missing" } else { "passes.environment.enabled is false" });
         }
+        // 2b. ocean: the FFT cascades at this time of day.
+        if p.ocean.enabled {
+            let ok = self.ocean.record(&mut f, &p.ocean, frame.time_s);
+            run("ocean", ok, if ok { "passes.ocean.enabled" } else { "" });
+        } else {
+            run("ocean", false, "passes.ocean.enabled is false");
+        }
         // 3. shadows: depth per cascade from the directional light (the sun, or the moon at night).
         let light_up = frame.light != frame::LightSource::None;
         let shadows_on = p.shadows.enabled && light_up;
@@ -213,6 +224,14 @@ impl Renderer {
         let env = if env_ok { &self.environment.maps } else { &self.environment.black };
         let ok = self.lighting.record(&mut f, &self.shadows, shadows_on, env, self.environment.sampler(), targets, &p.lighting);
         run("lighting", ok, if ok { "always" } else { "" });
+        // 5b. water: the ocean surface over the lit scene (before the sky's aerial perspective).
+        if p.ocean.enabled {
+            let env = if env_ok { &self.environment.maps } else { &self.environment.black };
+            let ok = self.water.record(&mut f, targets, &self.ocean, env, self.environment.sampler(), &p.water);
+            run("water", ok, if ok { "the ocean is enabled" } else { "" });
+        } else {
+            run("water", false, "passes.ocean.enabled is false");
+        }
         // 6. sky: the sky behind the geometry and aerial perspective over it.
         if p.sky.enabled || p.sky.aerial_perspective {
             let ok = luts_ok && self.sky.record(&mut f, targets, &p.sky);
@@ -265,6 +284,22 @@ impl Renderer {
         self.last = Some(frame);
         self.last_ran = report.ran();
         report
+    }
+
+    /// Runs only the ocean pass (evolve, FFT, resolve) at time `t` and waits; returns its GPU
+    /// time in ms when the adapter has timestamps. For the ocean benchmark and tests.
+    pub fn ocean_step(&mut self, p: &crate::render::passes::OceanParams, t: f32) -> Result<Option<f64>, String> {
+        self.timer.begin_frame();
+        let enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("ocean_step") });
+        let mut f = Frame { device: &self.device, queue: &self.queue, cache: &self.cache, view: &self.view_buffer, enc, timer: &mut self.timer };
+        if !self.ocean.record(&mut f, p, t) {
+            return Err("the ocean pipelines did not compile".into());
+        }
+        let Frame { mut enc, timer, device, queue, .. } = f;
+        let resolved = timer.resolve(device, &mut enc);
+        queue.submit([enc.finish()]);
+        let timings = timer.read(device, queue, resolved);
+        Ok(timings.iter().find(|t| t.name == "ocean").and_then(|t| t.gpu_ms))
     }
 
     /// Starts a new frame sequence: frame index 0 and no temporal history, so the next frame
@@ -339,6 +374,12 @@ impl Renderer {
                 let (t, ch) = if name == "clouds.density" { (data, 1) } else { (color, 4) };
                 (TapSource::Color(&t.view, ch), TapKind::Data, (t.texture.width(), t.texture.height()))
             }
+            n if n.starts_with("ocean.") => {
+                if !frame_ran(self, "ocean") {
+                    return Err("the ocean pass did not run in the last frame".into());
+                }
+                return self.ocean_tap(n);
+            }
             "clouds.weather" => {
                 let noise = self.clouds.noise_ref().ok_or("the clouds have not been generated yet")?;
                 (TapSource::Color(&noise.weather, 0), TapKind::Color, (256, 256))
@@ -366,6 +407,33 @@ impl Renderer {
         };
         let rgba = self.taps.read(&self.device, &self.queue, &self.cache, source, size.0, size.1)?;
         Ok(TapImage { name: name.to_owned(), kind, width: size.0, height: size.1, rgba })
+    }
+
+    /// A tap of the ocean's textures as the last ocean step left them (also after
+    /// [`Renderer::ocean_step`], which renders no frame).
+    pub fn ocean_tap(&self, n: &str) -> Result<TapImage, String> {
+        let size = self.ocean.size().ok_or("the ocean has not run")? as u32;
+        let (disp, deriv) = self.ocean.textures().ok_or("the ocean has no textures yet")?;
+        let layer;
+        let (source, kind) = if n == "ocean.spectrum" {
+            layer = self.ocean.spectrum_texture().ok_or("no spectrum")?.layer(0);
+            (TapSource::Color(&layer, 0), TapKind::Data)
+        } else {
+            let rest = n.strip_prefix("ocean.cascade").ok_or_else(|| format!("unknown tap '{n}'"))?;
+            let (i, what) = rest.split_once('.').ok_or_else(|| format!("unknown tap '{n}'"))?;
+            let i: u32 = i.parse().ok().filter(|&i| i < 3).ok_or_else(|| format!("unknown tap '{n}'"))?;
+            let (t, ch) = match what {
+                "displacement" => (disp, 0),
+                "slope" => (deriv, 0),
+                "jacobian" => (deriv, 3),
+                "foam" => (deriv, 4),
+                _ => return Err(format!("unknown tap '{n}'")),
+            };
+            layer = t.layer(i);
+            (TapSource::Color(&layer, ch), TapKind::Data)
+        };
+        let rgba = self.taps.read(&self.device, &self.queue, &self.cache, source, size, size)?;
+        Ok(TapImage { name: n.to_owned(), kind, width: size, height: size, rgba })
     }
 
     /// The final image of the last frame as RGBA8 sRGB.

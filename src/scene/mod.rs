@@ -8,6 +8,7 @@ pub mod gltf_load;
 pub mod mesh;
 pub mod moon;
 pub mod noise;
+pub mod ocean;
 pub mod preset;
 pub mod procedural;
 pub mod ron_locate;

@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 
 use super::ron_locate;
 use super::settings::{FieldInfo, RangeError, Settings};
-use crate::render::passes::{CloudParams, EnvironmentParams, GBufferParams, LightingParams, ShadowParams, SkyParams, TonemapParams, VolumetricsParams};
+use crate::render::passes::{
+    CloudParams, EnvironmentParams, GBufferParams, LightingParams, OceanParams, ShadowParams, SkyParams, TonemapParams, VolumetricsParams, WaterParams,
+};
 use crate::settings;
 
 /// The quality level of an expensive pass. `Reference` is the slow ground truth that lower
@@ -146,6 +148,8 @@ pub struct Passes {
     pub lighting: LightingParams,
     pub sky: SkyParams,
     pub environment: EnvironmentParams,
+    pub ocean: OceanParams,
+    pub water: WaterParams,
     pub clouds: CloudParams,
     pub volumetrics: VolumetricsParams,
     pub tonemap: TonemapParams,
@@ -277,6 +281,8 @@ impl Preset {
         p.lighting.check_ranges("passes.lighting", &mut out);
         p.sky.check_ranges("passes.sky", &mut out);
         p.environment.check_ranges("passes.environment", &mut out);
+        p.ocean.check_ranges("passes.ocean", &mut out);
+        p.water.check_ranges("passes.water", &mut out);
         p.clouds.check_ranges("passes.clouds", &mut out);
         p.volumetrics.check_ranges("passes.volumetrics", &mut out);
         p.tonemap.check_ranges("passes.tonemap", &mut out);
@@ -311,6 +317,8 @@ impl Preset {
             "passes.lighting" => &mut p.lighting,
             "passes.sky" => &mut p.sky,
             "passes.environment" => &mut p.environment,
+            "passes.ocean" => &mut p.ocean,
+            "passes.water" => &mut p.water,
             "passes.clouds" => &mut p.clouds,
             "passes.volumetrics" => &mut p.volumetrics,
             "passes.tonemap" => &mut p.tonemap,
@@ -347,6 +355,8 @@ pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {
         ("passes.lighting", LightingParams::fields()),
         ("passes.sky", SkyParams::fields()),
         ("passes.environment", EnvironmentParams::fields()),
+        ("passes.ocean", OceanParams::fields()),
+        ("passes.water", WaterParams::fields()),
         ("passes.clouds", CloudParams::fields()),
         ("passes.volumetrics", VolumetricsParams::fields()),
         ("passes.tonemap", TonemapParams::fields()),

@@ -5,18 +5,22 @@ pub mod clouds;
 pub mod environment;
 pub mod gbuffer;
 pub mod lighting;
+pub mod ocean;
 pub mod shadows;
 pub mod sky;
 pub mod tonemap;
 pub mod volumetrics;
+pub mod water;
 
 pub use clouds::CloudParams;
 pub use environment::EnvironmentParams;
 pub use gbuffer::GBufferParams;
 pub use lighting::LightingParams;
+pub use ocean::OceanParams;
 pub use shadows::ShadowParams;
 pub use sky::SkyParams;
 pub use volumetrics::VolumetricsParams;
+pub use water::WaterParams;
 pub use tonemap::{TonemapParams, ToneMapper};
 
 use wgpu::util::DeviceExt;
@@ -41,6 +45,25 @@ pub const PASSES: &[PassInfo] = &[
     },
     PassInfo { name: "environment", doc: "sky and clouds captured into a cube map, filtered for image-based light", taps: &[] },
     PassInfo {
+        name: "ocean",
+        doc: "FFT ocean: spectrum evolved and inverse-transformed per cascade on the GPU",
+        taps: &[
+            "ocean.spectrum",
+            "ocean.cascade0.displacement",
+            "ocean.cascade0.slope",
+            "ocean.cascade0.jacobian",
+            "ocean.cascade0.foam",
+            "ocean.cascade1.displacement",
+            "ocean.cascade1.slope",
+            "ocean.cascade1.jacobian",
+            "ocean.cascade1.foam",
+            "ocean.cascade2.displacement",
+            "ocean.cascade2.slope",
+            "ocean.cascade2.jacobian",
+            "ocean.cascade2.foam",
+        ],
+    },
+    PassInfo {
         name: "shadows",
         doc: "cascaded shadow maps of the sun (or the moon at night)",
         taps: &["shadows.cascade0", "shadows.cascade1", "shadows.cascade2", "shadows.cascade3"],
@@ -51,6 +74,7 @@ pub const PASSES: &[PassInfo] = &[
         taps: &["gbuffer.albedo", "gbuffer.normal", "gbuffer.roughness", "gbuffer.metalness", "gbuffer.ao", "gbuffer.emissive", "gbuffer.depth"],
     },
     PassInfo { name: "lighting", doc: "directional light (PBR, shadowed) and image-based sky light", taps: &["lighting.hdr", "lighting.brdf_lut"] },
+    PassInfo { name: "water", doc: "the ocean surface: reflection, refraction, glint, foam, subsurface glow", taps: &[] },
     PassInfo { name: "clouds", doc: "ray-marched volumetric clouds and the 2D layer", taps: &["clouds.transmittance", "clouds.density", "clouds.weather"] },
     PassInfo { name: "volumetrics", doc: "light shafts in height fog through the shadow map", taps: &["volumetrics.inscatter", "volumetrics.transmittance"] },
     PassInfo { name: "tonemap", doc: "HDR to display sRGB", taps: &["tonemap.ldr"] },
@@ -74,6 +98,10 @@ pub const PIPELINES: &[&PipelineDecl] = &[
     &clouds::NOISE_WEATHER_PIPELINE,
     &clouds::PIPELINE,
     &clouds::COMPOSITE_PIPELINE,
+    &ocean::EVOLVE_PIPELINE,
+    &ocean::FFT_PIPELINE,
+    &ocean::RESOLVE_PIPELINE,
+    &water::PIPELINE,
     &volumetrics::PIPELINE,
     &volumetrics::COMPOSITE_PIPELINE,
     &tonemap::PIPELINE,

@@ -1,0 +1,27 @@
+// What the ocean's compute passes share: the per-cascade parameters and the complex helpers.
+// Layout of the work buffers: cascade c, row z, column x at c * N * N + z * N + x; each vec4
+// holds two packed complex fields (xy and zw). Rust mirror: src/render/passes/ocean.rs.
+#define_import_path pavilion::ocean
+
+struct OceanFrame {
+    // x N (texels per side), y time within the loop (s), z choppiness, w foam decay time (s).
+    params: vec4<f32>,
+    // xyz patch length of each cascade (m), w 2 pi / loop period (rad/s).
+    lengths: vec4<f32>,
+    // x foam threshold on the Jacobian, y foam gain, z seconds since the last frame, w 1 = keep the foam history.
+    foam: vec4<f32>,
+};
+
+// Complex multiply of a by b.
+fn cmul(a: vec2<f32>, b: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x);
+}
+
+fn conj(a: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(a.x, -a.y);
+}
+
+// i * a.
+fn mul_i(a: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(-a.y, a.x);
+}

@@ -1,0 +1,220 @@
+// water: the ocean surface, drawn forward over the lit scene. A polar grid around the camera
+// reaches the horizon (its far vertices are clamped to the far plane rather than clipped),
+// displaced by the three FFT cascades; per pixel: normals from the cascades' slopes, each
+// cascade fading out where it is finer than the pixel and its slope variance moving into the
+// glint's roughness (no shimmer at distance); Schlick Fresnel; reflection by a screen-space
+// march with the environment map as fallback; refraction of the scene below with Beer
+// absorption and in-scattering by depth; the sun's (or moon's) glint with GGX; foam; and the
+// Frostbite fast translucency term (Barre-Brisebois & Bouchard 2011) for subsurface glow.
+// Reads: ocean.displacement/derivatives, lighting.hdr (copy), gbuffer.depth (copy),
+// environment.*. Writes: lighting.hdr, gbuffer.depth. Taps: lighting.hdr.
+#import pavilion::view::{View, world_from_pixel}
+#import pavilion::math::{PI, finite_rgb, saturate}
+#import pavilion::brdf::{d_ggx, v_smith_ggx_correlated}
+
+struct WaterParams {
+    // x rings, y segments, z max radius (m), w 1 = screen-space reflections.
+    grid: vec4<f32>,
+    // Patch length of each cascade (m); w the displacement fade distance (m).
+    lengths: vec4<f32>,
+    // Slope variance of each cascade; w base roughness.
+    slope_variance: vec4<f32>,
+    // rgb absorption (1/m), w refraction strength.
+    absorption: vec4<f32>,
+    // rgb scattering colour (albedo of the water body), w scattering coefficient (1/m).
+    scattering: vec4<f32>,
+    // x SSS distortion, y power, z scale, w ambient.
+    sss: vec4<f32>,
+    // rgb SSS colour, w SSS thickness.
+    sss_color: vec4<f32>,
+    // x foam intensity, y SSR steps, z SSR max distance (m), w unused.
+    misc: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> view: View;
+@group(0) @binding(1) var<uniform> water: WaterParams;
+@group(1) @binding(0) var displacement: texture_2d_array<f32>;
+@group(1) @binding(1) var derivatives: texture_2d_array<f32>;
+@group(1) @binding(2) var ocean_sampler: sampler;
+@group(1) @binding(3) var scene_color: texture_2d<f32>;
+@group(1) @binding(4) var scene_depth: texture_depth_2d;
+@group(1) @binding(5) var linear_sampler: sampler;
+@group(2) @binding(0) var env_irradiance: texture_cube<f32>;
+@group(2) @binding(1) var env_specular: texture_cube<f32>;
+@group(2) @binding(2) var env_sampler: sampler;
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) base_xz: vec2<f32>,
+    @location(2) height: f32,
+};
+
+fn ring_radius(i: f32) -> f32 {
+    let t = i / water.grid.x;
+    return 0.25 * i + water.grid.z * t * t * t * t;
+}
+
+// Fade of a cascade's displacement with distance, so far geometry does not alias: full out to
+// twelve patch lengths, gone at twenty-four.
+fn geometry_fade(c: i32, dist: f32) -> f32 {
+    return saturate(2.0 - dist / (water.lengths[c] * 12.0));
+}
+
+@vertex
+fn vs_main(@builtin(vertex_index) index: u32) -> VertexOut {
+    let segments = u32(water.grid.y);
+    let quad = index / 6u;
+    let corner = index % 6u;
+    let ring = quad / segments;
+    let seg = quad % segments;
+    // Two triangles per quad: (0,0) (1,0) (0,1) / (1,0) (1,1) (0,1).
+    var dr = array<u32, 6>(0u, 1u, 0u, 1u, 1u, 0u);
+    var ds = array<u32, 6>(0u, 0u, 1u, 0u, 1u, 1u);
+    let r = ring_radius(f32(ring + dr[corner]));
+    let a = f32(seg + ds[corner]) / f32(segments) * 2.0 * PI;
+    // Snap the grid's centre so it does not slide under the camera.
+    let step = 0.25;
+    let centre = floor(view.camera_pos.xz / step) * step;
+    let base = centre + vec2<f32>(cos(a), sin(a)) * r;
+    let dist = r;
+    var d = vec3<f32>(0.0);
+    for (var c = 0; c < 3; c++) {
+        let uv = base / water.lengths[c];
+        d += textureSampleLevel(displacement, ocean_sampler, uv, c, 0.0).xyz * geometry_fade(c, dist);
+    }
+    let world = vec3<f32>(base.x + d.x, d.y, base.y + d.z);
+    var out: VertexOut;
+    var clip = view.clip_from_world * vec4<f32>(world, 1.0);
+    // Beyond the far plane: keep the surface at the far plane instead of clipping it.
+    clip.z = max(clip.z, 1e-6 * clip.w);
+    out.clip = clip;
+    out.world = world;
+    out.base_xz = base;
+    out.height = d.y;
+    return out;
+}
+
+fn fresnel_water(cos_theta: f32) -> f32 {
+    return 0.02 + 0.98 * pow(1.0 - saturate(cos_theta), 5.0);
+}
+
+// Screen-space reflection: march the reflected ray against the opaque depth; a = confidence.
+fn screen_reflection(origin: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
+    let steps = u32(water.misc.y);
+    if water.grid.w < 0.5 || steps == 0u {
+        return vec4<f32>(0.0);
+    }
+    let max_d = water.misc.z;
+    for (var i = 1u; i <= steps; i++) {
+        let t = max_d * pow(f32(i) / f32(steps), 2.0);
+        let p = origin + dir * t;
+        let clip = view.clip_from_world * vec4<f32>(p, 1.0);
+        if clip.w <= 0.0 {
+            break;
+        }
+        let ndc = clip.xyz / clip.w;
+        let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+        if any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) {
+            break;
+        }
+        let scene = textureLoad(scene_depth, vec2<i32>(uv * view.viewport.xy), 0);
+        // Reverse-Z: the ray is behind the opaque surface when its depth is smaller.
+        if scene > 0.0 && ndc.z < scene {
+            let hit = world_from_pixel(view, uv * view.viewport.xy, scene);
+            // Reject hits far from the ray (the surface is in front of, not at, the ray).
+            if length(hit - p) < t * 0.25 + 0.5 {
+                let edge = saturate(min(min(uv.x, 1.0 - uv.x), min(uv.y, 1.0 - uv.y)) * 10.0);
+                return vec4<f32>(textureSampleLevel(scene_color, linear_sampler, uv, 0.0).rgb, edge);
+            }
+            break;
+        }
+    }
+    return vec4<f32>(0.0);
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    let to_cam = view.camera_pos.xyz - in.world;
+    let dist = length(to_cam);
+    let v = to_cam / max(dist, 1e-4);
+    // Footprint of a pixel on the water (m), larger at grazing angles.
+    let footprint = dist * view.sky.y / max(abs(v.y), 0.05);
+    var slope = vec2<f32>(0.0);
+    var unresolved = 0.0;
+    var foam = 0.0;
+    for (var c = 0; c < 3; c++) {
+        // A cascade's shortest waves are 2 texels of its patch; fade it out once a pixel is that big.
+        let texel = water.lengths[c] / f32(textureDimensions(derivatives).x);
+        let fade = saturate(2.0 - footprint / (texel * 2.0));
+        let s = textureSample(derivatives, ocean_sampler, in.base_xz / water.lengths[c], c);
+        slope += s.xy * fade;
+        foam += s.w * fade;
+        unresolved += water.slope_variance[c] * (1.0 - fade);
+    }
+    let n = normalize(vec3<f32>(-slope.x, 1.0, -slope.y));
+    let n_dot_v = max(dot(n, v), 1e-3);
+    // Roughness from the unresolved slopes: Beckmann-like alpha^2 = 2 sigma^2 (Bruneton 2010).
+    let alpha = sqrt(water.slope_variance.w * water.slope_variance.w + 2.0 * unresolved);
+    let pre = view.camera_pos.w;
+    let pixel = in.clip.xy;
+    let uv = pixel * view.viewport.zw;
+
+    // Reflection: the scene where the screen has it, else the sky from the environment.
+    let r = reflect(-v, n);
+    var r_dir = r;
+    r_dir.y = abs(r_dir.y);
+    let mips = f32(textureNumLevels(env_specular));
+    let sky = textureSampleLevel(env_specular, env_sampler, r_dir, saturate(sqrt(alpha)) * (mips - 1.0)).rgb;
+    let ssr = screen_reflection(in.world, r);
+    let reflected = mix(sky, ssr.rgb, ssr.a);
+
+    // Refraction: the scene below, offset by the normal, absorbed and scattered by depth.
+    let offset = n.xz * water.absorption.w / max(dist * 0.05, 1.0);
+    var ruv = clamp(uv + offset, vec2<f32>(0.0), vec2<f32>(1.0));
+    var below_depth = textureLoad(scene_depth, vec2<i32>(ruv * view.viewport.xy), 0);
+    let own_depth = in.clip.z;
+    if below_depth >= own_depth {
+        // The offset sample is in front of the water: use the straight one.
+        ruv = uv;
+        below_depth = textureLoad(scene_depth, vec2<i32>(pixel), 0);
+    }
+    var thickness = 200.0;
+    if below_depth > 0.0 {
+        let below = world_from_pixel(view, ruv * view.viewport.xy, below_depth);
+        thickness = clamp(length(below - in.world), 0.0, 200.0);
+    }
+    let scene_below = textureSampleLevel(scene_color, linear_sampler, ruv, 0.0).rgb;
+    let transmit = exp(-water.absorption.rgb * thickness);
+    let irradiance = textureSampleLevel(env_irradiance, env_sampler, vec3<f32>(0.0, 1.0, 0.0), 0.0).rgb;
+    let l = view.light_dir.xyz;
+    let e = view.light_illuminance.rgb * pre;
+    let body_light = irradiance + e * max(l.y, 0.0) / PI;
+    let scatter = water.scattering.rgb * body_light * (1.0 - exp(-water.scattering.w * thickness));
+    let refracted = scene_below * transmit + scatter;
+
+    let f = fresnel_water(n_dot_v);
+    var color = mix(refracted, reflected, f);
+
+    // Glint of the directional light.
+    let n_dot_l = dot(n, l);
+    if n_dot_l > 0.0 {
+        let h = normalize(v + l);
+        let a = clamp(alpha, 0.002, 1.0);
+        let spec = d_ggx(max(dot(n, h), 0.0), a) * v_smith_ggx_correlated(n_dot_v, n_dot_l, a) * fresnel_water(max(dot(v, h), 0.0));
+        color += e * spec * n_dot_l;
+    }
+
+    // Subsurface glow (Frostbite fast translucency): light through the thin wave crests.
+    let lt = normalize(l + n * water.sss.x);
+    let i_sss = pow(saturate(dot(v, -lt)), water.sss.y) * water.sss.z;
+    let crest = saturate(0.5 + in.height * 0.5);
+    let translucency = (i_sss + water.sss.w) * water.sss_color.w * crest;
+    color += water.sss_color.rgb * (e * max(l.y + 0.2, 0.0) + irradiance) * translucency * (1.0 - f);
+
+    // Foam: a rough white diffuse layer.
+    let foam_amount = saturate(foam * water.misc.x);
+    let foam_light = 0.8 * (e * max(n_dot_l, 0.0) / PI + irradiance);
+    color = mix(color, foam_light, foam_amount);
+    return vec4<f32>(finite_rgb(color), 1.0);
+}

@@ -1,0 +1,116 @@
+//! The FFT ocean: the GPU transform against rustfft at every size, the CPU height query
+//! against the GPU's surface, flat water without wind, and finite fields at the extremes.
+
+mod common;
+
+use pavilion::render::passes::ocean::{fft_size, OceanParams, CASCADES};
+use pavilion::render::Renderer;
+use pavilion::scene::ocean::{self, Cascade, OceanState, PATCH_LENGTHS};
+use pavilion::scene::Quality;
+
+fn renderer() -> Renderer {
+    Renderer::new(common::gpu(), &common::shaders()).expect("renderer")
+}
+
+fn params() -> OceanParams {
+    OceanParams { enabled: true, wind_speed: 9.0, ..Default::default() }
+}
+
+/// Largest difference of each packed field between the GPU and rustfft, relative to the
+/// field's largest magnitude.
+fn gpu_vs_cpu(r: &mut Renderer, p: &OceanParams, t: f32) -> f32 {
+    r.ocean_step(p, t).expect("ocean");
+    let (a, b) = r.ocean.read_work(&r.device, &r.queue).expect("read");
+    let n = fft_size(p.quality);
+    let mut worst = 0.0f32;
+    for c in 0..CASCADES {
+        let cascade = Cascade::new(p, c, n);
+        let mut spectra = ocean::packed_spectra(&cascade, t, p.choppiness);
+        for s in spectra.iter_mut() {
+            ocean::inverse_fft_2d(s, n);
+        }
+        // The GPU's raw output lacks the (-1)^(x+z) factor the resolve pass applies.
+        for (field, (buf, half)) in [(0usize, (&a, 0usize)), (1, (&a, 1)), (2, (&b, 0)), (3, (&b, 1))] {
+            let cpu = &spectra[field];
+            let scale = cpu.iter().map(|v| v.norm()).fold(0.0f32, f32::max).max(1e-12);
+            for z in 0..n {
+                for x in 0..n {
+                    let g = buf[c * n * n + z * n + x];
+                    let sign = if (x + z) % 2 == 1 { -1.0 } else { 1.0 };
+                    let (re, im) = (g[2 * half] * sign, g[2 * half + 1] * sign);
+                    let v = cpu[z * n + x];
+                    worst = worst.max(((re - v.re).powi(2) + (im - v.im).powi(2)).sqrt() / scale);
+                }
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn gpu_fft_matches_rustfft_at_every_size() {
+    let mut r = renderer();
+    for q in Quality::ALL {
+        let p = OceanParams { quality: q, ..params() };
+        let e = gpu_vs_cpu(&mut r, &p, 2.5);
+        println!("N = {}: max relative error {e:.2e}", fft_size(q));
+        // f32 butterflies: measured 4e-7 (N = 64) to 6e-7 (N = 512) on lavapipe.
+        assert!(e < 1e-5, "N = {}: GPU differs from rustfft by {e}", fft_size(q));
+    }
+}
+
+#[test]
+fn cpu_height_query_agrees_with_the_gpu_surface() {
+    let mut r = renderer();
+    let p = OceanParams { quality: Quality::Low, choppiness: 1.0, ..params() };
+    let t = 4.0;
+    r.ocean_step(&p, t).expect("ocean");
+    // The GPU's displacement textures (half floats) as fields the CPU query can read.
+    let (disp, _) = r.ocean.textures().expect("textures");
+    let t = t + 36_000.0; // a morning's time of day: the loop keeps the phase precise
+    let n = fft_size(p.quality);
+    let cpu = OceanState::new(&p, n, t);
+    let mut gpu = OceanState::new(&OceanParams { wind_speed: 0.0, swell: 0.0, ..p.clone() }, n, t);
+    let _ = disp;
+    for c in 0..CASCADES {
+        let img = r.ocean_tap(&format!("ocean.cascade{c}.displacement")).expect("tap").rgba;
+        let f = &mut gpu.cascades[c].1;
+        for i in 0..n * n {
+            f.dx[i] = img[4 * i];
+            f.height[i] = img[4 * i + 1];
+            f.dz[i] = img[4 * i + 2];
+        }
+    }
+    let amplitude = cpu.cascades.iter().map(|(_, f)| f.height.iter().fold(0.0f32, |m, h| m.max(h.abs()))).sum::<f32>();
+    assert!(amplitude > 0.05, "waves at 9 m/s: {amplitude}");
+    for (x, z) in [(0.0f32, 0.0f32), (3.3, -7.1), (-12.5, 4.25), (40.0, 40.0), (101.7, -55.2)] {
+        let (hc, hg) = (cpu.height_at(x, z), gpu.height_at(x, z));
+        assert!((hc - hg).abs() < 2e-3 * amplitude + 1e-3, "({x}, {z}): CPU {hc} GPU {hg}");
+    }
+    let _ = PATCH_LENGTHS;
+}
+
+#[test]
+fn the_sea_is_flat_without_wind_and_finite_at_extremes() {
+    let mut r = renderer();
+    let calm = OceanParams { wind_speed: 0.0, swell: 0.0, quality: Quality::Low, ..params() };
+    r.ocean_step(&calm, 3.0).expect("ocean");
+    let (a, b) = r.ocean.read_work(&r.device, &r.queue).expect("read");
+    assert!(a.iter().chain(b.iter()).all(|v| v.iter().all(|x| *x == 0.0)), "no wind, no waves");
+    for (what, p) in [
+        ("wind 0.01", OceanParams { wind_speed: 0.01, ..params() }),
+        ("wind 50", OceanParams { wind_speed: 50.0, ..params() }),
+        ("wind 50 Phillips", OceanParams { wind_speed: 50.0, spectrum: pavilion::render::passes::ocean::SpectrumKind::Phillips, phillips_amplitude: 1.0, ..params() }),
+        ("choppiness 2", OceanParams { choppiness: 2.0, wind_speed: 30.0, ..params() }),
+        ("choppiness 0", OceanParams { choppiness: 0.0, ..params() }),
+        ("fetch 0.1 km", OceanParams { fetch_km: 0.1, ..params() }),
+        ("fetch 10000 km", OceanParams { fetch_km: 10000.0, wind_speed: 50.0, ..params() }),
+        ("no small-wave cut", OceanParams { small_wave_cutoff_m: 0.0, ..params() }),
+        ("huge small-wave cut", OceanParams { small_wave_cutoff_m: 10.0, ..params() }),
+    ] {
+        let p = OceanParams { quality: Quality::Low, ..p };
+        r.ocean_step(&p, 7.0).expect("ocean");
+        let (a, b) = r.ocean.read_work(&r.device, &r.queue).expect("read");
+        assert!(a.iter().chain(b.iter()).all(|v| v.iter().all(|x| x.is_finite())), "{what}: non-finite ocean");
+    }
+}
