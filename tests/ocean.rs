@@ -114,3 +114,38 @@ fn the_sea_is_flat_without_wind_and_finite_at_extremes() {
         assert!(a.iter().chain(b.iter()).all(|v| v.iter().all(|x| x.is_finite())), "{what}: non-finite ocean");
     }
 }
+
+/// The Frostbite translucency parameters change the water as documented: more scale, more glow
+/// looking towards the light; zero thickness, none.
+#[test]
+fn subsurface_parameters_brighten_the_water_towards_the_light() {
+    let mut r = renderer();
+    let lp = pavilion::scene::Preset::load(common::repo().join("scenes/tests/ocean_breeze.ron")).expect("preset");
+    let assets = pavilion::scene::load_assets(&lp).expect("assets");
+    let s = r.upload_scene(&assets, &lp.preset);
+    let mut p = lp.preset.clone();
+    // Look towards the low sun, so the view term of the translucency is large.
+    p.time.hour = 17.5;
+    p.exposure.mode = pavilion::scene::preset::ExposureMode::Manual;
+    p.exposure.ev100 = 13.0;
+    let sun = pavilion::scene::sun::dir_to_sun(&p.time);
+    p.camera.target = [sun.x * 10.0, 1.0, sun.z * 10.0];
+    let mean_water = |r: &mut Renderer, p: &pavilion::scene::Preset| {
+        r.restart_sequence();
+        r.render_frame(&s, p, 96, 54);
+        let hdr = r.read_tap("lighting.hdr").expect("hdr");
+        // The lower half of the frame is water.
+        let half = hdr.rgba.len() / 2;
+        let px = &hdr.rgba[half..];
+        px.chunks(4).map(|c| c[1] as f64).sum::<f64>() / (px.len() / 4) as f64
+    };
+    p.passes.water.sss_thickness = 0.0;
+    let none = mean_water(&mut r, &p);
+    p.passes.water.sss_thickness = 2.0;
+    p.passes.water.sss_scale = 2.0;
+    let some = mean_water(&mut r, &p);
+    p.passes.water.sss_scale = 10.0;
+    let more = mean_water(&mut r, &p);
+    println!("water green: thickness 0 {none:.4}, scale 2 {some:.4}, scale 10 {more:.4}");
+    assert!(some > none && more > some * 1.02, "none {none} some {some} more {more}");
+}
