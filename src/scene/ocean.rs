@@ -182,7 +182,10 @@ impl Cascade {
                     SpectrumKind::Phillips => (psi * 0.5).sqrt(),
                     SpectrumKind::Jonswap => (psi * 0.25).sqrt() * dk,
                 };
-                let (a, b) = gaussian_pair(p.seed + 7919 * cascade as u32, (n * size + m) as u32);
+                // Keyed by the integer wave vector, not the array index: a smaller FFT holds
+                // exactly the larger one's waves below its Nyquist limit, so levels converge.
+                let (ix, iz) = ((m as i32 - half + 4096) as u32, (n as i32 - half + 4096) as u32);
+                let (a, b) = gaussian_pair(p.seed + 7919 * cascade as u32, ix * 8192 + iz);
                 h0[n * size + m] = Complex32::new(a, b) * amp;
                 // E|h(k)|² = 2 E|h0|² = 4 amp².
                 slope_variance += kl * kl * 4.0 * amp * amp;
