@@ -28,7 +28,8 @@ struct CloudParams {
     light_e: vec4<f32>,
     // rgb sky radiance lighting the clouds from above (pre-exposed); w max march distance (m).
     ambient_top: vec4<f32>,
-    // rgb light from below (pre-exposed); w unused.
+    // rgb light from below (pre-exposed); w the average transmittance of direct light through
+    // the layer, which the directional light's illuminance already includes.
     ambient_bottom: vec4<f32>,
 };
 
@@ -234,3 +235,20 @@ fn march_clouds(view: View, atm: Atmosphere, c: CloudParams, shape_tex: texture_
     return vec4<f32>(s.rgb, s.a);
 }
 
+
+// The clouds' shadow on a point of the scene, relative to the average dimming already in the
+// light's illuminance: the weather map's coverage where the ray towards the light crosses the
+// middle of the layer, and the layer's optical depth along that slant. Above 1 in the gaps.
+fn cloud_shadow(c: CloudParams, weather_tex: texture_2d<f32>, samp: sampler, p: vec3<f32>, l: vec3<f32>) -> f32 {
+    if c.light.z < 0.5 || c.layer.z <= 0.0 || l.y <= 0.0 {
+        return 1.0;
+    }
+    let mid = 0.5 * (c.layer.x + c.layer.y);
+    let q = p + l * ((mid - p.y) / max(l.y, 0.05));
+    let weather = textureSampleLevel(weather_tex, samp, (q.xz + c.wind.xy) / c.light.w, 0.0);
+    var cov = saturate((weather.r - (1.0 - c.layer.z)) / 0.3);
+    cov = mix(cov, 1.0, smoothstep(0.85, 1.0, c.layer.z));
+    let tau = c.shape.x * (c.layer.y - c.layer.x) * 0.25 / max(l.y, 0.1);
+    let local = 1.0 - cov * (1.0 - exp(-tau));
+    return local / max(c.ambient_bottom.w, 1e-3);
+}

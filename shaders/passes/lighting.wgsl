@@ -2,12 +2,14 @@
 // night) through the cascaded shadow map with the Cook-Torrance BRDF, plus image-based light
 // from the environment: irradiance for the diffuse part, the roughness-prefiltered specular
 // map times the split-sum BRDF table for reflections.
-// Reads: gbuffer.*, shadows.map, environment.irradiance/specular, lighting.brdf_lut.
+// The clouds' shadow comes from their weather map where the light's ray meets the layer.
+// Reads: gbuffer.*, shadows.map, environment.irradiance/specular, lighting.brdf_lut, clouds.weather.
 // Writes: lighting.hdr (pre-exposed). Taps: lighting.hdr.
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, finite_rgb, fullscreen_position}
 #import pavilion::brdf::{Surface, brdf_cos, f0_of}
 #import pavilion::shadow::{Cascades, shadow_visibility}
+#import pavilion::clouds::{CloudParams, cloud_shadow}
 
 struct LightingParams {
     // x ambient intensity, y specular ambient intensity, z shadows on (1/0), w specular mip count.
@@ -17,6 +19,7 @@ struct LightingParams {
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<uniform> cascades: Cascades;
 @group(0) @binding(2) var<uniform> lighting: LightingParams;
+@group(0) @binding(3) var<uniform> clouds: CloudParams;
 
 @group(1) @binding(0) var gbuf_albedo: texture_2d<f32>;
 @group(1) @binding(1) var gbuf_normal: texture_2d<f32>;
@@ -29,6 +32,8 @@ struct LightingParams {
 @group(2) @binding(1) var env_specular: texture_cube<f32>;
 @group(2) @binding(2) var brdf_lut: texture_2d<f32>;
 @group(2) @binding(3) var env_sampler: sampler;
+@group(2) @binding(4) var cloud_weather: texture_2d<f32>;
+@group(2) @binding(5) var weather_sampler: sampler;
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
@@ -62,6 +67,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         if lighting.params.z > 0.5 {
             vis = shadow_visibility(cascades, shadow_map, shadow_sampler, pos, n, n_dot_l, view_dist);
         }
+        vis *= cloud_shadow(clouds, cloud_weather, weather_sampler, pos, l);
         color += brdf_cos(s, n, v, l) * e * vis * view.camera_pos.w;
     }
 

@@ -6,11 +6,12 @@
 // march with the environment map as fallback; refraction of the scene below with Beer
 // absorption and in-scattering by depth; the sun's (or moon's) glint with GGX; foam; and the
 // Frostbite fast translucency term (Barre-Brisebois & Bouchard 2011) for subsurface glow.
-// Reads: ocean.displacement/derivatives, lighting.hdr (copy), gbuffer.depth (copy),
+// Reads: ocean.displacement/derivatives, lighting.hdr (copy), gbuffer.depth (copy), shadows.map,
 // environment.*. Writes: lighting.hdr, gbuffer.depth. Taps: lighting.hdr.
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, finite_rgb, saturate}
 #import pavilion::brdf::{d_ggx, v_smith_ggx_correlated}
+#import pavilion::shadow::{Cascades, shadow_visibility}
 
 struct WaterParams {
     // x rings, y segments, z max radius (m), w 1 = screen-space reflections.
@@ -33,12 +34,15 @@ struct WaterParams {
 
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<uniform> water: WaterParams;
+@group(0) @binding(2) var<uniform> cascades: Cascades;
 @group(1) @binding(0) var displacement: texture_2d_array<f32>;
 @group(1) @binding(1) var derivatives: texture_2d_array<f32>;
 @group(1) @binding(2) var ocean_sampler: sampler;
 @group(1) @binding(3) var scene_color: texture_2d<f32>;
 @group(1) @binding(4) var scene_depth: texture_depth_2d;
 @group(1) @binding(5) var linear_sampler: sampler;
+@group(1) @binding(6) var shadow_map: texture_depth_2d_array;
+@group(1) @binding(7) var shadow_sampler: sampler_comparison;
 @group(2) @binding(0) var env_irradiance: texture_cube<f32>;
 @group(2) @binding(1) var env_specular: texture_cube<f32>;
 @group(2) @binding(2) var env_sampler: sampler;
@@ -188,7 +192,10 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let transmit = exp(-water.absorption.rgb * thickness);
     let irradiance = textureSampleLevel(env_irradiance, env_sampler, vec3<f32>(0.0, 1.0, 0.0), 0.0).rgb;
     let l = view.light_dir.xyz;
-    let e = view.light_illuminance.rgb * pre;
+    // The pavilion and the island shadow the glint, the foam and the light in the water.
+    let view_dist = -(view.view_from_world * vec4<f32>(in.world, 1.0)).z;
+    let vis = shadow_visibility(cascades, shadow_map, shadow_sampler, in.world, n, max(dot(n, l), 0.05), view_dist);
+    let e = view.light_illuminance.rgb * pre * vis;
     let body_light = irradiance + e * max(l.y, 0.0) / PI;
     let scatter = water.scattering.rgb * body_light * (1.0 - exp(-water.scattering.w * thickness));
     let refracted = scene_below * transmit + scatter;

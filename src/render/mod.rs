@@ -176,6 +176,8 @@ impl Renderer {
         };
         let atmosphere = crate::scene::atmosphere::Atmosphere::from_params(&p.sky);
         let clouds_gpu = passes::clouds::CloudsGpu::new(&p.clouds, &frame, &atmosphere, p.clouds.enabled);
+        // Lighting reads the clouds' parameters (their shadow) before the clouds pass runs.
+        self.queue.write_buffer(&self.clouds.uniform, 0, bytemuck::bytes_of(&clouds_gpu));
 
         // 1. sky LUTs: transmittance and multiple scattering (only when the atmosphere
         //    changed), sky view and aerial perspective; everything below that sees the sky reads them.
@@ -222,12 +224,18 @@ impl Renderer {
         run("gbuffer", ok, if ok { "always" } else { "" });
         // 5. lighting: directional light + image-based sky light into the HDR target.
         let env = if env_ok { &self.environment.maps } else { &self.environment.black };
-        let ok = self.lighting.record(&mut f, &self.shadows, shadows_on, env, self.environment.sampler(), targets, &p.lighting);
+        if p.clouds.enabled {
+            // The weather map for the clouds' shadow (generated once).
+            self.clouds.noise(&mut f);
+        }
+        let weather = self.clouds.weather_or_dummy();
+        let clouds_in = (&self.clouds.uniform, weather.0, weather.1);
+        let ok = self.lighting.record(&mut f, &self.shadows, shadows_on, env, self.environment.sampler(), clouds_in, targets, &p.lighting);
         run("lighting", ok, if ok { "always" } else { "" });
         // 5b. water: the ocean surface over the lit scene (before the sky's aerial perspective).
         if p.ocean.enabled {
             let env = if env_ok { &self.environment.maps } else { &self.environment.black };
-            let ok = self.water.record(&mut f, targets, &self.ocean, env, self.environment.sampler(), &p.water);
+            let ok = self.water.record(&mut f, targets, &self.ocean, &self.shadows, env, self.environment.sampler(), &p.water);
             run("water", ok, if ok { "the ocean is enabled" } else { "" });
         } else {
             run("water", false, "passes.ocean.enabled is false");
@@ -244,7 +252,6 @@ impl Renderer {
         }
         // 7. clouds: marched and blended over the scene and sky.
         if p.clouds.enabled && luts_ok {
-            f.queue.write_buffer(&self.clouds.uniform, 0, bytemuck::bytes_of(&clouds_gpu));
             let ok = self.clouds.record(&mut f, targets, &self.sky, &p.clouds, &clouds_gpu);
             run("clouds", ok, if ok { "clouds enabled" } else { "" });
         } else {

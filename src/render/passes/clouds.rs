@@ -121,7 +121,7 @@ impl CloudsGpu {
             light_dir: v4(dir, 0.0),
             light_e: v4(e * pe, 0.0),
             ambient_top: v4(top * pe, p.max_distance_m),
-            ambient_bottom: v4(bottom * pe, 0.0),
+            ambient_bottom: v4(bottom * pe, light_through_clouds(p, frame.light_dir)),
         }
     }
 }
@@ -251,6 +251,7 @@ pub struct CloudsPass {
     history_index: usize,
     history_valid: bool,
     linear: wgpu::Sampler,
+    dummy_weather: wgpu::TextureView,
 }
 
 impl CloudsPass {
@@ -316,6 +317,18 @@ impl CloudsPass {
             targets: None,
             history_index: 0,
             history_valid: false,
+            dummy_weather: device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some("clouds::no_weather"),
+                    size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba8Unorm,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default()),
             linear: device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some("clouds::linear"),
                 mag_filter: wgpu::FilterMode::Linear,
@@ -376,6 +389,14 @@ impl CloudsPass {
     /// The blue-noise jitter texture (also used by volumetrics).
     pub fn blue_noise(&self) -> &wgpu::TextureView {
         &self.blue_noise
+    }
+
+    /// The weather map and its sampler, or a blank stand-in before the clouds first ran.
+    pub fn weather_or_dummy(&self) -> (&wgpu::TextureView, &wgpu::Sampler) {
+        match &self.noise {
+            Some(n) => (&n.weather, &n.sampler),
+            None => (&self.dummy_weather, &self.linear),
+        }
     }
 
     /// The noise textures if they have been generated.

@@ -34,6 +34,7 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
             BindingDecl::new(0, BindingKind::Uniform, F),
             BindingDecl::new(1, BindingKind::Uniform, F),
             BindingDecl::new(2, BindingKind::Uniform, F),
+            BindingDecl::new(3, BindingKind::Uniform, F),
         ],
         &[
             BindingDecl::new(0, BindingKind::Texture { dim: TexDim::D2 }, F),
@@ -49,6 +50,8 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
             BindingDecl::new(1, BindingKind::Texture { dim: TexDim::Cube }, F),
             BindingDecl::new(2, BindingKind::Texture { dim: TexDim::D2 }, F),
             BindingDecl::new(3, BindingKind::Sampler, F),
+            BindingDecl::new(4, BindingKind::Texture { dim: TexDim::D2 }, F),
+            BindingDecl::new(5, BindingKind::Sampler, F),
         ],
     ],
 };
@@ -121,13 +124,14 @@ impl LightingPass {
         shadows_on: bool,
         env: &super::environment::EnvMaps,
         env_sampler: &wgpu::Sampler,
+        clouds: (&wgpu::Buffer, &wgpu::TextureView, &wgpu::Sampler),
         targets: &Targets,
         p: &LightingParams,
     ) -> bool {
         self.ensure_lut(f);
         let params = [p.ambient_intensity, p.specular_ambient_intensity, if shadows_on { 1.0 } else { 0.0 }, env.specular.mips as f32];
         f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
-        let frame = [f.view.as_entire_binding(), shadows.uniform.as_entire_binding(), self.uniform.as_entire_binding()];
+        let frame = [f.view.as_entire_binding(), shadows.uniform.as_entire_binding(), self.uniform.as_entire_binding(), clouds.0.as_entire_binding()];
         let g0 = super::bind_group(f.device, "lighting::frame", f.cache.layout(self.pipeline, 0), &frame);
         let tex = wgpu::BindingResource::TextureView;
         let inputs = [
@@ -140,7 +144,14 @@ impl LightingPass {
             wgpu::BindingResource::Sampler(&shadows.sampler),
         ];
         let g1 = super::bind_group(f.device, "lighting::gbuffer", f.cache.layout(self.pipeline, 1), &inputs);
-        let ibl = [tex(&env.irradiance.view), tex(&env.specular.view), tex(&self.brdf_lut_view), wgpu::BindingResource::Sampler(env_sampler)];
+        let ibl = [
+            tex(&env.irradiance.view),
+            tex(&env.specular.view),
+            tex(&self.brdf_lut_view),
+            wgpu::BindingResource::Sampler(env_sampler),
+            tex(clouds.1),
+            wgpu::BindingResource::Sampler(clouds.2),
+        ];
         let g2 = super::bind_group(f.device, "lighting::environment", f.cache.layout(self.pipeline, 2), &ibl);
         let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
         let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);

@@ -3,7 +3,7 @@
 //! Fresnel, screen-space and environment reflection, refraction with depth absorption and
 //! scattering, the light's glint with roughness from unresolved slopes, foam, and the Frostbite
 //! fast subsurface-scattering term whose parameters are live here.
-//! Reads: ocean.*, lighting.hdr (copied), gbuffer.depth (copied), environment.*.
+//! Reads: ocean.*, lighting.hdr (copied), gbuffer.depth (copied), shadows.map, environment.*.
 //! Writes: lighting.hdr, gbuffer.depth. Taps: lighting.hdr.
 //! Shader: shaders/passes/water.wgsl
 
@@ -65,7 +65,7 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/water.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
-        &[BindingDecl::new(0, BindingKind::Uniform, V), BindingDecl::new(1, BindingKind::Uniform, V)],
+        &[BindingDecl::new(0, BindingKind::Uniform, V), BindingDecl::new(1, BindingKind::Uniform, V), BindingDecl::new(2, BindingKind::Uniform, F)],
         &[
             BindingDecl::new(0, BindingKind::Texture { dim: TexDim::D2Array }, V),
             BindingDecl::new(1, BindingKind::Texture { dim: TexDim::D2Array }, F),
@@ -73,6 +73,8 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
             BindingDecl::new(3, BindingKind::Texture { dim: TexDim::D2 }, F),
             BindingDecl::new(4, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
             BindingDecl::new(5, BindingKind::Sampler, F),
+            BindingDecl::new(6, BindingKind::DepthTexture { dim: TexDim::D2Array }, F),
+            BindingDecl::new(7, BindingKind::ComparisonSampler, F),
         ],
         &[
             BindingDecl::new(0, BindingKind::Texture { dim: TexDim::Cube }, F),
@@ -138,6 +140,7 @@ impl WaterPass {
         f: &mut Frame,
         targets: &Targets,
         ocean: &super::ocean::OceanPass,
+        shadows: &super::shadows::ShadowsPass,
         env: &super::environment::EnvMaps,
         env_sampler: &wgpu::Sampler,
         p: &WaterParams,
@@ -166,7 +169,7 @@ impl WaterPass {
         ];
         f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
         let tex = wgpu::BindingResource::TextureView;
-        let g0 = super::bind_group(f.device, "water::frame", f.cache.layout(self.pipeline, 0), &[f.view.as_entire_binding(), self.uniform.as_entire_binding()]);
+        let g0 = super::bind_group(f.device, "water::frame", f.cache.layout(self.pipeline, 0), &[f.view.as_entire_binding(), self.uniform.as_entire_binding(), shadows.uniform.as_entire_binding()]);
         let g1 = super::bind_group(
             f.device,
             "water::inputs",
@@ -178,6 +181,8 @@ impl WaterPass {
                 tex(&color.view),
                 tex(&depth.view),
                 wgpu::BindingResource::Sampler(&self.linear),
+                tex(shadows.map_view()),
+                wgpu::BindingResource::Sampler(&shadows.sampler),
             ],
         );
         let g2 = super::bind_group(
