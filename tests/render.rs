@@ -225,3 +225,30 @@ fn an_unknown_adapter_gives_an_error_that_says_what_to_install() {
     let text = e.to_string();
     assert!(text.contains("mesa-vulkan-drivers") && text.contains("no-such-adapter-anywhere") && text.contains("Adapters seen"), "{text}");
 }
+
+/// The mip chain's blend is energy-conserving: the levels, summed and divided by their count,
+/// carry the same mean radiance as the frame they came from, so lerp(hdr, bloom, i) neither
+/// brightens nor darkens the image on average. (The Karis firefly filter deliberately
+/// down-weights the brightest pixels, so it is off here.)
+#[test]
+fn bloom_conserves_energy_in_its_blend() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/pavilion_afternoon.ron");
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
+    let mut p = lp.preset.clone();
+    p.passes.bloom.enabled = true;
+    p.passes.bloom.firefly_filter = false;
+    for q in [pavilion::scene::Quality::Low, pavilion::scene::Quality::Reference] {
+        p.passes.bloom.quality = q;
+        let report = r.render_frame(&s, &p, 128, 72);
+        assert!(report.ran().contains(&"bloom"));
+        let mean = |t: &pavilion::render::taps::TapImage| t.rgba.chunks(4).map(|c| c[1] as f64).sum::<f64>() / (t.rgba.len() / 4) as f64;
+        let hdr = mean(&r.read_tap("lighting.hdr").expect("hdr"));
+        let bloom = mean(&r.read_tap("bloom.mip0").expect("bloom")) / pavilion::render::passes::bloom::levels(&p.passes.bloom) as f64;
+        // Within 5 %: the filters clamp at the image's edges and odd mip sizes drop a row.
+        assert!((bloom - hdr).abs() / hdr < 0.05, "{q:?}: bloom mean {bloom} vs frame mean {hdr}");
+    }
+    p.passes.bloom.method = pavilion::render::passes::bloom::BloomMethod::Gaussian;
+    r.render_frame(&s, &p, 128, 72);
+    finite_taps(&r, "Gaussian bloom");
+}

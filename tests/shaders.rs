@@ -76,9 +76,9 @@ fn a_renamed_entry_point_is_caught() {
 #[test]
 fn a_binding_that_drifts_from_the_rust_layout_is_caught() {
     let dir = common::shader_copy();
-    let line = edit(dir.path(), "passes/tonemap.wgsl", "@group(0) @binding(1) var hdr", "@group(0) @binding(2) var hdr");
+    let line = edit(dir.path(), "passes/tonemap.wgsl", "@group(0) @binding(1) var hdr", "@group(0) @binding(7) var hdr");
     let errors = errors_of(dir.path());
-    let e = errors.iter().find(|e| e.message.contains("@binding(2)")).unwrap_or_else(|| panic!("{errors:?}"));
+    let e = errors.iter().find(|e| e.message.contains("@binding(7)")).unwrap_or_else(|| panic!("{errors:?}"));
     assert_eq!(e.line, line, "{e}");
     assert!(errors.iter().any(|e| e.message.contains("declares @group(0) @binding(1)")), "{errors:?}");
 

@@ -1,6 +1,6 @@
 // tonemap: pre-exposed HDR to display sRGB with Reinhard (the seed's), ACES (Hill's fit of
 // the RRT+ODT) or AgX (Sobotka; polynomial fit of the default look).
-// Reads: lighting.hdr. Writes: tonemap.ldr (Rgba8UnormSrgb). Taps: tonemap.ldr.
+// Reads: lighting.hdr, bloom.mip0 (blended before the curve). Writes: tonemap.ldr (Rgba8UnormSrgb). Taps: tonemap.ldr.
 #import pavilion::math::fullscreen_position
 #import pavilion::color::{linear_to_srgb, srgb_to_linear}
 #import pavilion::noise::hash_u32
@@ -8,10 +8,14 @@
 struct TonemapParams {
     // x operator (0 Reinhard, 1 ACES, 2 AgX, 3 none/clamp), y white-balance-free gain, z 1 = dither, w unused.
     params: vec4<f32>,
+    // x bloom intensity (0 = off), y 1 / bloom levels, z 1 = add (Gaussian) instead of lerp, w unused.
+    bloom: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> tonemap: TonemapParams;
 @group(0) @binding(1) var hdr: texture_2d<f32>;
+@group(0) @binding(2) var bloom_tex: texture_2d<f32>;
+@group(0) @binding(3) var bloom_sampler: sampler;
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
@@ -67,7 +71,18 @@ fn agx(c: vec3<f32>) -> vec3<f32> {
 
 @fragment
 fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    var c = max(textureLoad(hdr, vec2<i32>(frag.xy), 0).rgb, vec3<f32>(0.0)) * tonemap.params.y;
+    var c = max(textureLoad(hdr, vec2<i32>(frag.xy), 0).rgb, vec3<f32>(0.0));
+    if tonemap.bloom.x > 0.0 {
+        let uv = frag.xy / vec2<f32>(textureDimensions(hdr));
+        let b = textureSampleLevel(bloom_tex, bloom_sampler, uv, 0.0).rgb;
+        if tonemap.bloom.z > 0.5 {
+            c += b * tonemap.bloom.x;
+        } else {
+            // Energy-conserving: the sum of the levels averaged, mixed in (Jimenez 2014).
+            c = mix(c, b * tonemap.bloom.y, tonemap.bloom.x);
+        }
+    }
+    c *= tonemap.params.y;
     let op = u32(tonemap.params.x);
     var m: vec3<f32>;
     switch op {

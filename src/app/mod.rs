@@ -447,6 +447,7 @@ impl Workbench {
         changed |= ui.checkbox(&mut passes.ocean.enabled, "ocean (FFT water)").changed();
         changed |= ui.checkbox(&mut passes.clouds.enabled, "clouds").changed();
         changed |= ui.checkbox(&mut passes.volumetrics.enabled, "volumetrics").changed();
+        changed |= ui.checkbox(&mut passes.bloom.enabled, "bloom").changed();
         changed |= ui.checkbox(&mut preset.passes.gbuffer.normal_maps, "normal maps").changed();
         changed |= ui.checkbox(&mut preset.passes.gbuffer.roughness_maps, "roughness maps").changed();
         for (key, fields) in schema() {

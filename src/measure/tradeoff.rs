@@ -27,7 +27,7 @@ pub struct PassKnobs {
 }
 
 /// Passes that have quality levels, with their knobs. New passes with levels add a row here.
-pub const PASSES_WITH_LEVELS: &[&str] = &["shadows", "sky", "ocean", "clouds", "volumetrics"];
+pub const PASSES_WITH_LEVELS: &[&str] = &["shadows", "sky", "ocean", "clouds", "volumetrics", "bloom"];
 
 pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
     match pass {
@@ -65,6 +65,15 @@ pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
                 })
                 .collect();
             Some(PassKnobs { pass: "sky", cost: &["sky"], reference, variants })
+        }
+        "bloom" => {
+            let with = |q: Quality| {
+                let mut p = base.clone();
+                (p.passes.bloom.enabled, p.passes.bloom.quality) = (true, q);
+                p
+            };
+            let variants = Quality::ALL.iter().map(|&q| Variant { knob: "quality (levels)", value: format!("{q:?}"), preset: with(q) }).collect();
+            Some(PassKnobs { pass: "bloom", cost: &["bloom"], reference: with(Quality::Reference), variants })
         }
         "ocean" => {
             let with = |q: Quality| {

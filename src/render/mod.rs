@@ -72,6 +72,7 @@ pub struct Renderer {
     volumetrics: passes::volumetrics::VolumetricsPass,
     pub ocean: passes::ocean::OceanPass,
     water: passes::water::WaterPass,
+    bloom: passes::bloom::BloomPass,
     tonemap: passes::tonemap::TonemapPass,
     taps: TapPass,
     probe: Option<PipelineId>,
@@ -127,6 +128,7 @@ impl Renderer {
             volumetrics: passes::volumetrics::VolumetricsPass::new(&device, &mut cache),
             ocean: passes::ocean::OceanPass::new(&device, &mut cache),
             water: passes::water::WaterPass::new(&device, &mut cache),
+            bloom: passes::bloom::BloomPass::new(&device, &mut cache),
             tonemap: passes::tonemap::TonemapPass::new(&device, &mut cache),
             taps: TapPass::new(&device, &mut cache),
             timer: GpuTimer::new(&device, gpu.timestamps),
@@ -266,8 +268,17 @@ impl Renderer {
         } else {
             run("volumetrics", false, "passes.volumetrics.enabled is false");
         }
+        // 8b. bloom: the mip chain (or Gaussian) of the finished HDR frame.
+        if p.bloom.enabled {
+            let ok = self.bloom.record(&mut f, targets, &p.bloom);
+            run("bloom", ok, if ok { "passes.bloom.enabled" } else { "" });
+        } else {
+            self.bloom.result = None;
+            run("bloom", false, "passes.bloom.enabled is false");
+        }
         // 9. tonemap: HDR to display.
-        let ok = self.tonemap.record(&mut f, targets, &p.tonemap);
+        let bloom_in = self.bloom.result.map(|(norm, add)| (p.bloom.intensity, norm, add));
+        let ok = self.tonemap.record(&mut f, targets, &p.tonemap, (self.bloom.output(), bloom_in));
         run("tonemap", ok, if ok { "always" } else { "" });
 
         let Frame { mut enc, timer, device, queue, .. } = f;
@@ -390,6 +401,11 @@ impl Renderer {
             "clouds.weather" => {
                 let noise = self.clouds.noise_ref().ok_or("the clouds have not been generated yet")?;
                 (TapSource::Color(&noise.weather, 0), TapKind::Color, (256, 256))
+            }
+            n if n.starts_with("bloom.mip") => {
+                let i: usize = n["bloom.mip".len()..].parse().map_err(|_| format!("unknown tap '{n}'"))?;
+                let m = self.bloom.mips.get(i).filter(|_| frame_ran(self, "bloom")).ok_or_else(|| format!("tap '{n}' does not exist in this frame (bloom off or fewer levels)"))?;
+                (TapSource::Color(&m.view, 0), TapKind::Hdr, (m.texture.width(), m.texture.height()))
             }
             "volumetrics.inscatter" | "volumetrics.transmittance" => {
                 let t = self.volumetrics.march_target().filter(|_| frame_ran(self, "volumetrics")).ok_or("the volumetrics pass did not run in the last frame")?;

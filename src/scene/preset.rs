@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::ron_locate;
 use super::settings::{FieldInfo, RangeError, Settings};
 use crate::render::passes::{
-    CloudParams, EnvironmentParams, GBufferParams, LightingParams, OceanParams, ShadowParams, SkyParams, TonemapParams, VolumetricsParams, WaterParams,
+    BloomParams, CloudParams, EnvironmentParams, GBufferParams, LightingParams, OceanParams, ShadowParams, SkyParams, TonemapParams, VolumetricsParams, WaterParams,
 };
 use crate::settings;
 
@@ -152,6 +152,7 @@ pub struct Passes {
     pub water: WaterParams,
     pub clouds: CloudParams,
     pub volumetrics: VolumetricsParams,
+    pub bloom: BloomParams,
     pub tonemap: TonemapParams,
 }
 
@@ -285,6 +286,7 @@ impl Preset {
         p.water.check_ranges("passes.water", &mut out);
         p.clouds.check_ranges("passes.clouds", &mut out);
         p.volumetrics.check_ranges("passes.volumetrics", &mut out);
+        p.bloom.check_ranges("passes.bloom", &mut out);
         p.tonemap.check_ranges("passes.tonemap", &mut out);
         if self.camera.near_m >= self.camera.far_m {
             out.push(RangeError { path: "camera.far_m".into(), message: "far_m must be greater than near_m".into() });
@@ -321,6 +323,7 @@ impl Preset {
             "passes.water" => &mut p.water,
             "passes.clouds" => &mut p.clouds,
             "passes.volumetrics" => &mut p.volumetrics,
+            "passes.bloom" => &mut p.bloom,
             "passes.tonemap" => &mut p.tonemap,
             _ => return None,
         })
@@ -359,6 +362,7 @@ pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {
         ("passes.water", WaterParams::fields()),
         ("passes.clouds", CloudParams::fields()),
         ("passes.volumetrics", VolumetricsParams::fields()),
+        ("passes.bloom", BloomParams::fields()),
         ("passes.tonemap", TonemapParams::fields()),
     ]
 }

@@ -1,6 +1,7 @@
 //! The passes, in frame order. Each pass is one module here, one shader under
 //! `shaders/passes/`, one preset key `passes.<name>`, one timer label and the prefix of its taps.
 
+pub mod bloom;
 pub mod clouds;
 pub mod environment;
 pub mod gbuffer;
@@ -12,6 +13,7 @@ pub mod tonemap;
 pub mod volumetrics;
 pub mod water;
 
+pub use bloom::BloomParams;
 pub use clouds::CloudParams;
 pub use environment::EnvironmentParams;
 pub use gbuffer::GBufferParams;
@@ -77,7 +79,8 @@ pub const PASSES: &[PassInfo] = &[
     PassInfo { name: "water", doc: "the ocean surface: reflection, refraction, glint, foam, subsurface glow", taps: &[] },
     PassInfo { name: "clouds", doc: "ray-marched volumetric clouds and the 2D layer", taps: &["clouds.transmittance", "clouds.density", "clouds.weather"] },
     PassInfo { name: "volumetrics", doc: "light shafts in height fog through the shadow map", taps: &["volumetrics.inscatter", "volumetrics.transmittance"] },
-    PassInfo { name: "tonemap", doc: "HDR to display sRGB", taps: &["tonemap.ldr"] },
+    PassInfo { name: "bloom", doc: "light spilling around bright things (mip chain or Gaussian)", taps: &["bloom.mip0", "bloom.mip1", "bloom.mip2", "bloom.mip3"] },
+    PassInfo { name: "tonemap", doc: "HDR (with bloom) to display sRGB, dithered", taps: &["tonemap.ldr"] },
 ];
 
 /// Every pipeline the renderer creates, for `pavilion check`.
@@ -104,6 +107,7 @@ pub const PIPELINES: &[&PipelineDecl] = &[
     &water::PIPELINE,
     &volumetrics::PIPELINE,
     &volumetrics::COMPOSITE_PIPELINE,
+    &bloom::PIPELINE,
     &tonemap::PIPELINE,
     &crate::render::taps::COLOR_PIPELINE,
     &crate::render::taps::DEPTH_PIPELINE,
@@ -143,6 +147,11 @@ pub fn fullscreen(format: wgpu::TextureFormat) -> PipelineKind {
         depth: None,
         cull: None,
     })
+}
+
+/// A uniform buffer of `size` bytes for a pass's parameters.
+pub fn params_uniform_sized(device: &wgpu::Device, label: &'static str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false })
 }
 
 /// A one-`vec4` uniform buffer for a pass's parameters.

@@ -1,5 +1,5 @@
-//! tonemap: pre-exposed HDR to display sRGB.
-//! Reads: lighting.hdr. Writes: tonemap.ldr (Rgba8UnormSrgb). Taps: tonemap.ldr.
+//! tonemap: pre-exposed HDR (with the bloom blended in) to display sRGB, dithered.
+//! Reads: lighting.hdr, bloom.mip0. Writes: tonemap.ldr (Rgba8UnormSrgb). Taps: tonemap.ldr.
 //! Shader: shaders/passes/tonemap.wgsl
 
 use serde::{Deserialize, Serialize};
@@ -55,12 +55,15 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     groups: &[&[
         BindingDecl::new(0, BindingKind::Uniform, wgpu::ShaderStages::FRAGMENT),
         BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, wgpu::ShaderStages::FRAGMENT),
+        BindingDecl::new(2, BindingKind::Texture { dim: TexDim::D2 }, wgpu::ShaderStages::FRAGMENT),
+        BindingDecl::new(3, BindingKind::Sampler, wgpu::ShaderStages::FRAGMENT),
     ]],
 };
 
 pub struct TonemapPass {
     pipeline: PipelineId,
     uniform: wgpu::Buffer,
+    sampler: wgpu::Sampler,
 }
 
 impl TonemapPass {
@@ -69,19 +72,27 @@ impl TonemapPass {
             &PIPELINE,
             super::fullscreen(LDR_FORMAT),
         );
-        let uniform = super::params_uniform(device, "tonemap::params");
-        TonemapPass { pipeline, uniform }
+        let uniform = super::params_uniform_sized(device, "tonemap::params", 32);
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("tonemap::bloom"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        TonemapPass { pipeline, uniform, sampler }
     }
 
-    pub fn record(
-        &self,
-        f: &mut Frame,
-        targets: &Targets,
-        p: &TonemapParams,
-    ) -> bool {
-        let params = [p.operator.index() as f32, p.gain, if p.dither { 1.0 } else { 0.0 }, 0.0];
+    /// `bloom`: the bloom texture, and (intensity, 1 / levels, additive) when bloom ran.
+    pub fn record(&self, f: &mut Frame, targets: &Targets, p: &TonemapParams, bloom: (&wgpu::TextureView, Option<(f32, f32, bool)>)) -> bool {
+        let (b_int, b_norm, b_add) = bloom.1.unwrap_or((0.0, 0.0, false));
+        let params = [p.operator.index() as f32, p.gain, if p.dither { 1.0 } else { 0.0 }, 0.0, b_int, b_norm, if b_add { 1.0 } else { 0.0 }, 0.0];
         f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
-        let resources = [self.uniform.as_entire_binding(), wgpu::BindingResource::TextureView(&targets.hdr.view)];
+        let resources = [
+            self.uniform.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&targets.hdr.view),
+            wgpu::BindingResource::TextureView(bloom.0),
+            wgpu::BindingResource::Sampler(&self.sampler),
+        ];
         let g0 = super::bind_group(f.device, "tonemap::frame", f.cache.layout(self.pipeline, 0), &resources);
         let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
         let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
