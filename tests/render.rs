@@ -252,3 +252,33 @@ fn bloom_conserves_energy_in_its_blend() {
     r.render_frame(&s, &p, 128, 72);
     finite_taps(&r, "Gaussian bloom");
 }
+
+/// FXAA leaves a flat image exactly as it was (its local contrast is below the thresholds)
+/// and smooths the edges of a real one.
+#[test]
+fn fxaa_leaves_flat_images_unchanged_and_softens_edges() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/sky_only.ron");
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
+    let mut p = lp.preset.clone();
+    p.passes.fxaa.enabled = true;
+    p.passes.sky.enabled = false;
+    for q in pavilion::scene::Quality::ALL {
+        p.passes.fxaa.quality = q;
+        let report = r.render_frame(&s, &p, 64, 36);
+        assert!(report.ran().contains(&"fxaa"));
+        let before = r.read_tap("tonemap.ldr").expect("ldr").rgba;
+        let after = r.final_image().expect("final").rgba;
+        assert_eq!(before, after, "{q:?}: FXAA changed a flat image");
+    }
+    let lp = preset("scenes/tests/pavilion_afternoon.ron");
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
+    let mut p = lp.preset.clone();
+    p.passes.fxaa.enabled = true;
+    r.render_frame(&s, &p, 160, 90);
+    let before = r.read_tap("tonemap.ldr").expect("ldr").rgba;
+    let after = r.final_image().expect("final").rgba;
+    let changed = before.chunks(4).zip(after.chunks(4)).filter(|(a, b)| a != b).count();
+    let total = before.len() / 4;
+    assert!(changed > 0 && changed < total / 3, "FXAA touched {changed} of {total} pixels");
+}

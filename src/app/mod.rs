@@ -255,7 +255,8 @@ impl Workbench {
         let report = self.live.render(w, h);
         self.last_frame_ms = t.elapsed().as_secs_f64() * 1e3;
         self.last_report = Some(report);
-        let name = self.selected.unwrap_or("tonemap.ldr");
+        let final_name = if report_ran(&self.last_report, "fxaa") { "fxaa.ldr" } else { "tonemap.ldr" };
+        let name = self.selected.unwrap_or(final_name);
         match self.live.renderer.read_tap(name) {
             Ok(tap) => self.view.set(tap),
             Err(e) => self.console.push(format!("view {name}: {e}")),
@@ -448,6 +449,7 @@ impl Workbench {
         changed |= ui.checkbox(&mut passes.clouds.enabled, "clouds").changed();
         changed |= ui.checkbox(&mut passes.volumetrics.enabled, "volumetrics").changed();
         changed |= ui.checkbox(&mut passes.bloom.enabled, "bloom").changed();
+        changed |= ui.checkbox(&mut passes.fxaa.enabled, "FXAA").changed();
         changed |= ui.checkbox(&mut preset.passes.gbuffer.normal_maps, "normal maps").changed();
         changed |= ui.checkbox(&mut preset.passes.gbuffer.roughness_maps, "roughness maps").changed();
         for (key, fields) in schema() {
@@ -608,4 +610,8 @@ impl Workbench {
             painter.text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, errors.join("\n\n"), egui::FontId::monospace(13.0), egui::Color32::LIGHT_RED);
         }
     }
+}
+
+fn report_ran(report: &Option<crate::render::FrameReport>, pass: &str) -> bool {
+    report.as_ref().is_some_and(|r| r.passes.iter().any(|p| p.ran && p.name == pass))
 }

@@ -18,6 +18,7 @@ pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
     base.passes.volumetrics.enabled = true;
     base.passes.ocean.enabled = true;
     base.passes.bloom.enabled = true;
+    base.passes.fxaa.enabled = true;
     base.passes.ocean.quality = crate::scene::Quality::Low;
     for (key, fields) in schema() {
         for f in fields {

@@ -73,6 +73,7 @@ pub struct Renderer {
     pub ocean: passes::ocean::OceanPass,
     water: passes::water::WaterPass,
     bloom: passes::bloom::BloomPass,
+    fxaa: passes::fxaa::FxaaPass,
     tonemap: passes::tonemap::TonemapPass,
     taps: TapPass,
     probe: Option<PipelineId>,
@@ -129,6 +130,7 @@ impl Renderer {
             ocean: passes::ocean::OceanPass::new(&device, &mut cache),
             water: passes::water::WaterPass::new(&device, &mut cache),
             bloom: passes::bloom::BloomPass::new(&device, &mut cache),
+            fxaa: passes::fxaa::FxaaPass::new(&device, &mut cache),
             tonemap: passes::tonemap::TonemapPass::new(&device, &mut cache),
             taps: TapPass::new(&device, &mut cache),
             timer: GpuTimer::new(&device, gpu.timestamps),
@@ -280,6 +282,13 @@ impl Renderer {
         let bloom_in = self.bloom.result.map(|(norm, add)| (p.bloom.intensity, norm, add));
         let ok = self.tonemap.record(&mut f, targets, &p.tonemap, (self.bloom.output(), bloom_in));
         run("tonemap", ok, if ok { "always" } else { "" });
+        // 10. fxaa: anti-aliasing of the display image (then the final image).
+        if p.fxaa.enabled {
+            let ok = self.fxaa.record(&mut f, targets, &p.fxaa);
+            run("fxaa", ok, if ok { "passes.fxaa.enabled" } else { "" });
+        } else {
+            run("fxaa", false, "passes.fxaa.enabled is false");
+        }
 
         let Frame { mut enc, timer, device, queue, .. } = f;
         let resolved = timer.resolve(device, &mut enc);
@@ -414,6 +423,10 @@ impl Renderer {
                 (TapSource::Color(&t.view, ch), kind, (t.texture.width(), t.texture.height()))
             }
             "tonemap.ldr" => (TapSource::Color(&targets.ldr.view, 0), TapKind::Color, (w, h)),
+            "fxaa.ldr" => {
+                let t = self.fxaa.target.as_ref().filter(|_| frame_ran(self, "fxaa")).ok_or("the fxaa pass did not run in the last frame")?;
+                (TapSource::Color(&t.view, 0), TapKind::Color, (w, h))
+            }
             n if n.starts_with("shadows.cascade") => {
                 let i: u32 = n["shadows.cascade".len()..].parse().map_err(|_| format!("unknown tap '{n}'"))?;
                 let count = self.shadows.cascades().params[0] as u32;
@@ -459,8 +472,11 @@ impl Renderer {
         Ok(TapImage { name: n.to_owned(), kind, width: size, height: size, rgba })
     }
 
-    /// The final image of the last frame as RGBA8 sRGB.
+    /// The final image of the last frame as RGBA8 sRGB (after FXAA when it ran).
     pub fn final_image(&self) -> Result<TapImage, String> {
+        if frame_ran(self, "fxaa") {
+            return self.read_tap("fxaa.ldr");
+        }
         self.read_tap("tonemap.ldr")
     }
 

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::ron_locate;
 use super::settings::{FieldInfo, RangeError, Settings};
 use crate::render::passes::{
-    BloomParams, CloudParams, EnvironmentParams, GBufferParams, LightingParams, OceanParams, ShadowParams, SkyParams, TonemapParams, VolumetricsParams, WaterParams,
+    BloomParams, CloudParams, EnvironmentParams, FxaaParams, GBufferParams, LightingParams, OceanParams, ShadowParams, SkyParams, TonemapParams, VolumetricsParams, WaterParams,
 };
 use crate::settings;
 
@@ -154,6 +154,7 @@ pub struct Passes {
     pub volumetrics: VolumetricsParams,
     pub bloom: BloomParams,
     pub tonemap: TonemapParams,
+    pub fxaa: FxaaParams,
 }
 
 /// A scene preset.
@@ -288,6 +289,7 @@ impl Preset {
         p.volumetrics.check_ranges("passes.volumetrics", &mut out);
         p.bloom.check_ranges("passes.bloom", &mut out);
         p.tonemap.check_ranges("passes.tonemap", &mut out);
+        p.fxaa.check_ranges("passes.fxaa", &mut out);
         if self.camera.near_m >= self.camera.far_m {
             out.push(RangeError { path: "camera.far_m".into(), message: "far_m must be greater than near_m".into() });
         }
@@ -325,6 +327,7 @@ impl Preset {
             "passes.volumetrics" => &mut p.volumetrics,
             "passes.bloom" => &mut p.bloom,
             "passes.tonemap" => &mut p.tonemap,
+            "passes.fxaa" => &mut p.fxaa,
             _ => return None,
         })
     }
@@ -364,6 +367,7 @@ pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {
         ("passes.volumetrics", VolumetricsParams::fields()),
         ("passes.bloom", BloomParams::fields()),
         ("passes.tonemap", TonemapParams::fields()),
+        ("passes.fxaa", FxaaParams::fields()),
     ]
 }
 

@@ -4,6 +4,7 @@
 pub mod bloom;
 pub mod clouds;
 pub mod environment;
+pub mod fxaa;
 pub mod gbuffer;
 pub mod lighting;
 pub mod ocean;
@@ -16,6 +17,7 @@ pub mod water;
 pub use bloom::BloomParams;
 pub use clouds::CloudParams;
 pub use environment::EnvironmentParams;
+pub use fxaa::FxaaParams;
 pub use gbuffer::GBufferParams;
 pub use lighting::LightingParams;
 pub use ocean::OceanParams;
@@ -81,6 +83,7 @@ pub const PASSES: &[PassInfo] = &[
     PassInfo { name: "volumetrics", doc: "light shafts in height fog through the shadow map", taps: &["volumetrics.inscatter", "volumetrics.transmittance"] },
     PassInfo { name: "bloom", doc: "light spilling around bright things (mip chain or Gaussian)", taps: &["bloom.mip0", "bloom.mip1", "bloom.mip2", "bloom.mip3"] },
     PassInfo { name: "tonemap", doc: "HDR (with bloom) to display sRGB, dithered", taps: &["tonemap.ldr"] },
+    PassInfo { name: "fxaa", doc: "FXAA 3.11 on the display image", taps: &["fxaa.ldr"] },
 ];
 
 /// Every pipeline the renderer creates, for `pavilion check`.
@@ -109,6 +112,7 @@ pub const PIPELINES: &[&PipelineDecl] = &[
     &volumetrics::COMPOSITE_PIPELINE,
     &bloom::PIPELINE,
     &tonemap::PIPELINE,
+    &fxaa::PIPELINE,
     &crate::render::taps::COLOR_PIPELINE,
     &crate::render::taps::DEPTH_PIPELINE,
     &crate::render::brdf::PROBE_PIPELINE,
