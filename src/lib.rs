@@ -5,7 +5,8 @@
 //! - [`shader`]: the WGSL library on disk, imports composed with naga_oil, located errors,
 //!   and the Rust-declared pipeline layouts that shaders are checked against.
 //! - [`scene`]: RON presets (strict, located errors), glTF loading and writing, the camera,
-//!   the sun's ephemeris, and the procedural pavilion, island and rocks.
+//!   the sun and moon ephemerides, the CPU atmosphere model, the ocean spectrum with its
+//!   rustfft reference, and the procedural pavilion, island and rocks.
 //! - [`render`]: `Renderer::render_frame` — the frame recipe — its passes under
 //!   `render/passes/`, the pipeline cache (stable IDs, last good pipeline kept) and debug taps.
 //! - [`live`]: a scene with hot reload of shaders and presets (`watch`, the workbench).
