@@ -510,12 +510,6 @@ impl Renderer {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
-        let read = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("brdf_probe::read"),
-            size,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("brdf_probe"),
             layout: self.cache.layout(id, 0),
@@ -531,17 +525,8 @@ impl Renderer {
             pass.set_bind_group(0, &bind, &[]);
             pass.dispatch_workgroups((count as u32).div_ceil(64), 1, 1);
         }
-        enc.copy_buffer_to_buffer(&output, 0, &read, 0, size);
         self.queue.submit([enc.finish()]);
-        let slice = read.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| e.to_string())?;
-        rx.recv().map_err(|e| e.to_string())?.map_err(|e| e.to_string())?;
-        let data = slice.get_mapped_range().map_err(|e| e.to_string())?;
-        let v: &[[f32; 4]] = bytemuck::cast_slice(&data);
-        Ok(v.to_vec())
+        let bytes = crate::gpu::read_buffer(&self.device, &self.queue, &output).map_err(|e| e.to_string())?;
+        Ok(bytemuck::cast_slice::<u8, [f32; 4]>(&bytes).to_vec())
     }
 }

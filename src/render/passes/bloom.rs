@@ -106,12 +106,7 @@ impl BloomPass {
             uniforms: Vec::new(),
             mips: Vec::new(),
             scratch: None,
-            sampler: device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("bloom::linear"),
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            }),
+            sampler: super::linear_sampler(device, "bloom::linear", wgpu::AddressMode::ClampToEdge),
             black: Target::new(device, "bloom::black", 1, 1, 1, HDR_FORMAT),
             result: None,
         }

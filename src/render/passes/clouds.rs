@@ -266,15 +266,11 @@ impl CloudsPass {
             depth: None,
             cull: None,
         });
-        let blend = wgpu::BlendState {
-            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::SrcAlpha, operation: wgpu::BlendOperation::Add },
-            alpha: wgpu::BlendComponent::REPLACE,
-        };
         let composite_state = PipelineKind::Render(RenderState {
             scene_vertices: false,
             position_only: false,
             targets: vec![
-                Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(blend), write_mask: wgpu::ColorWrites::COLOR }),
+                Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(super::over_blend()), write_mask: wgpu::ColorWrites::COLOR }),
                 Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL }),
             ],
             depth: None,
@@ -329,12 +325,7 @@ impl CloudsPass {
                     view_formats: &[],
                 })
                 .create_view(&Default::default()),
-            linear: device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("clouds::linear"),
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            }),
+            linear: super::linear_sampler(device, "clouds::linear", wgpu::AddressMode::ClampToEdge),
         }
     }
 
@@ -372,15 +363,7 @@ impl CloudsPass {
                 pass.dispatch_workgroups(32, 32, 1);
             }
             let [shape, detail, weather_view] = views;
-            let sampler = f.device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("clouds::noise_sampler"),
-                address_mode_u: wgpu::AddressMode::Repeat,
-                address_mode_v: wgpu::AddressMode::Repeat,
-                address_mode_w: wgpu::AddressMode::Repeat,
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            });
+            let sampler = super::linear_sampler(f.device, "clouds::noise_sampler", wgpu::AddressMode::Repeat);
             self.noise = Some(CloudNoise { shape, detail, weather: weather_view, weather_texture: weather, sampler });
         }
         self.noise.as_ref()

@@ -63,12 +63,7 @@ impl FxaaPass {
         FxaaPass {
             pipeline: cache.register(&PIPELINE, super::fullscreen(LDR_FORMAT)),
             uniform: super::params_uniform_sized(device, "fxaa::params", 64),
-            sampler: device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("fxaa::linear"),
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            }),
+            sampler: super::linear_sampler(device, "fxaa::linear", wgpu::AddressMode::ClampToEdge),
             target: None,
         }
     }

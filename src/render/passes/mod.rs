@@ -153,6 +153,39 @@ pub fn fullscreen(format: wgpu::TextureFormat) -> PipelineKind {
     })
 }
 
+/// Blending a pass's (luminance, transmittance) over what the target has:
+/// dst = src.rgb + dst.rgb * src.a — how the sky, clouds and fog composite.
+pub fn over_blend() -> wgpu::BlendState {
+    wgpu::BlendState {
+        color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::SrcAlpha, operation: wgpu::BlendOperation::Add },
+        alpha: wgpu::BlendComponent::REPLACE,
+    }
+}
+
+/// A full-screen pass that composites over an HDR target with [`over_blend`].
+pub fn fullscreen_over(format: wgpu::TextureFormat) -> PipelineKind {
+    PipelineKind::Render(RenderState {
+        scene_vertices: false,
+        position_only: false,
+        targets: vec![Some(wgpu::ColorTargetState { format, blend: Some(over_blend()), write_mask: wgpu::ColorWrites::COLOR })],
+        depth: None,
+        cull: None,
+    })
+}
+
+/// A bilinear sampler with `address` on every axis.
+pub fn linear_sampler(device: &wgpu::Device, label: &'static str, address: wgpu::AddressMode) -> wgpu::Sampler {
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some(label),
+        address_mode_u: address,
+        address_mode_v: address,
+        address_mode_w: address,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        ..Default::default()
+    })
+}
+
 /// A uniform buffer of `size` bytes for a pass's parameters.
 pub fn params_uniform_sized(device: &wgpu::Device, label: &'static str, size: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false })

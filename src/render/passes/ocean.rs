@@ -338,25 +338,8 @@ impl OceanPass {
         let s = self.sized.as_ref().ok_or("the ocean has not run")?;
         let result = if s.stages.len() % 2 == 0 { 0 } else { 2 };
         let read = |buf: &wgpu::Buffer| -> Result<Vec<[f32; 4]>, String> {
-            let size = buf.size();
-            let staging = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("ocean::readback"),
-                size,
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            });
-            let mut enc = device.create_command_encoder(&Default::default());
-            enc.copy_buffer_to_buffer(buf, 0, &staging, 0, size);
-            queue.submit([enc.finish()]);
-            let slice = staging.slice(..);
-            let (tx, rx) = std::sync::mpsc::channel();
-            slice.map_async(wgpu::MapMode::Read, move |r| {
-                let _ = tx.send(r);
-            });
-            device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| e.to_string())?;
-            rx.recv().map_err(|e| e.to_string())?.map_err(|e| e.to_string())?;
-            let data = slice.get_mapped_range().map_err(|e| e.to_string())?;
-            Ok(bytemuck::cast_slice::<u8, [f32; 4]>(&data).to_vec())
+            let bytes = crate::gpu::read_buffer(device, queue, buf).map_err(|e| e.to_string())?;
+            Ok(bytemuck::cast_slice::<u8, [f32; 4]>(&bytes).to_vec())
         };
         Ok((read(&s.work[result])?, read(&s.work[result + 1])?))
     }

@@ -9,7 +9,7 @@
 //! Shaders: shaders/passes/sky*.wgsl (model: shaders/lib/atmosphere.wgsl, sky_model.wgsl)
 
 use crate::render::frame::Frame;
-use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind};
 use crate::render::targets::{Targets, HDR_FORMAT};
 use crate::scene::atmosphere::{Atmosphere, AtmosphereGpu};
 use crate::scene::Quality;
@@ -213,26 +213,7 @@ pub struct SkyPass {
 
 impl SkyPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
-        let blend = wgpu::BlendState {
-            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::SrcAlpha, operation: wgpu::BlendOperation::Add },
-            alpha: wgpu::BlendComponent::REPLACE,
-        };
-        let state = PipelineKind::Render(RenderState {
-            scene_vertices: false,
-            position_only: false,
-            targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(blend), write_mask: wgpu::ColorWrites::COLOR })],
-            depth: None,
-            cull: None,
-        });
-        let sampler = |label, u| {
-            device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some(label),
-                address_mode_u: u,
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            })
-        };
+        let state = super::fullscreen_over(HDR_FORMAT);
         let uniform = |label, size: usize| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
@@ -255,8 +236,9 @@ impl SkyPass {
             multiscatter: Lut::new(device, "sky::multiscatter", MULTISCATTER_SIZE, MULTISCATTER_SIZE, 1),
             sky_view: Lut::new(device, "sky::view", SKY_VIEW_SIZE.0, SKY_VIEW_SIZE.1, 1),
             aerial: Lut::new(device, "sky::aerial", AERIAL_SIZE, AERIAL_SIZE, AERIAL_SIZE),
-            clamp_sampler: sampler("sky::clamp", wgpu::AddressMode::ClampToEdge),
-            wrap_sampler: sampler("sky::wrap", wgpu::AddressMode::Repeat),
+            clamp_sampler: super::linear_sampler(device, "sky::clamp", wgpu::AddressMode::ClampToEdge),
+            // Wraps in azimuth (u); v never leaves [0, 1] (sky_view_uv clamps it to texel centres).
+            wrap_sampler: super::linear_sampler(device, "sky::wrap", wgpu::AddressMode::Repeat),
             baked: None,
             bakes: 0,
         }

@@ -73,12 +73,7 @@ impl TonemapPass {
             super::fullscreen(LDR_FORMAT),
         );
         let uniform = super::params_uniform_sized(device, "tonemap::params", 32);
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("tonemap::bloom"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+        let sampler = super::linear_sampler(device, "tonemap::bloom", wgpu::AddressMode::ClampToEdge);
         TonemapPass { pipeline, uniform, sampler }
     }
 

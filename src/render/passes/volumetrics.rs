@@ -6,7 +6,7 @@
 //! Shaders: shaders/passes/volumetrics.wgsl, volumetrics_composite.wgsl
 
 use crate::render::frame::Frame;
-use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use crate::render::pipelines::{PipelineCache, PipelineId};
 use crate::render::targets::{Target, Targets, HDR_FORMAT};
 use crate::scene::Quality;
 use crate::settings;
@@ -89,20 +89,9 @@ pub struct VolumetricsPass {
 
 impl VolumetricsPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
-        let blend = wgpu::BlendState {
-            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::SrcAlpha, operation: wgpu::BlendOperation::Add },
-            alpha: wgpu::BlendComponent::REPLACE,
-        };
-        let composite_state = PipelineKind::Render(RenderState {
-            scene_vertices: false,
-            position_only: false,
-            targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(blend), write_mask: wgpu::ColorWrites::COLOR })],
-            depth: None,
-            cull: None,
-        });
         VolumetricsPass {
             pipeline: cache.register(&PIPELINE, super::fullscreen(HDR_FORMAT)),
-            composite: cache.register(&COMPOSITE_PIPELINE, composite_state),
+            composite: cache.register(&COMPOSITE_PIPELINE, super::fullscreen_over(HDR_FORMAT)),
             uniform: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("volumetrics::params"),
                 size: 48,
@@ -110,12 +99,7 @@ impl VolumetricsPass {
                 mapped_at_creation: false,
             }),
             target: None,
-            linear: device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("volumetrics::linear"),
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            }),
+            linear: super::linear_sampler(device, "volumetrics::linear", wgpu::AddressMode::ClampToEdge),
         }
     }
 

@@ -107,7 +107,6 @@ impl WaterPass {
             }),
             cull: None,
         });
-        let repeat = wgpu::AddressMode::Repeat;
         WaterPass {
             pipeline: cache.register(&PIPELINE, state),
             uniform: device.create_buffer(&wgpu::BufferDescriptor {
@@ -116,20 +115,8 @@ impl WaterPass {
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
-            ocean_sampler: device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("water::ocean"),
-                address_mode_u: repeat,
-                address_mode_v: repeat,
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            }),
-            linear: device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("water::linear"),
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                ..Default::default()
-            }),
+            ocean_sampler: super::linear_sampler(device, "water::ocean", wgpu::AddressMode::Repeat),
+            linear: super::linear_sampler(device, "water::linear", wgpu::AddressMode::ClampToEdge),
             copies: None,
         }
     }
