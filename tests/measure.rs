@@ -42,7 +42,7 @@ fn tradeoff_writes_csv_plot_and_recommendations() {
     assert!(text.contains("recommended per time budget"), "{text}");
     let csv = std::fs::read_to_string(dir.path().join("shadows.csv")).expect("csv");
     let rows: Vec<&str> = csv.lines().skip(1).collect();
-    assert_eq!(rows.len(), 12, "4 quality levels, 4 resolutions, 4 cascade counts:\n{csv}");
+    assert_eq!(rows.len(), 14, "4 quality levels, 4 resolutions, 4 cascade counts, 2 variance filters:\n{csv}");
     assert!(rows.iter().any(|r| r.ends_with(",true")), "a Pareto front:\n{csv}");
     for r in &rows {
         let cols: Vec<&str> = r.split(',').collect();
@@ -51,7 +51,7 @@ fn tradeoff_writes_csv_plot_and_recommendations() {
             assert!(v.is_finite() && v >= 0.0, "{r}");
         }
     }
-    for pass in ["sky", "ocean", "clouds", "volumetrics", "bloom"] {
+    for pass in ["sky", "ocean", "clouds", "volumetrics", "bloom", "ssao", "dof", "lanterns", "fxaa"] {
         let csv = std::fs::read_to_string(dir.path().join(format!("{pass}.csv"))).unwrap_or_else(|e| panic!("{pass}.csv: {e}"));
         assert!(csv.lines().count() > 4 && csv.lines().skip(1).any(|r| r.ends_with(",true")), "{pass}:\n{csv}");
     }

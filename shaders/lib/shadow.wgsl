@@ -14,6 +14,8 @@ struct Cascades {
     params: vec4<f32>,
     // x PCF taps per axis (1, 3, 5 or 9), y map resolution, z cascade blend band (fraction), w 1 if enabled.
     filtering: vec4<f32>,
+    // x filter (0 PCF, 1 VSM, 2 EVSM), y light-bleed reduction (0-1), z EVSM exponent, w moments resolution.
+    variance: vec4<f32>,
 };
 
 fn cascade_for(c: Cascades, view_dist: f32) -> u32 {
@@ -54,24 +56,114 @@ fn pcf(c: Cascades, map: texture_depth_2d_array, samp: sampler_comparison, i: u3
     return lit / f32(taps * taps);
 }
 
-// Sun visibility at a surface point, blending into the next cascade near each split.
+// The cascade covering view distance `view_dist` (x; the count when none) and how far into
+// its blend band towards the next the point is (y, 0-1).
+fn cascade_blend(c: Cascades, view_dist: f32) -> vec2<f32> {
+    let i = cascade_for(c, view_dist);
+    if i >= u32(c.params.x) {
+        return vec2<f32>(f32(i), 0.0);
+    }
+    let start = select(0.0, c.splits[max(i, 1u) - 1u], i > 0u);
+    let band = (c.splits[i] - start) * c.filtering.z;
+    let into_band = (view_dist - (c.splits[i] - band)) / max(band, 1e-3);
+    return vec2<f32>(f32(i), clamp(into_band, 0.0, 1.0));
+}
+
+// Sun visibility at a surface point by PCF, blending into the next cascade near each split.
 fn shadow_visibility(c: Cascades, map: texture_depth_2d_array, samp: sampler_comparison,
                      world_pos: vec3<f32>, normal: vec3<f32>, n_dot_l: f32, view_dist: f32) -> f32 {
     if c.filtering.w < 0.5 {
         return 1.0;
     }
-    let i = cascade_for(c, view_dist);
+    let b = cascade_blend(c, view_dist);
+    let i = u32(b.x);
     let count = u32(c.params.x);
     if i >= count {
         return 1.0;
     }
     var vis = pcf(c, map, samp, i, world_pos, normal, n_dot_l);
-    let start = select(0.0, c.splits[max(i, 1u) - 1u], i > 0u);
-    let band = (c.splits[i] - start) * c.filtering.z;
-    let into_band = (view_dist - (c.splits[i] - band)) / max(band, 1e-3);
-    if into_band > 0.0 {
+    if b.y > 0.0 {
         let next = select(1.0, pcf(c, map, samp, i + 1u, world_pos, normal, n_dot_l), i + 1u < count);
-        vis = mix(vis, next, clamp(into_band, 0.0, 1.0));
+        vis = mix(vis, next, b.y);
+    }
+    return vis;
+}
+
+// Chebyshev's upper bound on the lit fraction from the mean and second moment, with the
+// tail below `bleed` cut off (light-bleeding reduction, Lauritzen 2007).
+fn chebyshev(moments: vec2<f32>, t: f32, min_variance: f32, bleed: f32) -> f32 {
+    if t <= moments.x {
+        return 1.0;
+    }
+    let variance = max(moments.y - moments.x * moments.x, min_variance);
+    let d = t - moments.x;
+    let p = variance / (variance + d * d);
+    return clamp((p - bleed) / (1.0 - bleed), 0.0, 1.0);
+}
+
+// Bilinear moments of cascade i at uv (the moment maps are 32-bit float: loaded, not sampled).
+fn moments_at(moments: texture_2d_array<f32>, i: u32, uv: vec2<f32>) -> vec4<f32> {
+    let size = vec2<f32>(textureDimensions(moments));
+    let p = uv * size - 0.5;
+    let f = fract(p);
+    let q = vec2<i32>(floor(p));
+    let hi = vec2<i32>(size) - 1;
+    let a = textureLoad(moments, clamp(q, vec2<i32>(0), hi), i, 0);
+    let b = textureLoad(moments, clamp(q + vec2<i32>(1, 0), vec2<i32>(0), hi), i, 0);
+    let c = textureLoad(moments, clamp(q + vec2<i32>(0, 1), vec2<i32>(0), hi), i, 0);
+    let d = textureLoad(moments, clamp(q + vec2<i32>(1, 1), vec2<i32>(0), hi), i, 0);
+    return mix(mix(a, b, f.x), mix(c, d, f.x), f.y);
+}
+
+// The exponential warps of EVSM (Lauritzen): depth in [0, 1] to [-1, 1], then e^(c d) and -e^(-c d / 8).
+fn evsm_warp(depth: f32, c: f32) -> vec2<f32> {
+    let d = depth * 2.0 - 1.0;
+    return vec2<f32>(exp(c * d), -exp(-c * 0.125 * d));
+}
+
+// Variance-filtered (VSM or EVSM) lit fraction in cascade i.
+fn variance_lookup(c: Cascades, moments: texture_2d_array<f32>, i: u32, world_pos: vec3<f32>, normal: vec3<f32>) -> f32 {
+    let texel = c.texel_world[i];
+    let p = world_pos + normal * (c.params.z * texel * 0.5);
+    let clip = c.light_from_world[i] * vec4<f32>(p, 1.0);
+    let uv = vec2<f32>(clip.x * 0.5 + 0.5, 0.5 - clip.y * 0.5);
+    if clip.z >= 1.0 || any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) {
+        return 1.0;
+    }
+    let bias = c.params.w * texel / max(c.depth_range[i], 1e-3);
+    let t = clip.z - bias * 0.25;
+    let m = moments_at(moments, i, uv);
+    let bleed = c.variance.y;
+    if c.variance.x < 1.5 {
+        return chebyshev(m.xy, t, bias * bias, bleed);
+    }
+    let w = evsm_warp(t, c.variance.z);
+    // Minimum variance scaled by the warp's slope at this depth.
+    let dw = vec2<f32>(c.variance.z * w.x, c.variance.z * 0.125 * -w.y) * bias;
+    let pos = chebyshev(m.xy, w.x, dw.x * dw.x, bleed);
+    let neg = chebyshev(m.zw, w.y, dw.y * dw.y, bleed);
+    return min(pos, neg);
+}
+
+// Sun visibility with the preset's filter: PCF, or VSM / EVSM from the blurred moment maps.
+fn shadow_visibility_filtered(c: Cascades, map: texture_depth_2d_array, samp: sampler_comparison, moments: texture_2d_array<f32>,
+                              world_pos: vec3<f32>, normal: vec3<f32>, n_dot_l: f32, view_dist: f32) -> f32 {
+    if c.variance.x < 0.5 {
+        return shadow_visibility(c, map, samp, world_pos, normal, n_dot_l, view_dist);
+    }
+    if c.filtering.w < 0.5 {
+        return 1.0;
+    }
+    let b = cascade_blend(c, view_dist);
+    let i = u32(b.x);
+    let count = u32(c.params.x);
+    if i >= count {
+        return 1.0;
+    }
+    var vis = variance_lookup(c, moments, i, world_pos, normal);
+    if b.y > 0.0 {
+        let next = select(1.0, variance_lookup(c, moments, i + 1u, world_pos, normal), i + 1u < count);
+        vis = mix(vis, next, b.y);
     }
     return vis;
 }

@@ -3,23 +3,27 @@
 // from the environment: irradiance for the diffuse part, the roughness-prefiltered specular
 // map times the split-sum BRDF table for reflections.
 // The clouds' shadow comes from their weather map where the light's ray meets the layer.
-// Reads: gbuffer.*, shadows.map, environment.irradiance/specular, lighting.brdf_lut, clouds.weather.
+// Reads: gbuffer.*, ssao.blurred, shadows.map, lanterns.shadow, environment.irradiance/specular, lighting.brdf_lut, clouds.weather.
 // Writes: lighting.hdr (pre-exposed). Taps: lighting.hdr.
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, finite_rgb, fullscreen_position}
 #import pavilion::brdf::{Surface, brdf_cos, f0_of}
-#import pavilion::shadow::{Cascades, shadow_visibility}
+#import pavilion::shadow::{Cascades, shadow_visibility_filtered}
 #import pavilion::clouds::{CloudParams, cloud_shadow}
+#import pavilion::lanterns::{Lanterns, lantern_shadow, lantern_shadow_layer, point_falloff}
 
 struct LightingParams {
     // x ambient intensity, y specular ambient intensity, z shadows on (1/0), w specular mip count.
     params: vec4<f32>,
+    // x settled snow cover (0-1), yzw unused.
+    snow: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<uniform> cascades: Cascades;
 @group(0) @binding(2) var<uniform> lighting: LightingParams;
 @group(0) @binding(3) var<uniform> clouds: CloudParams;
+@group(0) @binding(4) var<uniform> lanterns: Lanterns;
 
 @group(1) @binding(0) var gbuf_albedo: texture_2d<f32>;
 @group(1) @binding(1) var gbuf_normal: texture_2d<f32>;
@@ -28,12 +32,17 @@ struct LightingParams {
 @group(1) @binding(4) var gbuf_depth: texture_depth_2d;
 @group(1) @binding(5) var shadow_map: texture_depth_2d_array;
 @group(1) @binding(6) var shadow_sampler: sampler_comparison;
+@group(1) @binding(7) var lantern_map: texture_depth_2d_array;
+// Blurred shadow moments (VSM / EVSM filters only; a placeholder otherwise).
+@group(1) @binding(8) var shadow_moments: texture_2d_array<f32>;
 @group(2) @binding(0) var env_irradiance: texture_cube<f32>;
 @group(2) @binding(1) var env_specular: texture_cube<f32>;
 @group(2) @binding(2) var brdf_lut: texture_2d<f32>;
 @group(2) @binding(3) var env_sampler: sampler;
 @group(2) @binding(4) var cloud_weather: texture_2d<f32>;
 @group(2) @binding(5) var weather_sampler: sampler;
+// Ambient occlusion from the ssao pass (1 everywhere when it is off).
+@group(2) @binding(6) var ssao_visibility: texture_2d<f32>;
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
@@ -56,7 +65,9 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let to_cam = view.camera_pos.xyz - pos;
     let v = normalize(to_cam);
     let view_dist = -(view.view_from_world * vec4<f32>(pos, 1.0)).z;
-    let s = Surface(albedo.rgb, mat.r, mat.g);
+    // Settled snow whitens and roughens what faces the sky.
+    let cover = lighting.snow.x * smoothstep(0.55, 0.9, n.y);
+    let s = Surface(mix(albedo.rgb, vec3<f32>(0.85), cover), mix(mat.r, 0.8, cover), mat.g * (1.0 - cover));
     let l = view.light_dir.xyz;
     let n_dot_l = dot(n, l);
 
@@ -65,14 +76,30 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     if n_dot_l > 0.0 && max(max(e.r, e.g), e.b) > 0.0 {
         var vis = 1.0;
         if lighting.params.z > 0.5 {
-            vis = shadow_visibility(cascades, shadow_map, shadow_sampler, pos, n, n_dot_l, view_dist);
+            vis = shadow_visibility_filtered(cascades, shadow_map, shadow_sampler, shadow_moments, pos, n, n_dot_l, view_dist);
         }
         vis *= cloud_shadow(clouds, cloud_weather, weather_sampler, pos, l);
         color += brdf_cos(s, n, v, l) * e * vis * view.camera_pos.w;
     }
 
-    // Image-based light (the maps are pre-exposed already), attenuated by material AO.
-    let ao = albedo.a;
+    // The lanterns: windowed inverse-square point lights through their cube shadows.
+    for (var i = 0u; i < u32(lanterns.params.x); i++) {
+        let to_light = lanterns.lights[i].xyz - pos;
+        let dist = length(to_light);
+        let li = to_light / max(dist, 1e-4);
+        let falloff = point_falloff(dist, lanterns.lights[i].w, lanterns.colors[i].w);
+        if dot(n, li) > 0.0 && falloff > 0.0 {
+            var vis = 1.0;
+            if lanterns.params.y > 0.5 {
+                let at = lantern_shadow_layer(lanterns.lights[i].xyz, i, lanterns.params.w, pos, n);
+                vis = lantern_shadow(lanterns.faces[u32(at.w)], lantern_map, shadow_sampler, at, lanterns.params.z, lanterns.params.w);
+            }
+            color += brdf_cos(s, n, v, li) * lanterns.colors[i].rgb * falloff * vis * view.camera_pos.w;
+        }
+    }
+
+    // Image-based light (the maps are pre-exposed already), attenuated by material AO and SSAO.
+    let ao = albedo.a * textureLoad(ssao_visibility, pixel, 0).r;
     let n_dot_v = max(dot(n, v), 1e-4);
     let f0 = f0_of(s);
     let env = textureSampleLevel(brdf_lut, env_sampler, vec2<f32>(n_dot_v, s.roughness), 0.0).rg;

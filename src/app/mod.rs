@@ -433,6 +433,9 @@ impl Workbench {
             ("ocean FFT size", &mut passes.ocean.quality),
             ("cloud quality", &mut passes.clouds.quality),
             ("volumetrics quality", &mut passes.volumetrics.quality),
+            ("SSAO quality", &mut passes.ssao.quality),
+            ("depth of field quality", &mut passes.dof.quality),
+            ("lantern shadow quality", &mut passes.lanterns.quality),
         ] {
             egui::ComboBox::from_label(label).selected_text(format!("{q:?}")).show_ui(ui, |ui| {
                 for level in Quality::ALL {
@@ -448,7 +451,20 @@ impl Workbench {
         changed |= ui.checkbox(&mut passes.ocean.enabled, "ocean (FFT water)").changed();
         changed |= ui.checkbox(&mut passes.clouds.enabled, "clouds").changed();
         changed |= ui.checkbox(&mut passes.volumetrics.enabled, "volumetrics").changed();
+        egui::ComboBox::from_label("shadow filter").selected_text(format!("{:?}", passes.shadows.filter)).show_ui(ui, |ui| {
+            use crate::render::passes::ShadowFilter;
+            for f in [ShadowFilter::Pcf, ShadowFilter::Vsm, ShadowFilter::Evsm] {
+                changed |= ui.selectable_value(&mut passes.shadows.filter, f, format!("{f:?}")).changed();
+            }
+        });
+        changed |= ui.checkbox(&mut passes.ssao.enabled, "SSAO").changed();
+        changed |= ui.checkbox(&mut passes.lanterns.enabled, "lanterns (point lights)").changed();
+        changed |= ui.checkbox(&mut passes.particles.enabled, "particles").changed();
+        changed |= ui.checkbox(&mut passes.particles.snow, "snow").changed();
+        changed |= ui.checkbox(&mut passes.particles.fire, "fire").changed();
+        changed |= ui.checkbox(&mut passes.dof.enabled, "depth of field").changed();
         changed |= ui.checkbox(&mut passes.bloom.enabled, "bloom").changed();
+        changed |= ui.checkbox(&mut passes.flare.enabled, "lens flare").changed();
         changed |= ui.checkbox(&mut passes.fxaa.enabled, "FXAA").changed();
         changed |= ui.checkbox(&mut preset.passes.gbuffer.normal_maps, "normal maps").changed();
         changed |= ui.checkbox(&mut preset.passes.gbuffer.roughness_maps, "roughness maps").changed();
@@ -571,7 +587,8 @@ impl Workbench {
                 moved = true;
             }
         }
-        if moved {
+        // Snow and flames move: keep rendering (at the interactive scale) while they run.
+        if moved || report_ran(&self.last_report, "particles") {
             self.dirty_frame = true;
         }
         if self.dirty_frame {

@@ -20,6 +20,13 @@ pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
     base.passes.bloom.enabled = true;
     base.passes.fxaa.enabled = true;
     base.passes.ocean.quality = crate::scene::Quality::Low;
+    base.passes.ssao.enabled = true;
+    base.passes.dof.enabled = true;
+    base.passes.flare.enabled = true;
+    // Lanterns always lit, with snow and flames, at small counts (their own extremes sweep the counts).
+    (base.passes.lanterns.enabled, base.passes.lanterns.lit_below_deg, base.passes.lanterns.shadow_resolution) = (true, 90.0, 128);
+    (base.passes.particles.enabled, base.passes.particles.snow, base.passes.particles.fire) = (true, true, true);
+    (base.passes.particles.snow_count, base.passes.particles.fire_count, base.passes.particles.warmup_s) = (500, 32, 1.0);
     for (key, fields) in schema() {
         for f in fields {
             let Some((lo, hi)) = f.range else { continue };
@@ -51,6 +58,14 @@ pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
     (reference.passes.sky.quality, reference.passes.clouds.quality, reference.passes.volumetrics.quality) =
         (crate::scene::Quality::Reference, crate::scene::Quality::Reference, crate::scene::Quality::Reference);
     out.push(("sky, clouds and volumetrics at Reference".into(), reference));
+    for filter in [crate::render::passes::ShadowFilter::Vsm, crate::render::passes::ShadowFilter::Evsm] {
+        let mut p = base.clone();
+        p.passes.shadows.filter = filter;
+        out.push((format!("shadows.filter = {filter:?}"), p));
+    }
+    let mut post = base.clone();
+    (post.passes.ssao.quality, post.passes.dof.quality, post.passes.flare.quality) = (crate::scene::Quality::Low, crate::scene::Quality::Low, crate::scene::Quality::Reference);
+    out.push(("hemisphere SSAO, box-band depth of field, Reference flare".into(), post));
     let mut full_moon = base.clone();
     (full_moon.time.day_of_year, full_moon.time.hour) = (180, 23.5);
     out.push(("full-moon night (the moon is the light)".into(), full_moon));

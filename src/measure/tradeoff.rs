@@ -27,7 +27,7 @@ pub struct PassKnobs {
 }
 
 /// Passes that have quality levels, with their knobs. New passes with levels add a row here.
-pub const PASSES_WITH_LEVELS: &[&str] = &["shadows", "sky", "ocean", "clouds", "volumetrics", "bloom"];
+pub const PASSES_WITH_LEVELS: &[&str] = &["shadows", "sky", "ocean", "clouds", "volumetrics", "bloom", "ssao", "dof", "lanterns", "fxaa"];
 
 pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
     match pass {
@@ -50,6 +50,9 @@ pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
             }
             for c in 1u32..=4 {
                 variants.push(Variant { knob: "cascades", value: c.to_string(), preset: with(&|p| p.passes.shadows.cascades = c) });
+            }
+            for f in [crate::render::passes::ShadowFilter::Vsm, crate::render::passes::ShadowFilter::Evsm] {
+                variants.push(Variant { knob: "filter", value: format!("{f:?}"), preset: with(&|p| p.passes.shadows.filter = f) });
             }
             Some(PassKnobs { pass: "shadows", cost: &["shadows", "lighting"], reference, variants })
         }
@@ -74,6 +77,29 @@ pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
             };
             let variants = Quality::ALL.iter().map(|&q| Variant { knob: "quality (levels)", value: format!("{q:?}"), preset: with(q) }).collect();
             Some(PassKnobs { pass: "bloom", cost: &["bloom"], reference: with(Quality::Reference), variants })
+        }
+        "ssao" | "dof" | "lanterns" | "fxaa" => {
+            // One quality knob each; the reference is the pass at Reference.
+            let with = |q: Quality| {
+                let mut p = base.clone();
+                let s = &mut p.passes;
+                match pass {
+                    "ssao" => (s.ssao.enabled, s.ssao.quality) = (true, q),
+                    "dof" => (s.dof.enabled, s.dof.quality) = (true, q),
+                    "lanterns" => (s.lanterns.enabled, s.lanterns.quality) = (true, q),
+                    _ => (s.fxaa.enabled, s.fxaa.quality) = (true, q),
+                }
+                p
+            };
+            let variants = Quality::ALL.iter().map(|&q| Variant { knob: "quality", value: format!("{q:?}"), preset: with(q) }).collect();
+            let (name, cost): (&'static str, &'static [&'static str]) = match pass {
+                "ssao" => ("ssao", &["ssao", "lighting"]),
+                "dof" => ("dof", &["dof"]),
+                // Point shadows are filtered in lighting; their faces are rendered once.
+                "lanterns" => ("lanterns", &["lighting"]),
+                _ => ("fxaa", &["fxaa"]),
+            };
+            Some(PassKnobs { pass: name, cost, reference: with(Quality::Reference), variants })
         }
         "ocean" => {
             let with = |q: Quality| {

@@ -64,7 +64,9 @@ pub struct Renderer {
     timer: GpuTimer,
     view_buffer: wgpu::Buffer,
     shadows: passes::shadows::ShadowsPass,
+    pub lanterns: passes::lanterns::LanternsPass,
     gbuffer: passes::gbuffer::GBufferPass,
+    ssao: passes::ssao::SsaoPass,
     lighting: passes::lighting::LightingPass,
     pub sky: passes::sky::SkyPass,
     pub environment: passes::environment::EnvironmentPass,
@@ -72,7 +74,10 @@ pub struct Renderer {
     volumetrics: passes::volumetrics::VolumetricsPass,
     pub ocean: passes::ocean::OceanPass,
     water: passes::water::WaterPass,
+    pub particles: passes::particles::ParticlesPass,
+    dof: passes::dof::DofPass,
     bloom: passes::bloom::BloomPass,
+    flare: passes::flare::FlarePass,
     fxaa: passes::fxaa::FxaaPass,
     tonemap: passes::tonemap::TonemapPass,
     taps: TapPass,
@@ -80,6 +85,8 @@ pub struct Renderer {
     phase_probe: Option<PipelineId>,
     targets: Option<Targets>,
     last: Option<FrameSetup>,
+    /// Seconds of animation since the sequence started (particles, flicker): 1/60 s per frame.
+    pub anim_time_s: f32,
     /// Passes that ran in the last frame.
     last_ran: Vec<&'static str>,
 }
@@ -121,7 +128,9 @@ impl Renderer {
         });
         Ok(Renderer {
             shadows: passes::shadows::ShadowsPass::new(&device, &mut cache),
+            lanterns: passes::lanterns::LanternsPass::new(&device),
             gbuffer: passes::gbuffer::GBufferPass::new(&device, &mut cache),
+            ssao: passes::ssao::SsaoPass::new(&device, &mut cache),
             lighting: passes::lighting::LightingPass::new(&device, &mut cache),
             sky: passes::sky::SkyPass::new(&device, &mut cache),
             environment: passes::environment::EnvironmentPass::new(&device, &mut cache),
@@ -129,7 +138,10 @@ impl Renderer {
             volumetrics: passes::volumetrics::VolumetricsPass::new(&device, &mut cache),
             ocean: passes::ocean::OceanPass::new(&device, &mut cache),
             water: passes::water::WaterPass::new(&device, &mut cache),
+            particles: passes::particles::ParticlesPass::new(&device, &mut cache),
+            dof: passes::dof::DofPass::new(&device, &mut cache),
             bloom: passes::bloom::BloomPass::new(&device, &mut cache),
+            flare: passes::flare::FlarePass::new(&device, &mut cache),
             fxaa: passes::fxaa::FxaaPass::new(&device, &mut cache),
             tonemap: passes::tonemap::TonemapPass::new(&device, &mut cache),
             taps: TapPass::new(&device, &mut cache),
@@ -139,6 +151,7 @@ impl Renderer {
             targets: None,
             last: None,
             last_ran: Vec::new(),
+            anim_time_s: 0.0,
             view_buffer,
             cache,
             device,
@@ -223,9 +236,29 @@ impl Renderer {
             self.shadows.disable(f.queue);
             run("shadows", false, if p.shadows.enabled { "neither the sun nor the moon is above the horizon" } else { "passes.shadows.enabled is false" });
         }
+        // 3b. lanterns: point lights at dusk and night; their cube shadows when stale.
+        let sun_elevation = frame.dir_to_sun.y.clamp(-1.0, 1.0).asin().to_degrees();
+        let lanterns_lit = passes::lanterns::lit(&p.lanterns, sun_elevation);
+        let lanterns_gpu = passes::lanterns::gpu(&p.lanterns, lanterns_lit, self.anim_time_s);
+        if lanterns_lit {
+            let (ok, rendered) = self.lanterns.record(&mut f, scene, self.shadows.pipeline, &lanterns_gpu, &p.lanterns);
+            let why = if rendered { "lit; cube shadows re-rendered (lights or scene changed)" } else { "lit; cube shadows unchanged, reused" };
+            run("lanterns", ok, if ok { why } else { "" });
+        } else {
+            f.queue.write_buffer(&self.lanterns.uniform, 0, bytemuck::bytes_of(&lanterns_gpu));
+            run("lanterns", false, if p.lanterns.enabled { "the sun is above passes.lanterns.lit_below_deg" } else { "passes.lanterns.enabled is false" });
+        }
         // 4. gbuffer: materials into the G-buffer.
         let ok = self.gbuffer.record(&mut f, scene, targets, &p.gbuffer);
         run("gbuffer", ok, if ok { "always" } else { "" });
+        // 4b. ssao: occlusion of the sky light from depth and normals.
+        if p.ssao.enabled {
+            let ok = self.ssao.record(&mut f, targets, preset.camera.fov_deg, &p.ssao);
+            run("ssao", ok, if ok { "passes.ssao.enabled" } else { "" });
+        } else {
+            self.ssao.disable(&mut f);
+            run("ssao", false, "passes.ssao.enabled is false");
+        }
         // 5. lighting: directional light + image-based sky light into the HDR target.
         let env = if env_ok { &self.environment.maps } else { &self.environment.black };
         if p.clouds.enabled {
@@ -234,7 +267,7 @@ impl Renderer {
         }
         let weather = self.clouds.weather_or_dummy();
         let clouds_in = (&self.clouds.uniform, weather.0, weather.1);
-        let ok = self.lighting.record(&mut f, &self.shadows, shadows_on, env, self.environment.sampler(), clouds_in, targets, &p.lighting);
+        let ok = self.lighting.record(&mut f, &self.shadows, shadows_on, env, self.environment.sampler(), clouds_in, self.ssao.output(), &self.lanterns, targets, &p.lighting, if p.particles.enabled { p.particles.snow_cover } else { 0.0 });
         run("lighting", ok, if ok { "always" } else { "" });
         // 5b. water: the ocean surface over the lit scene (before the sky's aerial perspective).
         if p.ocean.enabled {
@@ -270,13 +303,53 @@ impl Renderer {
         } else {
             run("volumetrics", false, "passes.volumetrics.enabled is false");
         }
-        // 8b. bloom: the mip chain (or Gaussian) of the finished HDR frame.
+        // 8a. particles: snow and flames, simulated and drawn over the fogged scene.
+        if p.particles.enabled {
+            let emitters: Vec<[f32; 4]> = if lanterns_lit {
+                let n = (lanterns_gpu.params[0] as usize).min(passes::lanterns::MAX_LANTERNS);
+                (0..n)
+                    .map(|i| {
+                        let l = lanterns_gpu.lights[i];
+                        // The flame sits just below the light's centre.
+                        [l[0], l[1] - 0.12, l[2], passes::lanterns::flame_strength(self.anim_time_s, i, p.lanterns.flicker)]
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            let g = passes::particles::sim_gpu(&p.particles, frame.camera.position, &emitters, frame.sky_luminance);
+            if g.counts[0] + g.counts[1] * g.counts[2] == 0 {
+                run("particles", false, "no snow and no lit lantern to burn in");
+            } else {
+                let fog = self.volumetrics.march_target().filter(|_| p.volumetrics.enabled);
+                let ok = self.particles.record(&mut f, targets, fog, &self.lanterns.uniform, g, self.anim_time_s, &p.particles);
+                run("particles", ok, if ok { "passes.particles.enabled" } else { "" });
+            }
+        } else {
+            run("particles", false, "passes.particles.enabled is false");
+        }
+        // 8b. dof: the thin lens's blur of the finished HDR frame.
+        if p.dof.enabled {
+            let ok = self.dof.record(&mut f, targets, preset.camera.fov_deg, &p.dof);
+            run("dof", ok, if ok { "passes.dof.enabled" } else { "" });
+        } else {
+            run("dof", false, "passes.dof.enabled is false");
+        }
+        // 8c. bloom: the mip chain (or Gaussian) of the finished HDR frame.
         if p.bloom.enabled {
             let ok = self.bloom.record(&mut f, targets, &p.bloom);
             run("bloom", ok, if ok { "passes.bloom.enabled" } else { "" });
         } else {
             self.bloom.result = None;
             run("bloom", false, "passes.bloom.enabled is false");
+        }
+        // 8d. flare: ghosts of the bright sources, added after the bloom has read the frame.
+        if p.flare.enabled {
+            let clouds = self.clouds.march_targets().filter(|_| p.clouds.enabled && luts_ok).map(|(c, _)| c);
+            let ok = self.flare.record(&mut f, targets, clouds, &self.lanterns.uniform, &p.flare);
+            run("flare", ok, if ok { "passes.flare.enabled" } else { "" });
+        } else {
+            run("flare", false, "passes.flare.enabled is false");
         }
         // 9. tonemap: HDR to display.
         let bloom_in = self.bloom.result.map(|(norm, add)| (p.bloom.intensity, norm, add));
@@ -310,6 +383,7 @@ impl Renderer {
         };
         self.last = Some(frame);
         self.last_ran = report.ran();
+        self.anim_time_s += passes::particles::FRAME_DT;
         report
     }
 
@@ -333,6 +407,8 @@ impl Renderer {
     /// is the same for the same settings whatever was rendered before (jitter is per frame).
     pub fn restart_sequence(&mut self) {
         self.last = None;
+        self.anim_time_s = 0.0;
+        self.particles.reset();
         self.clouds.reset_history();
     }
 
@@ -380,6 +456,11 @@ impl Renderer {
                 let kind = TapKind::Depth { near: frame.camera.near_m, far: frame.camera.far_m };
                 (TapSource::Depth(&depth_array, 0), kind, (w, h))
             }
+            "ssao.raw" | "ssao.blurred" => {
+                let (raw, blurred) = self.ssao.targets.as_ref().filter(|_| frame_ran(self, "ssao")).ok_or("the ssao pass did not run in the last frame")?;
+                let t = if name == "ssao.raw" { raw } else { blurred };
+                (TapSource::Color(&t.view, 1), TapKind::Data, (w, h))
+            }
             "lighting.hdr" => (TapSource::Color(&targets.hdr.view, 0), TapKind::Hdr, (w, h)),
             "lighting.brdf_lut" => {
                 let n = passes::lighting::BRDF_LUT_SIZE;
@@ -421,6 +502,17 @@ impl Renderer {
                 let ch = if name == "volumetrics.transmittance" { 4 } else { 0 };
                 let kind = if ch == 4 { TapKind::Data } else { TapKind::Hdr };
                 (TapSource::Color(&t.view, ch), kind, (t.texture.width(), t.texture.height()))
+            }
+            "dof.coc" => {
+                let (coc, _, _) = self.dof.targets.as_ref().filter(|_| frame_ran(self, "dof")).ok_or("the dof pass did not run in the last frame")?;
+                (TapSource::Color(&coc.view, 1), TapKind::Data, (w, h))
+            }
+            n if n.starts_with("lanterns.face") => {
+                let i: u32 = n["lanterns.face".len()..].parse().ok().filter(|&i| i < 6).ok_or_else(|| format!("unknown tap '{n}'"))?;
+                let map = self.lanterns.map_target().filter(|_| frame_ran(self, "lanterns") || self.lanterns.renders > 0).ok_or("the lanterns have no shadows (not lit, or shadows off)")?;
+                shadow_array = map.array_view();
+                let s = map.texture.width();
+                (TapSource::Depth(&shadow_array, i), TapKind::ShadowDepth, (s, s))
             }
             "tonemap.ldr" => (TapSource::Color(&targets.ldr.view, 0), TapKind::Color, (w, h)),
             "fxaa.ldr" => {
@@ -470,6 +562,15 @@ impl Renderer {
         };
         let rgba = self.taps.read(&self.device, &self.queue, &self.cache, source, size, size)?;
         Ok(TapImage { name: n.to_owned(), kind, width: size, height: size, rgba })
+    }
+
+    /// The particle buffer as the last frame left it: 12 words per particle (position and age,
+    /// velocity and lifetime, then respawn count, kind, emitter and a spare word as raw bits).
+    pub fn particle_state(&self) -> Result<Vec<f32>, String> {
+        let buffer = self.particles.buffer.as_ref().filter(|_| frame_ran(self, "particles")).ok_or("the particles pass did not run in the last frame")?;
+        let bytes = crate::gpu::read_buffer(&self.device, &self.queue, buffer).map_err(|e| e.to_string())?;
+        let used = self.particles.count as usize * passes::particles::PARTICLE_BYTES as usize;
+        Ok(bytemuck::cast_slice::<u8, f32>(&bytes[..used.min(bytes.len())]).to_vec())
     }
 
     /// The final image of the last frame as RGBA8 sRGB (after FXAA when it ran).

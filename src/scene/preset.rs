@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::ron_locate;
 use super::settings::{FieldInfo, RangeError, Settings};
 use crate::render::passes::{
-    BloomParams, CloudParams, EnvironmentParams, FxaaParams, GBufferParams, LightingParams, OceanParams, ShadowParams, SkyParams, TonemapParams, VolumetricsParams, WaterParams,
+    BloomParams, CloudParams, DofParams, EnvironmentParams, FlareParams, FxaaParams, GBufferParams, LanternParams, LightingParams, OceanParams, ParticleParams, ShadowParams, SkyParams, SsaoParams, TonemapParams, VolumetricsParams, WaterParams,
 };
 use crate::settings;
 
@@ -144,7 +144,9 @@ settings! {
 #[serde(default, deny_unknown_fields)]
 pub struct Passes {
     pub shadows: ShadowParams,
+    pub lanterns: LanternParams,
     pub gbuffer: GBufferParams,
+    pub ssao: SsaoParams,
     pub lighting: LightingParams,
     pub sky: SkyParams,
     pub environment: EnvironmentParams,
@@ -152,7 +154,10 @@ pub struct Passes {
     pub water: WaterParams,
     pub clouds: CloudParams,
     pub volumetrics: VolumetricsParams,
+    pub particles: ParticleParams,
+    pub dof: DofParams,
     pub bloom: BloomParams,
+    pub flare: FlareParams,
     pub tonemap: TonemapParams,
     pub fxaa: FxaaParams,
 }
@@ -279,7 +284,15 @@ impl Preset {
         }
         let p = &self.passes;
         p.shadows.check_ranges("passes.shadows", &mut out);
+        p.lanterns.check_ranges("passes.lanterns", &mut out);
+        if p.lanterns.positions.len() > crate::render::passes::lanterns::MAX_LANTERNS {
+            out.push(RangeError { path: "passes.lanterns.positions".into(), message: format!("at most {} lanterns", crate::render::passes::lanterns::MAX_LANTERNS) });
+        }
+        if p.lanterns.positions.iter().flatten().any(|x| !x.is_finite() || x.abs() > 100000.0) {
+            out.push(RangeError { path: "passes.lanterns.positions".into(), message: "positions must be finite, within 100000 m".into() });
+        }
         p.gbuffer.check_ranges("passes.gbuffer", &mut out);
+        p.ssao.check_ranges("passes.ssao", &mut out);
         p.lighting.check_ranges("passes.lighting", &mut out);
         p.sky.check_ranges("passes.sky", &mut out);
         p.environment.check_ranges("passes.environment", &mut out);
@@ -287,7 +300,10 @@ impl Preset {
         p.water.check_ranges("passes.water", &mut out);
         p.clouds.check_ranges("passes.clouds", &mut out);
         p.volumetrics.check_ranges("passes.volumetrics", &mut out);
+        p.particles.check_ranges("passes.particles", &mut out);
+        p.dof.check_ranges("passes.dof", &mut out);
         p.bloom.check_ranges("passes.bloom", &mut out);
+        p.flare.check_ranges("passes.flare", &mut out);
         p.tonemap.check_ranges("passes.tonemap", &mut out);
         p.fxaa.check_ranges("passes.fxaa", &mut out);
         if self.camera.near_m >= self.camera.far_m {
@@ -317,7 +333,9 @@ impl Preset {
             "moon" => &mut self.moon,
             "exposure" => &mut self.exposure,
             "passes.shadows" => &mut p.shadows,
+            "passes.lanterns" => &mut p.lanterns,
             "passes.gbuffer" => &mut p.gbuffer,
+            "passes.ssao" => &mut p.ssao,
             "passes.lighting" => &mut p.lighting,
             "passes.sky" => &mut p.sky,
             "passes.environment" => &mut p.environment,
@@ -325,7 +343,10 @@ impl Preset {
             "passes.water" => &mut p.water,
             "passes.clouds" => &mut p.clouds,
             "passes.volumetrics" => &mut p.volumetrics,
+            "passes.particles" => &mut p.particles,
+            "passes.dof" => &mut p.dof,
             "passes.bloom" => &mut p.bloom,
+            "passes.flare" => &mut p.flare,
             "passes.tonemap" => &mut p.tonemap,
             "passes.fxaa" => &mut p.fxaa,
             _ => return None,
@@ -357,7 +378,9 @@ pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {
         ("exposure", ExposureParams::fields()),
         ("materials.*", MaterialOverride::fields()),
         ("passes.shadows", ShadowParams::fields()),
+        ("passes.lanterns", LanternParams::fields()),
         ("passes.gbuffer", GBufferParams::fields()),
+        ("passes.ssao", SsaoParams::fields()),
         ("passes.lighting", LightingParams::fields()),
         ("passes.sky", SkyParams::fields()),
         ("passes.environment", EnvironmentParams::fields()),
@@ -365,7 +388,10 @@ pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {
         ("passes.water", WaterParams::fields()),
         ("passes.clouds", CloudParams::fields()),
         ("passes.volumetrics", VolumetricsParams::fields()),
+        ("passes.particles", ParticleParams::fields()),
+        ("passes.dof", DofParams::fields()),
         ("passes.bloom", BloomParams::fields()),
+        ("passes.flare", FlareParams::fields()),
         ("passes.tonemap", TonemapParams::fields()),
         ("passes.fxaa", FxaaParams::fields()),
     ]

@@ -3,26 +3,36 @@
 
 pub mod bloom;
 pub mod clouds;
+pub mod dof;
 pub mod environment;
+pub mod flare;
 pub mod fxaa;
 pub mod gbuffer;
+pub mod lanterns;
 pub mod lighting;
 pub mod ocean;
+pub mod particles;
 pub mod shadows;
 pub mod sky;
+pub mod ssao;
 pub mod tonemap;
 pub mod volumetrics;
 pub mod water;
 
 pub use bloom::BloomParams;
 pub use clouds::CloudParams;
+pub use dof::DofParams;
 pub use environment::EnvironmentParams;
+pub use flare::FlareParams;
 pub use fxaa::FxaaParams;
 pub use gbuffer::GBufferParams;
+pub use lanterns::LanternParams;
 pub use lighting::LightingParams;
 pub use ocean::OceanParams;
-pub use shadows::ShadowParams;
+pub use particles::ParticleParams;
+pub use shadows::{ShadowFilter, ShadowParams};
 pub use sky::SkyParams;
+pub use ssao::SsaoParams;
 pub use volumetrics::VolumetricsParams;
 pub use water::WaterParams;
 pub use tonemap::{TonemapParams, ToneMapper};
@@ -73,15 +83,24 @@ pub const PASSES: &[PassInfo] = &[
         taps: &["shadows.cascade0", "shadows.cascade1", "shadows.cascade2", "shadows.cascade3"],
     },
     PassInfo {
+        name: "lanterns",
+        doc: "point lights lit at dusk and night, with cube-map shadows (re-rendered only when they change)",
+        taps: &["lanterns.face0", "lanterns.face1", "lanterns.face2", "lanterns.face3", "lanterns.face4", "lanterns.face5"],
+    },
+    PassInfo {
         name: "gbuffer",
         doc: "materials into the G-buffer",
         taps: &["gbuffer.albedo", "gbuffer.normal", "gbuffer.roughness", "gbuffer.metalness", "gbuffer.ao", "gbuffer.emissive", "gbuffer.depth"],
     },
+    PassInfo { name: "ssao", doc: "ambient occlusion of the sky light: hemisphere kernel (fast) or GTAO", taps: &["ssao.raw", "ssao.blurred"] },
     PassInfo { name: "lighting", doc: "directional light (PBR, shadowed) and image-based sky light", taps: &["lighting.hdr", "lighting.brdf_lut"] },
     PassInfo { name: "water", doc: "the ocean surface: reflection, refraction, glint, foam, subsurface glow", taps: &[] },
     PassInfo { name: "clouds", doc: "ray-marched volumetric clouds and the 2D layer", taps: &["clouds.transmittance", "clouds.density", "clouds.weather"] },
     PassInfo { name: "volumetrics", doc: "light shafts in height fog through the shadow map", taps: &["volumetrics.inscatter", "volumetrics.transmittance"] },
+    PassInfo { name: "particles", doc: "GPU-simulated snow and lantern flames, lit, soft and fogged", taps: &[] },
+    PassInfo { name: "dof", doc: "depth of field of a thin-lens camera: depth-band box blur or gather bokeh", taps: &["dof.coc"] },
     PassInfo { name: "bloom", doc: "light spilling around bright things (mip chain or Gaussian)", taps: &["bloom.mip0", "bloom.mip1", "bloom.mip2", "bloom.mip3"] },
+    PassInfo { name: "flare", doc: "lens ghosts and halo from the sun, moon and lanterns, occluded by geometry and clouds", taps: &[] },
     PassInfo { name: "tonemap", doc: "HDR (with bloom) to display sRGB, dithered", taps: &["tonemap.ldr"] },
     PassInfo { name: "fxaa", doc: "FXAA 3.11 on the display image", taps: &["fxaa.ldr"] },
 ];
@@ -89,7 +108,11 @@ pub const PASSES: &[PassInfo] = &[
 /// Every pipeline the renderer creates, for `pavilion check`.
 pub const PIPELINES: &[&PipelineDecl] = &[
     &shadows::PIPELINE,
+    &shadows::MOMENTS_PIPELINE,
+    &shadows::BLUR_PIPELINE,
     &gbuffer::PIPELINE,
+    &ssao::PIPELINE,
+    &ssao::BLUR_PIPELINE,
     &lighting::PIPELINE,
     &lighting::BRDF_LUT_PIPELINE,
     &sky::TRANSMITTANCE_PIPELINE,
@@ -110,7 +133,13 @@ pub const PIPELINES: &[&PipelineDecl] = &[
     &water::PIPELINE,
     &volumetrics::PIPELINE,
     &volumetrics::COMPOSITE_PIPELINE,
+    &particles::SIM_PIPELINE,
+    &particles::PIPELINE,
+    &dof::COC_PIPELINE,
+    &dof::TILES_PIPELINE,
+    &dof::PIPELINE,
     &bloom::PIPELINE,
+    &flare::PIPELINE,
     &tonemap::PIPELINE,
     &fxaa::PIPELINE,
     &crate::render::taps::COLOR_PIPELINE,

@@ -11,6 +11,7 @@
 //! cascade, so they scale with the cascade's resolution (no acne, no peter-panning).
 
 use glam::{Vec3, Vec4};
+use serde::{Deserialize, Serialize};
 use wgpu::util::DeviceExt;
 
 use crate::render::frame::{Frame, FrameSetup};
@@ -19,7 +20,20 @@ use crate::render::scene_gpu::GpuScene;
 use crate::render::targets::{Target, DEPTH_FORMAT};
 use crate::scene::Quality;
 use crate::settings;
+use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
+
+/// How the sun's shadow map is filtered.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ShadowFilter {
+    /// Percentage-closer filtering of the depth map (the quality sets the kernel).
+    #[default]
+    Pcf,
+    /// Variance shadow maps (Donnelly & Lauritzen 2006): blurred depth moments and Chebyshev's bound.
+    Vsm,
+    /// Exponential variance shadow maps (Lauritzen 2008): warped moments, far less light bleeding.
+    Evsm,
+}
 
 settings! {
     /// Tunables under `passes.shadows`.
@@ -44,6 +58,14 @@ settings! {
         depth_bias_texels: f32 = 1.0 => 0.0..=8.0,
         /// Fraction of each cascade over which it blends into the next (default 0.1, range 0-0.5).
         blend_band: f32 = 0.1 => 0.0..=0.5,
+        /// Pcf (default), Vsm or Evsm. The variance filters soften by blurring moments at half the map's resolution.
+        filter: ShadowFilter = ShadowFilter::Pcf,
+        /// Variance filters: radius of the moments' Gaussian blur in (half-resolution) texels (default 2, range 0-8).
+        blur_texels: f32 = 2.0 => 0.0..=8.0,
+        /// Variance filters: light-bleeding reduction, the part of Chebyshev's bound cut off (default 0.3, range 0-0.95). Higher removes leaks and darkens penumbrae.
+        light_bleed_reduction: f32 = 0.3 => 0.0..=0.95,
+        /// EVSM: exponent of the positive warp (default 40, range 1-42; 42 is the largest 32-bit floats hold).
+        evsm_exponent: f32 = 40.0 => 1.0..=42.0,
     }
 }
 
@@ -69,6 +91,7 @@ pub struct CascadesGpu {
     pub depth_range: [f32; 4],
     pub params: [f32; 4],
     pub filtering: [f32; 4],
+    pub variance: [f32; 4],
 }
 
 pub fn pcf_taps(q: Quality) -> u32 {
@@ -80,8 +103,38 @@ pub fn pcf_taps(q: Quality) -> u32 {
     }
 }
 
+pub const MOMENTS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+
+pub const MOMENTS_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "shadows::moments",
+    shader: "passes/shadows_moments.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[&[
+        BindingDecl::new(0, BindingKind::Uniform, wgpu::ShaderStages::FRAGMENT),
+        BindingDecl::new(1, BindingKind::DepthTexture { dim: TexDim::D2Array }, wgpu::ShaderStages::FRAGMENT),
+    ]],
+};
+
+pub const BLUR_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "shadows::blur",
+    shader: "passes/shadows_blur.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[&[
+        BindingDecl::new(0, BindingKind::Uniform, wgpu::ShaderStages::FRAGMENT),
+        BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2Array }, wgpu::ShaderStages::FRAGMENT),
+    ]],
+};
+
+/// The variance filters' moment maps: one layer per cascade, and a one-layer scratch for the blur.
+struct Moments {
+    maps: Target,
+    scratch: Target,
+    uniforms: Vec<wgpu::Buffer>,
+}
+
 pub struct ShadowsPass {
-    pipeline: PipelineId,
+    /// Scene depth from a light (the lanterns' cube faces use it too).
+    pub pipeline: PipelineId,
     map: Option<(Target, u32, u32)>,
     dummy: Target,
     cascade_buffers: Vec<wgpu::Buffer>,
@@ -89,6 +142,10 @@ pub struct ShadowsPass {
     pub uniform: wgpu::Buffer,
     pub sampler: wgpu::Sampler,
     last: CascadesGpu,
+    moments_pipeline: PipelineId,
+    blur_pipeline: PipelineId,
+    moments: Option<Moments>,
+    moments_dummy: Target,
 }
 
 impl ShadowsPass {
@@ -134,12 +191,63 @@ impl ShadowsPass {
             ..Default::default()
         });
         let dummy = Target::new(device, "shadows::none", 1, 1, 2, DEPTH_FORMAT);
-        ShadowsPass { pipeline, map: None, dummy, cascade_buffers, uniform, sampler, last }
+        let moments_pipeline = cache.register(&MOMENTS_PIPELINE, super::fullscreen(MOMENTS_FORMAT));
+        let blur_pipeline = cache.register(&BLUR_PIPELINE, super::fullscreen(MOMENTS_FORMAT));
+        let moments_dummy = Target::new(device, "shadows::no_moments", 1, 1, 2, MOMENTS_FORMAT);
+        ShadowsPass { pipeline, map: None, dummy, cascade_buffers, uniform, sampler, last, moments_pipeline, blur_pipeline, moments: None, moments_dummy }
     }
 
     /// The shadow map as a 2D array view (a 1×1 placeholder when the pass is off).
     pub fn map_view(&self) -> &wgpu::TextureView {
         self.map.as_ref().map_or(&self.dummy.view, |(t, _, _)| &t.view)
+    }
+
+    /// The blurred moments (a placeholder unless a variance filter is on).
+    pub fn moments_view(&self) -> &wgpu::TextureView {
+        self.moments.as_ref().filter(|_| self.last.variance[0] > 0.0).map_or(&self.moments_dummy.view, |m| &m.maps.view)
+    }
+
+    /// Moments of every cascade, at half resolution, blurred horizontally then vertically.
+    fn record_moments(&mut self, f: &mut Frame, p: &ShadowParams, count: u32, res: u32) -> bool {
+        let half = (res / 2).max(1);
+        if self.moments.as_ref().is_none_or(|m| m.maps.texture.width() != half || m.maps.texture.depth_or_array_layers() != count.max(2)) {
+            self.moments = Some(Moments {
+                maps: Target::new(f.device, "shadows::moments", half, half, count.max(2), MOMENTS_FORMAT),
+                scratch: Target::new(f.device, "shadows::moments_scratch", half, half, 2, MOMENTS_FORMAT),
+                uniforms: (0..MAX_CASCADES * 3).map(|_| super::params_uniform(f.device, "shadows::moments_params")).collect(),
+            });
+        }
+        let (Some(mp), Some(bp), Some(m), Some((map, _, _))) =
+            (f.cache.get_render(self.moments_pipeline), f.cache.get_render(self.blur_pipeline), self.moments.as_ref(), self.map.as_ref())
+        else {
+            return false;
+        };
+        let mode = if p.filter == ShadowFilter::Evsm { 2.0 } else { 1.0 };
+        let map_view = map.array_view();
+        let maps_array = m.maps.array_view();
+        let scratch_array = m.scratch.array_view();
+        let scratch = m.scratch.layer_view(0);
+        let tex = wgpu::BindingResource::TextureView;
+        for i in 0..count as usize {
+            let u = &m.uniforms[i * 3..i * 3 + 3];
+            f.queue.write_buffer(&u[0], 0, bytemuck::cast_slice(&[mode, p.evsm_exponent, i as f32, 0.0]));
+            // The horizontal blur reads layer i of the maps, the vertical one the scratch's layer 0.
+            f.queue.write_buffer(&u[1], 0, bytemuck::cast_slice(&[p.blur_texels, 0.0, i as f32, 0.0]));
+            f.queue.write_buffer(&u[2], 0, bytemuck::cast_slice(&[p.blur_texels, 1.0, 0.0, 0.0]));
+            let layer = m.maps.layer_view(i as u32);
+            let g_moments = super::bind_group(f.device, "shadows::moments", f.cache.layout(self.moments_pipeline, 0), &[u[0].as_entire_binding(), tex(&map_view)]);
+            // Moments into the cascade's layer, blurred across into the scratch, then down back into it.
+            let g_h = super::bind_group(f.device, "shadows::blur_h", f.cache.layout(self.blur_pipeline, 0), &[u[1].as_entire_binding(), tex(&maps_array)]);
+            let g_v = super::bind_group(f.device, "shadows::blur_v", f.cache.layout(self.blur_pipeline, 0), &[u[2].as_entire_binding(), tex(&scratch_array)]);
+            let steps: [(&wgpu::RenderPipeline, &wgpu::TextureView, &wgpu::BindGroup); 3] = [(mp, &layer, &g_moments), (bp, &scratch, &g_h), (bp, &layer, &g_v)];
+            for (pipeline, target, group) in steps {
+                let mut pass = f.fullscreen_pass("shadows", target, wgpu::LoadOp::Clear(wgpu::Color::BLACK));
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, group, &[]);
+                pass.draw(0..3, 0..1);
+            }
+        }
+        true
     }
 
     pub fn map_target(&self) -> Option<&Target> {
@@ -189,6 +297,9 @@ impl ShadowsPass {
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &bind, &[]);
             scene.draw(&mut pass, true, None);
+        }
+        if p.filter != ShadowFilter::Pcf {
+            return self.record_moments(f, p, count, res);
         }
         true
     }
@@ -252,5 +363,11 @@ pub fn fit_cascades(frame: &FrameSetup, casters: (Vec3, Vec3), p: &ShadowParams,
     }
     out.params = Vec4::new(count as f32, p.pcf_radius_texels, p.normal_offset_texels, p.depth_bias_texels).to_array();
     out.filtering = [pcf_taps(p.quality) as f32, res as f32, p.blend_band, 1.0];
+    let mode = match p.filter {
+        ShadowFilter::Pcf => 0.0,
+        ShadowFilter::Vsm => 1.0,
+        ShadowFilter::Evsm => 2.0,
+    };
+    out.variance = [mode, p.light_bleed_reduction, p.evsm_exponent, (res / 2).max(1) as f32];
     out
 }

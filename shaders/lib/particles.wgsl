@@ -1,0 +1,40 @@
+// The particles' state and simulation parameters, shared by the simulation and the drawing.
+// Rust side: src/render/passes/particles.rs (ParticleSimGpu).
+#define_import_path pavilion::particles
+
+struct Particle {
+    // xyz position (m), w age (s).
+    pos: vec4<f32>,
+    // xyz velocity (m/s), w lifetime (s; fire only).
+    vel: vec4<f32>,
+    // x respawn count, y kind (0 snow, 1 fire), z emitter, w unused.
+    info: vec4<u32>,
+};
+
+struct ParticleSim {
+    // x snow count, y fire particles per lantern, z lanterns, w seed.
+    counts: vec4<u32>,
+    // x time step (s), y steps this dispatch, z mode (0 initialise, 1 step), w time at the first step (s).
+    step: vec4<f32>,
+    // xyz camera position (m), w half-width of the snow box around it (m).
+    camera: vec4<f32>,
+    // x fall speed (m/s), y flake size (m), z snow box height (m), w turbulence (m/s).
+    snow: vec4<f32>,
+    // xyz wind (m/s), w sky luminance for the flakes (cd/m^2).
+    wind: vec4<f32>,
+    // x rise speed (m/s), y flame height (m), z flame particle size (m), w flame luminance (cd/m^2).
+    fire: vec4<f32>,
+    // xyz lantern position (m), w flame strength now (flicker, around 1).
+    emitters: array<vec4<f32>, 8>,
+};
+
+// A uniform number in [0, 1) from (seed, particle, respawn, slot): the same for the same inputs.
+fn particle_random(seed: u32, index: u32, respawn: u32, slot: u32) -> f32 {
+    var x = seed * 0x9E3779B9u ^ index * 0x85EBCA6Bu ^ respawn * 0xC2B2AE35u ^ slot * 0x27D4EB2Fu;
+    x ^= x >> 16u;
+    x *= 0x7FEB352Du;
+    x ^= x >> 15u;
+    x *= 0x846CA68Bu;
+    x ^= x >> 16u;
+    return f32(x >> 8u) / 16777216.0;
+}

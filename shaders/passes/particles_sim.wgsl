@@ -1,0 +1,114 @@
+// particles sim: snow and flames integrated on the GPU with a fixed time step, several steps
+// per dispatch (the warm-up of a new sequence is one dispatch). Every random number comes
+// from (seed, particle, respawn count), so a seed gives the same particles on every run.
+//   snow: falls at its terminal speed with the wind and a per-flake sway, wraps around the
+//     camera's box sideways and respawns at the top when it reaches the water or the bottom.
+//   fire: born in a small disc at a lantern, rises with buoyancy, is drawn to the flame's
+//     axis and dies after its lifetime.
+// Reads/writes: the particle buffer.
+#import pavilion::particles::{Particle, ParticleSim, particle_random}
+#import pavilion::math::PI
+
+@group(0) @binding(0) var<uniform> sim: ParticleSim;
+@group(0) @binding(1) var<storage, read_write> particles: array<Particle>;
+
+fn spawn_snow(i: u32, respawn: u32, anywhere: bool) -> Particle {
+    let s = sim.counts.w;
+    let r = sim.camera.w;
+    let top = max(sim.camera.y, 0.0) + sim.snow.z;
+    let x = sim.camera.x + (particle_random(s, i, respawn, 0u) * 2.0 - 1.0) * r;
+    let z = sim.camera.z + (particle_random(s, i, respawn, 1u) * 2.0 - 1.0) * r;
+    var y = top + particle_random(s, i, respawn, 2u) * 2.0;
+    if anywhere {
+        y = mix(-0.5, top, particle_random(s, i, respawn, 2u));
+    }
+    var p: Particle;
+    p.pos = vec4<f32>(x, y, z, 0.0);
+    p.vel = vec4<f32>(sim.wind.xyz - vec3<f32>(0.0, sim.snow.x, 0.0), 0.0);
+    p.info = vec4<u32>(respawn, 0u, 0u, 0u);
+    return p;
+}
+
+fn spawn_fire(i: u32, emitter: u32, respawn: u32, spread_age: bool) -> Particle {
+    let s = sim.counts.w;
+    let a = particle_random(s, i, respawn, 0u) * 2.0 * PI;
+    let rr = sqrt(particle_random(s, i, respawn, 1u)) * 0.05;
+    let base = sim.emitters[emitter].xyz;
+    let rise = sim.fire.x * mix(0.6, 1.0, particle_random(s, i, respawn, 2u));
+    let life = max(sim.fire.y / max(sim.fire.x, 1e-3), 0.05) * mix(0.6, 1.1, particle_random(s, i, respawn, 3u));
+    var p: Particle;
+    p.pos = vec4<f32>(base + vec3<f32>(cos(a) * rr, 0.0, sin(a) * rr), 0.0);
+    p.vel = vec4<f32>(vec3<f32>(cos(a), 0.0, sin(a)) * 0.05, life);
+    p.vel.y = rise;
+    if spread_age {
+        p.pos.w = particle_random(s, i, respawn, 4u) * life;
+        p.pos.y += rise * p.pos.w;
+    }
+    p.info = vec4<u32>(respawn, 1u, emitter, 0u);
+    return p;
+}
+
+fn step_snow(p_in: Particle, i: u32, t: f32, dt: f32) -> Particle {
+    var p = p_in;
+    let s = sim.counts.w;
+    let ph = particle_random(s, i, 0u, 7u) * 2.0 * PI;
+    let sway = vec3<f32>(sin(t * 1.3 + ph), 0.0, cos(t * 0.9 + 1.7 * ph)) * sim.snow.w;
+    p.vel = vec4<f32>(sim.wind.xyz + sway - vec3<f32>(0.0, sim.snow.x, 0.0), 0.0);
+    p.pos = vec4<f32>(p.pos.xyz + p.vel.xyz * dt, p.pos.w + dt);
+    // Keep the box around the camera: wrap sideways.
+    let r = sim.camera.w;
+    let d = p.pos.xz - sim.camera.xz;
+    p.pos.x -= select(0.0, 2.0 * r * sign(d.x), abs(d.x) > r);
+    p.pos.z -= select(0.0, 2.0 * r * sign(d.y), abs(d.y) > r);
+    if p.pos.y < -0.5 || p.pos.y < sim.camera.y - sim.snow.z {
+        return spawn_snow(i, p.info.x + 1u, false);
+    }
+    return p;
+}
+
+fn step_fire(p_in: Particle, i: u32, dt: f32) -> Particle {
+    var p = p_in;
+    let age = p.pos.w + dt;
+    if age >= p.vel.w {
+        return spawn_fire(i, p.info.z, p.info.x + 1u, false);
+    }
+    let axis = sim.emitters[p.info.z].xz;
+    var v = p.vel.xyz;
+    v.y += 1.5 * dt;
+    v = vec3<f32>(v.x + ((axis.x - p.pos.x) * 6.0 + sim.wind.x * 0.3) * dt, v.y, v.z + ((axis.y - p.pos.z) * 6.0 + sim.wind.z * 0.3) * dt);
+    v *= 1.0 - min(1.5 * dt, 0.5);
+    p.vel = vec4<f32>(v, p.vel.w);
+    p.pos = vec4<f32>(p.pos.xyz + v * dt, age);
+    return p;
+}
+
+@compute @workgroup_size(64)
+fn cs_main(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    let snow = sim.counts.x;
+    let fire = sim.counts.y * sim.counts.z;
+    if i >= snow + fire {
+        return;
+    }
+    var p: Particle;
+    if sim.step.z < 0.5 {
+        if i < snow {
+            p = spawn_snow(i, 0u, true);
+        } else {
+            p = spawn_fire(i, (i - snow) / max(sim.counts.y, 1u), 0u, true);
+        }
+    } else {
+        p = particles[i];
+    }
+    let dt = sim.step.x;
+    let steps = u32(sim.step.y);
+    for (var k = 0u; k < steps; k += 1u) {
+        let t = sim.step.w + f32(k) * dt;
+        if i < snow {
+            p = step_snow(p, i, t, dt);
+        } else {
+            p = step_fire(p, i, dt);
+        }
+    }
+    particles[i] = p;
+}

@@ -1,0 +1,154 @@
+//! dof: depth of field of a physical thin-lens camera (focal length, f-number, focus
+//! distance, sensor) — the circle of confusion per pixel, its tile maxima, then Low: the
+//! seed's depth-band box blur; Medium / High / Reference: a scatter-as-gather bokeh of
+//! 24 / 48 / 160 samples that does not bleed sharp foreground into blurred background.
+//! A pinhole (f-number at its maximum) blurs nothing and leaves the image unchanged.
+//! Reads: lighting.hdr, gbuffer.depth. Writes: lighting.hdr. Taps: dof.coc.
+//! Shaders: shaders/passes/dof_coc.wgsl, dof_tiles.wgsl, dof.wgsl
+
+use crate::render::frame::Frame;
+use crate::render::pipelines::{PipelineCache, PipelineId};
+use crate::render::targets::{Target, Targets, HDR_FORMAT};
+use crate::scene::Quality;
+use crate::settings;
+use crate::shader::layout::TexDim;
+use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
+
+settings! {
+    /// Tunables under `passes.dof`: a thin-lens camera.
+    pub struct DofParams {
+        /// Depth of field (default false). Off: the pass records nothing.
+        enabled: bool = false,
+        /// Low: the seed's depth-band box blur; Medium / High (default) / Reference: gather bokeh with 24 / 48 / 160 samples.
+        quality: Quality = Quality::High,
+        /// Focal length in millimetres (default 0 = from the camera's field of view and the sensor height; range 0-1000).
+        focal_length_mm: f32 = 0.0 => 0.0..=1000.0,
+        /// Aperture as an f-number N = focal length / aperture diameter (default 2.8, range 0.7-10000; 10000 is a pinhole: nothing blurs).
+        f_stop: f32 = 2.8 => 0.7..=10000.0,
+        /// Distance in focus, metres (default 20, range 0.1-100000).
+        focus_distance_m: f32 = 20.0 => 0.1..=100000.0,
+        /// Sensor height, millimetres (default 24, full frame; range 1-100).
+        sensor_height_mm: f32 = 24.0 => 1.0..=100.0,
+        /// Largest blur radius, pixels (default 16, range 1-64): bounds the cost.
+        max_coc_px: f32 = 16.0 => 1.0..=64.0,
+    }
+}
+
+pub const COC_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+const TILE: u32 = 16;
+const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
+
+pub const COC_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "dof::coc",
+    shader: "passes/dof_coc.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[
+        &[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::Uniform, F)],
+        &[BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F)],
+    ],
+};
+
+pub const TILES_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "dof::tiles",
+    shader: "passes/dof_tiles.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[&[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F)]],
+};
+
+pub const PIPELINE: PipelineDecl = PipelineDecl {
+    label: "dof::gather",
+    shader: "passes/dof.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[&[
+        BindingDecl::new(0, BindingKind::Uniform, F),
+        BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F),
+        BindingDecl::new(2, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F),
+        BindingDecl::new(3, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F),
+    ]],
+};
+
+/// (method, samples) of a level: 0 box bands, 1 gather.
+pub fn level(q: Quality) -> (u32, u32) {
+    match q {
+        Quality::Low => (0, 25),
+        Quality::Medium => (1, 24),
+        Quality::High => (1, 48),
+        Quality::Reference => (1, 160),
+    }
+}
+
+/// The lens as the shaders take it: focal length (m), aperture diameter (m), focus distance
+/// (m), sensor pixels per metre — from the camera's vertical field of view and image height.
+pub fn lens(p: &DofParams, fov_deg: f32, height_px: u32) -> [f32; 4] {
+    let sensor = p.sensor_height_mm * 1e-3;
+    let focal = if p.focal_length_mm > 0.0 { p.focal_length_mm * 1e-3 } else { 0.5 * sensor / (0.5 * fov_deg.to_radians()).tan().max(1e-4) };
+    [focal, focal / p.f_stop.max(0.1), p.focus_distance_m, height_px as f32 / sensor]
+}
+
+pub struct DofPass {
+    coc_pipeline: PipelineId,
+    tiles_pipeline: PipelineId,
+    pipeline: PipelineId,
+    uniform: wgpu::Buffer,
+    tile_uniform: wgpu::Buffer,
+    /// (coc, tile maxima, result) at the frame's size.
+    pub targets: Option<(Target, Target, Target)>,
+}
+
+impl DofPass {
+    pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
+        DofPass {
+            coc_pipeline: cache.register(&COC_PIPELINE, super::fullscreen(COC_FORMAT)),
+            tiles_pipeline: cache.register(&TILES_PIPELINE, super::fullscreen(COC_FORMAT)),
+            pipeline: cache.register(&PIPELINE, super::fullscreen(HDR_FORMAT)),
+            uniform: super::params_uniform_sized(device, "dof::params", 32),
+            tile_uniform: super::params_uniform(device, "dof::tiles"),
+            targets: None,
+        }
+    }
+
+    pub fn record(&mut self, f: &mut Frame, targets: &Targets, fov_deg: f32, p: &DofParams) -> bool {
+        let (w, h) = (targets.width, targets.height);
+        if self.targets.as_ref().is_none_or(|(c, _, _)| c.texture.width() != w || c.texture.height() != h) {
+            self.targets = Some((
+                Target::new(f.device, "dof::coc", w, h, 1, COC_FORMAT),
+                Target::new(f.device, "dof::tiles", w.div_ceil(TILE), h.div_ceil(TILE), 1, COC_FORMAT),
+                Target::new(f.device, "dof::result", w, h, 1, HDR_FORMAT),
+            ));
+        }
+        let (Some(coc_p), Some(tiles_p), Some(gather_p), Some((coc, tiles, result))) = (
+            f.cache.get_render(self.coc_pipeline),
+            f.cache.get_render(self.tiles_pipeline),
+            f.cache.get_render(self.pipeline),
+            self.targets.as_ref(),
+        ) else {
+            return false;
+        };
+        let (method, samples) = level(p.quality);
+        let lens = lens(p, fov_deg, h);
+        let data = [lens[0], lens[1], lens[2], lens[3], p.max_coc_px, samples as f32, method as f32, TILE as f32];
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&data));
+        f.queue.write_buffer(&self.tile_uniform, 0, bytemuck::cast_slice(&[TILE as f32, 0.0, 0.0, 0.0]));
+        let tex = wgpu::BindingResource::TextureView;
+        let c0 = super::bind_group(f.device, "dof::coc_frame", f.cache.layout(self.coc_pipeline, 0), &[f.view.as_entire_binding(), self.uniform.as_entire_binding()]);
+        let c1 = super::bind_group(f.device, "dof::coc_depth", f.cache.layout(self.coc_pipeline, 1), &[tex(&targets.depth.view)]);
+        let t0 = super::bind_group(f.device, "dof::tiles", f.cache.layout(self.tiles_pipeline, 0), &[self.tile_uniform.as_entire_binding(), tex(&coc.view)]);
+        let g0 = super::bind_group(
+            f.device,
+            "dof::gather",
+            f.cache.layout(self.pipeline, 0),
+            &[self.uniform.as_entire_binding(), tex(&targets.hdr.view), tex(&coc.view), tex(&tiles.view)],
+        );
+        let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
+        for (pipeline, target, groups) in [(coc_p, &coc.view, vec![&c0, &c1]), (tiles_p, &tiles.view, vec![&t0]), (gather_p, &result.view, vec![&g0])] {
+            let mut pass = f.fullscreen_pass("dof", target, clear);
+            pass.set_pipeline(pipeline);
+            for (i, g) in groups.into_iter().enumerate() {
+                pass.set_bind_group(i as u32, g, &[]);
+            }
+            pass.draw(0..3, 0..1);
+        }
+        f.enc.copy_texture_to_texture(result.texture.as_image_copy(), targets.hdr.texture.as_image_copy(), result.texture.size());
+        true
+    }
+}

@@ -1,0 +1,214 @@
+//! lanterns: point lights around the pavilion, lit at dusk and night, each with a cube-map
+//! shadow (six 90° perspective depth faces). The faces are re-rendered only when a light, its
+//! range, the resolution or the scene changes. Their intensity flickers with the flames of
+//! the particles pass (the same function of the particle clock). Lighting, the particles and
+//! the lens flare read the `Lanterns` uniform.
+//! Reads: scene geometry. Writes: lanterns.shadow (Depth32Float array, light × 6 + face).
+//! Taps: lanterns.face0 … lanterns.face5 (the first lantern's cube faces: +X, −X, +Y, −Y, +Z, −Z).
+//! Shaders: shaders/passes/shadows.wgsl (depth), shaders/lib/lanterns.wgsl (lighting)
+
+use glam::{Mat4, Vec3};
+
+use crate::render::frame::Frame;
+use crate::render::pipelines::PipelineId;
+use crate::render::scene_gpu::GpuScene;
+use crate::render::targets::{Target, DEPTH_FORMAT};
+use crate::scene::Quality;
+use crate::settings;
+
+pub const MAX_LANTERNS: usize = 8;
+
+/// Four lanterns on the balustrade posts beside the pavilion's entrance and at its back corners.
+fn default_positions() -> Vec<[f32; 3]> {
+    vec![[-2.1, 2.25, -4.2], [2.1, 2.25, -4.2], [-4.2, 2.25, 4.2], [4.2, 2.25, 4.2]]
+}
+
+settings! {
+    /// Tunables under `passes.lanterns`: point lights with cube-map shadows.
+    pub struct LanternParams {
+        /// Point lights (default false). Off, or while the sun is above `lit_below_deg`: nothing is recorded.
+        enabled: bool = false,
+        /// The lanterns are lit while the sun's elevation is below this, degrees (default 4, range -90 to 90; 90 keeps them always lit).
+        lit_below_deg: f32 = 4.0 => -90.0..=90.0,
+        /// Light positions in world metres (default four on the balustrade posts; at most 8).
+        positions: Vec<[f32; 3]> = default_positions(),
+        /// Luminous power of each lantern, lumens (default 600, about a 40 W bulb or a large torch; range 0-100000).
+        luminous_power_lm: f32 = 600.0 => 0.0..=100000.0,
+        /// Colour temperature of the flame, kelvin (default 1900, range 1000-12000).
+        color_temperature_k: f32 = 1900.0 => 1000.0..=12000.0,
+        /// Distance at which the light has faded to zero, metres (default 16, range 0.5-200).
+        range_m: f32 = 16.0 => 0.5..=200.0,
+        /// Radius of the glowing source, metres (default 0.08, range 0.01-2): bounds the light near it.
+        source_radius_m: f32 = 0.08 => 0.01..=2.0,
+        /// Flicker depth (default 0.25, range 0-1): 0 steady, 1 the flames dim to nothing at times.
+        flicker: f32 = 0.25 => 0.0..=1.0,
+        /// Cube-map shadows (default true).
+        shadows: bool = true,
+        /// Size of each cube face in texels (default 512, range 64-2048).
+        shadow_resolution: u32 = 512 => 64..=2048,
+        /// PCF spread: Low 0.5, Medium 1, High 1.5 (default), Reference 2.5 texels (3×3 hardware 2×2 taps).
+        quality: Quality = Quality::High,
+    }
+}
+
+/// Mirrors `Lanterns` in shaders/lib/lanterns.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct LanternsGpu {
+    pub params: [f32; 4],
+    pub lights: [[f32; 4]; MAX_LANTERNS],
+    pub colors: [[f32; 4]; MAX_LANTERNS],
+    pub faces: [[[f32; 4]; 4]; MAX_LANTERNS * 6],
+}
+
+/// Linear sRGB of a black body at `kelvin`, scaled to unit luminance (Kang et al. 2002's
+/// Planckian-locus fit to CIE xy, then XYZ to linear sRGB).
+pub fn blackbody_rgb(kelvin: f32) -> Vec3 {
+    let t = kelvin.clamp(1000.0, 15000.0) as f64;
+    let x = if t <= 4000.0 {
+        -0.2661239e9 / (t * t * t) - 0.2343589e6 / (t * t) + 0.8776956e3 / t + 0.179910
+    } else {
+        -3.0258469e9 / (t * t * t) + 2.1070379e6 / (t * t) + 0.2226347e3 / t + 0.240390
+    };
+    let y = if t <= 2222.0 {
+        -1.1063814 * x * x * x - 1.34811020 * x * x + 2.18555832 * x - 0.20219683
+    } else if t <= 4000.0 {
+        -0.9549476 * x * x * x - 1.37418593 * x * x + 2.09137015 * x - 0.16748867
+    } else {
+        3.0817580 * x * x * x - 5.87338670 * x * x + 3.75112997 * x - 0.37001483
+    };
+    let (cx, cy, cz) = (x / y, 1.0, (1.0 - x - y) / y);
+    let r = 3.2406 * cx - 1.5372 * cy - 0.4986 * cz;
+    let g = -0.9689 * cx + 1.8758 * cy + 0.0415 * cz;
+    let b = 0.0557 * cx - 0.2040 * cy + 1.0570 * cz;
+    let c = Vec3::new(r as f32, g as f32, b as f32).max(Vec3::ZERO);
+    let lum = 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
+    c / lum.max(1e-6)
+}
+
+/// The flames' brightness at time `t` (s) for lantern `i`, around 1: a sum of incommensurate
+/// sines, so it never repeats visibly. The particles pass scales its flames by the same value.
+pub fn flame_strength(t: f32, i: usize, flicker: f32) -> f32 {
+    let k = i as f32 * 1.731;
+    let n = 0.5 * (t * 7.3 + k).sin() + 0.3 * (t * 13.1 + 2.0 * k).sin() + 0.2 * (t * 23.7 + 3.1 * k).sin();
+    (1.0 + flicker * 0.5 * n).max(0.0)
+}
+
+/// Whether the lanterns are lit for this sun elevation.
+pub fn lit(p: &LanternParams, sun_elevation_deg: f32) -> bool {
+    p.enabled && !p.positions.is_empty() && sun_elevation_deg < p.lit_below_deg && p.luminous_power_lm > 0.0
+}
+
+fn pcf_texels(q: Quality) -> f32 {
+    match q {
+        Quality::Low => 0.5,
+        Quality::Medium => 1.0,
+        Quality::High => 1.5,
+        Quality::Reference => 2.5,
+    }
+}
+
+/// clip_from_world of the six faces around `pos` (standard 0..1 depth, LessEqual).
+pub fn face_matrices(pos: Vec3, range: f32) -> [Mat4; 6] {
+    let proj = glam::camera::rh::proj::directx::perspective(std::f32::consts::FRAC_PI_2, 1.0, 0.05, range.max(0.1));
+    let faces = [(Vec3::X, -Vec3::Y), (-Vec3::X, -Vec3::Y), (Vec3::Y, Vec3::Z), (-Vec3::Y, -Vec3::Z), (Vec3::Z, -Vec3::Y), (-Vec3::Z, -Vec3::Y)];
+    faces.map(|(dir, up)| proj * glam::camera::rh::view::look_to_mat4(pos, dir, up))
+}
+
+/// The uniform for this frame: lights lit or not, flicker at particle time `t`.
+pub fn gpu(p: &LanternParams, lit: bool, t: f32) -> LanternsGpu {
+    let mut g: LanternsGpu = bytemuck::Zeroable::zeroed();
+    if !lit {
+        return g;
+    }
+    let n = p.positions.len().min(MAX_LANTERNS);
+    let color = blackbody_rgb(p.color_temperature_k);
+    let intensity = p.luminous_power_lm / (4.0 * std::f32::consts::PI);
+    for (i, pos) in p.positions.iter().take(n).enumerate() {
+        g.lights[i] = [pos[0], pos[1], pos[2], p.range_m];
+        let c = color * intensity * flame_strength(t, i, p.flicker);
+        g.colors[i] = [c.x, c.y, c.z, p.source_radius_m];
+        for (k, m) in face_matrices(Vec3::from(*pos), p.range_m).iter().enumerate() {
+            g.faces[i * 6 + k] = m.to_cols_array_2d();
+        }
+    }
+    g.params = [n as f32, if p.shadows { 1.0 } else { 0.0 }, pcf_texels(p.quality), p.shadow_resolution as f32];
+    g
+}
+
+pub struct LanternsPass {
+    pub uniform: wgpu::Buffer,
+    map: Option<Target>,
+    dummy: Target,
+    face_buffers: Vec<wgpu::Buffer>,
+    /// What the faces were rendered for; equal means they are reused.
+    key: Vec<u32>,
+    /// Cube faces rendered since creation (for tests).
+    pub renders: u32,
+}
+
+impl LanternsPass {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let uniform = super::params_uniform_sized(device, "lanterns::lights", std::mem::size_of::<LanternsGpu>() as u64);
+        LanternsPass { uniform, map: None, dummy: Target::new(device, "lanterns::none", 1, 1, 2, DEPTH_FORMAT), face_buffers: Vec::new(), key: Vec::new(), renders: 0 }
+    }
+
+    /// The shadow faces as a 2D array view (a placeholder when there are none).
+    pub fn map_view(&self) -> &wgpu::TextureView {
+        self.map.as_ref().map_or(&self.dummy.view, |t| &t.view)
+    }
+
+    pub fn map_target(&self) -> Option<&Target> {
+        self.map.as_ref()
+    }
+
+    /// Writes the uniform; renders the cube faces when they are stale. Returns (ok, rendered).
+    pub fn record(&mut self, f: &mut Frame, scene: &GpuScene, depth_pipeline: PipelineId, g: &LanternsGpu, p: &LanternParams) -> (bool, bool) {
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(g));
+        let n = g.params[0] as usize;
+        if !p.shadows || n == 0 {
+            return (true, false);
+        }
+        let res = p.shadow_resolution.clamp(16, 4096);
+        let mut key: Vec<u32> = vec![res, n as u32, scene.objects.size() as u32];
+        key.extend(g.lights[..n].iter().flatten().map(|x| x.to_bits()));
+        let (lo, hi) = scene.caster_bounds;
+        key.extend(lo.to_array().iter().chain(hi.to_array().iter()).map(|x| x.to_bits()));
+        if self.map.as_ref().is_some_and(|_| key == self.key) {
+            return (true, false);
+        }
+        let Some(pipeline) = f.cache.get_render(depth_pipeline) else { return (false, false) };
+        let layers = (n * 6) as u32;
+        if self.map.as_ref().is_none_or(|t| t.texture.width() != res || t.texture.depth_or_array_layers() != layers) {
+            self.map = Some(Target::new(f.device, "lanterns::shadow", res, res, layers, DEPTH_FORMAT));
+        }
+        while self.face_buffers.len() < n * 6 {
+            self.face_buffers.push(super::params_uniform_sized(f.device, "lanterns::face", 64));
+        }
+        let Some(map) = self.map.as_ref() else { return (false, false) };
+        for layer in 0..n * 6 {
+            f.queue.write_buffer(&self.face_buffers[layer], 0, bytemuck::bytes_of(&g.faces[layer]));
+            let resources = [self.face_buffers[layer].as_entire_binding(), scene.objects.as_entire_binding()];
+            let bind = super::bind_group(f.device, "lanterns::face", f.cache.layout(depth_pipeline, 0), &resources);
+            let view = map.layer_view(layer as u32);
+            let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("lanterns"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: f.timer.span_pass("lanterns", layer == 0, layer + 1 == n * 6),
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &bind, &[]);
+            scene.draw(&mut pass, true, None);
+        }
+        self.renders += (n * 6) as u32;
+        self.key = key;
+        (true, true)
+    }
+}

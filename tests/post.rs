@@ -1,0 +1,215 @@
+//! The post-processing, lantern and particle passes on the GPU: SSAO leaves open ground open
+//! and darkens contacts, a pinhole depth of field is the identity, the particle simulation is
+//! the same for the same seed, lanterns light the night and reuse their cube shadows, variance
+//! shadows shade like PCF, and the flare appears only with a visible source.
+
+mod common;
+
+use pavilion::render::Renderer;
+use pavilion::scene::{self, Preset, Quality};
+
+fn renderer() -> Renderer {
+    Renderer::new(common::gpu(), &common::shaders()).expect("renderer")
+}
+
+fn preset(rel: &str) -> scene::LoadedPreset {
+    Preset::load(common::repo().join(rel)).unwrap_or_else(|e| panic!("{e:?}"))
+}
+
+fn upload(r: &Renderer, lp: &scene::LoadedPreset) -> pavilion::render::scene_gpu::GpuScene {
+    r.upload_scene(&scene::load_assets(lp).unwrap_or_else(|e| panic!("{e}")), &lp.preset)
+}
+
+fn channel_mean(t: &pavilion::render::taps::TapImage, c: usize) -> f64 {
+    t.rgba.chunks(4).map(|p| p[c] as f64).sum::<f64>() / (t.rgba.len() / 4) as f64
+}
+
+/// Open flat water seen at a grazing angle is unoccluded by both methods (GTAO's integral is
+/// exactly 1 there; what remains is pixel-centre depth noise), while the pavilion occludes.
+#[test]
+fn ssao_keeps_open_ground_open_and_darkens_contacts() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/pavilion_afternoon.ron");
+    let s = upload(&r, &lp);
+    let mut p = lp.preset.clone();
+    p.passes.ssao.enabled = true;
+    // Only the sea plane, looked at from 2 m above it.
+    let mut flat = p.clone();
+    flat.camera.position = [90.0, 2.0, 40.0];
+    flat.camera.target = [90.0, 0.0, 10.0];
+    for q in Quality::ALL {
+        flat.passes.ssao.quality = q;
+        let report = r.render_frame(&s, &flat, 96, 54);
+        assert!(report.ran().contains(&"ssao"), "{q:?}: {:?}", report.passes);
+        let raw = r.read_tap("ssao.raw").expect("raw");
+        let lowest = raw.rgba.chunks(4).map(|c| c[0]).fold(1.0f32, f32::min);
+        let mean = channel_mean(&raw, 0);
+        // Depths are compared at pixel centres, so grazing water keeps a trace of noise.
+        assert!(mean > 0.98 && lowest > 0.85, "{q:?}: open water occluded to a mean of {mean}, down to {lowest}");
+    }
+    for q in [Quality::Low, Quality::High, Quality::Reference] {
+        p.passes.ssao.quality = q;
+        r.render_frame(&s, &p, 128, 72);
+        let ao = r.read_tap("ssao.blurred").expect("blurred");
+        let dark = ao.rgba.chunks(4).filter(|c| c[0] < 0.9).count();
+        assert!(dark > 20, "{q:?}: only {dark} pixels occluded below 0.9 around the pavilion");
+        assert!(ao.first_non_finite().is_none());
+    }
+    // Off: nothing recorded, and the tap says so.
+    p.passes.ssao.enabled = false;
+    let report = r.render_frame(&s, &p, 64, 36);
+    assert!(!report.ran().contains(&"ssao"));
+    assert!(r.read_tap("ssao.raw").is_err());
+}
+
+/// An aperture shrunk to a pinhole blurs nothing: the frame is bit-identical to one without
+/// depth of field. A wide aperture on a long lens focused near does blur.
+#[test]
+fn dof_with_a_pinhole_is_the_identity() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/pavilion_afternoon.ron");
+    let s = upload(&r, &lp);
+    let p = lp.preset.clone();
+    r.render_frame(&s, &p, 96, 54);
+    let without = r.final_image().expect("image").rgba;
+    for q in Quality::ALL {
+        let mut d = p.clone();
+        d.passes.dof.enabled = true;
+        d.passes.dof.quality = q;
+        d.passes.dof.f_stop = 10000.0;
+        let report = r.render_frame(&s, &d, 96, 54);
+        assert!(report.ran().contains(&"dof"));
+        assert_eq!(r.final_image().expect("image").rgba, without, "{q:?}: a pinhole changed the image");
+        // An 85 mm lens (the view's 45° would be a 29 mm one, too short to blur much here).
+        (d.passes.dof.f_stop, d.passes.dof.focus_distance_m, d.passes.dof.focal_length_mm) = (1.4, 3.0, 85.0);
+        r.render_frame(&s, &d, 96, 54);
+        let blurred = r.final_image().expect("image").rgba;
+        let changed = blurred.iter().zip(&without).filter(|(a, b)| (*a - *b).abs() > 1e-3).count();
+        assert!(changed > without.len() / 20, "{q:?}: f/1.4 focused at 3 m changed only {changed} values");
+        let coc = r.read_tap("dof.coc").expect("coc");
+        assert!(coc.first_non_finite().is_none());
+        assert!(coc.rgba.chunks(4).all(|c| c[0].abs() <= d.passes.dof.max_coc_px + 1e-3));
+    }
+}
+
+/// The same seed gives the same particles after the same frames; another seed does not.
+#[test]
+fn particle_simulation_is_deterministic_for_a_seed() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/lanterns_night.ron");
+    let s = upload(&r, &lp);
+    let mut p = lp.preset.clone();
+    p.passes.particles.snow = true;
+    p.passes.particles.snow_count = 2000;
+    let run = |r: &mut Renderer, p: &Preset| {
+        r.restart_sequence();
+        for _ in 0..3 {
+            let report = r.render_frame(&s, p, 64, 36);
+            assert!(report.ran().contains(&"particles"), "{:?}", report.passes);
+        }
+        r.particle_state().expect("particles")
+    };
+    let a = run(&mut r, &p);
+    let b = run(&mut r, &p);
+    assert_eq!(a.len(), (2000 + 4 * p.passes.particles.fire_count as usize) * 12);
+    assert!(a == b, "two runs with seed {} differ", p.passes.particles.seed);
+    assert!(a.iter().all(|x| x.is_finite()));
+    p.passes.particles.seed += 1;
+    let c = run(&mut r, &p);
+    assert!(a != c, "a different seed gave the same particles");
+    // The flakes stay in their box around the camera and above the water.
+    let cam = p.camera.position;
+    for k in 0..2000 {
+        let pos = &a[k * 12..k * 12 + 3];
+        assert!((pos[0] - cam[0]).abs() <= p.passes.particles.snow_radius_m + 0.1 && pos[1] > -1.0, "flake {k} at {pos:?}");
+    }
+}
+
+/// At night the lanterns light what is around them; at noon they are out and record nothing.
+/// Their cube shadows are rendered once and reused while nothing moves.
+#[test]
+fn lanterns_light_the_night_and_reuse_their_shadows() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/lanterns_night.ron");
+    let s = upload(&r, &lp);
+    let mut p = lp.preset.clone();
+    p.passes.particles.enabled = false;
+    let report = r.render_frame(&s, &p, 96, 54);
+    assert!(report.ran().contains(&"lanterns"), "{:?}", report.passes);
+    let lit = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 0);
+    let renders = r.lanterns.renders;
+    assert_eq!(renders, 6 * p.passes.lanterns.positions.len() as u32);
+    r.render_frame(&s, &p, 96, 54);
+    assert_eq!(r.lanterns.renders, renders, "unchanged lanterns re-rendered their shadows");
+    let face = r.read_tap("lanterns.face3").expect("the floor below the first lantern");
+    assert!(face.rgba.chunks(4).any(|c| c[0] < 1.0), "the -Y face sees no geometry");
+    let mut moved = p.clone();
+    moved.passes.lanterns.positions[0][1] += 0.5;
+    r.render_frame(&s, &moved, 96, 54);
+    assert!(r.lanterns.renders > renders, "a moved lantern kept its old shadows");
+    let mut off = p.clone();
+    off.passes.lanterns.enabled = false;
+    r.render_frame(&s, &off, 96, 54);
+    let dark = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 0);
+    assert!(lit > dark * 1.5, "lanterns brightened the night only from {dark} to {lit}");
+    let mut noon = p.clone();
+    noon.time.hour = 12.0;
+    let report = r.render_frame(&s, &noon, 64, 36);
+    assert!(!report.ran().contains(&"lanterns"));
+}
+
+/// VSM and EVSM shade the material spheres' ground like PCF does on average (within 15 % of
+/// the frame's mean), stay finite, and do not leave the spheres' shadows lit.
+#[test]
+fn variance_shadows_shade_like_pcf() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/spheres_noon.ron");
+    let s = upload(&r, &lp);
+    let mut p = lp.preset.clone();
+    r.render_frame(&s, &p, 128, 72);
+    let pcf = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
+    p.passes.shadows.enabled = false;
+    r.render_frame(&s, &p, 128, 72);
+    let unshadowed = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
+    p.passes.shadows.enabled = true;
+    for filter in [pavilion::render::passes::ShadowFilter::Vsm, pavilion::render::passes::ShadowFilter::Evsm] {
+        p.passes.shadows.filter = filter;
+        r.render_frame(&s, &p, 128, 72);
+        let hdr = r.read_tap("lighting.hdr").expect("hdr");
+        assert!(hdr.first_non_finite().is_none());
+        let m = channel_mean(&hdr, 1);
+        assert!((m - pcf).abs() / pcf < 0.15, "{filter:?}: mean {m} vs PCF {pcf}");
+        assert!(m < unshadowed * 0.99, "{filter:?}: as bright as without shadows ({m} vs {unshadowed})");
+    }
+}
+
+/// The flare adds light only when its source is in view: with the sun behind the camera the
+/// frame is unchanged; looking towards it the frame brightens.
+#[test]
+fn flare_needs_a_visible_source() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/pavilion_afternoon.ron");
+    let s = upload(&r, &lp);
+    let mut p = lp.preset.clone();
+    let sun = pavilion::render::frame::FrameSetup::new(&p, 64, 36).dir_to_sun;
+    let towards = |p: &mut Preset, sign: f32| {
+        let c = glam::Vec3::new(30.0, 3.0, 30.0);
+        p.camera.position = c.to_array();
+        p.camera.target = (c + glam::Vec3::new(sun.x, sun.y.max(0.05), sun.z) * sign * 10.0).to_array();
+    };
+    for (sign, expect_change) in [(-1.0, false), (1.0, true)] {
+        towards(&mut p, sign);
+        p.passes.flare.enabled = false;
+        r.render_frame(&s, &p, 96, 54);
+        let before = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
+        p.passes.flare.enabled = true;
+        let report = r.render_frame(&s, &p, 96, 54);
+        assert!(report.ran().contains(&"flare"));
+        let after = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
+        if expect_change {
+            assert!(after > before * 1.001, "looking at the sun the flare added nothing ({before} -> {after})");
+        } else {
+            assert_eq!(after, before, "the sun behind the camera still flared");
+        }
+    }
+}
