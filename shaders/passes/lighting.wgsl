@@ -99,7 +99,9 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     }
 
     // Image-based light (the maps are pre-exposed already), attenuated by material AO and SSAO.
-    let ao = albedo.a * textureLoad(ssao_visibility, pixel, 0).r;
+    // (A 1x1 white texture stands in when the ssao pass is off.)
+    let ao_size = vec2<i32>(textureDimensions(ssao_visibility));
+    let ao = albedo.a * textureLoad(ssao_visibility, min(pixel, ao_size - 1), 0).r;
     let n_dot_v = max(dot(n, v), 1e-4);
     let f0 = f0_of(s);
     let env = textureSampleLevel(brdf_lut, env_sampler, vec2<f32>(n_dot_v, s.roughness), 0.0).rg;
