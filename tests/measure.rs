@@ -51,7 +51,7 @@ fn tradeoff_writes_csv_plot_and_recommendations() {
             assert!(v.is_finite() && v >= 0.0, "{r}");
         }
     }
-    for pass in ["sky", "ocean", "clouds", "volumetrics", "bloom", "ssao", "dof", "lanterns", "fxaa"] {
+    for pass in ["sky", "ocean", "clouds", "volumetrics", "bloom", "ssao", "dof", "lanterns", "flare", "fxaa"] {
         let csv = std::fs::read_to_string(dir.path().join(format!("{pass}.csv"))).unwrap_or_else(|e| panic!("{pass}.csv: {e}"));
         assert!(csv.lines().count() > 4 && csv.lines().skip(1).any(|r| r.ends_with(",true")), "{pass}:\n{csv}");
     }

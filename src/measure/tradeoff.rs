@@ -27,7 +27,7 @@ pub struct PassKnobs {
 }
 
 /// Passes that have quality levels, with their knobs. New passes with levels add a row here.
-pub const PASSES_WITH_LEVELS: &[&str] = &["shadows", "sky", "ocean", "clouds", "volumetrics", "bloom", "ssao", "dof", "lanterns", "fxaa"];
+pub const PASSES_WITH_LEVELS: &[&str] = &["shadows", "sky", "ocean", "clouds", "volumetrics", "bloom", "ssao", "dof", "lanterns", "flare", "fxaa"];
 
 pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
     match pass {
@@ -78,7 +78,7 @@ pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
             let variants = Quality::ALL.iter().map(|&q| Variant { knob: "quality (levels)", value: format!("{q:?}"), preset: with(q) }).collect();
             Some(PassKnobs { pass: "bloom", cost: &["bloom"], reference: with(Quality::Reference), variants })
         }
-        "ssao" | "dof" | "lanterns" | "fxaa" => {
+        "ssao" | "dof" | "lanterns" | "flare" | "fxaa" => {
             // One quality knob each; the reference is the pass at Reference.
             let with = |q: Quality| {
                 let mut p = base.clone();
@@ -87,6 +87,7 @@ pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
                     "ssao" => (s.ssao.enabled, s.ssao.quality) = (true, q),
                     "dof" => (s.dof.enabled, s.dof.quality) = (true, q),
                     "lanterns" => (s.lanterns.enabled, s.lanterns.quality) = (true, q),
+                    "flare" => (s.flare.enabled, s.flare.quality) = (true, q),
                     _ => (s.fxaa.enabled, s.fxaa.quality) = (true, q),
                 }
                 p
@@ -97,6 +98,7 @@ pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
                 "dof" => ("dof", &["dof"]),
                 // Point shadows are filtered in lighting; their faces are rendered once.
                 "lanterns" => ("lanterns", &["lighting"]),
+                "flare" => ("flare", &["flare"]),
                 _ => ("fxaa", &["fxaa"]),
             };
             Some(PassKnobs { pass: name, cost, reference: with(Quality::Reference), variants })
