@@ -65,8 +65,8 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let to_cam = view.camera_pos.xyz - pos;
     let v = normalize(to_cam);
     let view_dist = -(view.view_from_world * vec4<f32>(pos, 1.0)).z;
-    // Settled snow whitens and roughens what faces the sky.
-    let cover = lighting.snow.x * smoothstep(0.55, 0.9, n.y);
+    // Settled snow whitens and roughens what faces the sky, above the water (where it melts).
+    let cover = lighting.snow.x * smoothstep(0.55, 0.9, n.y) * smoothstep(0.0, 0.3, pos.y);
     let s = Surface(mix(albedo.rgb, vec3<f32>(0.85), cover), mix(mat.r, 0.8, cover), mat.g * (1.0 - cover));
     let l = view.light_dir.xyz;
     let n_dot_l = dot(n, l);
