@@ -183,8 +183,8 @@ fn variance_shadows_shade_like_pcf() {
     }
 }
 
-/// The flare adds light only when its source is in view: with the sun behind the camera the
-/// frame is unchanged; looking towards it the frame brightens.
+/// The flare adds light only when its source is visible: with the sun behind the camera, or
+/// hidden behind the pavilion's drum, the frame is unchanged; looking at it the frame brightens.
 #[test]
 fn flare_needs_a_visible_source() {
     let mut r = renderer();
@@ -192,13 +192,13 @@ fn flare_needs_a_visible_source() {
     let s = upload(&r, &lp);
     let mut p = lp.preset.clone();
     let sun = pavilion::render::frame::FrameSetup::new(&p, 64, 36).dir_to_sun;
-    let towards = |p: &mut Preset, sign: f32| {
-        let c = glam::Vec3::new(30.0, 3.0, 30.0);
+    // Cases: (camera, looking along the sun or away, whether the flare should show).
+    let open = glam::Vec3::new(30.0, 3.0, 30.0);
+    // 15 m from the drum (1.95 m half-width at 6.7 m) on the far side from the sun.
+    let behind = glam::Vec3::new(0.0, 6.7, 0.0) - sun * 15.0;
+    for (c, sign, expect_change) in [(open, -1.0, false), (behind, 1.0, false), (open, 1.0, true)] {
         p.camera.position = c.to_array();
-        p.camera.target = (c + glam::Vec3::new(sun.x, sun.y.max(0.05), sun.z) * sign * 10.0).to_array();
-    };
-    for (sign, expect_change) in [(-1.0, false), (1.0, true)] {
-        towards(&mut p, sign);
+        p.camera.target = (c + sun * sign * 10.0).to_array();
         p.passes.flare.enabled = false;
         r.render_frame(&s, &p, 96, 54);
         let before = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
@@ -209,7 +209,7 @@ fn flare_needs_a_visible_source() {
         if expect_change {
             assert!(after > before * 1.001, "looking at the sun the flare added nothing ({before} -> {after})");
         } else {
-            assert_eq!(after, before, "the sun behind the camera still flared");
+            assert_eq!(after, before, "the sun out of view or behind the pavilion still flared (camera {c}, sign {sign})");
         }
     }
 }
