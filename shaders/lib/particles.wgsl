@@ -26,6 +26,10 @@ struct ParticleSim {
     fire: vec4<f32>,
     // xyz lantern position (m), w flame strength now (flicker, around 1).
     emitters: array<vec4<f32>, 8>,
+    // The depth of field's lens (see dof_coc.wgsl): focal length, aperture, focus (m), sensor px/m.
+    lens: vec4<f32>,
+    // x largest CoC radius (px), y 1 when the depth of field is on, zw unused.
+    blur: vec4<f32>,
 };
 
 // A uniform number in [0, 1) from (seed, particle, respawn, slot): the same for the same inputs.

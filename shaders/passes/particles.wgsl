@@ -4,6 +4,8 @@
 // fades against the scene's depth (soft particles) and is fogged for its own distance:
 // the fog's transmittance and in-scattering to the scene behind the pixel are scaled to the
 // particle's distance, so a flake in front of distant fog is not fogged like the distance.
+// Out of focus (with the depth of field on, which runs before and cannot see them), a sprite
+// grows to its circle of confusion with its light spread over it: a bokeh disc.
 // Reads: the particle buffer, gbuffer.depth, volumetrics' march. Writes: lighting.hdr.
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, saturate, finite_rgb}
@@ -59,7 +61,15 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
     // Smaller than a pixel: draw a pixel-sized quad with the opacity (or light) spread over it,
     // so distant flakes neither vanish nor alias.
     let dist = max(-(view.view_from_world * vec4<f32>(p.pos.xyz, 1.0)).z, 1e-3);
-    let min_size = 0.75 * dist * view.sky.y;
+    var min_px = 0.75;
+    if sim.blur.y > 0.5 {
+        // Out of focus: a disc of the thin lens's circle of confusion (radius in pixels).
+        let f = sim.lens.x;
+        let s = max(sim.lens.z, f * 1.001);
+        let coc = abs(sim.lens.y * f * (dist - s) / (dist * (s - f))) * 0.5 * sim.lens.w;
+        min_px = max(min_px, min(coc, sim.blur.x));
+    }
+    let min_size = min_px * dist * view.sky.y;
     let coverage = pow(min(size / max(min_size, 1e-9), 1.0), 2.0);
     size = max(size, min_size);
     color = vec4<f32>(color.rgb * select(1.0, coverage, color.a == 0.0), color.a * coverage);

@@ -303,7 +303,15 @@ impl Renderer {
         } else {
             run("volumetrics", false, "passes.volumetrics.enabled is false");
         }
-        // 8a. particles: snow and flames, simulated and drawn over the fogged scene.
+        // 8a. dof: the thin lens's blur of the HDR frame.
+        if p.dof.enabled {
+            let ok = self.dof.record(&mut f, targets, preset.camera.fov_deg, &p.dof);
+            run("dof", ok, if ok { "passes.dof.enabled" } else { "" });
+        } else {
+            run("dof", false, "passes.dof.enabled is false");
+        }
+        // 8b. particles: snow and flames, simulated and drawn over the fogged, focused scene, each
+        //     sprite blurred by its own circle of confusion (they are not in the depth buffer).
         if p.particles.enabled {
             let emitters: Vec<[f32; 4]> = if lanterns_lit {
                 let n = (lanterns_gpu.params[0] as usize).min(passes::lanterns::MAX_LANTERNS);
@@ -317,7 +325,11 @@ impl Renderer {
             } else {
                 Vec::new()
             };
-            let g = passes::particles::sim_gpu(&p.particles, frame.camera.position, &emitters, frame.sky_luminance);
+            let mut g = passes::particles::sim_gpu(&p.particles, frame.camera.position, &emitters, frame.sky_luminance);
+            if p.dof.enabled {
+                g.lens = passes::dof::lens(&p.dof, preset.camera.fov_deg, frame.height);
+                g.blur = [p.dof.max_coc_px, 1.0, 0.0, 0.0];
+            }
             if g.counts[0] + g.counts[1] * g.counts[2] == 0 {
                 run("particles", false, "no snow and no lit lantern to burn in");
             } else {
@@ -327,13 +339,6 @@ impl Renderer {
             }
         } else {
             run("particles", false, "passes.particles.enabled is false");
-        }
-        // 8b. dof: the thin lens's blur of the finished HDR frame.
-        if p.dof.enabled {
-            let ok = self.dof.record(&mut f, targets, preset.camera.fov_deg, &p.dof);
-            run("dof", ok, if ok { "passes.dof.enabled" } else { "" });
-        } else {
-            run("dof", false, "passes.dof.enabled is false");
         }
         // 8c. bloom: the mip chain (or Gaussian) of the finished HDR frame.
         if p.bloom.enabled {

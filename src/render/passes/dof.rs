@@ -3,6 +3,7 @@
 //! seed's depth-band box blur; Medium / High / Reference: a scatter-as-gather bokeh of
 //! 24 / 48 / 160 samples that does not bleed sharp foreground into blurred background.
 //! A pinhole (f-number at its maximum) blurs nothing and leaves the image unchanged.
+//! Runs before the particles, which blur themselves with the same lens.
 //! Reads: lighting.hdr, gbuffer.depth. Writes: lighting.hdr. Taps: dof.coc.
 //! Shaders: shaders/passes/dof_coc.wgsl, dof_tiles.wgsl, dof.wgsl
 

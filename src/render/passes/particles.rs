@@ -2,10 +2,12 @@
 //! with a fixed step (1/60 s, one step per frame; a new sequence first runs `warmup_s` of
 //! steps in one dispatch so the first frame is already full); a render pass draws them as
 //! camera-facing quads — snow lit and blended over, flames emissive and added, both soft
-//! against the scene and fogged for their own distance. The flames' brightness is the
+//! against the scene and fogged for their own distance, and — drawn after the depth of field,
+//! which cannot see them in the depth buffer — each spread over its own circle of confusion.
+//! The flames' brightness is the
 //! lanterns' flicker, so the light and the fire pulse together. The same seed always gives
 //! the same particles. Settled snow whitens upward-facing ground through `snow_cover`.
-//! Reads: lanterns, gbuffer.depth, volumetrics' march. Writes: lighting.hdr. Taps: none
+//! Reads: lanterns, gbuffer.depth, volumetrics' march, the dof lens. Writes: lighting.hdr. Taps: none
 //! (the particle buffer is read back by `Renderer::particle_state`).
 //! Shaders: shaders/passes/particles_sim.wgsl, particles.wgsl (state: shaders/lib/particles.wgsl)
 
@@ -74,6 +76,8 @@ pub struct ParticleSimGpu {
     pub wind: [f32; 4],
     pub fire: [f32; 4],
     pub emitters: [[f32; 4]; 8],
+    pub lens: [f32; 4],
+    pub blur: [f32; 4],
 }
 
 const C: wgpu::ShaderStages = wgpu::ShaderStages::COMPUTE;
