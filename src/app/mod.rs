@@ -587,8 +587,9 @@ impl Workbench {
                 moved = true;
             }
         }
-        // Snow and flames move: keep rendering (at the interactive scale) while they run.
-        if moved || report_ran(&self.last_report, "particles") {
+        // Snow and flames move: keep rendering (at the interactive scale) while they run —
+        // except for a requested screenshot, which waits for a still full-resolution frame.
+        if moved || (report_ran(&self.last_report, "particles") && self.screenshot.is_none()) {
             self.dirty_frame = true;
         }
         if self.dirty_frame {
