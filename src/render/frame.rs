@@ -99,7 +99,11 @@ impl FrameSetup {
             (estimate_sky_luminance(&atmosphere, cam_km, &[(dir, sun_top), (moon.dir, moon_top)]) + p.passes.sky.airglow * 0.7) * p.passes.sky.intensity;
         let ev100 = match p.exposure.mode {
             ExposureMode::Manual => p.exposure.ev100,
-            ExposureMode::Auto => auto_ev100(light_dir, light_lux, sky_luminance),
+            ExposureMode::Auto => {
+                let elevation = dir.y.clamp(-1.0, 1.0).asin().to_degrees();
+                let local = crate::render::passes::lanterns::meter_lux(&p.passes.lanterns, elevation, camera.position);
+                auto_ev100(light_dir, light_lux, sky_luminance, local)
+            }
         } - p.exposure.compensation_ev;
         let clip = camera.clip_from_world();
         FrameSetup {
@@ -188,10 +192,11 @@ pub fn pre_exposure(ev100: f32) -> f32 {
 /// EV100 from an estimate of the frame's average luminance (reflected-light meter, K = 12.5),
 /// with dim scenes exposed darker than mid-grey so night still reads as night: up to three
 /// stops darker for a moonlit scene, which spans the ~1e5 between noon and moonlight.
-pub fn auto_ev100(light_dir: Vec3, light_lux: Vec3, sky_luminance: f32) -> f32 {
+/// `local_lux` is what lit lanterns add (see `lanterns::meter_lux`).
+pub fn auto_ev100(light_dir: Vec3, light_lux: Vec3, sky_luminance: f32, local_lux: f32) -> f32 {
     let lum = |c: Vec3| c.dot(Vec3::new(0.2126, 0.7152, 0.0722));
     let e_direct = lum(light_lux) * light_dir.y.max(0.0).sqrt() * 0.6;
-    let e_total = e_direct + std::f32::consts::PI * sky_luminance;
+    let e_total = e_direct + std::f32::consts::PI * sky_luminance + local_lux;
     let l_avg = 0.18 * e_total / std::f32::consts::PI + 0.3 * sky_luminance;
     let ev = (l_avg.max(1e-7) * 100.0 / 12.5).log2();
     // -0.5 EV: photographers meter sunlit scenes slightly under mid-grey to keep the sky.
