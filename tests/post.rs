@@ -213,3 +213,40 @@ fn flare_needs_a_visible_source() {
         }
     }
 }
+
+/// The gather keeps a blurred background off what is in focus: with a long lens focused on the
+/// spheres, the pixels whose circle of confusion is under a quarter pixel stay (99 % within 2 %,
+/// all within 10 %) as they are without depth of field, while the out-of-focus ground changes.
+#[test]
+fn dof_keeps_the_blurred_background_off_sharp_pixels() {
+    let mut r = renderer();
+    let lp = preset("scenes/tests/spheres_noon.ron");
+    let s = upload(&r, &lp);
+    let mut p = lp.preset.clone();
+    r.render_frame(&s, &p, 192, 108);
+    let sharp = r.read_tap("lighting.hdr").expect("hdr");
+    let focus = glam::Vec3::from(p.camera.position).distance(glam::Vec3::new(0.0, 0.5, 0.0));
+    (p.passes.dof.enabled, p.passes.dof.f_stop, p.passes.dof.focal_length_mm, p.passes.dof.focus_distance_m) = (true, 1.4, 135.0, focus);
+    for q in [Quality::Medium, Quality::High, Quality::Reference] {
+        p.passes.dof.quality = q;
+        r.render_frame(&s, &p, 192, 108);
+        let blurred = r.read_tap("lighting.hdr").expect("hdr");
+        let coc = r.read_tap("dof.coc").expect("coc");
+        let (mut in_focus, mut changed_far, mut moved, mut worst) = (0, 0, 0, 0.0f32);
+        for (i, c) in coc.rgba.chunks(4).enumerate() {
+            let (a, b) = (&sharp.rgba[i * 4..i * 4 + 3], &blurred.rgba[i * 4..i * 4 + 3]);
+            let diff = a.iter().zip(b).map(|(x, y)| (x - y).abs() / x.abs().max(1e-3)).fold(0.0f32, f32::max);
+            if c[0].abs() < 0.25 {
+                in_focus += 1;
+                moved += (diff > 0.02) as usize;
+                worst = worst.max(diff);
+            } else if c[0].abs() > 1.0 && diff > 0.005 {
+                changed_far += 1;
+            }
+        }
+        assert!(in_focus > 200 && changed_far > 200, "{q:?}: {in_focus} pixels in focus, {changed_far} blurred");
+        // Where a blurred nearer surface legitimately spreads over the focus plane's edge, a
+        // few pixels move a little; a background leak would move many, by far more.
+        assert!(moved * 100 <= in_focus && worst < 0.1, "{q:?}: {moved} of {in_focus} in-focus pixels changed by over 2 %, the worst by {:.1} %", worst * 100.0);
+    }
+}

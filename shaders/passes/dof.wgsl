@@ -80,13 +80,17 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     for (var i = 0u; i < n; i += 1u) {
         let r = radius * sqrt((f32(i) + 0.5) / f32(n));
         let a = f32(i) * golden;
-        let s = load(pixel + vec2<i32>(round(vec2<f32>(cos(a), sin(a)) * r)));
+        // The texel actually read, and its true distance: a sub-pixel radius rounds to a
+        // neighbour a whole pixel away, which must not count as closer than it is.
+        let off = round(vec2<f32>(cos(a), sin(a)) * r);
+        let d = length(off);
+        let s = load(pixel + vec2<i32>(off));
         var size = abs(s.a);
         // Behind this pixel (larger signed CoC): spread no further than this pixel's blur.
         if s.a > centre.a {
             size = min(size, max(own, 0.0) * 2.0);
         }
-        let m = smoothstep(r - 0.5, r + 0.5, size);
+        let m = smoothstep(d - 0.5, d + 0.5, size);
         color += mix(color / total, s.rgb, m);
         total += 1.0;
     }
