@@ -184,7 +184,8 @@ fn variance_shadows_shade_like_pcf() {
 }
 
 /// The flare adds light only when its source is visible: with the sun behind the camera, or
-/// hidden behind the pavilion's drum, the frame is unchanged; looking at it the frame brightens.
+/// hidden behind the pavilion's drum, the frame is unchanged; looking at it the frame brightens,
+/// and behind a full overcast it adds almost nothing.
 #[test]
 fn flare_needs_a_visible_source() {
     let mut r = renderer();
@@ -208,6 +209,18 @@ fn flare_needs_a_visible_source() {
         let after = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
         if expect_change {
             assert!(after > before * 1.001, "looking at the sun the flare added nothing ({before} -> {after})");
+            // The same view under a thick, full cloud deck: the clouds' transmittance hides the sun.
+            let clear_gain = after - before;
+            let mut overcast = p.clone();
+            let c = &mut overcast.passes.clouds;
+            (c.enabled, c.coverage, c.density, c.quality) = (true, 1.0, 0.1, Quality::High);
+            overcast.passes.flare.enabled = false;
+            r.render_frame(&s, &overcast, 96, 54);
+            let dim = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
+            overcast.passes.flare.enabled = true;
+            r.render_frame(&s, &overcast, 96, 54);
+            let gain = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1) - dim;
+            assert!(gain < clear_gain * 0.05, "behind the clouds the flare added {gain}, in clear sky {clear_gain}");
         } else {
             assert_eq!(after, before, "the sun out of view or behind the pavilion still flared (camera {c}, sign {sign})");
         }
