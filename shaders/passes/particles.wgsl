@@ -6,19 +6,23 @@
 // particle's distance, so a flake in front of distant fog is not fogged like the distance.
 // Out of focus (with the depth of field on, which runs before and cannot see them), a sprite
 // grows to its circle of confusion with its light spread over it: a bokeh disc.
-// Reads: the particle buffer, gbuffer.depth, volumetrics' march. Writes: lighting.hdr.
+// Reads: the particle buffer, gbuffer.depth, volumetrics' march, shadows.map. Writes: lighting.hdr.
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, saturate, finite_rgb}
 #import pavilion::particles::{Particle, ParticleSim, particle_random}
 #import pavilion::lanterns::{Lanterns, point_falloff}
+#import pavilion::shadow::{Cascades, shadow_visibility}
 
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<uniform> sim: ParticleSim;
 @group(0) @binding(2) var<storage, read> particles: array<Particle>;
 @group(0) @binding(3) var<uniform> lanterns: Lanterns;
+@group(0) @binding(4) var<uniform> cascades: Cascades;
 @group(1) @binding(0) var scene_depth: texture_depth_2d;
 @group(1) @binding(1) var fog: texture_2d<f32>;
 @group(1) @binding(2) var fog_sampler: sampler;
+@group(1) @binding(3) var shadow_map: texture_depth_2d_array;
+@group(1) @binding(4) var shadow_sampler: sampler_comparison;
 
 struct VsOut {
     @builtin(position) clip: vec4<f32>,
@@ -45,7 +49,11 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
     var color = vec4<f32>(0.0);
     if p.info.y == 0u {
         size = sim.snow.y * mix(0.6, 1.4, particle_random(sim.counts.w, ii, 0u, 9u));
-        var e = view.light_illuminance.rgb + vec3<f32>(PI * sim.wind.w);
+        // The directional light through the cascaded shadow map (flakes under the roof are in
+        // its shadow), the sky, and the lanterns.
+        let view_dist = -(view.view_from_world * vec4<f32>(p.pos.xyz, 1.0)).z;
+        let sun = shadow_visibility(cascades, shadow_map, shadow_sampler, p.pos.xyz, view.light_dir.xyz, 1.0, view_dist);
+        var e = view.light_illuminance.rgb * sun + vec3<f32>(PI * sim.wind.w);
         for (var i = 0u; i < u32(lanterns.params.x); i++) {
             let d = distance(lanterns.lights[i].xyz, p.pos.xyz);
             e += lanterns.colors[i].rgb * point_falloff(d, lanterns.lights[i].w, lanterns.colors[i].w);

@@ -334,7 +334,7 @@ impl Renderer {
                 run("particles", false, "no snow and no lit lantern to burn in");
             } else {
                 let fog = self.volumetrics.march_target().filter(|_| p.volumetrics.enabled);
-                let ok = self.particles.record(&mut f, targets, fog, &self.lanterns.uniform, g, self.anim_time_s, &p.particles);
+                let ok = self.particles.record(&mut f, targets, fog, (&self.lanterns.uniform, &self.shadows), g, self.anim_time_s, &p.particles);
                 run("particles", ok, if ok { "passes.particles.enabled" } else { "" });
             }
         } else {

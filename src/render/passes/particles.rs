@@ -7,7 +7,7 @@
 //! The flames' brightness is the
 //! lanterns' flicker, so the light and the fire pulse together. The same seed always gives
 //! the same particles. Settled snow whitens upward-facing ground through `snow_cover`.
-//! Reads: lanterns, gbuffer.depth, volumetrics' march, the dof lens. Writes: lighting.hdr. Taps: none
+//! Reads: lanterns, shadows.map, gbuffer.depth, volumetrics' march, the dof lens. Writes: lighting.hdr. Taps: none
 //! (the particle buffer is read back by `Renderer::particle_state`).
 //! Shaders: shaders/passes/particles_sim.wgsl, particles.wgsl (state: shaders/lib/particles.wgsl)
 
@@ -101,11 +101,14 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
             BindingDecl::new(1, BindingKind::Uniform, VF),
             BindingDecl::new(2, BindingKind::Storage { read_only: true }, wgpu::ShaderStages::VERTEX),
             BindingDecl::new(3, BindingKind::Uniform, VF),
+            BindingDecl::new(4, BindingKind::Uniform, VF),
         ],
         &[
             BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
             BindingDecl::new(1, BindingKind::Texture { dim: TexDim::D2 }, F),
             BindingDecl::new(2, BindingKind::Sampler, F),
+            BindingDecl::new(3, BindingKind::DepthTexture { dim: TexDim::D2Array }, wgpu::ShaderStages::VERTEX),
+            BindingDecl::new(4, BindingKind::ComparisonSampler, wgpu::ShaderStages::VERTEX),
         ],
     ],
 };
@@ -179,7 +182,17 @@ impl ParticlesPass {
 
     /// Advances the simulation to time `t` (s since the sequence started) and draws it.
     #[allow(clippy::too_many_arguments)]
-    pub fn record(&mut self, f: &mut Frame, targets: &Targets, fog: Option<&Target>, lanterns: &wgpu::Buffer, mut g: ParticleSimGpu, t: f32, p: &ParticleParams) -> bool {
+    pub fn record(
+        &mut self,
+        f: &mut Frame,
+        targets: &Targets,
+        fog: Option<&Target>,
+        lights: (&wgpu::Buffer, &super::shadows::ShadowsPass),
+        mut g: ParticleSimGpu,
+        t: f32,
+        p: &ParticleParams,
+    ) -> bool {
+        let (lanterns, shadows) = lights;
         let count = g.counts[0] + g.counts[1] * g.counts[2];
         if count == 0 {
             return true;
@@ -219,10 +232,21 @@ impl ParticlesPass {
             f.device,
             "particles::draw",
             f.cache.layout(self.pipeline, 0),
-            &[f.view.as_entire_binding(), self.uniform.as_entire_binding(), buffer.as_entire_binding(), lanterns.as_entire_binding()],
+            &[f.view.as_entire_binding(), self.uniform.as_entire_binding(), buffer.as_entire_binding(), lanterns.as_entire_binding(), shadows.uniform.as_entire_binding()],
         );
         let fog_view = fog.map_or(&self.no_fog.view, |t| &t.view);
-        let g1 = super::bind_group(f.device, "particles::scene", f.cache.layout(self.pipeline, 1), &[tex(&targets.depth.view), tex(fog_view), wgpu::BindingResource::Sampler(&self.fog_sampler)]);
+        let g1 = super::bind_group(
+            f.device,
+            "particles::scene",
+            f.cache.layout(self.pipeline, 1),
+            &[
+                tex(&targets.depth.view),
+                tex(fog_view),
+                wgpu::BindingResource::Sampler(&self.fog_sampler),
+                tex(shadows.map_view()),
+                wgpu::BindingResource::Sampler(&shadows.sampler),
+            ],
+        );
         let mut pass = f.fullscreen_pass("particles", &targets.hdr.view, wgpu::LoadOp::Load);
         pass.set_pipeline(draw);
         pass.set_bind_group(0, &g0, &[]);
