@@ -69,6 +69,8 @@ pub struct Workbench {
     /// Fraction of the viewport's size rendered (lavapipe is slow: render small, then refine).
     render_scale: f32,
     dirty_frame: bool,
+    /// When the last frame was rendered (the particles' clock follows the wall time).
+    last_render: Option<Instant>,
     last_report: Option<FrameReport>,
     last_frame_ms: f64,
     refine_at: Option<Instant>,
@@ -112,6 +114,7 @@ impl Workbench {
             selected: None,
             render_scale: 0.5,
             dirty_frame: true,
+            last_render: None,
             last_report: None,
             last_frame_ms: 0.0,
             refine_at: None,
@@ -251,6 +254,11 @@ impl Workbench {
         let scale = if full { 1.0 } else { self.render_scale };
         let w = ((size.x * scale) as u32).max(8);
         let h = ((size.y * scale) as u32).max(8);
+        // Particles and flicker run in real time: as many 1/60 s steps as have passed (at most
+        // half a second's worth, so a stall does not fast-forward the snow).
+        let since = self.last_render.map_or(0.0, |t| t.elapsed().as_secs_f32());
+        self.last_render = Some(Instant::now());
+        self.live.renderer.anim_steps = ((since / crate::render::passes::particles::FRAME_DT).round() as u32).clamp(1, 30);
         let t = Instant::now();
         let report = self.live.render(w, h);
         self.last_frame_ms = t.elapsed().as_secs_f64() * 1e3;
@@ -267,6 +275,8 @@ impl Workbench {
             b.camera = self.live.preset.preset.camera.clone();
             let queue = self.live.renderer.queue.clone();
             self.live.scene.apply_overrides(&queue, &b.materials);
+            // The same instant as A: the particles do not step again.
+            self.live.renderer.anim_steps = 0;
             self.live.renderer.render_frame(&self.live.scene, &b, w, h);
             if let Ok(tap) = self.live.renderer.read_tap(name) {
                 self.view_b.set(tap);

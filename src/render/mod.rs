@@ -87,6 +87,9 @@ pub struct Renderer {
     last: Option<FrameSetup>,
     /// Seconds of animation since the sequence started (particles, flicker): 1/60 s per frame.
     pub anim_time_s: f32,
+    /// Simulation steps of 1/60 s each frame advances (default 1, so frame N is the same on
+    /// every machine; the workbench sets it from the wall time between frames, 0 freezes).
+    pub anim_steps: u32,
     /// Passes that ran in the last frame.
     last_ran: Vec<&'static str>,
 }
@@ -152,6 +155,7 @@ impl Renderer {
             last: None,
             last_ran: Vec::new(),
             anim_time_s: 0.0,
+            anim_steps: 1,
             view_buffer,
             cache,
             device,
@@ -334,7 +338,8 @@ impl Renderer {
                 run("particles", false, "no snow and no lit lantern to burn in");
             } else {
                 let fog = self.volumetrics.march_target().filter(|_| p.volumetrics.enabled);
-                let ok = self.particles.record(&mut f, targets, fog, (&self.lanterns.uniform, &self.shadows), g, self.anim_time_s, &p.particles);
+                let clock = (self.anim_time_s, self.anim_steps);
+                let ok = self.particles.record(&mut f, targets, fog, (&self.lanterns.uniform, &self.shadows), g, clock, &p.particles);
                 run("particles", ok, if ok { "passes.particles.enabled" } else { "" });
             }
         } else {
@@ -388,7 +393,7 @@ impl Renderer {
         };
         self.last = Some(frame);
         self.last_ran = report.ran();
-        self.anim_time_s += passes::particles::FRAME_DT;
+        self.anim_time_s += passes::particles::FRAME_DT * self.anim_steps as f32;
         report
     }
 

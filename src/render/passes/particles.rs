@@ -180,7 +180,8 @@ impl ParticlesPass {
         self.key.clear();
     }
 
-    /// Advances the simulation to time `t` (s since the sequence started) and draws it.
+    /// Advances the simulation from `clock.0` (s since the sequence started) by `clock.1` steps
+    /// and draws it.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
@@ -189,9 +190,11 @@ impl ParticlesPass {
         fog: Option<&Target>,
         lights: (&wgpu::Buffer, &super::shadows::ShadowsPass),
         mut g: ParticleSimGpu,
-        t: f32,
+        clock: (f32, u32),
         p: &ParticleParams,
     ) -> bool {
+        // Seconds since the sequence started, and the steps this frame advances.
+        let (t, frame_steps) = clock;
         let (lanterns, shadows) = lights;
         let count = g.counts[0] + g.counts[1] * g.counts[2];
         if count == 0 {
@@ -214,7 +217,7 @@ impl ParticlesPass {
         }
         let Some(buffer) = self.buffer.as_ref() else { return false };
         // A new sequence initialises and runs the warm-up; otherwise one step per frame.
-        let steps = if fresh { (p.warmup_s / FRAME_DT).round() as u32 } else { 1 };
+        let steps = if fresh { (p.warmup_s / FRAME_DT).round() as u32 } else { frame_steps };
         let start = if fresh { t - p.warmup_s } else { t };
         g.step = [FRAME_DT, steps as f32, if fresh { 0.0 } else { 1.0 }, start];
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&g));
