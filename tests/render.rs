@@ -113,7 +113,8 @@ fn the_lakeside_renders_a_varied_image() {
     let lp = preset("scenes/lakeside.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     let report = r.render_frame(&s, &lp.preset, 160, 90);
-    assert_eq!(report.ran(), vec!["environment", "ocean", "shadows", "gbuffer", "lighting", "water", "sky", "clouds", "tonemap"]);
+    // By day the torches are out: neither the lanterns nor their flames record anything.
+    assert_eq!(report.ran(), vec!["environment", "ocean", "shadows", "gbuffer", "ssao", "lighting", "water", "sky", "clouds", "tonemap"]);
     let img = r.final_image().expect("final");
     let luma: Vec<f32> = img.rgba.chunks_exact(4).map(|c| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]).collect();
     let mean = luma.iter().sum::<f32>() / luma.len() as f32;
@@ -123,6 +124,14 @@ fn the_lakeside_renders_a_varied_image() {
     let sat: f32 = img.rgba.chunks_exact(4).map(|c| c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2])).sum::<f32>() / luma.len() as f32;
     assert!(sat > 0.02, "grey image (mean saturation {sat})");
     finite_taps(&r, "lakeside");
+    // At 21:00 the torches burn: the lanterns and their flames run, and the frame is neither
+    // black nor exposed for starlight.
+    let mut night = lp.preset.clone();
+    night.time.hour = 21.0;
+    let report = r.render_frame(&s, &night, 160, 90);
+    assert!(report.ran().contains(&"lanterns") && report.ran().contains(&"particles"), "{:?}", report.ran());
+    assert!(report.ev100 > -3.0, "the torch-lit night metered EV {}", report.ev100);
+    finite_taps(&r, "lakeside at night");
 }
 
 #[test]
