@@ -153,3 +153,19 @@ impl DofPass {
         true
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_lens_follows_the_view_and_the_f_number() {
+        let p = DofParams { f_stop: 2.0, ..Default::default() };
+        // A 45° vertical view on a 24 mm sensor is a 29 mm lens; its aperture is f / N.
+        let [f, a, s, px] = lens(&p, 45.0, 720);
+        assert!((f - 0.028970).abs() < 1e-5 && (a - f / 2.0).abs() < 1e-7 && s == 20.0, "{f} {a}");
+        assert!((px - 720.0 / 0.024).abs() < 1e-2);
+        let long = DofParams { focal_length_mm: 85.0, ..p };
+        assert!((lens(&long, 45.0, 720)[0] - 0.085).abs() < 1e-7);
+    }
+}

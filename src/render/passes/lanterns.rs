@@ -228,3 +228,44 @@ impl LanternsPass {
         (true, true)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blackbody_is_white_at_6500_k_and_red_for_a_flame() {
+        let d65 = blackbody_rgb(6504.0);
+        assert!((d65 - Vec3::ONE).abs().max_element() < 0.08, "{d65}");
+        let flame = blackbody_rgb(1900.0);
+        assert!(flame.x > flame.y && flame.y > flame.z, "{flame}");
+        for k in [1000.0, 1900.0, 4000.0, 6504.0, 12000.0] {
+            let c = blackbody_rgb(k);
+            let lum = 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
+            assert!((lum - 1.0).abs() < 1e-4 && c.is_finite(), "{k} K: {c}");
+        }
+    }
+
+    #[test]
+    fn flicker_stays_positive_and_averages_to_one() {
+        let n = 60_000;
+        let mean: f32 = (0..n).map(|i| flame_strength(i as f32 / 60.0, 1, 0.25)).sum::<f32>() / n as f32;
+        assert!((mean - 1.0).abs() < 0.01, "mean {mean}");
+        assert!((0..n).all(|i| flame_strength(i as f32 * 0.013, 2, 1.0) >= 0.0));
+        assert_eq!(flame_strength(3.0, 0, 0.0), 1.0);
+    }
+
+    #[test]
+    fn faces_cover_every_direction_with_their_own_frustum() {
+        let pos = Vec3::new(1.0, 2.0, 3.0);
+        let m = face_matrices(pos, 10.0);
+        for d in [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z, Vec3::new(0.6, 0.5, -0.62)] {
+            // The face of the largest axis, as shaders/lib/lanterns.wgsl picks it.
+            let a = d.abs();
+            let face = if a.x >= a.y && a.x >= a.z { if d.x > 0.0 { 0 } else { 1 } } else if a.y >= a.z { if d.y > 0.0 { 2 } else { 3 } } else if d.z > 0.0 { 4 } else { 5 };
+            let c = m[face] * (pos + d.normalize() * 4.0).extend(1.0);
+            let ndc = c.truncate() / c.w;
+            assert!(c.w > 0.0 && ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0 && (0.0..=1.0).contains(&ndc.z), "{d} on face {face}: {ndc}");
+        }
+    }
+}
