@@ -36,9 +36,11 @@ fn neighbourhood_max(pixel: vec2<i32>) -> f32 {
     let n = i32(dof.gather.w);
     let tiles = vec2<i32>(textureDimensions(tile_max));
     let t = pixel / n;
+    // Enough tiles around this one to reach the largest CoC allowed.
+    let reach = max(i32(ceil(dof.gather.x / dof.gather.w)), 1);
     var m = 0.0;
-    for (var y = -1; y <= 1; y += 1) {
-        for (var x = -1; x <= 1; x += 1) {
+    for (var y = -reach; y <= reach; y += 1) {
+        for (var x = -reach; x <= reach; x += 1) {
             let q = clamp(t + vec2<i32>(x, y), vec2<i32>(0), tiles - 1);
             m = max(m, textureLoad(tile_max, q, 0).r);
         }
