@@ -58,3 +58,21 @@ fn ray_from_pixel(view: View, pixel: vec2<f32>) -> vec3<f32> {
 fn ray_from_uv(view: View, uv: vec2<f32>) -> vec3<f32> {
     return ray_from_pixel(view, uv * view.viewport.xy);
 }
+
+// A thin lens's focus distance (m): `focus` itself, or with `focus` 0 (autofocus) the view
+// depth of the scene at the image centre, `far` where that is sky. (The matrices are passed
+// rather than the whole View, which would be copied at every call.)
+fn lens_focus(focus: f32, depth: texture_depth_2d, world_from_clip: mat4x4<f32>, view_from_world: mat4x4<f32>, far: f32) -> f32 {
+    if focus > 0.0 {
+        return focus;
+    }
+    let size = textureDimensions(depth);
+    let d = textureLoad(depth, vec2<i32>(size / 2u), 0);
+    if d <= 0.0 {
+        return far;
+    }
+    // The centre texel's centre in NDC: x, y within half a texel of 0.
+    let uv = (vec2<f32>(size / 2u) + 0.5) / vec2<f32>(size);
+    let p = world_from_clip * vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, d, 1.0);
+    return -(view_from_world * vec4<f32>(p.xyz / p.w, 1.0)).z;
+}

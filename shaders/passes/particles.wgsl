@@ -7,7 +7,7 @@
 // Out of focus (with the depth of field on, which runs before and cannot see them), a sprite
 // grows to its circle of confusion with its light spread over it: a bokeh disc.
 // Reads: the particle buffer, gbuffer.depth, volumetrics' march, shadows.map. Writes: lighting.hdr.
-#import pavilion::view::{View, world_from_pixel}
+#import pavilion::view::{View, world_from_pixel, lens_focus}
 #import pavilion::math::{PI, saturate, finite_rgb}
 #import pavilion::particles::{Particle, ParticleSim, particle_random}
 #import pavilion::lanterns::{Lanterns, point_falloff}
@@ -73,7 +73,7 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
     if sim.blur.y > 0.5 {
         // Out of focus: a disc of the thin lens's circle of confusion (radius in pixels).
         let f = sim.lens.x;
-        let s = max(sim.lens.z, f * 1.001);
+        let s = max(lens_focus(sim.lens.z, scene_depth, view.world_from_clip, view.view_from_world, view.near_far.y), f * 1.001);
         let coc = abs(sim.lens.y * f * (dist - s) / (dist * (s - f))) * 0.5 * sim.lens.w;
         min_px = max(min_px, min(coc, sim.blur.x));
     }

@@ -335,7 +335,7 @@ impl Renderer {
                 g.blur = [p.dof.max_coc_px, 1.0, 0.0, 0.0];
             }
             if g.counts[0] + g.counts[1] * g.counts[2] == 0 {
-                run("particles", false, "no snow and no lit lantern to burn in");
+                run("particles", false, "nothing to simulate: snow is off and no flame burns (fire off or no lantern lit)");
             } else {
                 let fog = self.volumetrics.march_target().filter(|_| p.volumetrics.enabled);
                 let clock = (self.anim_time_s, self.anim_steps);

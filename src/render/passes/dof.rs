@@ -26,8 +26,8 @@ settings! {
         focal_length_mm: f32 = 0.0 => 0.0..=1000.0,
         /// Aperture as an f-number N = focal length / aperture diameter (default 2.8, range 0.7-10000; 10000 is a pinhole: nothing blurs).
         f_stop: f32 = 2.8 => 0.7..=10000.0,
-        /// Distance in focus, metres (default 20, range 0.1-100000).
-        focus_distance_m: f32 = 20.0 => 0.1..=100000.0,
+        /// Distance in focus, metres (default 0 = autofocus on whatever is at the image centre; range 0-100000).
+        focus_distance_m: f32 = 0.0 => 0.0..=100000.0,
         /// Sensor height, millimetres (default 24, full frame; range 1-100).
         sensor_height_mm: f32 = 24.0 => 1.0..=100.0,
         /// Largest blur radius, pixels (default 16, range 1-64): bounds the cost.
@@ -79,7 +79,7 @@ pub fn level(q: Quality) -> (u32, u32) {
 }
 
 /// The lens as the shaders take it: focal length (m), aperture diameter (m), focus distance
-/// (m), sensor pixels per metre — from the camera's vertical field of view and image height.
+/// (m; 0 asks the shaders to autofocus on the image centre), sensor pixels per metre — from the camera's vertical field of view and image height.
 pub fn lens(p: &DofParams, fov_deg: f32, height_px: u32) -> [f32; 4] {
     let sensor = p.sensor_height_mm * 1e-3;
     let focal = if p.focal_length_mm > 0.0 { p.focal_length_mm * 1e-3 } else { 0.5 * sensor / (0.5 * fov_deg.to_radians()).tan().max(1e-4) };
@@ -160,7 +160,7 @@ mod tests {
 
     #[test]
     fn the_lens_follows_the_view_and_the_f_number() {
-        let p = DofParams { f_stop: 2.0, ..Default::default() };
+        let p = DofParams { f_stop: 2.0, focus_distance_m: 20.0, ..Default::default() };
         // A 45° vertical view on a 24 mm sensor is a 29 mm lens; its aperture is f / N.
         let [f, a, s, px] = lens(&p, 45.0, 720);
         assert!((f - 0.028970).abs() < 1e-5 && (a - f / 2.0).abs() < 1e-7 && s == 20.0, "{f} {a}");

@@ -159,6 +159,8 @@ pub struct LanternsPass {
     face_buffers: Vec<wgpu::Buffer>,
     /// What the faces were rendered for; equal means they are reused.
     key: Vec<u32>,
+    /// The scene they were rendered from (wgpu buffers compare by identity: a new upload differs).
+    scene: Option<wgpu::Buffer>,
     /// Cube faces rendered since creation (for tests).
     pub renders: u32,
 }
@@ -166,7 +168,7 @@ pub struct LanternsPass {
 impl LanternsPass {
     pub fn new(device: &wgpu::Device) -> Self {
         let uniform = super::params_uniform_sized(device, "lanterns::lights", std::mem::size_of::<LanternsGpu>() as u64);
-        LanternsPass { uniform, map: None, dummy: Target::new(device, "lanterns::none", 1, 1, 2, DEPTH_FORMAT), face_buffers: Vec::new(), key: Vec::new(), renders: 0 }
+        LanternsPass { uniform, map: None, dummy: Target::new(device, "lanterns::none", 1, 1, 2, DEPTH_FORMAT), face_buffers: Vec::new(), key: Vec::new(), scene: None, renders: 0 }
     }
 
     /// The shadow faces as a 2D array view (a placeholder when there are none).
@@ -186,11 +188,11 @@ impl LanternsPass {
             return (true, false);
         }
         let res = p.shadow_resolution.clamp(16, 4096);
-        let mut key: Vec<u32> = vec![res, n as u32, scene.objects.size() as u32];
+        let mut key: Vec<u32> = vec![res, n as u32];
         key.extend(g.lights[..n].iter().flatten().map(|x| x.to_bits()));
         let (lo, hi) = scene.caster_bounds;
         key.extend(lo.to_array().iter().chain(hi.to_array().iter()).map(|x| x.to_bits()));
-        if self.map.as_ref().is_some_and(|_| key == self.key) {
+        if self.map.is_some() && key == self.key && self.scene.as_ref() == Some(&scene.objects) {
             return (true, false);
         }
         let Some(pipeline) = f.cache.get_render(depth_pipeline) else { return (false, false) };
@@ -225,6 +227,7 @@ impl LanternsPass {
         }
         self.renders += (n * 6) as u32;
         self.key = key;
+        self.scene = Some(scene.objects.clone());
         (true, true)
     }
 }

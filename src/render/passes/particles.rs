@@ -104,7 +104,8 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
             BindingDecl::new(4, BindingKind::Uniform, VF),
         ],
         &[
-            BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
+            // The vertex stage reads the centre's depth for the lens's autofocus.
+            BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, VF),
             BindingDecl::new(1, BindingKind::Texture { dim: TexDim::D2 }, F),
             BindingDecl::new(2, BindingKind::Sampler, F),
             BindingDecl::new(3, BindingKind::DepthTexture { dim: TexDim::D2Array }, wgpu::ShaderStages::VERTEX),
