@@ -39,6 +39,13 @@ struct Surface {
     metalness: f32,
 };
 
+// Settled snow (cover 0-1) whitens and roughens what faces the sky, above the water (where
+// it melts). Shared by the sun's and the lanterns' lighting so both see the same surface.
+fn with_snow(s: Surface, n: vec3<f32>, world_y: f32, cover_in: f32) -> Surface {
+    let cover = cover_in * smoothstep(0.55, 0.9, n.y) * smoothstep(0.0, 0.3, world_y);
+    return Surface(mix(s.base_color, vec3<f32>(0.85), cover), mix(s.roughness, 0.8, cover), s.metalness * (1.0 - cover));
+}
+
 fn f0_of(s: Surface) -> vec3<f32> {
     // Dielectrics reflect 4% at normal incidence (IOR 1.5); metals tint by their base colour.
     return mix(vec3<f32>(0.04), s.base_color, s.metalness);

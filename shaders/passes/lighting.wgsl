@@ -3,14 +3,13 @@
 // from the environment: irradiance for the diffuse part, the roughness-prefiltered specular
 // map times the split-sum BRDF table for reflections.
 // The clouds' shadow comes from their weather map where the light's ray meets the layer.
-// Reads: gbuffer.*, ssao.blurred, shadows.map, lanterns.shadow, environment.irradiance/specular, lighting.brdf_lut, clouds.weather.
+// Reads: gbuffer.*, ssao.blurred, shadows.map, environment.irradiance/specular, lighting.brdf_lut, clouds.weather.
 // Writes: lighting.hdr (pre-exposed). Taps: lighting.hdr.
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, finite_rgb, fullscreen_position}
-#import pavilion::brdf::{Surface, brdf_cos, f0_of}
+#import pavilion::brdf::{Surface, brdf_cos, f0_of, with_snow}
 #import pavilion::shadow::{Cascades, shadow_visibility_filtered}
 #import pavilion::clouds::{CloudParams, cloud_shadow}
-#import pavilion::lanterns::{Lanterns, lantern_shadow, lantern_shadow_layer, point_falloff}
 
 struct LightingParams {
     // x ambient intensity, y specular ambient intensity, z shadows on (1/0), w specular mip count.
@@ -23,7 +22,6 @@ struct LightingParams {
 @group(0) @binding(1) var<uniform> cascades: Cascades;
 @group(0) @binding(2) var<uniform> lighting: LightingParams;
 @group(0) @binding(3) var<uniform> clouds: CloudParams;
-@group(0) @binding(4) var<uniform> lanterns: Lanterns;
 
 @group(1) @binding(0) var gbuf_albedo: texture_2d<f32>;
 @group(1) @binding(1) var gbuf_normal: texture_2d<f32>;
@@ -32,9 +30,8 @@ struct LightingParams {
 @group(1) @binding(4) var gbuf_depth: texture_depth_2d;
 @group(1) @binding(5) var shadow_map: texture_depth_2d_array;
 @group(1) @binding(6) var shadow_sampler: sampler_comparison;
-@group(1) @binding(7) var lantern_map: texture_depth_2d_array;
 // Blurred shadow moments (VSM / EVSM filters only; a placeholder otherwise).
-@group(1) @binding(8) var shadow_moments: texture_2d_array<f32>;
+@group(1) @binding(7) var shadow_moments: texture_2d_array<f32>;
 @group(2) @binding(0) var env_irradiance: texture_cube<f32>;
 @group(2) @binding(1) var env_specular: texture_cube<f32>;
 @group(2) @binding(2) var brdf_lut: texture_2d<f32>;
@@ -65,9 +62,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let to_cam = view.camera_pos.xyz - pos;
     let v = normalize(to_cam);
     let view_dist = -(view.view_from_world * vec4<f32>(pos, 1.0)).z;
-    // Settled snow whitens and roughens what faces the sky, above the water (where it melts).
-    let cover = lighting.snow.x * smoothstep(0.55, 0.9, n.y) * smoothstep(0.0, 0.3, pos.y);
-    let s = Surface(mix(albedo.rgb, vec3<f32>(0.85), cover), mix(mat.r, 0.8, cover), mat.g * (1.0 - cover));
+    let s = with_snow(Surface(albedo.rgb, mat.r, mat.g), n, pos.y, lighting.snow.x);
     let l = view.light_dir.xyz;
     let n_dot_l = dot(n, l);
 
@@ -80,22 +75,6 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         }
         vis *= cloud_shadow(clouds, cloud_weather, weather_sampler, pos, l);
         color += brdf_cos(s, n, v, l) * e * vis * view.camera_pos.w;
-    }
-
-    // The lanterns: windowed inverse-square point lights through their cube shadows.
-    for (var i = 0u; i < u32(lanterns.params.x); i++) {
-        let to_light = lanterns.lights[i].xyz - pos;
-        let dist = length(to_light);
-        let li = to_light / max(dist, 1e-4);
-        let falloff = point_falloff(dist, lanterns.lights[i].w, lanterns.colors[i].w);
-        if dot(n, li) > 0.0 && falloff > 0.0 {
-            var vis = 1.0;
-            if lanterns.params.y > 0.5 {
-                let at = lantern_shadow_layer(lanterns.lights[i].xyz, i, lanterns.params.w, pos, n);
-                vis = lantern_shadow(lanterns.faces[u32(at.w)], lantern_map, shadow_sampler, at, lanterns.params.z, lanterns.params.w);
-            }
-            color += brdf_cos(s, n, v, li) * lanterns.colors[i].rgb * falloff * vis * view.camera_pos.w;
-        }
     }
 
     // Image-based light (the maps are pre-exposed already), attenuated by material AO and SSAO.

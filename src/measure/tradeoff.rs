@@ -96,8 +96,8 @@ pub fn knobs(base: &Preset, pass: &str) -> Option<PassKnobs> {
             let (name, cost): (&'static str, &'static [&'static str]) = match pass {
                 "ssao" => ("ssao", &["ssao", "lighting"]),
                 "dof" => ("dof", &["dof"]),
-                // Point shadows are filtered in lighting; their faces are rendered once.
-                "lanterns" => ("lanterns", &["lighting"]),
+                // Their light pass filters the cube shadows; the faces are rendered once.
+                "lanterns" => ("lanterns", &["lanterns"]),
                 "flare" => ("flare", &["flare"]),
                 _ => ("fxaa", &["fxaa"]),
             };

@@ -131,7 +131,7 @@ impl Renderer {
         });
         Ok(Renderer {
             shadows: passes::shadows::ShadowsPass::new(&device, &mut cache),
-            lanterns: passes::lanterns::LanternsPass::new(&device),
+            lanterns: passes::lanterns::LanternsPass::new(&device, &mut cache),
             gbuffer: passes::gbuffer::GBufferPass::new(&device, &mut cache),
             ssao: passes::ssao::SsaoPass::new(&device, &mut cache),
             lighting: passes::lighting::LightingPass::new(&device, &mut cache),
@@ -271,8 +271,12 @@ impl Renderer {
         }
         let weather = self.clouds.weather_or_dummy();
         let clouds_in = (&self.clouds.uniform, weather.0, weather.1);
-        let ok = self.lighting.record(&mut f, &self.shadows, shadows_on, env, self.environment.sampler(), clouds_in, self.ssao.output(), &self.lanterns, targets, &p.lighting, if p.particles.enabled { p.particles.snow_cover } else { 0.0 });
+        let ok = self.lighting.record(&mut f, &self.shadows, shadows_on, env, self.environment.sampler(), clouds_in, self.ssao.output(), targets, &p.lighting, if p.particles.enabled { p.particles.snow_cover } else { 0.0 });
         run("lighting", ok, if ok { "always" } else { "" });
+        // 5a. the lanterns' light, added where they are lit (timed as `lanterns`).
+        if lanterns_lit && ok {
+            self.lanterns.record_light(&mut f, targets, &self.shadows.sampler, &self.lighting.uniform);
+        }
         // 5b. water: the ocean surface over the lit scene (before the sky's aerial perspective).
         if p.ocean.enabled {
             let env = if env_ok { &self.environment.maps } else { &self.environment.black };

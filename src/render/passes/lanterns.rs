@@ -3,18 +3,23 @@
 //! range, the resolution or the scene changes. Their intensity flickers with the flames of
 //! the particles pass (the same function of the particle clock). Lighting, the particles and
 //! the lens flare read the `Lanterns` uniform.
-//! Reads: scene geometry. Writes: lanterns.shadow (Depth32Float array, light × 6 + face).
+//! Their light is a pass of its own, added to the lit G-buffer after `lighting` only while
+//! they are lit, so by day they cost nothing.
+//! Reads: scene geometry, gbuffer.*. Writes: lanterns.shadow (Depth32Float array, light × 6 +
+//! face), lighting.hdr (added).
 //! Taps: lanterns.face0 … lanterns.face5 (the first lantern's cube faces: +X, −X, +Y, −Y, +Z, −Z).
-//! Shaders: shaders/passes/shadows.wgsl (depth), shaders/lib/lanterns.wgsl (lighting)
+//! Shaders: shaders/passes/shadows.wgsl (depth), lanterns_light.wgsl, shaders/lib/lanterns.wgsl
 
 use glam::{Mat4, Vec3};
 
 use crate::render::frame::Frame;
-use crate::render::pipelines::PipelineId;
+use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::scene_gpu::GpuScene;
-use crate::render::targets::{Target, DEPTH_FORMAT};
+use crate::render::targets::{Target, Targets, DEPTH_FORMAT, HDR_FORMAT};
 use crate::scene::Quality;
 use crate::settings;
+use crate::shader::layout::TexDim;
+use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
 
 pub const MAX_LANTERNS: usize = 8;
 
@@ -152,7 +157,27 @@ pub fn gpu(p: &LanternParams, lit: bool, t: f32) -> LanternsGpu {
     g
 }
 
+const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
+
+pub const LIGHT_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "lanterns::light",
+    shader: "passes/lanterns_light.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[
+        &[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::Uniform, F), BindingDecl::new(2, BindingKind::Uniform, F)],
+        &[
+            BindingDecl::new(0, BindingKind::Texture { dim: TexDim::D2 }, F),
+            BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F),
+            BindingDecl::new(2, BindingKind::Texture { dim: TexDim::D2 }, F),
+            BindingDecl::new(3, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
+            BindingDecl::new(4, BindingKind::DepthTexture { dim: TexDim::D2Array }, F),
+            BindingDecl::new(5, BindingKind::ComparisonSampler, F),
+        ],
+    ],
+};
+
 pub struct LanternsPass {
+    light_pipeline: PipelineId,
     pub uniform: wgpu::Buffer,
     map: Option<Target>,
     dummy: Target,
@@ -166,9 +191,20 @@ pub struct LanternsPass {
 }
 
 impl LanternsPass {
-    pub fn new(device: &wgpu::Device) -> Self {
+    pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
         let uniform = super::params_uniform_sized(device, "lanterns::lights", std::mem::size_of::<LanternsGpu>() as u64);
-        LanternsPass { uniform, map: None, dummy: Target::new(device, "lanterns::none", 1, 1, 2, DEPTH_FORMAT), face_buffers: Vec::new(), key: Vec::new(), scene: None, renders: 0 }
+        let add = wgpu::BlendState {
+            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
+            alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::Zero, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
+        };
+        let kind = PipelineKind::Render(RenderState {
+            scene_vertices: false,
+            position_only: false,
+            targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(add), write_mask: wgpu::ColorWrites::COLOR })],
+            depth: None,
+            cull: None,
+        });
+        LanternsPass { light_pipeline: cache.register(&LIGHT_PIPELINE, kind), uniform, map: None, dummy: Target::new(device, "lanterns::none", 1, 1, 2, DEPTH_FORMAT), face_buffers: Vec::new(), key: Vec::new(), scene: None, renders: 0 }
     }
 
     /// The shadow faces as a 2D array view (a placeholder when there are none).
@@ -178,6 +214,37 @@ impl LanternsPass {
 
     pub fn map_target(&self) -> Option<&Target> {
         self.map.as_ref()
+    }
+
+    /// Adds the lit lanterns' light to the HDR target (after `record` wrote the uniform).
+    pub fn record_light(&self, f: &mut Frame, targets: &Targets, compare: &wgpu::Sampler, lighting_params: &wgpu::Buffer) -> bool {
+        let Some(pipeline) = f.cache.get_render(self.light_pipeline) else { return false };
+        let tex = wgpu::BindingResource::TextureView;
+        let g0 = super::bind_group(
+            f.device,
+            "lanterns::frame",
+            f.cache.layout(self.light_pipeline, 0),
+            &[f.view.as_entire_binding(), self.uniform.as_entire_binding(), lighting_params.as_entire_binding()],
+        );
+        let g1 = super::bind_group(
+            f.device,
+            "lanterns::gbuffer",
+            f.cache.layout(self.light_pipeline, 1),
+            &[
+                tex(&targets.albedo.view),
+                tex(&targets.normal.view),
+                tex(&targets.material.view),
+                tex(&targets.depth.view),
+                tex(self.map_view()),
+                wgpu::BindingResource::Sampler(compare),
+            ],
+        );
+        let mut pass = f.fullscreen_pass("lanterns", &targets.hdr.view, wgpu::LoadOp::Load);
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &g0, &[]);
+        pass.set_bind_group(1, &g1, &[]);
+        pass.draw(0..3, 0..1);
+        true
     }
 
     /// Writes the uniform; renders the cube faces when they are stale. Returns (ok, rendered).

@@ -2,7 +2,7 @@
 //! cascaded shadow map with the Cook–Torrance BRDF (GGX, height-correlated Smith, Schlick),
 //! plus image-based sky light from the environment pass with a split-sum BRDF table computed
 //! once on the GPU.
-//! Reads: gbuffer.*, ssao.blurred, shadows.map, lanterns.*, environment.*. Writes: lighting.hdr (pre-exposed radiance).
+//! Reads: gbuffer.*, ssao.blurred, shadows.map, environment.*. Writes: lighting.hdr (pre-exposed radiance).
 //! Taps: lighting.hdr, lighting.brdf_lut.
 //! Shaders: shaders/passes/lighting.wgsl, lighting_brdf_lut.wgsl (BRDF: shaders/lib/brdf.wgsl)
 
@@ -35,7 +35,6 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
             BindingDecl::new(1, BindingKind::Uniform, F),
             BindingDecl::new(2, BindingKind::Uniform, F),
             BindingDecl::new(3, BindingKind::Uniform, F),
-            BindingDecl::new(4, BindingKind::Uniform, F),
         ],
         &[
             BindingDecl::new(0, BindingKind::Texture { dim: TexDim::D2 }, F),
@@ -45,8 +44,7 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
             BindingDecl::new(4, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
             BindingDecl::new(5, BindingKind::DepthTexture { dim: TexDim::D2Array }, F),
             BindingDecl::new(6, BindingKind::ComparisonSampler, F),
-            BindingDecl::new(7, BindingKind::DepthTexture { dim: TexDim::D2Array }, F),
-            BindingDecl::new(8, BindingKind::TextureUnfilterable { dim: TexDim::D2Array }, F),
+            BindingDecl::new(7, BindingKind::TextureUnfilterable { dim: TexDim::D2Array }, F),
         ],
         &[
             BindingDecl::new(0, BindingKind::Texture { dim: TexDim::Cube }, F),
@@ -76,7 +74,8 @@ pub const BRDF_LUT_PIPELINE: PipelineDecl = PipelineDecl {
 pub struct LightingPass {
     pipeline: PipelineId,
     lut_pipeline: PipelineId,
-    uniform: wgpu::Buffer,
+    /// Its parameters (the lanterns' light reads the snow cover from it too).
+    pub uniform: wgpu::Buffer,
     /// The split-sum table (r: scale A, g: bias B on F0) by N·V and roughness.
     pub brdf_lut: wgpu::Texture,
     pub brdf_lut_view: wgpu::TextureView,
@@ -130,7 +129,6 @@ impl LightingPass {
         env_sampler: &wgpu::Sampler,
         clouds: (&wgpu::Buffer, &wgpu::TextureView, &wgpu::Sampler),
         ssao: &wgpu::TextureView,
-        lanterns: &super::lanterns::LanternsPass,
         targets: &Targets,
         p: &LightingParams,
         snow_cover: f32,
@@ -138,7 +136,7 @@ impl LightingPass {
         self.ensure_lut(f);
         let params = [p.ambient_intensity, p.specular_ambient_intensity, if shadows_on { 1.0 } else { 0.0 }, env.specular.mips as f32, snow_cover, 0.0, 0.0, 0.0];
         f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
-        let frame = [f.view.as_entire_binding(), shadows.uniform.as_entire_binding(), self.uniform.as_entire_binding(), clouds.0.as_entire_binding(), lanterns.uniform.as_entire_binding()];
+        let frame = [f.view.as_entire_binding(), shadows.uniform.as_entire_binding(), self.uniform.as_entire_binding(), clouds.0.as_entire_binding()];
         let g0 = super::bind_group(f.device, "lighting::frame", f.cache.layout(self.pipeline, 0), &frame);
         let tex = wgpu::BindingResource::TextureView;
         let inputs = [
@@ -149,7 +147,6 @@ impl LightingPass {
             tex(&targets.depth.view),
             tex(shadows.map_view()),
             wgpu::BindingResource::Sampler(&shadows.sampler),
-            tex(lanterns.map_view()),
             tex(shadows.moments_view()),
         ];
         let g1 = super::bind_group(f.device, "lighting::gbuffer", f.cache.layout(self.pipeline, 1), &inputs);

@@ -84,7 +84,7 @@ pub const PASSES: &[PassInfo] = &[
     },
     PassInfo {
         name: "lanterns",
-        doc: "point lights lit at dusk and night, with cube-map shadows (re-rendered only when they change)",
+        doc: "point lights lit at dusk and night, with cube-map shadows (re-rendered only when they change), added after lighting",
         taps: &["lanterns.face0", "lanterns.face1", "lanterns.face2", "lanterns.face3", "lanterns.face4", "lanterns.face5"],
     },
     PassInfo {
@@ -110,6 +110,7 @@ pub const PIPELINES: &[&PipelineDecl] = &[
     &shadows::PIPELINE,
     &shadows::MOMENTS_PIPELINE,
     &shadows::BLUR_PIPELINE,
+    &lanterns::LIGHT_PIPELINE,
     &gbuffer::PIPELINE,
     &ssao::PIPELINE,
     &ssao::BLUR_PIPELINE,
