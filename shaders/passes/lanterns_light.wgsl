@@ -6,12 +6,7 @@
 #import pavilion::math::{finite_rgb, fullscreen_position}
 #import pavilion::brdf::{Surface, brdf_cos, with_snow}
 #import pavilion::lanterns::{Lanterns, lantern_shadow, lantern_shadow_layer, point_falloff}
-
-struct LightingParams {
-    params: vec4<f32>,
-    // x settled snow cover (0-1).
-    snow: vec4<f32>,
-};
+#import pavilion::lighting::LightingParams
 
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<uniform> lanterns: Lanterns;

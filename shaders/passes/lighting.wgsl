@@ -10,13 +10,7 @@
 #import pavilion::brdf::{Surface, brdf_cos, f0_of, with_snow}
 #import pavilion::shadow::{Cascades, shadow_visibility_filtered}
 #import pavilion::clouds::{CloudParams, cloud_shadow}
-
-struct LightingParams {
-    // x ambient intensity, y specular ambient intensity, z shadows on (1/0), w specular mip count.
-    params: vec4<f32>,
-    // x settled snow cover (0-1), yzw unused.
-    snow: vec4<f32>,
-};
+#import pavilion::lighting::LightingParams
 
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<uniform> cascades: Cascades;

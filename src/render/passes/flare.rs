@@ -6,7 +6,7 @@
 //! Shader: shaders/passes/flare.wgsl
 
 use crate::render::frame::Frame;
-use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use crate::render::pipelines::{PipelineCache, PipelineId};
 use crate::render::targets::{Target, Targets, HDR_FORMAT};
 use crate::scene::Quality;
 use crate::settings;
@@ -65,17 +65,7 @@ pub struct FlarePass {
 
 impl FlarePass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
-        let add = wgpu::BlendState {
-            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
-            alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::Zero, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
-        };
-        let kind = PipelineKind::Render(RenderState {
-            scene_vertices: false,
-            position_only: false,
-            targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(add), write_mask: wgpu::ColorWrites::COLOR })],
-            depth: None,
-            cull: None,
-        });
+        let kind = super::blended(HDR_FORMAT, super::add_blend());
         FlarePass {
             pipeline: cache.register(&PIPELINE, kind),
             uniform: super::params_uniform(device, "flare::params"),

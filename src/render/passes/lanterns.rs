@@ -13,7 +13,7 @@
 use glam::{Mat4, Vec3};
 
 use crate::render::frame::Frame;
-use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use crate::render::pipelines::{PipelineCache, PipelineId};
 use crate::render::scene_gpu::GpuScene;
 use crate::render::targets::{Target, Targets, DEPTH_FORMAT, HDR_FORMAT};
 use crate::scene::Quality;
@@ -193,17 +193,7 @@ pub struct LanternsPass {
 impl LanternsPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
         let uniform = super::params_uniform_sized(device, "lanterns::lights", std::mem::size_of::<LanternsGpu>() as u64);
-        let add = wgpu::BlendState {
-            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
-            alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::Zero, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
-        };
-        let kind = PipelineKind::Render(RenderState {
-            scene_vertices: false,
-            position_only: false,
-            targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(add), write_mask: wgpu::ColorWrites::COLOR })],
-            depth: None,
-            cull: None,
-        });
+        let kind = super::blended(HDR_FORMAT, super::add_blend());
         LanternsPass { light_pipeline: cache.register(&LIGHT_PIPELINE, kind), uniform, map: None, dummy: Target::new(device, "lanterns::none", 1, 1, 2, DEPTH_FORMAT), face_buffers: Vec::new(), key: Vec::new(), scene: None, renders: 0 }
     }
 

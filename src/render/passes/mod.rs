@@ -192,15 +192,29 @@ pub fn over_blend() -> wgpu::BlendState {
     }
 }
 
-/// A full-screen pass that composites over an HDR target with [`over_blend`].
-pub fn fullscreen_over(format: wgpu::TextureFormat) -> PipelineKind {
+/// Adding a pass's light to what the target has: dst = src.rgb + dst.rgb (flare, lanterns).
+pub fn add_blend() -> wgpu::BlendState {
+    wgpu::BlendState {
+        color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
+        alpha: wgpu::BlendComponent::REPLACE,
+    }
+}
+
+/// A pass without scene vertices (full-screen, or pulling its own) that blends its colour into
+/// one target with `blend`, leaving the target's alpha as it was.
+pub fn blended(format: wgpu::TextureFormat, blend: wgpu::BlendState) -> PipelineKind {
     PipelineKind::Render(RenderState {
         scene_vertices: false,
         position_only: false,
-        targets: vec![Some(wgpu::ColorTargetState { format, blend: Some(over_blend()), write_mask: wgpu::ColorWrites::COLOR })],
+        targets: vec![Some(wgpu::ColorTargetState { format, blend: Some(blend), write_mask: wgpu::ColorWrites::COLOR })],
         depth: None,
         cull: None,
     })
+}
+
+/// A full-screen pass that composites over an HDR target with [`over_blend`].
+pub fn fullscreen_over(format: wgpu::TextureFormat) -> PipelineKind {
+    blended(format, over_blend())
 }
 
 /// A bilinear sampler with `address` on every axis.

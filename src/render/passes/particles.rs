@@ -12,7 +12,7 @@
 //! Shaders: shaders/passes/particles_sim.wgsl, particles.wgsl (state: shaders/lib/particles.wgsl)
 
 use crate::render::frame::Frame;
-use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind};
 use crate::render::targets::{Target, Targets, HDR_FORMAT};
 use crate::settings;
 use crate::shader::layout::TexDim;
@@ -152,17 +152,8 @@ pub fn sim_gpu(p: &ParticleParams, camera: glam::Vec3, emitters: &[[f32; 4]], sk
 
 impl ParticlesPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
-        let blend = wgpu::BlendState {
-            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha, operation: wgpu::BlendOperation::Add },
-            alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::Zero, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
-        };
-        let draw = PipelineKind::Render(RenderState {
-            scene_vertices: false,
-            position_only: false,
-            targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(blend), write_mask: wgpu::ColorWrites::COLOR })],
-            depth: None,
-            cull: None,
-        });
+        // Premultiplied: flakes (alpha > 0) blend over, flames (alpha 0) add.
+        let draw = super::blended(HDR_FORMAT, wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING);
         ParticlesPass {
             sim_pipeline: cache.register(&SIM_PIPELINE, PipelineKind::Compute),
             pipeline: cache.register(&PIPELINE, draw),
