@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use crate::render::passes::PIPELINES;
+use crate::render::passes::pipelines;
 use crate::scene::{gltf_load, Preset, PresetError};
 use crate::shader::{compose, ShaderError, ShaderLibrary};
 
@@ -37,18 +37,19 @@ pub fn check_shaders(root: &Path) -> ShaderReport {
             }
         }
     }
-    for decl in PIPELINES {
+    let all = pipelines();
+    for decl in &all {
         match (lib.file(decl.shader), composed.get(decl.shader)) {
             (None, _) => report.errors.push(ShaderError::unlocated(
                 root.join(decl.shader).display().to_string(),
                 format!("pipeline '{}' needs this shader file, which does not exist", decl.label),
             )),
-            (Some(f), Some(m)) => report.errors.extend(decl.check(m, &f.display, &f.source)),
+            (Some(_), Some(m)) => report.errors.extend(decl.check(m, &lib)),
             (Some(_), None) => {}
         }
     }
     for f in lib.entry_files() {
-        if !PIPELINES.iter().any(|d| d.shader == f.rel) {
+        if !all.iter().any(|d| d.shader == f.rel) {
             report.unused.push(f.display.clone());
         }
     }
@@ -82,7 +83,7 @@ pub fn check_presets(dir: &Path) -> PresetReport {
                         .clone();
                     if let Some(message) = err {
                         let field = format!("assets[{i}].path");
-                        let off = crate::scene::ron_locate::find_key(&lp.source, &field).unwrap_or(0);
+                        let off = crate::settings::ron_locate::find_key(&lp.source, &field).unwrap_or(0);
                         let (line, col, _) = crate::shader::diagnostics::line_col(&lp.source, off);
                         report.errors.push(PresetError {
                             path: path.display().to_string(),

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::gpu::Gpu;
 use crate::render::scene_gpu::GpuScene;
-use crate::render::{FrameReport, Renderer};
+use crate::render::{FrameReport, Renderer, View};
 use crate::scene::{self, LoadedPreset, Preset};
 
 /// One located error, as `watch` prints it.
@@ -33,6 +33,8 @@ pub struct Live {
     pub renderer: Renderer,
     pub preset: LoadedPreset,
     pub scene: GpuScene,
+    /// The view the preset is rendered in: its history carries from frame to frame.
+    pub view: View,
     preset_path: PathBuf,
 }
 
@@ -42,7 +44,7 @@ impl Live {
         let renderer = Renderer::new(gpu, shaders).map_err(|e| e.to_string())?;
         let assets = scene::load_assets(&preset).map_err(|e| e.to_string())?;
         let scene = renderer.upload_scene(&assets, &preset.preset);
-        Ok(Live { renderer, preset, scene, preset_path: preset_path.to_path_buf() })
+        Ok(Live { renderer, preset, scene, view: View::new(), preset_path: preset_path.to_path_buf() })
     }
 
     /// The file preset reloads read from (after the workbench opened another one).
@@ -51,7 +53,7 @@ impl Live {
     }
 
     pub fn render(&mut self, width: u32, height: u32) -> FrameReport {
-        self.renderer.render_frame(&self.scene, &self.preset.preset, width, height)
+        self.renderer.render_frame(&mut self.view, &self.scene, &self.preset.preset, width, height)
     }
 
     /// Re-reads one shader file and rebuilds the pipelines that depend on it.

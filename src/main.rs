@@ -262,12 +262,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
             use pavilion::measure::{plot, tradeoff};
             let lp = load_preset(&scene)?;
             let size = parse_size(&size)?;
-            let passes = if passes.is_empty() { tradeoff::PASSES_WITH_LEVELS.iter().map(|s| s.to_string()).collect() } else { passes };
+            let passes = if passes.is_empty() { tradeoff::passes_with_levels().iter().map(|s| s.to_string()).collect() } else { passes };
             let knobs: Vec<_> = passes
                 .iter()
                 .map(|p| {
                     tradeoff::knobs(&lp.preset, p).ok_or_else(|| {
-                        anyhow!("pass '{p}' has no quality levels; passes with levels: {}", tradeoff::PASSES_WITH_LEVELS.join(", "))
+                        anyhow!("pass '{p}' has no quality levels; passes with levels: {}", tradeoff::passes_with_levels().join(", "))
                     })
                 })
                 .collect::<Result<_>>()?;
@@ -445,7 +445,8 @@ fn render(
     let (gpu, mut renderer, gpu_scene) = setup(adapter, shaders, lp)?;
     println!("adapter: {}", gpu.describe());
     println!("scene: {} draws, {} triangles, ready in {:.0} ms", gpu_scene.draws.len(), gpu_scene.triangles, t.elapsed().as_secs_f64() * 1e3);
-    let mut reports: Vec<_> = (0..frames).map(|_| renderer.render_frame(&gpu_scene, &lp.preset, w, h)).collect();
+    let mut view = pavilion::render::View::new();
+    let mut reports: Vec<_> = (0..frames).map(|_| renderer.render_frame(&mut view, &gpu_scene, &lp.preset, w, h)).collect();
     let mut report = reports.pop().ok_or_else(|| anyhow!("no frame rendered"))?;
     reports.push(report.clone());
     for p in report.passes.iter_mut() {
@@ -491,10 +492,11 @@ fn render_timelapse(adapter: Option<&str>, shaders: &Path, lp: &scene::LoadedPre
     let cols = (n as f64).sqrt().ceil() as u32;
     let rows = n.div_ceil(cols);
     let mut sheet = image::RgbaImage::new(cols * w, rows * h);
+    let mut view = pavilion::render::View::new();
     for i in 0..n {
         let mut p = lp.preset.clone();
         p.time.hour = 24.0 * i as f32 / n as f32;
-        let report = renderer.render_frame(&gpu_scene, &p, w, h);
+        let report = renderer.render_frame(&mut view, &gpu_scene, &p, w, h);
         let fin = renderer.final_image().map_err(|e| anyhow!(e))?;
         let rgba = fin.to_rgba8();
         let path = out.join(format!("{stem}.timelapse.{i:03}.png"));
@@ -527,10 +529,11 @@ fn ocean_bench(adapter: Option<&str>, shaders: &Path, scene: &Path, frames: u32)
         p.enabled = true;
         let n = pavilion::render::passes::ocean::fft_size(q);
         // Warm-up: uploads the spectrum and compiles the driver's shaders.
-        renderer.ocean_step(&p, 0.0).map_err(|e| anyhow!(e))?;
+        let mut view = pavilion::render::View::new();
+        renderer.ocean_step(&mut view, &p, 0.0).map_err(|e| anyhow!(e))?;
         let mut gpu_ms = Vec::new();
         for i in 0..frames {
-            if let Some(ms) = renderer.ocean_step(&p, 0.1 * (i + 1) as f32).map_err(|e| anyhow!(e))? {
+            if let Some(ms) = renderer.ocean_step(&mut view, &p, 0.1 * (i + 1) as f32).map_err(|e| anyhow!(e))? {
                 gpu_ms.push(ms);
             }
         }

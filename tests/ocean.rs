@@ -19,8 +19,8 @@ fn params() -> OceanParams {
 /// Largest difference of each packed field between the GPU and rustfft, relative to the
 /// field's largest magnitude.
 fn gpu_vs_cpu(r: &mut Renderer, p: &OceanParams, t: f32) -> f32 {
-    r.ocean_step(p, t).expect("ocean");
-    let (a, b) = r.ocean.read_work(&r.device, &r.queue).expect("read");
+    r.ocean_step(&mut pavilion::render::View::new(), p, t).expect("ocean");
+    let (a, b) = r.passes.ocean.read_work(&r.device, &r.queue).expect("read");
     let n = fft_size(p.quality);
     let mut worst = 0.0f32;
     for c in 0..CASCADES {
@@ -62,11 +62,12 @@ fn gpu_fft_matches_rustfft_at_every_size() {
 #[test]
 fn cpu_height_query_agrees_with_the_gpu_surface() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let p = OceanParams { quality: Quality::Low, choppiness: 1.0, ..params() };
     let t = 4.0;
-    r.ocean_step(&p, t).expect("ocean");
+    r.ocean_step(&mut v, &p, t).expect("ocean");
     // The GPU's displacement textures (half floats) as fields the CPU query can read.
-    let (disp, _) = r.ocean.textures().expect("textures");
+    let disp = &r.ocean_fields().expect("ocean fields").displacement;
     let t = t + 36_000.0; // a morning's time of day: the loop keeps the phase precise
     let n = fft_size(p.quality);
     let cpu = OceanState::new(&p, n, t);
@@ -93,9 +94,10 @@ fn cpu_height_query_agrees_with_the_gpu_surface() {
 #[test]
 fn the_sea_is_flat_without_wind_and_finite_at_extremes() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let calm = OceanParams { wind_speed: 0.0, swell: 0.0, quality: Quality::Low, ..params() };
-    r.ocean_step(&calm, 3.0).expect("ocean");
-    let (a, b) = r.ocean.read_work(&r.device, &r.queue).expect("read");
+    r.ocean_step(&mut v, &calm, 3.0).expect("ocean");
+    let (a, b) = r.passes.ocean.read_work(&r.device, &r.queue).expect("read");
     assert!(a.iter().chain(b.iter()).all(|v| v.iter().all(|x| *x == 0.0)), "no wind, no waves");
     for (what, p) in [
         ("wind 0.01", OceanParams { wind_speed: 0.01, ..params() }),
@@ -109,8 +111,8 @@ fn the_sea_is_flat_without_wind_and_finite_at_extremes() {
         ("huge small-wave cut", OceanParams { small_wave_cutoff_m: 10.0, ..params() }),
     ] {
         let p = OceanParams { quality: Quality::Low, ..p };
-        r.ocean_step(&p, 7.0).expect("ocean");
-        let (a, b) = r.ocean.read_work(&r.device, &r.queue).expect("read");
+        r.ocean_step(&mut v, &p, 7.0).expect("ocean");
+        let (a, b) = r.passes.ocean.read_work(&r.device, &r.queue).expect("read");
         assert!(a.iter().chain(b.iter()).all(|v| v.iter().all(|x| x.is_finite())), "{what}: non-finite ocean");
     }
 }
@@ -120,6 +122,7 @@ fn the_sea_is_flat_without_wind_and_finite_at_extremes() {
 #[test]
 fn subsurface_parameters_brighten_the_water_towards_the_light() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = pavilion::scene::Preset::load(common::repo().join("scenes/tests/ocean_breeze.ron")).expect("preset");
     let assets = pavilion::scene::load_assets(&lp).expect("assets");
     let s = r.upload_scene(&assets, &lp.preset);
@@ -130,9 +133,9 @@ fn subsurface_parameters_brighten_the_water_towards_the_light() {
     p.exposure.ev100 = 13.0;
     let sun = pavilion::scene::sun::dir_to_sun(&p.time);
     p.camera.target = [sun.x * 10.0, 1.0, sun.z * 10.0];
-    let mean_water = |r: &mut Renderer, p: &pavilion::scene::Preset| {
-        r.restart_sequence();
-        r.render_frame(&s, p, 96, 54);
+    let mut mean_water = |r: &mut Renderer, p: &pavilion::scene::Preset| {
+        v.restart();
+        r.render_frame(&mut v, &s, p, 96, 54);
         let hdr = r.read_tap("lighting.hdr").expect("hdr");
         // The lower half of the frame is water.
         let half = hdr.rgba.len() / 2;

@@ -29,6 +29,7 @@ fn channel_mean(t: &pavilion::render::taps::TapImage, c: usize) -> f64 {
 #[test]
 fn ssao_keeps_open_ground_open_and_darkens_contacts() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/pavilion_afternoon.ron");
     let s = upload(&r, &lp);
     let mut p = lp.preset.clone();
@@ -39,7 +40,7 @@ fn ssao_keeps_open_ground_open_and_darkens_contacts() {
     flat.camera.target = [90.0, 0.0, 10.0];
     for q in Quality::ALL {
         flat.passes.ssao.quality = q;
-        let report = r.render_frame(&s, &flat, 96, 54);
+        let report = r.render_frame(&mut v, &s, &flat, 96, 54);
         assert!(report.ran().contains(&"ssao"), "{q:?}: {:?}", report.passes);
         let raw = r.read_tap("ssao.raw").expect("raw");
         let lowest = raw.rgba.chunks(4).map(|c| c[0]).fold(1.0f32, f32::min);
@@ -49,7 +50,7 @@ fn ssao_keeps_open_ground_open_and_darkens_contacts() {
     }
     for q in [Quality::Low, Quality::High, Quality::Reference] {
         p.passes.ssao.quality = q;
-        r.render_frame(&s, &p, 128, 72);
+        r.render_frame(&mut v, &s, &p, 128, 72);
         let ao = r.read_tap("ssao.blurred").expect("blurred");
         let dark = ao.rgba.chunks(4).filter(|c| c[0] < 0.9).count();
         assert!(dark > 20, "{q:?}: only {dark} pixels occluded below 0.9 around the pavilion");
@@ -57,7 +58,7 @@ fn ssao_keeps_open_ground_open_and_darkens_contacts() {
     }
     // Off: nothing recorded, and the tap says so.
     p.passes.ssao.enabled = false;
-    let report = r.render_frame(&s, &p, 64, 36);
+    let report = r.render_frame(&mut v, &s, &p, 64, 36);
     assert!(!report.ran().contains(&"ssao"));
     assert!(r.read_tap("ssao.raw").is_err());
 }
@@ -67,22 +68,23 @@ fn ssao_keeps_open_ground_open_and_darkens_contacts() {
 #[test]
 fn dof_with_a_pinhole_is_the_identity() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/pavilion_afternoon.ron");
     let s = upload(&r, &lp);
     let p = lp.preset.clone();
-    r.render_frame(&s, &p, 96, 54);
+    r.render_frame(&mut v, &s, &p, 96, 54);
     let without = r.final_image().expect("image").rgba;
     for q in Quality::ALL {
         let mut d = p.clone();
         d.passes.dof.enabled = true;
         d.passes.dof.quality = q;
         d.passes.dof.f_stop = 10000.0;
-        let report = r.render_frame(&s, &d, 96, 54);
+        let report = r.render_frame(&mut v, &s, &d, 96, 54);
         assert!(report.ran().contains(&"dof"));
         assert_eq!(r.final_image().expect("image").rgba, without, "{q:?}: a pinhole changed the image");
         // An 85 mm lens (the view's 45° would be a 29 mm one, too short to blur much here).
         (d.passes.dof.f_stop, d.passes.dof.focus_distance_m, d.passes.dof.focal_length_mm) = (1.4, 3.0, 85.0);
-        r.render_frame(&s, &d, 96, 54);
+        r.render_frame(&mut v, &s, &d, 96, 54);
         let blurred = r.final_image().expect("image").rgba;
         let changed = blurred.iter().zip(&without).filter(|(a, b)| (*a - *b).abs() > 1e-3).count();
         assert!(changed > without.len() / 20, "{q:?}: f/1.4 focused at 3 m changed only {changed} values");
@@ -96,15 +98,16 @@ fn dof_with_a_pinhole_is_the_identity() {
 #[test]
 fn particle_simulation_is_deterministic_for_a_seed() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/lanterns_night.ron");
     let s = upload(&r, &lp);
     let mut p = lp.preset.clone();
     p.passes.particles.snow = true;
     p.passes.particles.snow_count = 2000;
-    let run = |r: &mut Renderer, p: &Preset| {
-        r.restart_sequence();
+    let mut run = |r: &mut Renderer, p: &Preset| {
+        v.restart();
         for _ in 0..3 {
-            let report = r.render_frame(&s, p, 64, 36);
+            let report = r.render_frame(&mut v, &s, p, 64, 36);
             assert!(report.ran().contains(&"particles"), "{:?}", report.passes);
         }
         r.particle_state().expect("particles")
@@ -130,31 +133,32 @@ fn particle_simulation_is_deterministic_for_a_seed() {
 #[test]
 fn lanterns_light_the_night_and_reuse_their_shadows() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/lanterns_night.ron");
     let s = upload(&r, &lp);
     let mut p = lp.preset.clone();
     p.passes.particles.enabled = false;
-    let report = r.render_frame(&s, &p, 96, 54);
+    let report = r.render_frame(&mut v, &s, &p, 96, 54);
     assert!(report.ran().contains(&"lanterns"), "{:?}", report.passes);
     let lit = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 0);
-    let renders = r.lanterns.renders;
+    let renders = r.passes.lanterns.renders;
     assert_eq!(renders, 6 * p.passes.lanterns.positions.len() as u32);
-    r.render_frame(&s, &p, 96, 54);
-    assert_eq!(r.lanterns.renders, renders, "unchanged lanterns re-rendered their shadows");
+    r.render_frame(&mut v, &s, &p, 96, 54);
+    assert_eq!(r.passes.lanterns.renders, renders, "unchanged lanterns re-rendered their shadows");
     let face = r.read_tap("lanterns.face3").expect("the floor below the first lantern");
     assert!(face.rgba.chunks(4).any(|c| c[0] < 1.0), "the -Y face sees no geometry");
     let mut moved = p.clone();
     moved.passes.lanterns.positions[0][1] += 0.5;
-    r.render_frame(&s, &moved, 96, 54);
-    assert!(r.lanterns.renders > renders, "a moved lantern kept its old shadows");
+    r.render_frame(&mut v, &s, &moved, 96, 54);
+    assert!(r.passes.lanterns.renders > renders, "a moved lantern kept its old shadows");
     let mut off = p.clone();
     off.passes.lanterns.enabled = false;
-    r.render_frame(&s, &off, 96, 54);
+    r.render_frame(&mut v, &s, &off, 96, 54);
     let dark = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 0);
     assert!(lit > dark * 1.5, "lanterns brightened the night only from {dark} to {lit}");
     let mut noon = p.clone();
     noon.time.hour = 12.0;
-    let report = r.render_frame(&s, &noon, 64, 36);
+    let report = r.render_frame(&mut v, &s, &noon, 64, 36);
     assert!(!report.ran().contains(&"lanterns"));
 }
 
@@ -163,18 +167,19 @@ fn lanterns_light_the_night_and_reuse_their_shadows() {
 #[test]
 fn variance_shadows_shade_like_pcf() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/spheres_noon.ron");
     let s = upload(&r, &lp);
     let mut p = lp.preset.clone();
-    r.render_frame(&s, &p, 128, 72);
+    r.render_frame(&mut v, &s, &p, 128, 72);
     let pcf = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
     p.passes.shadows.enabled = false;
-    r.render_frame(&s, &p, 128, 72);
+    r.render_frame(&mut v, &s, &p, 128, 72);
     let unshadowed = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
     p.passes.shadows.enabled = true;
     for filter in [pavilion::render::passes::ShadowFilter::Vsm, pavilion::render::passes::ShadowFilter::Evsm] {
         p.passes.shadows.filter = filter;
-        r.render_frame(&s, &p, 128, 72);
+        r.render_frame(&mut v, &s, &p, 128, 72);
         let hdr = r.read_tap("lighting.hdr").expect("hdr");
         assert!(hdr.first_non_finite().is_none());
         let m = channel_mean(&hdr, 1);
@@ -189,6 +194,7 @@ fn variance_shadows_shade_like_pcf() {
 #[test]
 fn flare_needs_a_visible_source() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/pavilion_afternoon.ron");
     let s = upload(&r, &lp);
     let mut p = lp.preset.clone();
@@ -201,10 +207,10 @@ fn flare_needs_a_visible_source() {
         p.camera.position = c.to_array();
         p.camera.target = (c + sun * sign * 10.0).to_array();
         p.passes.flare.enabled = false;
-        r.render_frame(&s, &p, 96, 54);
+        r.render_frame(&mut v, &s, &p, 96, 54);
         let before = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
         p.passes.flare.enabled = true;
-        let report = r.render_frame(&s, &p, 96, 54);
+        let report = r.render_frame(&mut v, &s, &p, 96, 54);
         assert!(report.ran().contains(&"flare"));
         let after = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
         if expect_change {
@@ -215,10 +221,10 @@ fn flare_needs_a_visible_source() {
             let c = &mut overcast.passes.clouds;
             (c.enabled, c.coverage, c.density, c.quality) = (true, 1.0, 0.1, Quality::High);
             overcast.passes.flare.enabled = false;
-            r.render_frame(&s, &overcast, 96, 54);
+            r.render_frame(&mut v, &s, &overcast, 96, 54);
             let dim = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
             overcast.passes.flare.enabled = true;
-            r.render_frame(&s, &overcast, 96, 54);
+            r.render_frame(&mut v, &s, &overcast, 96, 54);
             let gain = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1) - dim;
             assert!(gain < clear_gain * 0.05, "behind the clouds the flare added {gain}, in clear sky {clear_gain}");
         } else {
@@ -233,16 +239,17 @@ fn flare_needs_a_visible_source() {
 #[test]
 fn dof_keeps_the_blurred_background_off_sharp_pixels() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/spheres_noon.ron");
     let s = upload(&r, &lp);
     let mut p = lp.preset.clone();
-    r.render_frame(&s, &p, 192, 108);
+    r.render_frame(&mut v, &s, &p, 192, 108);
     let sharp = r.read_tap("lighting.hdr").expect("hdr");
     let focus = glam::Vec3::from(p.camera.position).distance(glam::Vec3::new(0.0, 0.5, 0.0));
     (p.passes.dof.enabled, p.passes.dof.f_stop, p.passes.dof.focal_length_mm, p.passes.dof.focus_distance_m) = (true, 1.4, 135.0, focus);
     for q in [Quality::Medium, Quality::High, Quality::Reference] {
         p.passes.dof.quality = q;
-        r.render_frame(&s, &p, 192, 108);
+        r.render_frame(&mut v, &s, &p, 192, 108);
         let blurred = r.read_tap("lighting.hdr").expect("hdr");
         let coc = r.read_tap("dof.coc").expect("coc");
         let (mut in_focus, mut changed_far, mut moved, mut worst) = (0, 0, 0, 0.0f32);

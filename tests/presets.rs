@@ -106,3 +106,60 @@ fn saving_keeps_comments_and_layout_and_loses_nothing() {
         assert!(!out.with_extension("ron.bak").exists(), "{name}: patched in place, no full rewrite");
     }
 }
+
+/// Every documented setting has a control the workbench can show and change: its value reads,
+/// a changed value of the right kind is taken, and the preset really changes.
+#[test]
+fn every_setting_has_a_working_control() {
+    use pavilion::settings::{ControlKind, Value};
+    let mut count = 0;
+    for (key, fields) in schema() {
+        if key == "materials.*" {
+            continue;
+        }
+        for f in fields {
+            let mut p = Preset::default();
+            let before = p.clone();
+            let section = p.section_mut(key).unwrap_or_else(|| panic!("no section {key}"));
+            let value = section.value(f.name).unwrap_or_else(|| panic!("{key}.{} has no value", f.name));
+            let changed = match (&f.kind, &value) {
+                (ControlKind::Checkbox, Value::Bool(b)) => Value::Bool(!b),
+                (ControlKind::Combo(variants), Value::Choice(i)) => {
+                    assert!(variants.len() >= 2, "{key}.{}: {variants:?}", f.name);
+                    Value::Choice((i + 1) % variants.len())
+                }
+                (ControlKind::Slider { components, .. }, Value::Numbers(xs)) => {
+                    let (lo, hi) = f.range.unwrap_or_else(|| panic!("{key}.{}: a number without a documented range", f.name));
+                    assert_eq!(xs.len(), *components, "{key}.{}", f.name);
+                    Value::Numbers(xs.iter().map(|&x| if x == hi { lo } else { hi }).collect())
+                }
+                (ControlKind::Points, Value::Points(ps)) => Value::Points(ps.iter().map(|q| [q[0] + 1.0, q[1], q[2]]).chain([[0.0; 3]]).collect()),
+                (ControlKind::Text, Value::Text(t)) => Value::Text(format!("{t}x")),
+                (k, v) => panic!("{key}.{}: control {k:?} with value {v:?}", f.name),
+            };
+            assert!(section.set_value(f.name, &changed), "{key}.{} refused {changed:?}", f.name);
+            let got = section.value(f.name);
+            let same = match (&got, &changed) {
+                // Numbers are stored as f32.
+                (Some(Value::Numbers(a)), Value::Numbers(b)) => a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-6 * y.abs().max(1.0)),
+                (g, c) => g.as_ref() == Some(c),
+            };
+            assert!(same, "{key}.{}: set {changed:?}, read {got:?}", f.name);
+            assert!(!f.doc.trim().is_empty(), "{key}.{} has no doc for its tooltip", f.name);
+            assert_ne!(p, before, "{key}.{}: the preset did not change", f.name);
+            count += 1;
+        }
+    }
+    assert!(count > 150, "only {count} settings");
+}
+
+/// The enum settings the workbench once had no control for are combos with every variant.
+#[test]
+fn enum_settings_are_combos_of_their_variants() {
+    use pavilion::settings::ControlKind;
+    let find = |key: &str, name: &str| schema().into_iter().find(|(k, _)| *k == key).and_then(|(_, f)| f.into_iter().find(|f| f.name == name)).map(|f| f.kind);
+    assert_eq!(find("passes.bloom", "method"), Some(ControlKind::Combo(vec!["MipChain", "Gaussian"])));
+    assert_eq!(find("passes.ocean", "spectrum"), Some(ControlKind::Combo(vec!["Phillips", "Jonswap"])));
+    assert_eq!(find("passes.fxaa", "quality"), Some(ControlKind::Combo(vec!["Low", "Medium", "High", "Reference"])));
+    assert_eq!(find("passes.water", "ssr"), Some(ControlKind::Checkbox));
+}

@@ -21,25 +21,39 @@ fn assets_of(lp: &scene::LoadedPreset) -> scene::SceneAssets {
 }
 
 fn test_presets() -> Vec<std::path::PathBuf> {
-    let mut v: Vec<_> = std::fs::read_dir(common::repo().join("scenes/tests"))
-        .expect("scenes/tests")
+    presets_in("scenes/tests")
+}
+
+/// Every tap the last frame has must read back, and be finite; every pass that ran and has
+/// taps has at least one. Taps of passes that did not run (or cascades and mips beyond those
+/// used) do not exist and are skipped.
+fn finite_taps(r: &Renderer, report: &pavilion::render::FrameReport, context: &str) {
+    let mut read = Vec::new();
+    for name in Renderer::tap_names() {
+        if !r.tap_exists(name) {
+            continue;
+        }
+        let tap = r.read_tap(name).unwrap_or_else(|e| panic!("{context}: tap {name} exists but does not read: {e}"));
+        if let Some((i, v)) = tap.first_non_finite() {
+            let px = i / 4;
+            panic!("{context}: tap {name} has {v} at pixel ({}, {})", px % tap.width as usize, px / tap.width as usize);
+        }
+        read.push(name);
+    }
+    for pass in pavilion::render::passes::PASSES.iter().filter(|p| report.ran().contains(&p.name) && !p.taps.is_empty()) {
+        assert!(pass.taps.iter().any(|t| read.contains(t)), "{context}: {} ran but none of its taps could be read", pass.name);
+    }
+}
+
+fn presets_in(dir: &str) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(common::repo().join(dir))
+        .expect("preset folder")
         .flatten()
         .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|x| x == "ron"))
         .collect();
     v.sort();
     v
-}
-
-/// Every tap of the last frame that exists, with the names of those that do not.
-fn finite_taps(r: &Renderer, context: &str) {
-    for name in Renderer::tap_names() {
-        let Ok(tap) = r.read_tap(name) else { continue };
-        if let Some((i, v)) = tap.first_non_finite() {
-            let px = i / 4;
-            panic!("{context}: tap {name} has {v} at pixel ({}, {})", px % tap.width as usize, px / tap.width as usize);
-        }
-    }
 }
 
 #[test]
@@ -60,12 +74,34 @@ fn test_presets_match_their_goldens() {
 #[test]
 fn every_tap_of_every_test_preset_is_finite() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     for p in test_presets() {
         let lp = Preset::load(&p).expect("preset");
         let assets = scene::load_assets(&lp).expect("assets");
         let s = r.upload_scene(&assets, &lp.preset);
-        r.render_frame(&s, &lp.preset, 96, 54);
-        finite_taps(&r, &p.display().to_string());
+        let report = r.render_frame(&mut v, &s, &lp.preset, 96, 54);
+        finite_taps(&r, &report, &p.display().to_string());
+    }
+    assert!(common::gpu().uncaptured_errors().is_empty(), "{:?}", common::gpu().uncaptured_errors());
+}
+
+/// The presets users open (`scenes/*.ron`), not only the golden ones: each renders, every tap
+/// of its frame is finite, and every pass it skips says why.
+#[test]
+fn every_user_preset_renders_with_finite_taps() {
+    let mut r = renderer();
+    let mut v = pavilion::render::View::new();
+    let presets = presets_in("scenes");
+    assert!(presets.len() >= 10, "scenes/ has {} presets", presets.len());
+    for p in presets {
+        v.restart();
+        let lp = Preset::load(&p).unwrap_or_else(|e| panic!("{}: {e:?}", p.display()));
+        let s = r.upload_scene(&assets_of(&lp), &lp.preset);
+        let report = r.render_frame(&mut v, &s, &lp.preset, 64, 36);
+        for skipped in report.passes.iter().filter(|x| !x.ran) {
+            assert!(!skipped.reason.is_empty(), "{}: {} skipped without a reason", p.display(), skipped.name);
+        }
+        finite_taps(&r, &report, &p.display().to_string());
     }
     assert!(common::gpu().uncaptured_errors().is_empty(), "{:?}", common::gpu().uncaptured_errors());
 }
@@ -73,6 +109,7 @@ fn every_tap_of_every_test_preset_is_finite() {
 #[test]
 fn each_preset_runs_only_the_passes_it_needs() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let expect = [
         ("scenes/tests/sky_only.ron", vec!["environment", "gbuffer", "lighting", "sky", "tonemap"]),
         ("scenes/tests/night_still.ron", vec!["environment", "gbuffer", "lighting", "sky", "tonemap"]),
@@ -84,7 +121,7 @@ fn each_preset_runs_only_the_passes_it_needs() {
     for (rel, want) in expect {
         let lp = preset(rel);
         let s = r.upload_scene(&assets_of(&lp), &lp.preset);
-        let report = r.render_frame(&s, &lp.preset, 64, 36);
+        let report = r.render_frame(&mut v, &s, &lp.preset, 64, 36);
         assert_eq!(report.ran(), want, "{rel}: {:?}", report.passes);
         for p in report.passes.iter().filter(|p| !p.ran) {
             assert!(!p.reason.is_empty(), "{rel}: {} skipped without a reason", p.name);
@@ -92,12 +129,12 @@ fn each_preset_runs_only_the_passes_it_needs() {
     }
     let lp = preset("scenes/tests/sky_only.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
-    r.render_frame(&s, &lp.preset, 64, 36);
+    r.render_frame(&mut v, &s, &lp.preset, 64, 36);
     assert!(r.read_tap("shadows.cascade0").is_err(), "a skipped pass has no taps");
     assert!(!r.tap_exists("shadows.cascade0") && r.tap_exists("gbuffer.normal"));
     let lp = preset("scenes/tests/pavilion_afternoon.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
-    r.render_frame(&s, &lp.preset, 64, 36);
+    r.render_frame(&mut v, &s, &lp.preset, 64, 36);
     assert!(r.tap_exists("shadows.cascade2") && !r.tap_exists("shadows.cascade3"), "three cascades by default");
 }
 
@@ -110,9 +147,10 @@ fn stddev(v: &[f32]) -> f32 {
 #[test]
 fn the_lakeside_renders_a_varied_image() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/lakeside.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
-    let report = r.render_frame(&s, &lp.preset, 160, 90);
+    let report = r.render_frame(&mut v, &s, &lp.preset, 160, 90);
     // By day the torches are out: neither the lanterns nor their flames record anything.
     assert_eq!(report.ran(), vec!["environment", "ocean", "shadows", "gbuffer", "ssao", "lighting", "water", "sky", "clouds", "tonemap"]);
     let img = r.final_image().expect("final");
@@ -123,23 +161,24 @@ fn the_lakeside_renders_a_varied_image() {
     // Colour: the red columns and the blue sky make the channels differ.
     let sat: f32 = img.rgba.chunks_exact(4).map(|c| c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2])).sum::<f32>() / luma.len() as f32;
     assert!(sat > 0.02, "grey image (mean saturation {sat})");
-    finite_taps(&r, "lakeside");
+    finite_taps(&r, &report, "lakeside");
     // At 21:00 the torches burn: the lanterns and their flames run, and the frame is neither
     // black nor exposed for starlight.
     let mut night = lp.preset.clone();
     night.time.hour = 21.0;
-    let report = r.render_frame(&s, &night, 160, 90);
+    let report = r.render_frame(&mut v, &s, &night, 160, 90);
     assert!(report.ran().contains(&"lanterns") && report.ran().contains(&"particles"), "{:?}", report.ran());
     assert!(report.ev100 > -3.0, "the torch-lit night metered EV {}", report.ev100);
-    finite_taps(&r, "lakeside at night");
+    finite_taps(&r, &report, "lakeside at night");
 }
 
 #[test]
 fn roughness_and_normal_maps_reach_the_lighting() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let mut lp = preset("scenes/tests/pavilion_afternoon.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
-    r.render_frame(&s, &lp.preset, 128, 72);
+    r.render_frame(&mut v, &s, &lp.preset, 128, 72);
     let rough_on = r.read_tap("gbuffer.roughness").expect("tap").rgba;
     let final_on = r.final_image().expect("final").rgba;
     let geometry: Vec<f32> = r.read_tap("gbuffer.depth").expect("tap").rgba.chunks_exact(4).map(|c| c[0]).collect();
@@ -148,7 +187,7 @@ fn roughness_and_normal_maps_reach_the_lighting() {
 
     lp.preset.passes.gbuffer.roughness_maps = false;
     lp.preset.passes.gbuffer.normal_maps = false;
-    r.render_frame(&s, &lp.preset, 128, 72);
+    r.render_frame(&mut v, &s, &lp.preset, 128, 72);
     let rough_off = r.read_tap("gbuffer.roughness").expect("tap").rgba;
     let final_off = r.final_image().expect("final").rgba;
     let diff = |a: &[f32], b: &[f32]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum::<f32>() / a.len() as f32;
@@ -159,7 +198,7 @@ fn roughness_and_normal_maps_reach_the_lighting() {
     lp.preset.passes.gbuffer.roughness_maps = true;
     lp.preset.materials.insert("white_marble".into(), scene::preset::MaterialOverride { roughness_factor: Some(0.0), ..Default::default() });
     let s2 = r.upload_scene(&assets_of(&lp), &lp.preset);
-    r.render_frame(&s2, &lp.preset, 128, 72);
+    r.render_frame(&mut v, &s2, &lp.preset, 128, 72);
     let rough_override = r.read_tap("gbuffer.roughness").expect("tap").rgba;
     assert!(diff(&rough_on, &rough_override) > 0.001, "override changes roughness");
 }
@@ -167,9 +206,10 @@ fn roughness_and_normal_maps_reach_the_lighting() {
 #[test]
 fn a_zero_sized_frame_renders_as_one_pixel() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/sky_only.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
-    let report = r.render_frame(&s, &lp.preset, 0, 0);
+    let report = r.render_frame(&mut v, &s, &lp.preset, 0, 0);
     assert_eq!((report.width, report.height), (1, 1));
     assert_eq!(r.final_image().expect("final").rgba.len(), 4);
 }
@@ -178,9 +218,10 @@ fn a_zero_sized_frame_renders_as_one_pixel() {
 fn a_broken_shader_keeps_the_last_good_pipeline() {
     let dir = common::shader_copy();
     let mut r = Renderer::new(common::gpu(), dir.path()).expect("renderer");
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/sky_only.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
-    r.render_frame(&s, &lp.preset, 64, 36);
+    r.render_frame(&mut v, &s, &lp.preset, 64, 36);
     let before = r.final_image().expect("final").rgba;
 
     let path = dir.path().join("passes/tonemap.wgsl");
@@ -189,14 +230,14 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     let (rebuilt, errors) = r.cache.reload("passes/tonemap.wgsl");
     assert_eq!(rebuilt, 1, "only the tonemap pipeline depends on its file");
     assert!(errors.iter().any(|e| e.path.ends_with("passes/tonemap.wgsl") && e.line > 0), "{errors:?}");
-    let report = r.render_frame(&s, &lp.preset, 64, 36);
+    let report = r.render_frame(&mut v, &s, &lp.preset, 64, 36);
     assert!(report.ran().contains(&"tonemap"), "the last good tonemap pipeline still runs");
     assert_eq!(r.final_image().expect("final").rgba, before, "same image with the last good pipeline");
 
     // Editing a shared module rebuilds exactly its dependents.
     let (rebuilt, errors) = r.cache.reload("lib/view.wgsl");
     assert!(errors.is_empty(), "{errors:?}");
-    let importers = pavilion::render::passes::PIPELINES.iter().filter(|d| r.cache.library().dependents("lib/view.wgsl").iter().any(|x| x == d.shader)).count();
+    let importers = pavilion::render::passes::pipelines().iter().filter(|d| r.cache.library().dependents("lib/view.wgsl").iter().any(|x| x == d.shader)).count();
     assert_eq!(rebuilt, importers, "view.wgsl feeds exactly the pipelines whose shaders import it");
     assert!(rebuilt >= 8, "gbuffer, lighting, the sky's LUTs and main pass, environment, clouds, volumetrics: {rebuilt}");
     std::fs::write(&path, good).expect("restore");
@@ -242,6 +283,7 @@ fn an_unknown_adapter_gives_an_error_that_says_what_to_install() {
 #[test]
 fn bloom_conserves_energy_in_its_blend() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/pavilion_afternoon.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     let mut p = lp.preset.clone();
@@ -249,7 +291,7 @@ fn bloom_conserves_energy_in_its_blend() {
     p.passes.bloom.firefly_filter = false;
     for q in [pavilion::scene::Quality::Low, pavilion::scene::Quality::Reference] {
         p.passes.bloom.quality = q;
-        let report = r.render_frame(&s, &p, 128, 72);
+        let report = r.render_frame(&mut v, &s, &p, 128, 72);
         assert!(report.ran().contains(&"bloom"));
         let mean = |t: &pavilion::render::taps::TapImage| t.rgba.chunks(4).map(|c| c[1] as f64).sum::<f64>() / (t.rgba.len() / 4) as f64;
         let hdr = mean(&r.read_tap("lighting.hdr").expect("hdr"));
@@ -258,8 +300,8 @@ fn bloom_conserves_energy_in_its_blend() {
         assert!((bloom - hdr).abs() / hdr < 0.05, "{q:?}: bloom mean {bloom} vs frame mean {hdr}");
     }
     p.passes.bloom.method = pavilion::render::passes::bloom::BloomMethod::Gaussian;
-    r.render_frame(&s, &p, 128, 72);
-    finite_taps(&r, "Gaussian bloom");
+    let report = r.render_frame(&mut v, &s, &p, 128, 72);
+    finite_taps(&r, &report, "Gaussian bloom");
 }
 
 /// FXAA leaves a flat image exactly as it was (its local contrast is below the thresholds)
@@ -267,6 +309,7 @@ fn bloom_conserves_energy_in_its_blend() {
 #[test]
 fn fxaa_leaves_flat_images_unchanged_and_softens_edges() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/sky_only.ron");
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     let mut p = lp.preset.clone();
@@ -274,7 +317,7 @@ fn fxaa_leaves_flat_images_unchanged_and_softens_edges() {
     p.passes.sky.enabled = false;
     for q in pavilion::scene::Quality::ALL {
         p.passes.fxaa.quality = q;
-        let report = r.render_frame(&s, &p, 64, 36);
+        let report = r.render_frame(&mut v, &s, &p, 64, 36);
         assert!(report.ran().contains(&"fxaa"));
         let before = r.read_tap("tonemap.ldr").expect("ldr").rgba;
         let after = r.final_image().expect("final").rgba;
@@ -284,10 +327,59 @@ fn fxaa_leaves_flat_images_unchanged_and_softens_edges() {
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     let mut p = lp.preset.clone();
     p.passes.fxaa.enabled = true;
-    r.render_frame(&s, &p, 160, 90);
+    r.render_frame(&mut v, &s, &p, 160, 90);
     let before = r.read_tap("tonemap.ldr").expect("ldr").rgba;
     let after = r.final_image().expect("final").rgba;
     let changed = before.chunks(4).zip(after.chunks(4)).filter(|(a, b)| a != b).count();
     let total = before.len() / 4;
     assert!(changed > 0 && changed < total / 3, "FXAA touched {changed} of {total} pixels");
+}
+
+#[test]
+fn a_uniform_struct_out_of_step_is_refused_and_the_last_good_pipeline_kept() {
+    let dir = common::shader_copy();
+    let mut r = Renderer::new(common::gpu(), dir.path()).expect("renderer");
+    let mut v = pavilion::render::View::new();
+    let lp = preset("scenes/tests/sky_only.ron");
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
+    r.render_frame(&mut v, &s, &lp.preset, 64, 36);
+    let before = r.final_image().expect("final").rgba;
+    let path = dir.path().join("passes/tonemap.wgsl");
+    let good = std::fs::read_to_string(&path).expect("read");
+    std::fs::write(&path, good.replace("struct TonemapParams {", "struct TonemapParams {\n    extra: vec4<f32>,")).expect("write");
+    let (_, errors) = r.cache.reload("passes/tonemap.wgsl");
+    assert!(errors.iter().any(|e| e.message.contains("TonemapGpu")), "{errors:?}");
+    let report = r.render_frame(&mut v, &s, &lp.preset, 64, 36);
+    assert!(report.ran().contains(&"tonemap"), "the last good tone mapper keeps running");
+    assert!(r.final_image().expect("final").rgba == before);
+}
+
+/// Every skip says why, as a value the pass or the recipe gave: a pass whose shader never
+/// compiled says so, the rest of the frame still renders, and the report explains each pass.
+#[test]
+fn a_pass_that_never_compiled_is_skipped_with_its_reason() {
+    let dir = common::shader_copy();
+    let path = dir.path().join("passes/ssao.wgsl");
+    let good = std::fs::read_to_string(&path).expect("read");
+    std::fs::write(&path, good.replacen("fn fs_main(", "fn fs_main_broken(", 1)).expect("write");
+    let mut r = Renderer::new(common::gpu(), dir.path()).expect("renderer");
+    let mut v = pavilion::render::View::new();
+    let lp = preset("scenes/tests/pavilion_afternoon.ron");
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
+    let mut p = lp.preset.clone();
+    p.passes.ssao.enabled = true;
+    let report = r.render_frame(&mut v, &s, &p, 64, 36);
+    let ssao = report.passes.iter().find(|x| x.name == "ssao").expect("ssao is in the report");
+    assert!(!ssao.ran && ssao.reason == "its pipeline has not compiled", "{ssao:?}");
+    assert!(report.ran().contains(&"lighting") && report.ran().contains(&"tonemap"), "{:?}", report.passes);
+    let bloom = report.passes.iter().find(|x| x.name == "bloom").expect("bloom");
+    assert_eq!(bloom.reason, "passes.bloom.enabled is false");
+    let names: Vec<&str> = report.passes.iter().map(|x| x.name).collect();
+    let registry: Vec<&str> = pavilion::render::passes::PASSES.iter().map(|x| x.name).collect();
+    let mut sorted = names.clone();
+    sorted.sort_unstable();
+    let mut all = registry.clone();
+    all.sort_unstable();
+    assert_eq!(sorted, all, "the report lists every registered pass exactly once");
+    assert!(r.final_image().is_ok());
 }

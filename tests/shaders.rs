@@ -129,3 +129,37 @@ fn an_import_only_module_is_checked_even_if_nothing_imports_it() {
     let e = errors.iter().find(|e| e.path.ends_with("lib/color.wgsl")).unwrap_or_else(|| panic!("{errors:?}"));
     assert_eq!(e.line, line, "{e}");
 }
+
+#[test]
+fn a_uniform_struct_edited_out_of_step_with_rust_fails_check_at_the_struct() {
+    let dir = common::shader_copy();
+    // A member inserted in the middle of SsaoParams: the offsets after it no longer match SsaoGpu.
+    let line = edit(dir.path(), "passes/ssao.wgsl", "struct SsaoParams {", "struct SsaoParams {\n    extra: f32,");
+    let errors = errors_of(dir.path());
+    let e = errors.iter().find(|e| e.message.contains("SsaoParams")).unwrap_or_else(|| panic!("{errors:?}"));
+    assert!(e.path.ends_with("passes/ssao.wgsl") && e.line == line, "{e}");
+    assert!(e.message.contains("SsaoGpu") && e.message.contains("extra @0") && e.message.contains("shape @16"), "both layouts are shown: {e}");
+    // A struct in an imported module points at the module: View in lib/view.wgsl.
+    let dir = common::shader_copy();
+    let line = edit(dir.path(), "lib/view.wgsl", "    sky: vec4<f32>,", "    sky: vec4<f32>,\n    extra: vec4<f32>,");
+    let errors = errors_of(dir.path());
+    let e = errors.iter().find(|e| e.message.contains("struct View ")).unwrap_or_else(|| panic!("{errors:?}"));
+    assert!(e.path.ends_with("lib/view.wgsl"), "{e}");
+    assert!(e.line < line, "the error points at the struct's declaration: {e}");
+}
+
+#[test]
+fn every_uniform_binding_declares_its_rust_struct() {
+    use pavilion::shader::layout::BindingKind;
+    let mut missing = Vec::new();
+    for decl in pavilion::render::passes::pipelines() {
+        for (g, group) in decl.groups.iter().enumerate() {
+            for b in group.iter() {
+                if b.kind == BindingKind::Uniform(None) {
+                    missing.push(format!("{} @group({g}) @binding({})", decl.label, b.binding));
+                }
+            }
+        }
+    }
+    assert!(missing.is_empty(), "uniform bindings without a Rust struct to check: {missing:?}");
+}

@@ -20,6 +20,7 @@ fn preset(rel: &str) -> scene::LoadedPreset {
 #[test]
 fn gpu_phase_functions_match_the_cpu_and_integrate_to_one() {
     let mut r = renderer();
+    let _v = pavilion::render::View::new();
     let gs = [-0.999f32, -0.5, 0.0, 0.3, 0.8, 0.999];
     let n = 4000;
     let mut inputs = Vec::new();
@@ -53,9 +54,10 @@ fn gpu_phase_functions_match_the_cpu_and_integrate_to_one() {
 #[test]
 fn transmittance_lut_matches_the_direct_integral() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/sky_only.ron");
     let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
-    r.render_frame(&s, &lp.preset, 32, 18);
+    r.render_frame(&mut v, &s, &lp.preset, 32, 18);
     let tap = r.read_tap("sky.transmittance").expect("tap");
     let a = Atmosphere::from_params(&lp.preset.passes.sky);
     let mut worst = 0.0f32;
@@ -93,16 +95,17 @@ fn direct_to_top(a: &Atmosphere, r: f32, mu: f32) -> [f32; 3] {
 /// Mean relative error of the sky pixels of the LUT path against the per-pixel reference.
 fn lut_vs_reference(rel: &str, q: Quality) -> f32 {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset(rel);
     let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
     let mut p = lp.preset.clone();
     p.passes.sky.sun_disc = false;
     p.passes.sky.stars = 0.0;
     p.passes.sky.quality = Quality::Reference;
-    r.render_frame(&s, &p, 96, 54);
+    r.render_frame(&mut v, &s, &p, 96, 54);
     let reference = r.read_tap("lighting.hdr").expect("hdr");
     p.passes.sky.quality = q;
-    r.render_frame(&s, &p, 96, 54);
+    r.render_frame(&mut v, &s, &p, 96, 54);
     let lut = r.read_tap("lighting.hdr").expect("hdr");
     let lum = |v: &[f32]| 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2];
     let (mut sum, mut n) = (0.0f64, 0usize);
@@ -132,34 +135,36 @@ fn sky_view_lut_matches_the_reference_march() {
 #[test]
 fn luts_and_environment_recompute_only_when_their_inputs_change() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/sky_only.ron");
     let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
     let mut p = lp.preset.clone();
-    r.render_frame(&s, &p, 32, 18);
-    r.render_frame(&s, &p, 32, 18);
-    assert_eq!((r.sky.bakes, r.environment.captures), (1, 1), "a still frame reuses the LUTs and the environment");
+    r.render_frame(&mut v, &s, &p, 32, 18);
+    r.render_frame(&mut v, &s, &p, 32, 18);
+    assert_eq!((r.passes.sky.bakes, r.passes.environment.captures), (1, 1), "a still frame reuses the LUTs and the environment");
     p.time.hour += 1.0;
-    let report = r.render_frame(&s, &p, 32, 18);
-    assert_eq!(r.sky.bakes, 1, "the sun moving does not rebake the transmittance and multiple-scattering LUTs");
-    assert_eq!(r.environment.captures, 2, "the environment follows the time of day");
+    let report = r.render_frame(&mut v, &s, &p, 32, 18);
+    assert_eq!(r.passes.sky.bakes, 1, "the sun moving does not rebake the transmittance and multiple-scattering LUTs");
+    assert_eq!(r.passes.environment.captures, 2, "the environment follows the time of day");
     assert!(report.ran().contains(&"environment"));
     p.passes.sky.mie_scattering *= 4.0;
-    r.render_frame(&s, &p, 32, 18);
-    assert_eq!(r.sky.bakes, 2, "new atmosphere parameters rebake the LUTs");
+    r.render_frame(&mut v, &s, &p, 32, 18);
+    assert_eq!(r.passes.sky.bakes, 2, "new atmosphere parameters rebake the LUTs");
 }
 
 #[test]
 fn the_full_moon_lights_the_night_and_casts_shadows() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/night.ron");
     let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
-    let report = r.render_frame(&s, &lp.preset, 64, 36);
+    let report = r.render_frame(&mut v, &s, &lp.preset, 64, 36);
     assert_eq!(report.light, LightSource::Moon, "{report:?}");
     assert!(report.ran().contains(&"shadows"), "the moon casts shadows: {:?}", report.passes);
     // About 1e5 between noon and moonlight: at least 14 stops between the auto exposures.
     let noon = preset("scenes/noon.ron");
     let s2 = r.upload_scene(&scene::load_assets(&noon).expect("assets"), &noon.preset);
-    let day = r.render_frame(&s2, &noon.preset, 64, 36);
+    let day = r.render_frame(&mut v, &s2, &noon.preset, 64, 36);
     assert!(day.ev100 - report.ev100 > 14.0, "noon EV {} vs night EV {}", day.ev100, report.ev100);
 }
 
@@ -179,9 +184,10 @@ fn sunlight_reddens_towards_the_horizon_through_the_atmosphere() {
 #[test]
 fn brdf_table_is_bounded_and_matches_the_directional_albedo() {
     let mut r = renderer();
+    let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/sky_only.ron");
     let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
-    r.render_frame(&s, &lp.preset, 16, 9);
+    r.render_frame(&mut v, &s, &lp.preset, 16, 9);
     let tap = r.read_tap("lighting.brdf_lut").expect("tap");
     let n = tap.width as usize;
     for y in 0..n {

@@ -98,7 +98,7 @@ fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
     std::fs::write(&view, format!("{text}\n// touched\n")).expect("write");
     let r = next_line(&rx);
     let lib = pavilion::shader::ShaderLibrary::load(shaders.path()).expect("library");
-    let importers = pavilion::render::passes::PIPELINES.iter().filter(|d| lib.dependents("lib/view.wgsl").iter().any(|x| x == d.shader)).count();
+    let importers = pavilion::render::passes::pipelines().iter().filter(|d| lib.dependents("lib/view.wgsl").iter().any(|x| x == d.shader)).count();
     assert_eq!((r["ok"].clone(), r["pipelines_rebuilt"].clone()), (true.into(), importers.into()), "exactly the pipelines that import view.wgsl: {r}");
 
     // 4. The preset: a valid edit changes the image, an invalid one is located and ignored.

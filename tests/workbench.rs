@@ -47,6 +47,8 @@ fn a_user_tunes_saves_and_sees_shader_errors() {
 
     // Change a setting: turning the sky off changes the picture and marks the preset dirty.
     h.get_by_label("sky").click();
+    steps(&mut h, 2);
+    h.get_by_label("enabled").click();
     steps(&mut h, 3);
     assert!(!h.state().preset().passes.sky.enabled);
     assert!(h.state().dirty());
@@ -92,4 +94,88 @@ fn a_user_tunes_saves_and_sees_shader_errors() {
         }
     }
     assert!(found, "console: {:?}", h.state().console());
+}
+
+fn workbench_on(rel: &str, dir: &std::path::Path, shaders: &std::path::Path) -> (Harness<'static, Workbench>, std::path::PathBuf) {
+    let preset_path = dir.join("edited.ron");
+    let text = std::fs::read_to_string(common::repo().join(rel)).expect("preset");
+    let assets = common::repo().join("scenes/assets");
+    std::fs::write(&preset_path, text.replace("../assets", &assets.display().to_string())).expect("write");
+    let live = Live::new(common::gpu(), shaders, &preset_path).expect("live scene");
+    let watcher = Watcher::new(shaders, Some(&preset_path)).expect("watcher");
+    let app = Workbench::new(live, watcher, preset_path.clone(), None);
+    let h = Harness::builder().with_size(egui::vec2(1500.0, 900.0)).build_eframe(|_cc| app);
+    (h, preset_path)
+}
+
+/// Steps until `done` holds (file events arrive asynchronously), at most three seconds.
+fn step_until(h: &mut Harness<'_, Workbench>, done: impl Fn(&Workbench) -> bool) -> bool {
+    for _ in 0..100 {
+        std::thread::sleep(Duration::from_millis(30));
+        h.step();
+        if done(h.state()) {
+            return true;
+        }
+    }
+    false
+}
+
+#[test]
+fn settings_the_old_list_missed_have_controls_and_save_as_follows_the_new_file() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, old_path) = workbench_on("scenes/tests/pavilion_afternoon.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    // In the default window the view controls are on screen, however many taps the list has.
+    let window = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1500.0, 900.0));
+    for label in ["false colour", "highlight NaN / Inf", "auto range"] {
+        let r = h.get_by_label(label).rect();
+        assert!(window.contains_rect(r), "{label} at {r:?}, outside the window");
+    }
+    // `tonemap.dither` had no control: its pass's section has a checkbox with its doc.
+    assert!(h.state().preset().passes.tonemap.dither);
+    h.get_by_label("tonemap").click();
+    steps(&mut h, 2);
+    h.get_by_label("dither").click();
+    steps(&mut h, 2);
+    assert!(!h.state().preset().passes.tonemap.dither, "the dither checkbox turns it off");
+    assert!(h.state().dirty());
+
+    // Save as: the new file is the one written, watched and reloaded from.
+    let new_path = dir.path().join("copy.ron");
+    h.state_mut().save_to(&new_path);
+    steps(&mut h, 2);
+    assert_eq!(h.state().preset_path(), new_path.as_path());
+    assert!(!h.state().dirty());
+    assert!(!Preset::load(&new_path).expect("saved").preset.passes.tonemap.dither);
+    // An edit of the old file is not loaded over the work...
+    let old = std::fs::read_to_string(&old_path).expect("read");
+    std::fs::write(&old_path, old.replace("hour: 17.3", "hour: 9.0")).expect("write");
+    let hour = h.state().preset().time.hour;
+    assert!(!step_until(&mut h, |w| w.preset().time.hour != hour), "an edit of the old file reloaded over the new one");
+    // ... and an edit of the new one is.
+    let new = std::fs::read_to_string(&new_path).expect("read");
+    assert!(new.contains("hour: 17.3"), "{new}");
+    std::fs::write(&new_path, new.replace("hour: 17.3", "hour: 10.0")).expect("write");
+    assert!(step_until(&mut h, |w| w.preset().time.hour == 10.0), "the new file reloads: {:?}", h.state().console());
+}
+
+#[test]
+fn a_b_of_identical_presets_shows_identical_halves_and_inspects_each_half() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/clouds_only.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    h.state_mut().set_ab(Some(0.5));
+    for _ in 0..4 {
+        // Each refresh renders A and B: with no edits they are the same preset.
+        h.state_mut().request_frame();
+        steps(&mut h, 2);
+        let (a, b) = (h.state().shown().1.to_vec(), h.state().shown_b().to_vec());
+        assert!(!a.is_empty() && a == b, "A and B of the same preset differ");
+    }
+    // The inspector reads the half under the cursor.
+    let left = h.state().inspect(0.25, 0.5).expect("value under A");
+    let right = h.state().inspect(0.75, 0.5).expect("value under B");
+    assert!(left.starts_with("A ") && right.starts_with("B "), "{left} / {right}");
 }

@@ -11,10 +11,10 @@ use std::time::{Duration, Instant};
 
 use crate::gpu::Gpu;
 use crate::live::{Live, Reload};
-use crate::render::passes::{ToneMapper, PASSES};
-use crate::render::FrameReport;
-use crate::scene::preset::{schema, ExposureMode, Preset};
-use crate::scene::Quality;
+use crate::render::passes::PASSES;
+use crate::render::{FrameReport, View};
+use crate::settings::preset::{schema, Preset};
+use crate::settings::{ControlKind, FieldInfo, Settings, Value};
 use crate::shader::watcher::{Change, Watcher};
 use view::{ViewSettings, ViewState};
 
@@ -85,6 +85,8 @@ pub struct Workbench {
     /// A/B: show the saved preset beside the current state, split at this fraction.
     ab_split: Option<f32>,
     view_b: ViewState,
+    /// B's frame history (clouds, environment, particles), apart from A's.
+    view_b_history: View,
 }
 
 /// Where unsaved edits are kept until they are saved (not `.ron`, so `check` ignores it).
@@ -131,6 +133,7 @@ impl Workbench {
             last_autosave: Instant::now(),
             ab_split: None,
             view_b: ViewState::default(),
+            view_b_history: View::new(),
             saved,
         }
     }
@@ -144,7 +147,7 @@ impl Workbench {
         let path = autosave_path(&self.preset_path);
         if self.dirty() {
             if let Ok(text) = self.live.preset.preset.to_ron() {
-                if let Err(e) = crate::capture::write_atomic(&path, text.as_bytes()) {
+                if let Err(e) = crate::util::write_atomic(&path, text.as_bytes()) {
                     self.console.push(format!("autosave {}: {e}", path.display()));
                 }
             }
@@ -166,6 +169,16 @@ impl Workbench {
     /// Lines of the shader console, oldest first.
     pub fn console(&self) -> &[String] {
         &self.console
+    }
+
+    /// Image B of the A/B split as displayed (RGBA8; empty without A/B).
+    pub fn shown_b(&self) -> &[u8] {
+        self.view_b.pixels()
+    }
+
+    /// Renders a new frame at the next update, as an edit would.
+    pub fn request_frame(&mut self) {
+        self.dirty_frame = true;
     }
 
     /// The tap in the viewport and its pixels as displayed (RGBA8).
@@ -206,8 +219,10 @@ impl Workbench {
         }
     }
 
-    fn save(&mut self, path: &Path) {
-        match crate::scene::preset::save(path, &self.live.preset.source, &self.live.preset.preset) {
+    /// Saves the preset to `path` (Save, or Save as when `path` is another file, which then
+    /// becomes the one edited).
+    pub fn save_to(&mut self, path: &Path) {
+        match crate::settings::preset::save(path, &self.live.preset.source, &self.live.preset.preset) {
             Ok(()) => {
                 self.saved = self.live.preset.preset.clone();
                 if let Ok(text) = std::fs::read_to_string(path) {
@@ -216,11 +231,40 @@ impl Workbench {
                 let _ = std::fs::remove_file(autosave_path(&self.preset_path));
                 self.console.push(format!("saved {}", path.display()));
                 if path != self.preset_path {
-                    self.preset_path = path.to_path_buf();
+                    // Save as: the new file is the one edited, reloaded and autosaved from now on.
+                    self.follow_preset(path);
                 }
             }
             Err(e) => self.console.push(format!("not saved: {e}")),
         }
+    }
+
+    /// Makes `path` the preset file: the one saved to, watched and reloaded from.
+    fn follow_preset(&mut self, path: &Path) {
+        self.preset_path = path.to_path_buf();
+        self.save_as = path.display().to_string();
+        self.live.set_preset_path(path);
+        self.live.preset.path = path.to_path_buf();
+        match Watcher::new(self.live.renderer.cache.library().root(), Some(path)) {
+            Ok(w) => self.watcher = w,
+            Err(e) => self.console.push(format!("not watching {}: {e}", path.display())),
+        }
+    }
+
+    /// Shows the saved preset beside the current state, split at `split` (None: A alone). Both
+    /// sides start a new sequence, so they step in lock-step from the same state.
+    pub fn set_ab(&mut self, split: Option<f32>) {
+        if split.is_some() && self.ab_split.is_none() {
+            self.live.view.restart();
+            self.view_b_history = View::new();
+        }
+        self.ab_split = split;
+        self.dirty_frame = true;
+    }
+
+    /// The preset file being edited.
+    pub fn preset_path(&self) -> &Path {
+        &self.preset_path
     }
 
     /// Switches to another preset file; a broken one is reported and changes nothing.
@@ -237,12 +281,7 @@ impl Workbench {
                 self.live.scene = self.live.renderer.upload_scene(&assets, &next.preset);
                 self.saved = next.preset.clone();
                 self.live.preset = next;
-                self.preset_path = path.to_path_buf();
-                self.live.set_preset_path(path);
-                match Watcher::new(self.live.renderer.cache.library().root(), Some(path)) {
-                    Ok(w) => self.watcher = w,
-                    Err(e) => self.console.push(format!("not watching {}: {e}", path.display())),
-                }
+                self.follow_preset(path);
                 self.console.push(format!("opened {}", path.display()));
                 self.dirty_frame = true;
             }
@@ -258,7 +297,7 @@ impl Workbench {
         // half a second's worth, so a stall does not fast-forward the snow).
         let since = self.last_render.map_or(0.0, |t| t.elapsed().as_secs_f32());
         self.last_render = Some(Instant::now());
-        self.live.renderer.anim_steps = ((since / crate::render::passes::particles::FRAME_DT).round() as u32).clamp(1, 30);
+        self.live.view.anim_steps = ((since / crate::render::passes::particles::FRAME_DT).round() as u32).clamp(1, 30);
         let t = Instant::now();
         let report = self.live.render(w, h);
         self.last_frame_ms = t.elapsed().as_secs_f64() * 1e3;
@@ -275,9 +314,9 @@ impl Workbench {
             b.camera = self.live.preset.preset.camera.clone();
             let queue = self.live.renderer.queue.clone();
             self.live.scene.apply_overrides(&queue, &b.materials);
-            // The same instant as A: the particles do not step again.
-            self.live.renderer.anim_steps = 0;
-            self.live.renderer.render_frame(&self.live.scene, &b, w, h);
+            // B keeps its own history, on A's clock.
+            self.view_b_history.anim_steps = self.live.view.anim_steps;
+            self.live.renderer.render_frame(&mut self.view_b_history, &self.live.scene, &b, w, h);
             if let Ok(tap) = self.live.renderer.read_tap(name) {
                 self.view_b.set(tap);
             }
@@ -332,12 +371,12 @@ impl Workbench {
             ui.strong(format!("{}{dirty}", self.preset_path.display()));
             if ui.button("Save").clicked() {
                 let p = self.preset_path.clone();
-                self.save(&p);
+                self.save_to(&p);
             }
             ui.add(egui::TextEdit::singleline(&mut self.save_as).desired_width(260.0)).on_hover_text("Path for Open and Save as.");
             if ui.button("Save as").clicked() {
                 let p = PathBuf::from(self.save_as.trim());
-                self.save(&p);
+                self.save_to(&p);
             }
             if ui.button("Open").on_hover_text("Open the preset at the path (unsaved edits stay in the autosave file).").clicked() {
                 let p = PathBuf::from(self.save_as.trim());
@@ -350,8 +389,7 @@ impl Workbench {
             }
             let mut ab = self.ab_split.is_some();
             if ui.checkbox(&mut ab, "A/B vs saved").on_hover_text("Left: the current state. Right: the preset as saved on disk.").changed() {
-                self.ab_split = ab.then_some(0.5);
-                self.dirty_frame = true;
+                self.set_ab(ab.then_some(0.5));
             }
             if let Some(split) = &mut self.ab_split {
                 ui.add(egui::Slider::new(split, 0.0..=1.0).show_value(false));
@@ -396,108 +434,61 @@ impl Workbench {
     }
 
     fn passes_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Passes");
-        if ui.selectable_label(self.selected.is_none(), "final image").clicked() {
-            self.selected = None;
-            self.dirty_frame = true;
-        }
-        for pass in PASSES {
-            let run = self.last_report.as_ref().and_then(|r| r.passes.iter().find(|p| p.name == pass.name));
-            let timing = match run {
-                Some(p) if p.ran => p.gpu_ms.map_or("ran".to_owned(), |m| format!("{m:.1} ms")),
-                Some(p) => format!("skipped: {}", p.reason),
-                None => String::new(),
-            };
-            ui.label(egui::RichText::new(format!("{}  {timing}", pass.name)).strong()).on_hover_text(pass.doc);
-            for &tap in pass.taps.iter().filter(|t| self.live.renderer.tap_exists(t)) {
-                if ui.selectable_label(self.selected == Some(tap), format!("   {tap}")).clicked() {
-                    self.selected = Some(tap);
-                    self.dirty_frame = true;
-                }
-            }
-        }
-        ui.separator();
+        // The view controls first, so they stay in reach however long the list of taps is.
+        ui.heading("View");
         if self.view.settings_ui(ui, &mut self.settings) {
             self.view.refresh(&self.settings);
+            self.view_b.refresh(&self.settings);
         }
+        ui.separator();
+        ui.heading("Passes");
+        egui::ScrollArea::vertical().id_salt("passes_list").show(ui, |ui| {
+            if ui.selectable_label(self.selected.is_none(), "final image").clicked() {
+                self.selected = None;
+                self.dirty_frame = true;
+            }
+            for pass in PASSES {
+                let run = self.last_report.as_ref().and_then(|r| r.passes.iter().find(|p| p.name == pass.name));
+                let timing = match run {
+                    Some(p) if p.ran => p.gpu_ms.map_or("ran".to_owned(), |m| format!("{m:.1} ms")),
+                    Some(p) => format!("skipped: {}", p.reason),
+                    None => String::new(),
+                };
+                ui.label(egui::RichText::new(format!("{}  {timing}", pass.name)).strong()).on_hover_text(pass.doc);
+                for &tap in pass.taps.iter().filter(|t| self.live.renderer.tap_exists(t)) {
+                    if ui.selectable_label(self.selected == Some(tap), format!("   {tap}")).clicked() {
+                        self.selected = Some(tap);
+                        self.dirty_frame = true;
+                    }
+                }
+            }
+        });
     }
 
     fn settings_panel(&mut self, ui: &mut egui::Ui) {
         let mut changed = false;
         let preset = &mut self.live.preset.preset;
         ui.heading("Scene");
-        egui::ComboBox::from_label("tone mapper").selected_text(format!("{:?}", preset.passes.tonemap.operator)).show_ui(ui, |ui| {
-            for op in [ToneMapper::Reinhard, ToneMapper::Aces, ToneMapper::Agx, ToneMapper::Clamp] {
-                changed |= ui.selectable_value(&mut preset.passes.tonemap.operator, op, format!("{op:?}")).changed();
-            }
-        });
-        egui::ComboBox::from_label("exposure").selected_text(format!("{:?}", preset.exposure.mode)).show_ui(ui, |ui| {
-            for m in [ExposureMode::Auto, ExposureMode::Manual] {
-                changed |= ui.selectable_value(&mut preset.exposure.mode, m, format!("{m:?}")).changed();
-            }
-        });
-        let passes = &mut preset.passes;
-        for (label, q) in [
-            ("shadow quality", &mut passes.shadows.quality),
-            ("sky quality", &mut passes.sky.quality),
-            ("ocean FFT size", &mut passes.ocean.quality),
-            ("cloud quality", &mut passes.clouds.quality),
-            ("volumetrics quality", &mut passes.volumetrics.quality),
-            ("SSAO quality", &mut passes.ssao.quality),
-            ("depth of field quality", &mut passes.dof.quality),
-            ("lantern shadow quality", &mut passes.lanterns.quality),
-        ] {
-            egui::ComboBox::from_label(label).selected_text(format!("{q:?}")).show_ui(ui, |ui| {
-                for level in Quality::ALL {
-                    changed |= ui.selectable_value(q, level, format!("{level:?}")).changed();
-                }
-            });
-        }
-        changed |= ui.checkbox(&mut passes.shadows.enabled, "shadows").changed();
-        changed |= ui.checkbox(&mut passes.sky.enabled, "sky").changed();
-        changed |= ui.checkbox(&mut passes.sky.sun_disc, "sun disc").changed();
-        changed |= ui.checkbox(&mut passes.sky.moon_disc, "moon").changed();
-        changed |= ui.checkbox(&mut passes.environment.enabled, "sky lighting (environment)").changed();
-        changed |= ui.checkbox(&mut passes.ocean.enabled, "ocean (FFT water)").changed();
-        changed |= ui.checkbox(&mut passes.clouds.enabled, "clouds").changed();
-        changed |= ui.checkbox(&mut passes.volumetrics.enabled, "volumetrics").changed();
-        egui::ComboBox::from_label("shadow filter").selected_text(format!("{:?}", passes.shadows.filter)).show_ui(ui, |ui| {
-            use crate::render::passes::ShadowFilter;
-            for f in [ShadowFilter::Pcf, ShadowFilter::Vsm, ShadowFilter::Evsm] {
-                changed |= ui.selectable_value(&mut passes.shadows.filter, f, format!("{f:?}")).changed();
-            }
-        });
-        changed |= ui.checkbox(&mut passes.ssao.enabled, "SSAO").changed();
-        changed |= ui.checkbox(&mut passes.lanterns.enabled, "lanterns (point lights)").changed();
-        changed |= ui.checkbox(&mut passes.particles.enabled, "particles").changed();
-        changed |= ui.checkbox(&mut passes.particles.snow, "snow").changed();
-        changed |= ui.checkbox(&mut passes.particles.fire, "fire").changed();
-        changed |= ui.checkbox(&mut passes.dof.enabled, "depth of field").changed();
-        changed |= ui.checkbox(&mut passes.bloom.enabled, "bloom").changed();
-        changed |= ui.checkbox(&mut passes.flare.enabled, "lens flare").changed();
-        changed |= ui.checkbox(&mut passes.fxaa.enabled, "FXAA").changed();
-        changed |= ui.checkbox(&mut preset.passes.gbuffer.normal_maps, "normal maps").changed();
-        changed |= ui.checkbox(&mut preset.passes.gbuffer.roughness_maps, "roughness maps").changed();
+        // Every documented setting, its control chosen by its type: the schema is the list.
         for (key, fields) in schema() {
             if key == "materials.*" {
                 continue;
             }
-            egui::CollapsingHeader::new(key).default_open(key == "time" || key == "exposure").show(ui, |ui| {
+            let pass = key.strip_prefix("passes.");
+            let doc = pass.and_then(|n| PASSES.iter().find(|p| p.name == n)).map_or("", |p| p.doc);
+            if pass.is_some() && key == "passes.sky" {
+                ui.heading("Passes");
+            }
+            let header = egui::CollapsingHeader::new(pass.unwrap_or(key)).id_salt(key).default_open(key == "time" || key == "exposure");
+            let shown = header.show(ui, |ui| {
                 let Some(section) = preset.section_mut(key) else { return };
-                for f in fields {
-                    let (Some((lo, hi)), Some(values)) = (f.range, section.get_numbers(f.name)) else { continue };
-                    for (i, v) in values.into_iter().enumerate() {
-                        let mut x = v;
-                        let label = if i == 0 { f.name.to_owned() } else { format!("{}[{i}]", f.name) };
-                        let slider = egui::Slider::new(&mut x, lo..=hi).text(label);
-                        let slider = if hi - lo > 1000.0 { slider.logarithmic(lo >= 0.0) } else { slider };
-                        if ui.add(slider).on_hover_text(f.doc.trim()).changed() {
-                            section.set_component(f.name, i, x);
-                            changed = true;
-                        }
-                    }
+                for f in &fields {
+                    changed |= field_control(ui, section, f);
                 }
             });
+            if !doc.is_empty() {
+                shown.header_response.on_hover_text(doc);
+            }
         }
         ui.heading("Materials");
         let names: Vec<String> = self.live.scene.materials.iter().map(|m| m.name.clone()).collect();
@@ -628,7 +619,7 @@ impl Workbench {
         }
         if let Some(pos) = response.hover_pos() {
             let uv = (pos - rect.min) / rect.size();
-            if let Some(text) = self.view.inspect(uv.x, uv.y) {
+            if let Some(text) = self.inspect(uv.x, uv.y) {
                 painter.text(rect.left_bottom() + egui::vec2(8.0, -8.0), egui::Align2::LEFT_BOTTOM, text, egui::FontId::monospace(13.0), egui::Color32::WHITE);
             }
         }
@@ -640,6 +631,97 @@ impl Workbench {
     }
 }
 
+impl Workbench {
+    /// The value under the viewport position `u`, `v` (0-1): from image B right of the A/B split.
+    pub fn inspect(&self, u: f32, v: f32) -> Option<String> {
+        match self.ab_split {
+            Some(split) if u >= split => self.view_b.inspect(u, v).map(|t| format!("B  {t}")),
+            Some(_) => self.view.inspect(u, v).map(|t| format!("A  {t}")),
+            None => self.view.inspect(u, v),
+        }
+    }
+}
+
 fn report_ran(report: &Option<crate::render::FrameReport>, pass: &str) -> bool {
     report.as_ref().is_some_and(|r| r.passes.iter().any(|p| p.ran && p.name == pass))
+}
+
+/// The control of one setting, chosen by its kind, with its documentation as tooltip. True
+/// if the user changed the value.
+fn field_control(ui: &mut egui::Ui, section: &mut dyn Settings, f: &FieldInfo) -> bool {
+    let Some(value) = section.value(f.name) else { return false };
+    let tip = f.doc.trim();
+    let mut next = value.clone();
+    match (&f.kind, &mut next) {
+        (ControlKind::Checkbox, Value::Bool(b)) => {
+            ui.checkbox(b, f.name).on_hover_text(tip);
+        }
+        (ControlKind::Combo(variants), Value::Choice(i)) => {
+            let current = variants.get(*i).copied().unwrap_or("?");
+            egui::ComboBox::from_label(f.name)
+                .selected_text(current)
+                .show_ui(ui, |ui| {
+                    for (j, v) in variants.iter().enumerate() {
+                        ui.selectable_value(i, j, *v);
+                    }
+                })
+                .response
+                .on_hover_text(tip);
+        }
+        (ControlKind::Slider { integer, optional, .. }, Value::Numbers(xs)) => {
+            let (lo, hi) = f.range.unwrap_or((-1.0e6, 1.0e6));
+            if xs.is_empty() {
+                // An unset override: one click sets it to the low end of its range.
+                if ui.button(format!("set {}", f.name)).on_hover_text(tip).clicked() {
+                    let n = match f.kind {
+                        ControlKind::Slider { components, .. } => components,
+                        _ => 1,
+                    };
+                    *xs = vec![lo.max(0.0).min(hi); n];
+                }
+            }
+            for (i, x) in xs.iter_mut().enumerate() {
+                let label = if i == 0 { f.name.to_owned() } else { format!("{}[{i}]", f.name) };
+                let mut slider = egui::Slider::new(x, lo..=hi).text(label);
+                if *integer {
+                    slider = slider.integer();
+                }
+                if hi - lo > 1000.0 {
+                    slider = slider.logarithmic(lo >= 0.0);
+                }
+                ui.add(slider).on_hover_text(tip);
+            }
+            if *optional && !xs.is_empty() && ui.small_button(format!("unset {}", f.name)).clicked() {
+                xs.clear();
+            }
+        }
+        (ControlKind::Points, Value::Points(points)) => {
+            ui.label(f.name).on_hover_text(tip);
+            let mut remove = None;
+            for (i, p) in points.iter_mut().enumerate() {
+                ui.horizontal(|ui| {
+                    for c in p.iter_mut() {
+                        ui.add(egui::DragValue::new(c).speed(0.05).suffix(" m"));
+                    }
+                    if ui.small_button("remove").clicked() {
+                        remove = Some(i);
+                    }
+                });
+            }
+            if let Some(i) = remove {
+                points.remove(i);
+            }
+            if ui.small_button("add").clicked() {
+                points.push(points.last().copied().unwrap_or([0.0; 3]));
+            }
+        }
+        (ControlKind::Text, Value::Text(t)) => {
+            ui.horizontal(|ui| {
+                ui.label(f.name);
+                ui.text_edit_singleline(t).on_hover_text(tip);
+            });
+        }
+        _ => {}
+    }
+    next != value && section.set_value(f.name, &next)
 }

@@ -115,7 +115,7 @@ impl ViewState {
                 if raw || s.remap {
                     [m(v[0]), m(v[1]), m(v[2]), 255]
                 } else {
-                    let e = |x: f32| (crate::capture::linear_to_srgb((x - a) / span) * 255.0) as u8;
+                    let e = |x: f32| (crate::util::linear_to_srgb((x - a) / span) * 255.0) as u8;
                     [e(v[0]), e(v[1]), e(v[2]), 255]
                 }
             })

@@ -153,8 +153,8 @@ pub fn render_and_compare(
     let (w, h) = GOLDEN_SIZE;
     // The first frame of a sequence: no temporal history, particles and flicker at time 0,
     // whatever was rendered before.
-    renderer.restart_sequence();
-    renderer.render_frame(&scene, &lp.preset, w, h);
+    let mut view = crate::render::View::new();
+    renderer.render_frame(&mut view, &scene, &lp.preset, w, h);
     let img = renderer.final_image()?;
     check(&golden_dir.join(name), &out_dir.join(name), "final", w, h, &img.to_rgba8(), Tolerance::default()).map_err(|e| e.to_string())
 }

@@ -33,10 +33,11 @@ pub struct BenchReport {
 }
 
 pub fn run(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, name: &str, adapter: String, size: (u32, u32), warmup: u32, frames: u32) -> BenchReport {
+    let mut view = crate::render::View::new();
     for _ in 0..warmup {
-        renderer.render_frame(scene, preset, size.0, size.1);
+        renderer.render_frame(&mut view, scene, preset, size.0, size.1);
     }
-    let reports: Vec<_> = (0..frames.max(1)).map(|_| renderer.render_frame(scene, preset, size.0, size.1)).collect();
+    let reports: Vec<_> = (0..frames.max(1)).map(|_| renderer.render_frame(&mut view, scene, preset, size.0, size.1)).collect();
     let names: Vec<&'static str> = reports[0].passes.iter().map(|p| p.name).collect();
     let passes: Vec<PassBench> = names
         .iter()

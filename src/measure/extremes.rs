@@ -2,7 +2,7 @@
 //! range, plus the special points of the sun's path, rendered small; every tap must be finite.
 
 use crate::render::Renderer;
-use crate::scene::preset::schema;
+use crate::settings::preset::schema;
 use crate::scene::{Preset, SceneAssets};
 
 /// The cases for a base preset: (what changed, the preset).
@@ -19,7 +19,7 @@ pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
     base.passes.ocean.enabled = true;
     base.passes.bloom.enabled = true;
     base.passes.fxaa.enabled = true;
-    base.passes.ocean.quality = crate::scene::Quality::Low;
+    base.passes.ocean.quality = crate::settings::Quality::Low;
     base.passes.ssao.enabled = true;
     base.passes.dof.enabled = true;
     base.passes.flare.enabled = true;
@@ -56,7 +56,7 @@ pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
     out.push(("camera at 60 km looking down".into(), high));
     let mut reference = base.clone();
     (reference.passes.sky.quality, reference.passes.clouds.quality, reference.passes.volumetrics.quality) =
-        (crate::scene::Quality::Reference, crate::scene::Quality::Reference, crate::scene::Quality::Reference);
+        (crate::settings::Quality::Reference, crate::settings::Quality::Reference, crate::settings::Quality::Reference);
     out.push(("sky, clouds and volumetrics at Reference".into(), reference));
     for filter in [crate::render::passes::ShadowFilter::Vsm, crate::render::passes::ShadowFilter::Evsm] {
         let mut p = base.clone();
@@ -64,7 +64,7 @@ pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
         out.push((format!("shadows.filter = {filter:?}"), p));
     }
     let mut post = base.clone();
-    (post.passes.ssao.quality, post.passes.dof.quality, post.passes.flare.quality) = (crate::scene::Quality::Low, crate::scene::Quality::Low, crate::scene::Quality::Reference);
+    (post.passes.ssao.quality, post.passes.dof.quality, post.passes.flare.quality) = (crate::settings::Quality::Low, crate::settings::Quality::Low, crate::settings::Quality::Reference);
     out.push(("hemisphere SSAO, box-band depth of field, Reference flare".into(), post));
     let mut full_moon = base.clone();
     (full_moon.time.day_of_year, full_moon.time.hour) = (180, 23.5);
@@ -96,7 +96,7 @@ fn horizon_hour(p: &Preset) -> f32 {
 /// Renders one case and returns the first non-finite value found, as text.
 pub fn check(renderer: &mut Renderer, assets: &SceneAssets, p: &Preset, size: (u32, u32)) -> Result<(), String> {
     let scene = renderer.upload_scene(assets, p);
-    renderer.render_frame(&scene, p, size.0, size.1);
+    renderer.render_frame(&mut crate::render::View::new(), &scene, p, size.0, size.1);
     for name in Renderer::tap_names() {
         let Ok(tap) = renderer.read_tap(name) else { continue };
         if let Some((i, v)) = tap.first_non_finite() {

@@ -109,6 +109,28 @@ pub fn map() -> &'static [f32] {
     MAP.get_or_init(generate)
 }
 
+/// The map as an R32Float texture, shared by the passes that jitter their marches.
+pub fn texture(device: &wgpu::Device, queue: &wgpu::Queue) -> wgpu::TextureView {
+    let size = SIZE as u32;
+    let texture = wgpu::util::DeviceExt::create_texture_with_data(
+        device,
+        queue,
+        &wgpu::TextureDescriptor {
+            label: Some("blue_noise"),
+            size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::R32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        bytemuck::cast_slice(map()),
+    );
+    texture.create_view(&Default::default())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

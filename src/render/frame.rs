@@ -3,33 +3,35 @@
 
 use glam::{Mat3, Mat4, Vec3};
 
+use super::passes::{Outcome, Skip};
 use super::pipelines::PipelineCache;
-use crate::gpu::GpuTimer;
+use super::PassRun;
+use crate::gpu::{GpuTimer, PassTiming};
 use crate::scene::camera::Camera;
-use crate::scene::preset::{ExposureMode, Preset};
+use crate::settings::preset::{ExposureMode, Preset};
 use crate::scene::atmosphere::Atmosphere;
 use crate::scene::moon::{self, MoonState};
 use crate::scene::sun;
 
-/// Mirrors `View` in shaders/lib/view.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct ViewGpu {
-    pub clip_from_world: [[f32; 4]; 4],
-    pub world_from_clip: [[f32; 4]; 4],
-    pub view_from_world: [[f32; 4]; 4],
-    pub prev_clip_from_world: [[f32; 4]; 4],
-    pub celestial_from_world: [[f32; 4]; 4],
-    pub camera_pos: [f32; 4],
-    pub viewport: [f32; 4],
-    pub dir_to_sun: [f32; 4],
-    pub sun_top: [f32; 4],
-    pub dir_to_moon: [f32; 4],
-    pub moon_top: [f32; 4],
-    pub light_dir: [f32; 4],
-    pub light_illuminance: [f32; 4],
-    pub near_far: [f32; 4],
-    pub sky: [f32; 4],
+crate::uniform! {
+    /// Mirrors `View` in shaders/lib/view.wgsl.
+    pub struct ViewGpu {
+        pub clip_from_world: [[f32; 4]; 4],
+        pub world_from_clip: [[f32; 4]; 4],
+        pub view_from_world: [[f32; 4]; 4],
+        pub prev_clip_from_world: [[f32; 4]; 4],
+        pub celestial_from_world: [[f32; 4]; 4],
+        pub camera_pos: [f32; 4],
+        pub viewport: [f32; 4],
+        pub dir_to_sun: [f32; 4],
+        pub sun_top: [f32; 4],
+        pub dir_to_moon: [f32; 4],
+        pub moon_top: [f32; 4],
+        pub light_dir: [f32; 4],
+        pub light_illuminance: [f32; 4],
+        pub near_far: [f32; 4],
+        pub sky: [f32; 4],
+    }
 }
 
 /// Which body lights the scene.
@@ -161,6 +163,11 @@ impl FrameSetup {
     pub fn clip_from_world(&self) -> Mat4 {
         self.camera.clip_from_world()
     }
+
+    /// The sun's elevation above the horizon, degrees.
+    pub fn sun_elevation_deg(&self) -> f32 {
+        self.dir_to_sun.y.clamp(-1.0, 1.0).asin().to_degrees()
+    }
 }
 
 /// Average sky luminance (cd/m^2) from the zenith and four directions 10 degrees above the
@@ -204,7 +211,7 @@ pub fn auto_ev100(light_dir: Vec3, light_lux: Vec3, sky_luminance: f32, local_lu
 }
 
 /// What every pass records with: the device, the pipelines, this frame's `View` uniform, the
-/// command encoder and the GPU timer.
+/// command encoder and the GPU timer; and the frame's log of what ran and why.
 pub struct Frame<'a> {
     pub device: &'a wgpu::Device,
     pub queue: &'a wgpu::Queue,
@@ -213,11 +220,55 @@ pub struct Frame<'a> {
     pub view: &'a wgpu::Buffer,
     pub enc: wgpu::CommandEncoder,
     pub timer: &'a mut GpuTimer,
+    log: Vec<PassRun>,
 }
 
-impl Frame<'_> {
+impl<'a> Frame<'a> {
+    /// A new frame's encoder, its timer started.
+    pub fn begin(device: &'a wgpu::Device, queue: &'a wgpu::Queue, cache: &'a PipelineCache, view: &'a wgpu::Buffer, timer: &'a mut GpuTimer) -> Frame<'a> {
+        timer.begin_frame();
+        let enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        Frame { device, queue, cache, view, enc, timer, log: Vec::new() }
+    }
+
+    /// Pass `name` of the recipe: records it when `gate` lets it (handing it what the gate
+    /// carries), logs what happened — ran and why, reused, or skipped and why — and returns
+    /// its output. The one place a pass's run is decided and explained.
+    pub fn pass<G, T>(&mut self, name: &'static str, gate: Result<G, Skip>, record: impl FnOnce(&mut Self, G) -> Outcome<T>) -> Option<T> {
+        match gate.and_then(|g| record(self, g)) {
+            Ok(done) => {
+                self.log.push(PassRun { name, ran: done.recorded, reason: done.why.to_owned(), gpu_ms: None });
+                Some(done.out)
+            }
+            Err(Skip(why)) => {
+                self.log.push(PassRun { name, ran: false, reason: why.into_owned(), gpu_ms: None });
+                None
+            }
+        }
+    }
+
     /// A timed render pass that draws one full-screen triangle into `target`.
     pub fn fullscreen_pass(&mut self, name: &'static str, target: &wgpu::TextureView, load: wgpu::LoadOp<wgpu::Color>) -> wgpu::RenderPass<'_> {
         super::passes::fullscreen_pass(&mut self.enc, name, target, load, self.timer.render_pass(name))
+    }
+
+    /// Submits the frame, waits for it, and returns the log with each pass's GPU time (the
+    /// sum of every wgpu pass recorded under its name).
+    pub fn finish(mut self) -> Vec<PassRun> {
+        let mut log = std::mem::take(&mut self.log);
+        let timings = self.finish_timings();
+        for r in log.iter_mut() {
+            let ms: Vec<f64> = timings.iter().filter(|t| t.name == r.name).filter_map(|t| t.gpu_ms).collect();
+            r.gpu_ms = (!ms.is_empty()).then(|| ms.iter().sum());
+        }
+        log
+    }
+
+    /// Submits the frame, waits for it, and returns the timer's readings.
+    pub fn finish_timings(self) -> Vec<PassTiming> {
+        let Frame { mut enc, timer, device, queue, .. } = self;
+        let resolved = timer.resolve(device, &mut enc);
+        queue.submit([enc.finish()]);
+        timer.read(device, queue, resolved)
     }
 }

@@ -141,12 +141,7 @@ impl PipelineCache {
         let entry = &self.entries[id.0];
         let decl = entry.decl;
         let module = compose(&self.library, decl.shader).map_err(|e| vec![e])?;
-        let (path, source) = self
-            .library
-            .file(decl.shader)
-            .map(|f| (f.display.clone(), f.source.clone()))
-            .unwrap_or_default();
-        let layout_errors = decl.check(&module, &path, &source);
+        let layout_errors = decl.check(&module, &self.library);
         if !layout_errors.is_empty() {
             return Err(layout_errors);
         }
@@ -204,6 +199,7 @@ impl PipelineCache {
             })),
         };
         if let Some(err) = pollster::block_on(scope.pop()) {
+            let path = self.library.file(decl.shader).map_or_else(|| decl.shader.to_owned(), |f| f.display.clone());
             return Err(vec![ShaderError::unlocated(path, format!("wgpu rejected pipeline '{}': {err}", decl.label))]);
         }
         Ok(pipeline)

@@ -5,7 +5,7 @@ use glam::{Mat4, Vec3};
 use wgpu::util::DeviceExt;
 
 use crate::scene::mesh::{MaterialData, TextureData};
-use crate::scene::preset::MaterialOverride;
+use crate::settings::preset::MaterialOverride;
 use crate::scene::SceneAssets;
 
 #[repr(C)]
@@ -15,12 +15,12 @@ pub struct ObjectGpu {
     pub normal_from_local: [[f32; 4]; 4],
 }
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct MaterialGpu {
-    pub base_color: [f32; 4],
-    pub emissive_roughness: [f32; 4],
-    pub params: [f32; 4],
+crate::uniform! {
+    pub struct MaterialGpu {
+        pub base_color: [f32; 4],
+        pub emissive_roughness: [f32; 4],
+        pub params: [f32; 4],
+    }
 }
 
 /// One indexed draw of one mesh instance.
@@ -318,6 +318,6 @@ fn decode(b: u8, srgb: bool) -> f32 {
 }
 
 fn encode(v: f32, srgb: bool) -> u8 {
-    let e = if srgb { crate::capture::linear_to_srgb(v) } else { v.clamp(0.0, 1.0) };
+    let e = if srgb { crate::util::linear_to_srgb(v) } else { v.clamp(0.0, 1.0) };
     (e * 255.0).round() as u8
 }

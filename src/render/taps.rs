@@ -12,14 +12,14 @@ pub const COLOR_PIPELINE: PipelineDecl = PipelineDecl {
     label: "tap::color",
     shader: "debug/tap.wgsl",
     entries: ENTRIES,
-    groups: &[&[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F)]],
+    groups: &[&[BindingDecl::uniform(0, &crate::render::taps::TapGpu::LAYOUT, F), BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F)]],
 };
 
 pub const DEPTH_PIPELINE: PipelineDecl = PipelineDecl {
     label: "tap::depth",
     shader: "debug/tap_depth.wgsl",
     entries: ENTRIES,
-    groups: &[&[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::DepthTexture { dim: TexDim::D2Array }, F)]],
+    groups: &[&[BindingDecl::uniform(0, &crate::render::taps::TapGpu::LAYOUT, F), BindingDecl::new(1, BindingKind::DepthTexture { dim: TexDim::D2Array }, F)]],
 };
 
 /// How a tap's values are meant to be read (and turned into a PNG).
@@ -58,7 +58,7 @@ impl TapImage {
 
     /// Display encoding of the tap as RGBA8 sRGB.
     pub fn to_rgba8(&self) -> Vec<u8> {
-        use crate::capture::linear_to_srgb as srgb;
+        use crate::util::linear_to_srgb as srgb;
         let to8 = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
         self.rgba
             .chunks_exact(4)
@@ -80,11 +80,19 @@ impl TapImage {
 }
 
 /// Where a tap's pixels come from.
-pub enum TapSource<'a> {
+pub enum TapSource {
     /// A colour view and the channel to broadcast (0 = all, 1..4 = r, g, b, a).
-    Color(&'a wgpu::TextureView, u32),
+    Color(wgpu::TextureView, u32),
     /// A depth texture as a 2D array view, and the layer.
-    Depth(&'a wgpu::TextureView, u32),
+    Depth(wgpu::TextureView, u32),
+}
+
+crate::uniform! {
+    /// Mirrors `TapParams` in shaders/debug/tap.wgsl and tap_depth.wgsl.
+    pub struct TapGpu {
+        /// Channel (0 all, 1-4 one), depth layer, unused ×2.
+        pub params: [u32; 4],
+    }
 }
 
 pub struct TapPass {
@@ -97,7 +105,7 @@ impl TapPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
         let color = cache.register(&COLOR_PIPELINE, super::passes::fullscreen(wgpu::TextureFormat::Rgba32Float));
         let depth = cache.register(&DEPTH_PIPELINE, super::passes::fullscreen(wgpu::TextureFormat::Rgba32Float));
-        let uniform = super::passes::params_uniform(device, "tap::params");
+        let uniform = super::passes::uniform_buffer::<TapGpu>(device, "tap::params");
         TapPass { color, depth, uniform }
     }
 
@@ -119,8 +127,8 @@ impl TapPass {
             let why = cache.errors(id).and_then(|e| e.first()).map(|e| e.to_string()).unwrap_or_default();
             format!("the tap pipeline did not compile: {why}")
         })?;
-        queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
-        let resources = [self.uniform.as_entire_binding(), wgpu::BindingResource::TextureView(view)];
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&TapGpu { params }));
+        let resources = [self.uniform.as_entire_binding(), wgpu::BindingResource::TextureView(&view)];
         let bind = super::passes::bind_group(device, "tap::source", cache.layout(id, 0), &resources);
         let out = super::targets::Target::new(device, "tap::out", w, h, 1, wgpu::TextureFormat::Rgba32Float);
         let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("tap") });

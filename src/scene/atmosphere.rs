@@ -6,7 +6,7 @@
 
 use glam::Vec3;
 
-use crate::render::passes::SkyParams;
+use crate::settings::passes::SkyParams;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Atmosphere {
@@ -25,15 +25,15 @@ pub struct Atmosphere {
     pub multiple_scattering: bool,
 }
 
-/// Mirrors `Atmosphere` in shaders/lib/atmosphere.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct AtmosphereGpu {
-    pub rayleigh: [f32; 4],
-    pub mie: [f32; 4],
-    pub ozone: [f32; 4],
-    pub radii: [f32; 4],
-    pub misc: [f32; 4],
+crate::uniform! {
+    /// Mirrors `Atmosphere` in shaders/lib/atmosphere.wgsl.
+    pub struct AtmosphereGpu {
+        pub rayleigh: [f32; 4],
+        pub mie: [f32; 4],
+        pub ozone: [f32; 4],
+        pub radii: [f32; 4],
+        pub misc: [f32; 4],
+    }
 }
 
 impl Atmosphere {

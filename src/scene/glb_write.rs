@@ -143,5 +143,5 @@ pub fn to_glb(asset: &AssetData) -> Result<Vec<u8>, String> {
 /// Writes the asset atomically (temporary file, then rename).
 pub fn write_glb(asset: &AssetData, path: &Path) -> Result<(), String> {
     let bytes = to_glb(asset)?;
-    crate::capture::write_atomic(path, &bytes).map_err(|e| format!("{}: {e}", path.display()))
+    crate::util::write_atomic(path, &bytes).map_err(|e| format!("{}: {e}", path.display()))
 }

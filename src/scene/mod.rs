@@ -9,14 +9,13 @@ pub mod mesh;
 pub mod moon;
 pub mod noise;
 pub mod ocean;
-pub mod preset;
 pub mod procedural;
-pub mod ron_locate;
-pub mod ron_patch;
-pub mod settings;
 pub mod sun;
 
-pub use preset::{LoadedPreset, Preset, PresetError, Quality};
+/// The preset schema lives in the settings leaf; scenes load and save it.
+pub use crate::settings::preset;
+pub use crate::settings::preset::{LoadedPreset, Preset, PresetError};
+pub use crate::settings::Quality;
 
 use std::path::PathBuf;
 

@@ -10,7 +10,7 @@ use std::f32::consts::{PI, TAU};
 use glam::{Vec2, Vec3};
 use rustfft::num_complex::Complex32;
 
-use crate::render::passes::ocean::{OceanParams, SpectrumKind};
+use crate::settings::passes::{OceanParams, SpectrumKind};
 
 pub const GRAVITY: f32 = 9.80665;
 

@@ -203,7 +203,7 @@ fn textured(
         for x in 0..w {
             let (u, v) = ((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
             let c = albedo(u, v, height.data[(y * w + x) as usize]);
-            rgba.extend(c.map(|l| (linear_to_srgb(l.clamp(0.0, 1.0)) * 255.0).round() as u8));
+            rgba.extend(c.map(|l| (crate::util::linear_to_srgb(l.clamp(0.0, 1.0)) * 255.0).round() as u8));
             rgba.push(255);
         }
     }
@@ -222,10 +222,6 @@ fn textured(
         occlusion_tex: Some(base + 2),
         ..Default::default()
     }
-}
-
-fn linear_to_srgb(l: f32) -> f32 {
-    if l <= 0.003_130_8 { l * 12.92 } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 }
 }
 
 fn mix3(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {

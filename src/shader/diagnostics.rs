@@ -46,19 +46,7 @@ impl fmt::Display for ShaderError {
     }
 }
 
-/// 1-based (line, column in chars) of byte `offset`, and the text of that line.
-pub fn line_col(source: &str, offset: usize) -> (usize, usize, &str) {
-    let mut offset = offset.min(source.len());
-    while !source.is_char_boundary(offset) {
-        offset -= 1;
-    }
-    let before = &source[..offset];
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let line = before.matches('\n').count() + 1;
-    let col = source[line_start..offset].chars().count() + 1;
-    let line_end = source[line_start..].find('\n').map_or(source.len(), |i| line_start + i);
-    (line, col, source[line_start..line_end].trim_end_matches('\r'))
-}
+pub use crate::util::line_col;
 
 #[cfg(test)]
 mod tests {

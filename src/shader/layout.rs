@@ -3,7 +3,9 @@
 
 use naga::{AddressSpace, ImageClass, ImageDimension, ScalarKind, TypeInner};
 
-use super::ShaderError;
+use super::{ShaderError, ShaderLibrary};
+
+pub use crate::util::uniform::UniformLayout;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
@@ -22,7 +24,9 @@ pub struct EntryDecl {
 /// What sits at one binding.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BindingKind {
-    Uniform,
+    /// A uniform buffer; with the Rust struct uploaded to it, whose layout must match the
+    /// WGSL struct's.
+    Uniform(Option<&'static UniformLayout>),
     Storage { read_only: bool },
     /// A filterable float texture (`texture_2d<f32>` and friends).
     Texture { dim: TexDim },
@@ -56,6 +60,11 @@ impl BindingDecl {
         BindingDecl { binding, kind, visibility }
     }
 
+    /// A uniform buffer holding the Rust struct with `layout`.
+    pub const fn uniform(binding: u32, layout: &'static UniformLayout, visibility: wgpu::ShaderStages) -> Self {
+        BindingDecl { binding, kind: BindingKind::Uniform(Some(layout)), visibility }
+    }
+
     pub fn layout_entry(&self) -> wgpu::BindGroupLayoutEntry {
         use wgpu::{BindingType as B, TextureSampleType as S};
         let view = |d: TexDim| match d {
@@ -65,7 +74,7 @@ impl BindingDecl {
             TexDim::D3 => wgpu::TextureViewDimension::D3,
         };
         let ty = match self.kind {
-            BindingKind::Uniform => B::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+            BindingKind::Uniform(_) => B::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
             BindingKind::Storage { read_only } => B::Buffer {
                 ty: wgpu::BufferBindingType::Storage { read_only },
                 has_dynamic_offset: false,
@@ -115,7 +124,8 @@ impl PipelineDecl {
 
     /// Entry points and bindings the shader must have for this pipeline; every mismatch is an
     /// error located at the shader's declaration.
-    pub fn check(&self, module: &naga::Module, path: &str, source: &str) -> Vec<ShaderError> {
+    pub fn check(&self, module: &naga::Module, lib: &ShaderLibrary) -> Vec<ShaderError> {
+        let (path, source) = lib.file(self.shader).map(|f| (f.display.as_str(), f.source.as_str())).unwrap_or_default();
         let mut errors = Vec::new();
         let locate = |needle: &str, msg: String| {
             let off = source.find(needle).unwrap_or(0);
@@ -166,6 +176,11 @@ impl PipelineDecl {
                     "binding @group({}) @binding({}) '{name}' is {a:?} in the shader but {:?} in pipeline '{}'",
                     rb.group, rb.binding, d.kind, self.label
                 ))),
+                (Some(BindingDecl { kind: BindingKind::Uniform(Some(layout)), .. }), _) => {
+                    if let Some(e) = check_uniform(module, var, layout, lib, self) {
+                        errors.push(e);
+                    }
+                }
                 _ => {}
             }
             seen.push((rb.group, rb.binding));
@@ -217,7 +232,7 @@ fn reflect_kind(module: &naga::Module, var: &naga::GlobalVariable) -> Option<Bin
         _ => None,
     };
     match (&var.space, &module.types[var.ty].inner) {
-        (AddressSpace::Uniform, _) => Some(BindingKind::Uniform),
+        (AddressSpace::Uniform, _) => Some(BindingKind::Uniform(None)),
         (AddressSpace::Storage { access }, _) => {
             Some(BindingKind::Storage { read_only: !access.contains(naga::StorageAccess::STORE) })
         }
@@ -245,7 +260,47 @@ fn reflect_kind(module: &naga::Module, var: &naga::GlobalVariable) -> Option<Bin
 
 fn kind_matches(declared: BindingKind, actual: BindingKind) -> bool {
     match (declared, actual) {
+        (BindingKind::Uniform(_), BindingKind::Uniform(_)) => true,
         (BindingKind::TextureUnfilterable { dim: a }, BindingKind::Texture { dim: b }) => a == b,
         (a, b) => a == b,
     }
+}
+
+/// The original name of a type naga_oil may have decorated with its module.
+fn undecorated(name: &str) -> &str {
+    name.split("X_naga_oil_mod_X").next().unwrap_or(name)
+}
+
+/// Compares the WGSL struct behind uniform `var` with the Rust `layout`; a mismatch is located
+/// at the WGSL struct's declaration (in whichever library file declares it) with both layouts.
+fn check_uniform(module: &naga::Module, var: &naga::GlobalVariable, layout: &UniformLayout, lib: &ShaderLibrary, decl: &PipelineDecl) -> Option<ShaderError> {
+    let ty = &module.types[var.ty];
+    let TypeInner::Struct { members, span } = &ty.inner else {
+        return Some(ShaderError::unlocated(decl.shader, format!("uniform '{}' is not a struct, but Rust uploads {}", var.name.as_deref().unwrap_or("?"), layout.name)));
+    };
+    let wgsl: Vec<(String, u32, u32)> =
+        members.iter().map(|m| (m.name.clone().unwrap_or_default(), m.offset, module.types[m.ty].inner.size(module.to_ctx()))).collect();
+    let rust: Vec<(String, u32, u32)> = layout.members.iter().map(|&(n, o, s)| (n.to_owned(), o, s)).collect();
+    if *span == layout.size && wgsl == rust {
+        return None;
+    }
+    let struct_name = undecorated(ty.name.as_deref().unwrap_or("?")).to_owned();
+    let needle = format!("struct {struct_name}");
+    // The entry file first, then the modules it imports.
+    let file = lib.file(decl.shader).into_iter().chain(lib.files()).find(|f| {
+        f.source.match_indices(&needle).any(|(i, _)| f.source[i + needle.len()..].starts_with([' ', '{', '\n']))
+    });
+    let message = format!(
+        "uniform struct {struct_name} does not match the Rust struct pipeline '{}' uploads: WGSL {}; Rust {}",
+        decl.label,
+        UniformLayout::describe(&struct_name, *span, &wgsl),
+        UniformLayout::describe(layout.name, layout.size, &rust),
+    );
+    Some(match file {
+        Some(f) => {
+            let off = f.source.match_indices(&needle).map(|(i, _)| i).find(|&i| f.source[i + needle.len()..].starts_with([' ', '{', '\n'])).unwrap_or(0);
+            ShaderError::at_offset(f.display.clone(), &f.source, off, message)
+        }
+        None => ShaderError::unlocated(decl.shader, message),
+    })
 }

@@ -4,49 +4,17 @@
 //! Reads: lighting.hdr. Writes: bloom.mip0..N (read by tonemap). Taps: bloom.mip0..3.
 //! Shader: shaders/passes/bloom.wgsl
 
-use serde::{Deserialize, Serialize};
 
+use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use crate::render::taps::{TapKind};
+use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::targets::{Target, Targets, HDR_FORMAT};
-use crate::scene::Quality;
-use crate::settings;
+use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-/// How the bloom is made.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum BloomMethod {
-    /// Jimenez 2014's mip chain, blended as lerp(hdr, bloom, intensity): energy-conserving.
-    #[default]
-    MipChain,
-    /// The seed's: pixels above `threshold`, blurred by ping-pong Gaussian passes, added on top.
-    Gaussian,
-}
-
-settings! {
-    /// Tunables under `passes.bloom`.
-    pub struct BloomParams {
-        /// Bloom (default false). Off: the pass records nothing.
-        enabled: bool = false,
-        /// MipChain or Gaussian (default MipChain).
-        method: BloomMethod = BloomMethod::MipChain,
-        /// Mip-chain levels: Low 4, Medium 5, High 6, Reference 8 (default High).
-        quality: Quality = Quality::High,
-        /// Overrides the level count when non-zero (default 0, range 0-10).
-        levels: u32 = 0 => 0..=10,
-        /// Strength: the lerp weight of the bloom (MipChain) or its added weight (Gaussian) (default 0.05, range 0-1).
-        intensity: f32 = 0.05 => 0.0..=1.0,
-        /// Karis average on the first downsample (default true): stops single very bright pixels from flickering, at the cost of darkening the brightest highlights' bloom.
-        firefly_filter: bool = true,
-        /// Upsample tent radius in source texels (default 1, range 0.25-4); larger spreads wider.
-        radius: f32 = 1.0 => 0.25..=4.0,
-        /// Gaussian method: luminance above which pixels bloom, in exposed units (default 1, range 0-100).
-        threshold: f32 = 1.0 => 0.0..=100.0,
-        /// Gaussian method: horizontal + vertical blur pairs (default 5, the seed's 10 passes; range 1-20).
-        gaussian_passes: u32 = 5 => 1..=20,
-    }
-}
+pub use crate::settings::passes::bloom::*;
 
 pub fn levels(p: &BloomParams) -> u32 {
     if p.levels > 0 {
@@ -67,11 +35,30 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/bloom.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[&[
-        BindingDecl::new(0, BindingKind::Uniform, F),
+        BindingDecl::uniform(0, &crate::render::passes::bloom::BloomGpu::LAYOUT, F),
         BindingDecl::new(1, BindingKind::Texture { dim: TexDim::D2 }, F),
         BindingDecl::new(2, BindingKind::Sampler, F),
     ]],
 };
+
+/// The bloom of this frame as the tone mapper mixes it in.
+#[derive(Clone)]
+pub struct Bloom {
+    /// Mip 0 of the chain (black when off).
+    pub view: wgpu::TextureView,
+    /// (intensity, 1 / levels, additive) when bloom ran.
+    pub mix: Option<(f32, f32, bool)>,
+}
+
+crate::uniform! {
+    /// Mirrors `BloomParams` in shaders/passes/bloom.wgsl.
+    pub struct BloomGpu {
+        /// Mode, radius (texels), threshold, unused.
+        pub params: [f32; 4],
+        /// Source texel size (xy), destination texel size (zw).
+        pub texel: [f32; 4],
+    }
+}
 
 pub struct BloomPass {
     replace: PipelineId,
@@ -83,8 +70,6 @@ pub struct BloomPass {
     sampler: wgpu::Sampler,
     /// A black texture the tone mapper reads when bloom is off.
     pub black: Target,
-    /// What the tone mapper should read this frame: (mip 0 ran, 1 / levels, additive).
-    pub result: Option<(f32, bool)>,
 }
 
 impl BloomPass {
@@ -108,20 +93,15 @@ impl BloomPass {
             scratch: None,
             sampler: super::linear_sampler(device, "bloom::linear", wgpu::AddressMode::ClampToEdge),
             black: Target::new(device, "bloom::black", 1, 1, 1, HDR_FORMAT),
-            result: None,
         }
     }
 
-    /// The bloom the tone mapper reads (mip 0, or black when off).
-    pub fn output(&self) -> &wgpu::TextureView {
-        match (self.result, self.mips.first()) {
-            (Some(_), Some(m)) => &m.view,
-            _ => &self.black.view,
-        }
+    /// No bloom this frame: black, mixed in with weight 0.
+    pub fn off(&self) -> Bloom {
+        Bloom { view: self.black.view.clone(), mix: None }
     }
 
-    pub fn record(&mut self, f: &mut Frame, targets: &Targets, p: &BloomParams) -> bool {
-        self.result = None;
+    pub fn record(&mut self, f: &mut Frame, targets: &Targets, p: &BloomParams) -> Outcome<Bloom> {
         let n = match p.method {
             BloomMethod::MipChain => levels(p).max(1),
             BloomMethod::Gaussian => 1,
@@ -132,7 +112,7 @@ impl BloomPass {
             self.scratch = Some(Target::new(f.device, "bloom::scratch", size(0).0, size(0).1, 1, HDR_FORMAT));
         }
         let (Some(replace), Some(add), Some(scratch)) = (f.cache.get_render(self.replace), f.cache.get_render(self.add), self.scratch.as_ref()) else {
-            return false;
+            return Err(Skip::NOT_COMPILED);
         };
         // One draw per job: (mode, source, target, additive).
         let mut jobs: Vec<(f32, &Target, &Target, bool)> = Vec::new();
@@ -155,14 +135,14 @@ impl BloomPass {
             }
         }
         while self.uniforms.len() < jobs.len() {
-            self.uniforms.push(super::params_uniform_sized(f.device, "bloom::params", 32));
+            self.uniforms.push(super::uniform_buffer::<BloomGpu>(f.device, "bloom::params"));
         }
         let texel = |t: &Target| [1.0 / t.texture.width() as f32, 1.0 / t.texture.height() as f32];
         let mut binds = Vec::new();
         for (i, (mode, src, dst, _)) in jobs.iter().enumerate() {
             let (s, d) = (texel(src), texel(dst));
-            let data = [*mode, p.radius, p.threshold, 0.0, s[0], s[1], d[0], d[1]];
-            f.queue.write_buffer(&self.uniforms[i], 0, bytemuck::cast_slice(&data));
+            let data = BloomGpu { params: [*mode, p.radius, p.threshold, 0.0], texel: [s[0], s[1], d[0], d[1]] };
+            f.queue.write_buffer(&self.uniforms[i], 0, bytemuck::bytes_of(&data));
             binds.push(super::bind_group(
                 f.device,
                 "bloom::source",
@@ -177,7 +157,31 @@ impl BloomPass {
             pass.set_bind_group(0, bind, &[]);
             pass.draw(0..3, 0..1);
         }
-        self.result = Some((1.0 / n as f32, p.method == BloomMethod::Gaussian));
-        true
+        let Some(mip0) = self.mips.first() else { return Err(Skip::NOT_COMPILED) };
+        ran(Bloom { view: mip0.view.clone(), mix: Some((p.intensity, 1.0 / n as f32, p.method == BloomMethod::Gaussian)) }, "passes.bloom.enabled")
+    }
+}
+
+impl Pass for BloomPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE];
+    const TAPS: &'static [&'static str] = &["bloom.mip0", "bloom.mip1", "bloom.mip2", "bloom.mip3"];
+
+    fn new(init: &mut PassInit) -> Self {
+        BloomPass::new(init.device, init.cache)
+    }
+
+    fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+        let i: usize = name["bloom.mip".len()..].parse().map_err(|_| super::unknown_tap(name))?;
+        let m = self
+            .mips
+            .get(i)
+            .filter(|_| last.ran("bloom").is_ok())
+            .ok_or_else(|| format!("tap '{name}' does not exist in this frame (bloom off or fewer levels)"))?;
+        Ok(TapSpec::of(m, 0, TapKind::Hdr))
+    }
+
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        let knobs = PassKnobs::new("bloom", &["bloom"], base, |p| p.passes.bloom.enabled = true, |p| p.passes.bloom.quality = Quality::Reference);
+        Some(knobs.knob("quality (levels)", &Quality::ALL, |p, q| p.passes.bloom.quality = q))
     }
 }

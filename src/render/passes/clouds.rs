@@ -8,66 +8,18 @@
 
 use glam::Vec3;
 
+use super::sky::SkyLuts;
+use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use crate::render::taps::{TapKind, TapSource};
+use crate::settings::preset::Preset;
 use crate::render::frame::{Frame, FrameSetup};
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::targets::{Target, Targets, HDR_FORMAT};
 use crate::scene::atmosphere::Atmosphere;
-use crate::scene::Quality;
-use crate::settings;
+use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-settings! {
-    /// Tunables under `passes.clouds`.
-    pub struct CloudParams {
-        /// Draw clouds (default false). Off: the pass records nothing.
-        enabled: bool = false,
-        /// Low: half resolution, 24 steps, temporal; Medium: half resolution, 48 steps, temporal; High: full resolution, 64 steps; Reference: full resolution, 256 steps, 8 light steps, no jitter.
-        quality: Quality = Quality::Medium,
-        /// Overrides the level's step count when non-zero (default 0, range 0-1024).
-        steps: u32 = 0 => 0..=1024,
-        /// Overrides the level's march resolution (fraction of the frame) when non-zero (default 0, range 0-1).
-        resolution_scale: f32 = 0.0 => 0.0..=1.0,
-        /// Blend with the previous frame reprojected (default true at Low and Medium): removes jitter noise when the view is still.
-        temporal: bool = true,
-        /// Weather: fraction of the sky the layer covers, from clear (0) through scattered to overcast (1) (default 0.45, range 0-1). Also thickens the 2D layer.
-        coverage: f32 = 0.45 => 0.0..=1.0,
-        /// Cloud type from flat stratus (0) to towering cumulus (1) (default 0.6, range 0-1).
-        cloud_type: f32 = 0.6 => 0.0..=1.0,
-        /// Altitude of the layer's base in metres (default 1500, range 0-20000).
-        bottom_m: f32 = 1500.0 => 0.0..=20000.0,
-        /// Thickness of the layer in metres (default 2500, range 10-20000).
-        thickness_m: f32 = 2500.0 => 10.0..=20000.0,
-        /// Extinction per metre at full density (default 0.04, range 0-10). Real cumulus is 0.02-0.1.
-        density: f32 = 0.04 => 0.0..=10.0,
-        /// Erosion of the shapes' edges by the detail noise (default 0.6, range 0-1).
-        detail_erosion: f32 = 0.6 => 0.0..=1.0,
-        /// Period of the shape noise in metres (default 9000, range 100-100000).
-        shape_scale_m: f32 = 9000.0 => 100.0..=100000.0,
-        /// Period of the detail noise in metres (default 1200, range 10-100000).
-        detail_scale_m: f32 = 1200.0 => 10.0..=100000.0,
-        /// Period of the weather map in metres (default 60000, range 1000-1000000).
-        weather_scale_m: f32 = 60000.0 => 1000.0..=1000000.0,
-        /// Wind speed in m/s (default 12, range 0-200): the clouds drift with time of day.
-        wind_speed: f32 = 12.0 => 0.0..=200.0,
-        /// Direction the wind blows towards, degrees clockwise from north (default 60, range -360 to 360).
-        wind_direction_deg: f32 = 60.0 => -360.0..=360.0,
-        /// Forward lobe g of the dual-lobe Henyey–Greenstein phase (default 0.8, range -0.999 to 0.999).
-        g_forward: f32 = 0.8 => -0.999..=0.999,
-        /// Backward lobe g (default -0.3, range -0.999 to 0.999).
-        g_backward: f32 = -0.3 => -0.999..=0.999,
-        /// Weight of the forward lobe (default 0.7, range 0-1).
-        forward_weight: f32 = 0.7 => 0.0..=1.0,
-        /// Strength of the powder (dark edge) term, 0 = Beer only (default 0.5, range 0-1).
-        powder: f32 = 0.5 => 0.0..=1.0,
-        /// Multiplier on the sky light the clouds receive (default 1, range 0-10).
-        ambient: f32 = 1.0 => 0.0..=10.0,
-        /// Opacity of the thin 2D layer at 8 km (default 0.4, range 0-1); the seed's 2D clouds.
-        layer_2d: f32 = 0.4 => 0.0..=1.0,
-        /// Longest distance marched through the layer in metres (default 60000, range 1000-1000000).
-        max_distance_m: f32 = 60000.0 => 1000.0..=1000000.0,
-    }
-}
+pub use crate::settings::passes::clouds::*;
 
 /// (steps, light steps, resolution scale, temporal weight) of a level.
 pub fn level(p: &CloudParams) -> (u32, u32, f32, f32) {
@@ -83,19 +35,19 @@ pub fn level(p: &CloudParams) -> (u32, u32, f32, f32) {
     (steps, light, scale, temporal)
 }
 
-/// Mirrors `CloudParams` in shaders/lib/clouds.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct CloudsGpu {
-    pub layer: [f32; 4],
-    pub shape: [f32; 4],
-    pub wind: [f32; 4],
-    pub phase: [f32; 4],
-    pub light: [f32; 4],
-    pub light_dir: [f32; 4],
-    pub light_e: [f32; 4],
-    pub ambient_top: [f32; 4],
-    pub ambient_bottom: [f32; 4],
+crate::uniform! {
+    /// Mirrors `CloudParams` in shaders/lib/clouds.wgsl.
+    pub struct CloudsGpu {
+        pub layer: [f32; 4],
+        pub shape: [f32; 4],
+        pub wind: [f32; 4],
+        pub phase: [f32; 4],
+        pub light: [f32; 4],
+        pub light_dir: [f32; 4],
+        pub light_e: [f32; 4],
+        pub ambient_top: [f32; 4],
+        pub ambient_bottom: [f32; 4],
+    }
 }
 
 impl CloudsGpu {
@@ -157,7 +109,6 @@ pub fn environment_cover(p: &CloudParams, gpu: &CloudsGpu, atmosphere: &Atmosphe
 
 const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
 const C: wgpu::ShaderStages = wgpu::ShaderStages::COMPUTE;
-const U: BindingKind = BindingKind::Uniform;
 const T2: BindingKind = BindingKind::Texture { dim: TexDim::D2 };
 const T3: BindingKind = BindingKind::Texture { dim: TexDim::D3 };
 const S: BindingKind = BindingKind::Sampler;
@@ -191,7 +142,7 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/clouds.wgsl",
     entries: FULLSCREEN,
     groups: &[
-        &[BindingDecl::new(0, U, F), BindingDecl::new(1, U, F), BindingDecl::new(2, U, F), BindingDecl::new(3, U, F)],
+        &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::scene::atmosphere::AtmosphereGpu::LAYOUT, F), BindingDecl::uniform(2, &crate::render::passes::clouds::CloudsGpu::LAYOUT, F), BindingDecl::uniform(3, &crate::render::passes::clouds::CloudMarchGpu::LAYOUT, F)],
         &[
             BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
             BindingDecl::new(1, T2, F),
@@ -211,8 +162,8 @@ pub const COMPOSITE_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/clouds_composite.wgsl",
     entries: FULLSCREEN,
     groups: &[&[
-        BindingDecl::new(0, U, F),
-        BindingDecl::new(1, U, F),
+        BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F),
+        BindingDecl::uniform(1, &crate::render::passes::clouds::CloudCompositeGpu::LAYOUT, F),
         BindingDecl::new(2, T2, F),
         BindingDecl::new(3, T2, F),
         BindingDecl::new(4, T2, F),
@@ -229,33 +180,75 @@ pub struct CloudNoise {
     pub sampler: wgpu::Sampler,
 }
 
-/// Screen-sized cloud targets for one frame size and resolution scale.
+/// Cloud targets for one frame size and resolution scale.
 struct CloudTargets {
     key: (u32, u32, u32),
     march: Target,
     data: Target,
-    history: [Target; 2],
+}
+
+/// A view's temporal history of the clouds (see [`crate::render::View`]): two full-size
+/// targets, the one the next frame reads, and whether it holds a frame.
+#[derive(Default)]
+pub struct CloudHistory {
+    targets: Option<((u32, u32), [Target; 2])>,
+    index: usize,
+    valid: bool,
+}
+
+impl CloudHistory {
+    /// The next frame starts without history.
+    pub fn reset(&mut self) {
+        self.valid = false;
+    }
+}
+
+/// What lighting needs of the clouds for their shadow on the ground: their parameters and the
+/// weather map (a blank stand-in before the clouds first ran).
+#[derive(Clone)]
+pub struct CloudShadow {
+    pub uniform: wgpu::Buffer,
+    pub weather: wgpu::TextureView,
+    pub sampler: wgpu::Sampler,
+}
+
+/// The marched clouds of this frame: rgb luminance, a transmittance (for the flare's occlusion).
+#[derive(Clone)]
+pub struct CloudLayer {
+    pub march: wgpu::TextureView,
+}
+
+crate::uniform! {
+    /// Mirrors `MarchParams` in shaders/passes/clouds.wgsl.
+    pub struct CloudMarchGpu {
+        /// Steps, light steps, resolution scale, jitter (1/0).
+        pub params: [f32; 4],
+    }
+}
+crate::uniform! {
+    /// Mirrors `CompositeParams` in shaders/passes/clouds_composite.wgsl.
+    pub struct CloudCompositeGpu {
+        /// Temporal blend weight, history valid (1/0), unused ×2.
+        pub params: [f32; 4],
+    }
 }
 
 pub struct CloudsPass {
     noise_pipelines: [PipelineId; 3],
     pipeline: PipelineId,
     composite: PipelineId,
-    pub uniform: wgpu::Buffer,
+    uniform: wgpu::Buffer,
     march_uniform: wgpu::Buffer,
     composite_uniform: wgpu::Buffer,
     noise: Option<CloudNoise>,
     blue_noise: wgpu::TextureView,
     targets: Option<CloudTargets>,
-    /// Which history target the next frame reads, and whether it holds a frame.
-    history_index: usize,
-    history_valid: bool,
     linear: wgpu::Sampler,
     dummy_weather: wgpu::TextureView,
 }
 
 impl CloudsPass {
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, cache: &mut PipelineCache) -> Self {
+    pub fn new(device: &wgpu::Device, cache: &mut PipelineCache, blue_noise: &wgpu::TextureView) -> Self {
         let march_state = PipelineKind::Render(RenderState {
             scene_vertices: false,
             position_only: false,
@@ -279,24 +272,6 @@ impl CloudsPass {
         let uniform = |label, size: u64| {
             device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false })
         };
-        let bn = crate::render::blue_noise::map();
-        let size = crate::render::blue_noise::SIZE as u32;
-        let bn_tex = wgpu::util::DeviceExt::create_texture_with_data(
-            device,
-            queue,
-            &wgpu::TextureDescriptor {
-                label: Some("clouds::blue_noise"),
-                size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::R32Float,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            },
-            wgpu::util::TextureDataOrder::LayerMajor,
-            bytemuck::cast_slice(bn),
-        );
         CloudsPass {
             noise_pipelines: [
                 cache.register(&NOISE_SHAPE_PIPELINE, PipelineKind::Compute),
@@ -309,10 +284,8 @@ impl CloudsPass {
             march_uniform: uniform("clouds::march_params", 16),
             composite_uniform: uniform("clouds::composite_params", 16),
             noise: None,
-            blue_noise: bn_tex.create_view(&Default::default()),
+            blue_noise: blue_noise.clone(),
             targets: None,
-            history_index: 0,
-            history_valid: false,
             dummy_weather: device
                 .create_texture(&wgpu::TextureDescriptor {
                     label: Some("clouds::no_weather"),
@@ -369,17 +342,18 @@ impl CloudsPass {
         self.noise.as_ref()
     }
 
-    /// The blue-noise jitter texture (also used by volumetrics).
-    pub fn blue_noise(&self) -> &wgpu::TextureView {
-        &self.blue_noise
-    }
-
-    /// The weather map and its sampler, or a blank stand-in before the clouds first ran.
-    pub fn weather_or_dummy(&self) -> (&wgpu::TextureView, &wgpu::Sampler) {
-        match &self.noise {
+    /// Writes this frame's cloud parameters (lighting reads them for the clouds' shadow before
+    /// the clouds are marched) and, with clouds on, makes the weather map on first use.
+    pub fn shadow(&mut self, f: &mut Frame, gpu: &CloudsGpu, enabled: bool) -> CloudShadow {
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(gpu));
+        if enabled {
+            self.noise(f);
+        }
+        let (weather, sampler) = match &self.noise {
             Some(n) => (&n.weather, &n.sampler),
             None => (&self.dummy_weather, &self.linear),
-        }
+        };
+        CloudShadow { uniform: self.uniform.clone(), weather: weather.clone(), sampler: sampler.clone() }
     }
 
     /// The noise textures if they have been generated.
@@ -387,14 +361,10 @@ impl CloudsPass {
         self.noise.as_ref()
     }
 
-    /// Forget the history (the next frame starts fresh), e.g. after a preset change.
-    pub fn reset_history(&mut self) {
-        self.history_valid = false;
-    }
-
-    pub fn record(&mut self, f: &mut Frame, targets: &Targets, sky: &super::sky::SkyPass, p: &CloudParams, gpu: &CloudsGpu) -> bool {
+    /// Marches the clouds and blends them over the scene, temporally accumulated in the view's history.
+    pub fn record(&mut self, f: &mut Frame, history: &mut CloudHistory, targets: &Targets, sky: &SkyLuts, p: &CloudParams, gpu: &CloudsGpu) -> Outcome<CloudLayer> {
         if self.noise(f).is_none() {
-            return false;
+            return Err(Skip::NOT_COMPILED);
         }
         let (steps, light_steps, scale, temporal) = level(p);
         let (w, h) = (((targets.width as f32 * scale).round() as u32).max(1), ((targets.height as f32 * scale).round() as u32).max(1));
@@ -404,31 +374,33 @@ impl CloudsPass {
                 key,
                 march: Target::new(f.device, "clouds::march", w, h, 1, HDR_FORMAT),
                 data: Target::new(f.device, "clouds::data", w, h, 1, HDR_FORMAT),
-                history: [
-                    Target::new(f.device, "clouds::history0", targets.width, targets.height, 1, HDR_FORMAT),
-                    Target::new(f.device, "clouds::history1", targets.width, targets.height, 1, HDR_FORMAT),
-                ],
             });
-            self.history_valid = false;
+            history.valid = false;
         }
-        let (Some(march), Some(composite)) = (f.cache.get_render(self.pipeline), f.cache.get_render(self.composite)) else { return false };
-        let (Some(noise), Some(ct)) = (self.noise.as_ref(), self.targets.as_ref()) else { return false };
+        let full = (targets.width, targets.height);
+        if history.targets.as_ref().is_none_or(|(size, _)| *size != full) {
+            let make = |label| Target::new(f.device, label, full.0, full.1, 1, HDR_FORMAT);
+            history.targets = Some((full, [make("clouds::history0"), make("clouds::history1")]));
+            history.valid = false;
+        }
+        let (Some(march), Some(composite)) = (f.cache.get_render(self.pipeline), f.cache.get_render(self.composite)) else { return Err(Skip::NOT_COMPILED) };
+        let (Some(noise), Some(ct), Some((_, hist))) = (self.noise.as_ref(), self.targets.as_ref(), history.targets.as_ref()) else { return Err(Skip::NOT_COMPILED) };
         let jitter = if p.quality == Quality::Reference { 0.0 } else { 1.0 };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(gpu));
-        f.queue.write_buffer(&self.march_uniform, 0, bytemuck::cast_slice(&[steps as f32, light_steps as f32, scale, jitter]));
-        let valid = if self.history_valid { 1.0f32 } else { 0.0 };
-        f.queue.write_buffer(&self.composite_uniform, 0, bytemuck::cast_slice(&[temporal, valid, 0.0, 0.0]));
+        f.queue.write_buffer(&self.march_uniform, 0, bytemuck::bytes_of(&CloudMarchGpu { params: [steps as f32, light_steps as f32, scale, jitter] }));
+        let valid = if history.valid { 1.0f32 } else { 0.0 };
+        f.queue.write_buffer(&self.composite_uniform, 0, bytemuck::bytes_of(&CloudCompositeGpu { params: [temporal, valid, 0.0, 0.0] }));
         let tex = wgpu::BindingResource::TextureView;
         let g0 = super::bind_group(
             f.device,
             "clouds::frame",
             f.cache.layout(self.pipeline, 0),
-            &[f.view.as_entire_binding(), sky.atmosphere_buffer.as_entire_binding(), self.uniform.as_entire_binding(), self.march_uniform.as_entire_binding()],
+            &[f.view.as_entire_binding(), sky.atmosphere.as_entire_binding(), self.uniform.as_entire_binding(), self.march_uniform.as_entire_binding()],
         );
         let inputs = [
             tex(&targets.depth.view),
-            tex(&sky.transmittance.view),
-            tex(&sky.aerial.view),
+            tex(&sky.transmittance),
+            tex(&sky.aerial),
             wgpu::BindingResource::Sampler(&sky.clamp_sampler),
             tex(&noise.shape),
             tex(&noise.detail),
@@ -437,7 +409,7 @@ impl CloudsPass {
             tex(&self.blue_noise),
         ];
         let g1 = super::bind_group(f.device, "clouds::inputs", f.cache.layout(self.pipeline, 1), &inputs);
-        let (read, write) = (&ct.history[self.history_index], &ct.history[1 - self.history_index]);
+        let (read, write) = (&hist[history.index], &hist[1 - history.index]);
         let c0 = super::bind_group(
             f.device,
             "clouds::composite",
@@ -490,13 +462,45 @@ impl CloudsPass {
             pass.set_bind_group(0, &c0, &[]);
             pass.draw(0..3, 0..1);
         }
-        self.history_index = 1 - self.history_index;
-        self.history_valid = temporal > 0.0;
-        true
+        history.index = 1 - history.index;
+        history.valid = temporal > 0.0;
+        ran(CloudLayer { march: ct.march.view.clone() }, "clouds enabled")
     }
 
     /// The march targets of the last frame (for taps): colour (a = transmittance) and data (r = optical depth).
     pub fn march_targets(&self) -> Option<(&Target, &Target)> {
         self.targets.as_ref().map(|t| (&t.march, &t.data))
+    }
+}
+
+impl Pass for CloudsPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&NOISE_SHAPE_PIPELINE, &NOISE_DETAIL_PIPELINE, &NOISE_WEATHER_PIPELINE, &PIPELINE, &COMPOSITE_PIPELINE];
+    const TAPS: &'static [&'static str] = &["clouds.transmittance", "clouds.density", "clouds.weather"];
+
+    fn new(init: &mut PassInit) -> Self {
+        CloudsPass::new(init.device, init.cache, init.blue_noise)
+    }
+
+    fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+        if name == "clouds.weather" {
+            let noise = self.noise_ref().ok_or("the clouds have not been generated yet")?;
+            return Ok(TapSpec { source: TapSource::Color(noise.weather.clone(), 0), kind: TapKind::Color, size: (256, 256) });
+        }
+        last.ran("clouds")?;
+        let (color, data) = self.march_targets().ok_or("the clouds pass has no targets yet")?;
+        Ok(if name == "clouds.density" { TapSpec::of(data, 1, TapKind::Data) } else { TapSpec::of(color, 4, TapKind::Data) })
+    }
+
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        let on = |p: &mut Preset| {
+            p.passes.clouds.enabled = true;
+            // Single frames: temporal accumulation is measured in the workbench, not here.
+            p.passes.clouds.temporal = false;
+        };
+        let knobs = PassKnobs::new("clouds", &["clouds"], base, on, |p| p.passes.clouds.quality = Quality::Reference)
+            .knob("quality", &Quality::ALL, |p, q| p.passes.clouds.quality = q)
+            .knob("steps (High)", &[16u32, 32, 64, 128], |p, s| (p.passes.clouds.quality, p.passes.clouds.steps) = (Quality::High, s))
+            .knob("resolution (High)", &[0.25f32, 0.5, 0.75], |p, s| (p.passes.clouds.quality, p.passes.clouds.resolution_scale) = (Quality::High, s));
+        Some(knobs)
     }
 }

@@ -7,33 +7,16 @@
 //! Reads: lighting.hdr, gbuffer.depth. Writes: lighting.hdr. Taps: dof.coc.
 //! Shaders: shaders/passes/dof_coc.wgsl, dof_tiles.wgsl, dof.wgsl
 
+use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use crate::render::taps::{TapKind};
+use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId};
 use crate::render::targets::{Target, Targets, HDR_FORMAT};
-use crate::scene::Quality;
-use crate::settings;
+use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-settings! {
-    /// Tunables under `passes.dof`: a thin-lens camera.
-    pub struct DofParams {
-        /// Depth of field (default false). Off: the pass records nothing.
-        enabled: bool = false,
-        /// Low: the seed's depth-band box blur; Medium / High (default) / Reference: gather bokeh with 24 / 48 / 160 samples.
-        quality: Quality = Quality::High,
-        /// Focal length in millimetres (default 0 = from the camera's field of view and the sensor height; range 0-1000).
-        focal_length_mm: f32 = 0.0 => 0.0..=1000.0,
-        /// Aperture as an f-number N = focal length / aperture diameter (default 2.8, range 0.7-10000; 10000 is a pinhole: nothing blurs).
-        f_stop: f32 = 2.8 => 0.7..=10000.0,
-        /// Distance in focus, metres (default 0 = autofocus on whatever is at the image centre; range 0-100000).
-        focus_distance_m: f32 = 0.0 => 0.0..=100000.0,
-        /// Sensor height, millimetres (default 24, full frame; range 1-100).
-        sensor_height_mm: f32 = 24.0 => 1.0..=100.0,
-        /// Largest blur radius, pixels (default 16, range 1-64): bounds the cost.
-        max_coc_px: f32 = 16.0 => 1.0..=64.0,
-    }
-}
+pub use crate::settings::passes::dof::*;
 
 pub const COC_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 const TILE: u32 = 16;
@@ -44,7 +27,7 @@ pub const COC_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/dof_coc.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
-        &[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::Uniform, F)],
+        &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::render::passes::dof::DofGpu::LAYOUT, F)],
         &[BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F)],
     ],
 };
@@ -53,7 +36,7 @@ pub const TILES_PIPELINE: PipelineDecl = PipelineDecl {
     label: "dof::tiles",
     shader: "passes/dof_tiles.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
-    groups: &[&[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F)]],
+    groups: &[&[BindingDecl::uniform(0, &crate::render::passes::dof::DofTilesGpu::LAYOUT, F), BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F)]],
 };
 
 pub const PIPELINE: PipelineDecl = PipelineDecl {
@@ -61,7 +44,7 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/dof.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[&[
-        BindingDecl::new(0, BindingKind::Uniform, F),
+        BindingDecl::uniform(0, &crate::render::passes::dof::DofGpu::LAYOUT, F),
         BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F),
         BindingDecl::new(2, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F),
         BindingDecl::new(3, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F),
@@ -86,6 +69,31 @@ pub fn lens(p: &DofParams, fov_deg: f32, height_px: u32) -> [f32; 4] {
     [focal, focal / p.f_stop.max(0.1), p.focus_distance_m, height_px as f32 / sensor]
 }
 
+/// The thin lens of this frame, for what blurs itself by it (the particles).
+#[derive(Clone, Copy, Debug)]
+pub struct Lens {
+    /// (focal length m, aperture diameter m, focus distance m or 0 for autofocus, pixels per metre on the sensor).
+    pub lens: [f32; 4],
+    pub max_coc_px: f32,
+}
+
+crate::uniform! {
+    /// Mirrors `DofParams` in shaders/passes/dof.wgsl and dof_coc.wgsl.
+    pub struct DofGpu {
+        /// Focal length (m), aperture (m), focus distance (m, 0 autofocus), pixels per metre on the sensor.
+        pub lens: [f32; 4],
+        /// Max CoC (px), samples, method, tile size (px).
+        pub gather: [f32; 4],
+    }
+}
+crate::uniform! {
+    /// Mirrors `TileParams` in shaders/passes/dof_tiles.wgsl.
+    pub struct DofTilesGpu {
+        /// Tile size (px), unused ×3.
+        pub params: [f32; 4],
+    }
+}
+
 pub struct DofPass {
     coc_pipeline: PipelineId,
     tiles_pipeline: PipelineId,
@@ -102,13 +110,13 @@ impl DofPass {
             coc_pipeline: cache.register(&COC_PIPELINE, super::fullscreen(COC_FORMAT)),
             tiles_pipeline: cache.register(&TILES_PIPELINE, super::fullscreen(COC_FORMAT)),
             pipeline: cache.register(&PIPELINE, super::fullscreen(HDR_FORMAT)),
-            uniform: super::params_uniform_sized(device, "dof::params", 32),
-            tile_uniform: super::params_uniform(device, "dof::tiles"),
+            uniform: super::uniform_buffer::<DofGpu>(device, "dof::params"),
+            tile_uniform: super::uniform_buffer::<DofTilesGpu>(device, "dof::tiles"),
             targets: None,
         }
     }
 
-    pub fn record(&mut self, f: &mut Frame, targets: &Targets, fov_deg: f32, p: &DofParams) -> bool {
+    pub fn record(&mut self, f: &mut Frame, targets: &Targets, fov_deg: f32, p: &DofParams) -> Outcome<Lens> {
         let (w, h) = (targets.width, targets.height);
         if self.targets.as_ref().is_none_or(|(c, _, _)| c.texture.width() != w || c.texture.height() != h) {
             self.targets = Some((
@@ -123,13 +131,13 @@ impl DofPass {
             f.cache.get_render(self.pipeline),
             self.targets.as_ref(),
         ) else {
-            return false;
+            return Err(Skip::NOT_COMPILED);
         };
         let (method, samples) = level(p.quality);
         let lens = lens(p, fov_deg, h);
-        let data = [lens[0], lens[1], lens[2], lens[3], p.max_coc_px, samples as f32, method as f32, TILE as f32];
-        f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&data));
-        f.queue.write_buffer(&self.tile_uniform, 0, bytemuck::cast_slice(&[TILE as f32, 0.0, 0.0, 0.0]));
+        let data = DofGpu { lens, gather: [p.max_coc_px, samples as f32, method as f32, TILE as f32] };
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
+        f.queue.write_buffer(&self.tile_uniform, 0, bytemuck::bytes_of(&DofTilesGpu { params: [TILE as f32, 0.0, 0.0, 0.0] }));
         let tex = wgpu::BindingResource::TextureView;
         let c0 = super::bind_group(f.device, "dof::coc_frame", f.cache.layout(self.coc_pipeline, 0), &[f.view.as_entire_binding(), self.uniform.as_entire_binding()]);
         let c1 = super::bind_group(f.device, "dof::coc_depth", f.cache.layout(self.coc_pipeline, 1), &[tex(&targets.depth.view)]);
@@ -150,7 +158,27 @@ impl DofPass {
             pass.draw(0..3, 0..1);
         }
         f.enc.copy_texture_to_texture(result.texture.as_image_copy(), targets.hdr.texture.as_image_copy(), result.texture.size());
-        true
+        ran(Lens { lens, max_coc_px: p.max_coc_px }, "passes.dof.enabled")
+    }
+}
+
+impl Pass for DofPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&COC_PIPELINE, &TILES_PIPELINE, &PIPELINE];
+    const TAPS: &'static [&'static str] = &["dof.coc"];
+
+    fn new(init: &mut PassInit) -> Self {
+        DofPass::new(init.device, init.cache)
+    }
+
+    fn tap(&self, _name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+        last.ran("dof")?;
+        let (coc, _, _) = self.targets.as_ref().ok_or("the dof pass has no targets yet")?;
+        Ok(last.full(&coc.view, 1, TapKind::Data))
+    }
+
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        let knobs = PassKnobs::new("dof", &["dof"], base, |p| p.passes.dof.enabled = true, |p| p.passes.dof.quality = Quality::Reference);
+        Some(knobs.knob("quality", &Quality::ALL, |p, q| p.passes.dof.quality = q))
     }
 }
 

@@ -2,32 +2,26 @@
 //! cube map, then filtered into diffuse irradiance and a specular map with one GGX roughness
 //! per mip (split sum, Karis 2013; the BRDF half is the lighting pass's table). Refreshed only
 //! when what it sees changes: the sun, moon, exposure, atmosphere or clouds.
-//! Reads: sky.view. Writes: environment.cube,
-//! environment.irradiance, environment.specular. Taps: environment.cube (+X face … as a strip).
+//! Reads: sky.view. Writes: environment.cube, environment.irradiance, environment.specular
+//! (in the view: each view keeps its own capture). Taps: environment.face0 … face5 (the
+//! captured cube's +X, -X, +Y, -Y, +Z, -Z faces).
 //! Shaders: shaders/passes/environment_capture.wgsl, environment_filter.wgsl
 
+use super::clouds::CloudsGpu;
+use super::sky::SkyLuts;
+use super::{ran, reused, LastFrame, Outcome, Pass, PassInit, Skip, TapSpec};
+use crate::render::frame::ViewGpu;
+use crate::settings::passes::Passes;
+use crate::render::taps::{TapKind, TapSource};
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind};
-use crate::settings;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-settings! {
-    /// Tunables under `passes.environment`.
-    pub struct EnvironmentParams {
-        /// Light the scene from the captured sky (default true). Off: no ambient or reflected sky light (black environment).
-        enabled: bool = true,
-        /// Face size of the captured cube map in texels (default 32, range 8-256). The specular map has one mip per halving.
-        resolution: u32 = 32 => 8..=256,
-        /// Include the clouds' average cover in the capture (default true; only when the clouds pass is enabled).
-        clouds: bool = true,
-    }
-}
+pub use crate::settings::passes::environment::*;
 
 pub const IRRADIANCE_SIZE: u32 = 8;
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 const C: wgpu::ShaderStages = wgpu::ShaderStages::COMPUTE;
-const U: BindingKind = BindingKind::Uniform;
 const STORE_ARRAY: BindingKind = BindingKind::StorageTexture { format: FORMAT, dim: TexDim::D2Array };
 const CS: &[EntryDecl] = &[EntryDecl { name: "cs_main", stage: Stage::Compute }];
 const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
@@ -37,7 +31,7 @@ pub const CAPTURE_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/environment_capture.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
-        &[BindingDecl::new(0, U, F), BindingDecl::new(1, U, F), BindingDecl::new(2, U, F)],
+        &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::scene::atmosphere::AtmosphereGpu::LAYOUT, F), BindingDecl::uniform(2, &crate::render::passes::environment::EnvCaptureGpu::LAYOUT, F)],
         &[BindingDecl::new(0, BindingKind::Texture { dim: TexDim::D2 }, F), BindingDecl::new(1, BindingKind::Sampler, F)],
     ],
 };
@@ -47,7 +41,7 @@ pub const FILTER_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/environment_filter.wgsl",
     entries: CS,
     groups: &[&[
-        BindingDecl::new(0, U, C),
+        BindingDecl::uniform(0, &crate::render::passes::environment::EnvFilterGpu::LAYOUT, C),
         BindingDecl::new(1, BindingKind::Texture { dim: TexDim::Cube }, C),
         BindingDecl::new(2, BindingKind::Sampler, C),
         BindingDecl::new(3, STORE_ARRAY, C),
@@ -55,6 +49,7 @@ pub const FILTER_PIPELINE: PipelineDecl = PipelineDecl {
 };
 
 /// A cube map with a cube view for sampling.
+#[derive(Clone)]
 pub struct Cube {
     pub texture: wgpu::Texture,
     pub view: wgpu::TextureView,
@@ -105,10 +100,43 @@ impl Cube {
 }
 
 /// The maps the lighting pass samples.
+#[derive(Clone)]
 pub struct EnvMaps {
     pub cube: Cube,
     pub irradiance: Cube,
     pub specular: Cube,
+}
+
+/// The environment a frame is lit by: the captured cube (for taps), its diffuse irradiance
+/// and its prefiltered specular mips, with the sampler for both.
+#[derive(Clone)]
+pub struct Environment {
+    pub maps: EnvMaps,
+    pub sampler: wgpu::Sampler,
+}
+
+/// A view's captured environment and what it was captured from (see [`crate::render::View`]).
+#[derive(Default)]
+pub struct EnvironmentCache {
+    maps: Option<EnvMaps>,
+    key: Option<Vec<u32>>,
+}
+
+crate::uniform! {
+    /// Mirrors `EnvParams` in shaders/passes/environment_capture.wgsl.
+    pub struct EnvCaptureGpu {
+        /// Face size (texels), unused ×2, face index.
+        pub params: [f32; 4],
+        /// rgb cloud-base radiance (pre-exposed), cover opacity.
+        pub cloud: [f32; 4],
+    }
+}
+crate::uniform! {
+    /// Mirrors `FilterParams` in shaders/passes/environment_filter.wgsl.
+    pub struct EnvFilterGpu {
+        /// Mode (0 specular, 1 irradiance, 2 copy), roughness, output size, sample grid.
+        pub params: [f32; 4],
+    }
 }
 
 pub struct EnvironmentPass {
@@ -116,13 +144,29 @@ pub struct EnvironmentPass {
     filter: PipelineId,
     face_uniforms: Vec<wgpu::Buffer>,
     filter_uniforms: Vec<wgpu::Buffer>,
-    pub maps: EnvMaps,
     /// A black environment for when the pass is off.
-    pub black: EnvMaps,
+    black: EnvMaps,
     sampler: wgpu::Sampler,
-    /// What the maps were captured from; a new capture only when this changes.
-    key: Option<Vec<u32>>,
+    /// Captures made, in every view (for tests and `--explain`).
     pub captures: u32,
+}
+
+/// What the environment capture depends on, as bits: a new capture only when it changes.
+pub fn key(v: &ViewGpu, clouds: &CloudsGpu, p: &Passes) -> Vec<u32> {
+    let mut key: Vec<u32> = Vec::new();
+    let mut push = |xs: &[f32]| key.extend(xs.iter().map(|x| x.to_bits()));
+    push(&v.dir_to_sun);
+    push(&v.sun_top);
+    push(&v.dir_to_moon);
+    push(&v.moon_top);
+    push(&[v.camera_pos[1], v.camera_pos[3]]);
+    let atmosphere = crate::scene::atmosphere::Atmosphere::from_params(&p.sky).gpu();
+    push(bytemuck::cast_slice(&[atmosphere]));
+    push(&[p.sky.intensity, if p.sky.quality == crate::settings::Quality::Low { 0.0 } else { 1.0 }]);
+    if p.clouds.enabled {
+        push(bytemuck::cast_slice(&[*clouds]));
+    }
+    key
 }
 
 fn mips_for(size: u32) -> u32 {
@@ -150,7 +194,6 @@ impl EnvironmentPass {
                 })
                 .collect(),
             filter_uniforms: Vec::new(),
-            maps: maps("environment", 32),
             black: maps("environment::black", 8),
             sampler: device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some("environment::sampler"),
@@ -159,49 +202,48 @@ impl EnvironmentPass {
                 mipmap_filter: wgpu::MipmapFilterMode::Linear,
                 ..Default::default()
             }),
-            key: None,
             captures: 0,
         }
     }
 
-    /// Captures and filters the environment if what it sees changed. `key` identifies that
-    /// (the view uniform's sky fields, atmosphere and clouds); returns whether it ran.
-    #[allow(clippy::too_many_arguments)]
-    pub fn record(
-        &mut self,
-        f: &mut Frame,
-        p: &EnvironmentParams,
-        sky: &super::sky::SkyPass,
-        cloud_cover: [f32; 4],
-        key: Vec<u32>,
-    ) -> Result<bool, ()> {
+    /// The environment of a frame without one: black, so the sky adds no light.
+    pub fn black(&self) -> Environment {
+        Environment { maps: self.black.clone(), sampler: self.sampler.clone() }
+    }
+
+    /// Captures and filters the view's environment if what it sees changed since its last
+    /// capture. `key` identifies that (the view uniform's sky fields, atmosphere and clouds).
+    pub fn record(&mut self, f: &mut Frame, cache: &mut EnvironmentCache, p: &EnvironmentParams, sky: &SkyLuts, cloud_cover: [f32; 4], key: Vec<u32>) -> Outcome<Environment> {
         let size = p.resolution.clamp(8, 256).next_power_of_two().min(256);
-        if self.maps.cube.size != size {
-            self.maps = EnvMaps {
+        if cache.maps.as_ref().is_none_or(|m| m.cube.size != size) {
+            cache.maps = Some(EnvMaps {
                 cube: Cube::new(f.device, "environment::cube", size, 1),
                 irradiance: Cube::new(f.device, "environment::irradiance", IRRADIANCE_SIZE, 1),
                 specular: Cube::new(f.device, "environment::specular", size, mips_for(size)),
-            };
-            self.key = None;
+            });
+            cache.key = None;
         }
+        let Some(maps) = cache.maps.clone() else { return Err(Skip::NOT_COMPILED) };
+        let out = Environment { maps, sampler: self.sampler.clone() };
         let mut key = key;
         key.extend([size]);
         key.extend(cloud_cover.iter().map(|x| x.to_bits()));
-        if self.key.as_ref() == Some(&key) {
-            return Ok(false);
+        if cache.key.as_ref() == Some(&key) {
+            return reused(out, "the sky it captured is unchanged; the maps are reused");
         }
         let cloud_cover = if p.clouds { cloud_cover } else { [0.0; 4] };
-        let (Some(capture), Some(filter)) = (f.cache.get_render(self.capture), f.cache.get_compute(self.filter)) else { return Err(()) };
+        let (Some(capture), Some(filter)) = (f.cache.get_render(self.capture), f.cache.get_compute(self.filter)) else { return Err(Skip::NOT_COMPILED) };
+        let maps = &out.maps;
         let tex = wgpu::BindingResource::TextureView;
         let face_binds: Vec<wgpu::BindGroup> = (0..6)
             .map(|face| {
-                let params = [size as f32, 0.0, 0.0, face as f32, cloud_cover[0], cloud_cover[1], cloud_cover[2], cloud_cover[3]];
-                f.queue.write_buffer(&self.face_uniforms[face], 0, bytemuck::cast_slice(&params));
+                let params = EnvCaptureGpu { params: [size as f32, 0.0, 0.0, face as f32], cloud: cloud_cover };
+                f.queue.write_buffer(&self.face_uniforms[face], 0, bytemuck::bytes_of(&params));
                 super::bind_group(
                     f.device,
                     "environment::frame",
                     f.cache.layout(self.capture, 0),
-                    &[f.view.as_entire_binding(), sky.atmosphere_buffer.as_entire_binding(), self.face_uniforms[face].as_entire_binding()],
+                    &[f.view.as_entire_binding(), sky.atmosphere.as_entire_binding(), self.face_uniforms[face].as_entire_binding()],
                 )
             })
             .collect();
@@ -209,10 +251,10 @@ impl EnvironmentPass {
             f.device,
             "environment::inputs",
             f.cache.layout(self.capture, 1),
-            &[tex(&sky.sky_view.view), wgpu::BindingResource::Sampler(&sky.wrap_sampler)],
+            &[tex(&sky.sky_view), wgpu::BindingResource::Sampler(&sky.wrap_sampler)],
         );
         // One filter dispatch per specular mip plus one for the irradiance.
-        let spec_mips = self.maps.specular.mips;
+        let spec_mips = maps.specular.mips;
         let jobs: Vec<(f32, f32, u32, u32, bool)> = (0..spec_mips)
             .map(|m| {
                 let rough = if spec_mips > 1 { m as f32 / (spec_mips - 1) as f32 } else { 0.0 };
@@ -222,26 +264,26 @@ impl EnvironmentPass {
             .chain(std::iter::once((1.0, 1.0, IRRADIANCE_SIZE, 0, true)))
             .collect();
         while self.filter_uniforms.len() < jobs.len() {
-            self.filter_uniforms.push(super::params_uniform(f.device, "environment::filter_params"));
+            self.filter_uniforms.push(super::uniform_buffer::<EnvFilterGpu>(f.device, "environment::filter_params"));
         }
         let grid = size.min(16) as f32;
         let outs: Vec<wgpu::TextureView> =
-            jobs.iter().map(|j| if j.4 { self.maps.irradiance.faces(0) } else { self.maps.specular.faces(j.3) }).collect();
+            jobs.iter().map(|j| if j.4 { maps.irradiance.faces(0) } else { maps.specular.faces(j.3) }).collect();
         let mut binds = Vec::new();
         for (i, (&(mode, rough, out_size, _, _), out)) in jobs.iter().zip(&outs).enumerate() {
-            f.queue.write_buffer(&self.filter_uniforms[i], 0, bytemuck::cast_slice(&[mode, rough, out_size as f32, grid]));
+            f.queue.write_buffer(&self.filter_uniforms[i], 0, bytemuck::bytes_of(&EnvFilterGpu { params: [mode, rough, out_size as f32, grid] }));
             binds.push((
                 super::bind_group(
                     f.device,
                     "environment::filter",
                     f.cache.layout(self.filter, 0),
-                    &[self.filter_uniforms[i].as_entire_binding(), tex(&self.maps.cube.view), wgpu::BindingResource::Sampler(&self.sampler), tex(out)],
+                    &[self.filter_uniforms[i].as_entire_binding(), tex(&maps.cube.view), wgpu::BindingResource::Sampler(&self.sampler), tex(out)],
                 ),
                 out_size,
             ));
         }
         for (face, bind) in face_binds.iter().enumerate() {
-            let view = self.maps.cube.face(face as u32, 0);
+            let view = maps.cube.face(face as u32, 0);
             let mut pass = f.fullscreen_pass("environment", &view, wgpu::LoadOp::Clear(wgpu::Color::BLACK));
             pass.set_pipeline(capture);
             pass.set_bind_group(0, bind, &[]);
@@ -255,12 +297,25 @@ impl EnvironmentPass {
             pass.dispatch_workgroups(out_size.div_ceil(8), out_size.div_ceil(8), 6);
         }
         drop(pass);
-        self.key = Some(key);
+        cache.key = Some(key);
         self.captures += 1;
-        Ok(true)
+        ran(out, "the sky it captures changed")
+    }
+}
+
+impl Pass for EnvironmentPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&CAPTURE_PIPELINE, &FILTER_PIPELINE];
+    const TAPS: &'static [&'static str] =
+        &["environment.face0", "environment.face1", "environment.face2", "environment.face3", "environment.face4", "environment.face5"];
+
+    fn new(init: &mut PassInit) -> Self {
+        EnvironmentPass::new(init.device, init.cache)
     }
 
-    pub fn sampler(&self) -> &wgpu::Sampler {
-        &self.sampler
+    fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+        let env = last.environment.ok_or("the last frame had no environment (passes.environment off, or no sky)")?;
+        let face: u32 = name["environment.face".len()..].parse().map_err(|_| super::unknown_tap(name))?;
+        let cube = &env.maps.cube;
+        Ok(TapSpec { source: TapSource::Color(cube.face(face, 0), 0), kind: TapKind::Hdr, size: (cube.size, cube.size) })
     }
 }

@@ -5,25 +5,15 @@
 //! gbuffer.emissive, gbuffer.depth.
 //! Shader: shaders/passes/gbuffer.wgsl
 
+use super::{ran, LastFrame, Outcome, Pass, PassInit, Skip, TapSpec};
+use crate::render::taps::{TapKind, TapSource};
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::scene_gpu::GpuScene;
 use crate::render::targets::{Targets, ALBEDO_FORMAT, DEPTH_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
-use crate::settings;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-settings! {
-    /// Tunables under `passes.gbuffer`: switches that isolate what the material maps contribute.
-    pub struct GBufferParams {
-        /// Apply normal maps (default true). Off shows the geometric normals.
-        normal_maps: bool = true,
-        /// Multiply roughness and metalness by their maps (default true). Off leaves the glTF factors only.
-        roughness_maps: bool = true,
-        /// Apply the materials' occlusion maps (default true).
-        occlusion_maps: bool = true,
-    }
-}
+pub use crate::settings::passes::gbuffer::*;
 
 const VF: wgpu::ShaderStages = wgpu::ShaderStages::VERTEX_FRAGMENT;
 const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
@@ -34,12 +24,12 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
         &[
-            BindingDecl::new(0, BindingKind::Uniform, VF),
+            BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, VF),
             BindingDecl::new(1, BindingKind::Storage { read_only: true }, VF),
-            BindingDecl::new(2, BindingKind::Uniform, VF),
+            BindingDecl::uniform(2, &crate::render::passes::gbuffer::GBufferOptionsGpu::LAYOUT, VF),
         ],
         &[
-            BindingDecl::new(0, BindingKind::Uniform, F),
+            BindingDecl::uniform(0, &crate::render::scene_gpu::MaterialGpu::LAYOUT, F),
             BindingDecl::new(1, BindingKind::Texture { dim: TexDim::D2 }, F),
             BindingDecl::new(2, BindingKind::Texture { dim: TexDim::D2 }, F),
             BindingDecl::new(3, BindingKind::Texture { dim: TexDim::D2 }, F),
@@ -48,6 +38,30 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
         ],
     ],
 };
+
+crate::uniform! {
+    /// Mirrors `GBufferOptions` in shaders/passes/gbuffer.wgsl.
+    pub struct GBufferOptionsGpu {
+        /// Normal maps, roughness maps, occlusion maps (1/0 each), unused.
+        pub flags: [f32; 4],
+    }
+}
+
+/// The G-buffer as the passes that read materials see it (the textures are the frame's
+/// targets: see `render/targets.rs`).
+#[derive(Clone)]
+pub struct GBuffer {
+    /// rgb albedo, a ambient occlusion.
+    pub albedo: wgpu::TextureView,
+    pub normal: wgpu::TextureView,
+    /// g roughness, b metalness.
+    pub material: wgpu::TextureView,
+    pub emissive: wgpu::TextureView,
+    /// Reverse-Z depth.
+    pub depth: wgpu::TextureView,
+    pub width: u32,
+    pub height: u32,
+}
 
 pub struct GBufferPass {
     pub pipeline: PipelineId,
@@ -73,20 +87,14 @@ impl GBufferPass {
                 cull: None,
             }),
         );
-        let options = super::params_uniform(device, "gbuffer::options");
+        let options = super::uniform_buffer::<GBufferOptionsGpu>(device, "gbuffer::options");
         GBufferPass { pipeline, options }
     }
 
-    pub fn record(
-        &self,
-        f: &mut Frame,
-        scene: &GpuScene,
-        targets: &Targets,
-        p: &GBufferParams,
-    ) -> bool {
+    pub fn record(&self, f: &mut Frame, scene: &GpuScene, targets: &Targets, p: &GBufferParams) -> Outcome<GBuffer> {
         let flag = |b: bool| if b { 1.0f32 } else { 0.0 };
-        let flags = [flag(p.normal_maps), flag(p.roughness_maps), flag(p.occlusion_maps), 0.0];
-        f.queue.write_buffer(&self.options, 0, bytemuck::cast_slice(&flags));
+        let options = GBufferOptionsGpu { flags: [flag(p.normal_maps), flag(p.roughness_maps), flag(p.occlusion_maps), 0.0] };
+        f.queue.write_buffer(&self.options, 0, bytemuck::bytes_of(&options));
         let resources = [f.view.as_entire_binding(), scene.objects.as_entire_binding(), self.options.as_entire_binding()];
         let bind = super::bind_group(f.device, "gbuffer::frame", f.cache.layout(self.pipeline, 0), &resources);
         let clear = |view| {
@@ -109,10 +117,38 @@ impl GBufferPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
+        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return Err(Skip::NOT_COMPILED) };
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &bind, &[]);
         scene.draw(&mut pass, false, Some(1));
-        true
+        let t = targets;
+        let out = GBuffer { albedo: t.albedo.view.clone(), normal: t.normal.view.clone(), material: t.material.view.clone(), emissive: t.emissive.view.clone(), depth: t.depth.view.clone(), width: t.width, height: t.height };
+        ran(out, "always")
+    }
+}
+
+impl Pass for GBufferPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE];
+    const TAPS: &'static [&'static str] =
+        &["gbuffer.albedo", "gbuffer.normal", "gbuffer.roughness", "gbuffer.metalness", "gbuffer.ao", "gbuffer.emissive", "gbuffer.depth"];
+
+    fn new(init: &mut PassInit) -> Self {
+        GBufferPass::new(init.device, init.cache)
+    }
+
+    fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+        let t = last.targets;
+        Ok(match name {
+            "gbuffer.albedo" => last.full(&t.albedo.view, 0, TapKind::Color),
+            "gbuffer.normal" => last.full(&t.normal.view, 0, TapKind::Normal),
+            "gbuffer.roughness" => last.full(&t.material.view, 1, TapKind::Data),
+            "gbuffer.metalness" => last.full(&t.material.view, 2, TapKind::Data),
+            "gbuffer.ao" => last.full(&t.albedo.view, 4, TapKind::Data),
+            "gbuffer.emissive" => last.full(&t.emissive.view, 0, TapKind::Hdr),
+            _ => {
+                let kind = TapKind::Depth { near: last.frame.camera.near_m, far: last.frame.camera.far_m };
+                TapSpec { source: TapSource::Depth(t.depth.array_view(), 0), kind, size: (t.width, t.height) }
+            }
+        })
     }
 }

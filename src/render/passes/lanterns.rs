@@ -12,58 +12,28 @@
 
 use glam::{Mat4, Vec3};
 
+use super::lighting::Lit;
+use super::shadows::{CascadeViewGpu, DepthCaster, ShadowMaps};
+use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use crate::render::taps::{TapKind, TapSource};
+use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId};
 use crate::render::scene_gpu::GpuScene;
 use crate::render::targets::{Target, Targets, DEPTH_FORMAT, HDR_FORMAT};
-use crate::scene::Quality;
-use crate::settings;
+use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
+pub use crate::settings::passes::lanterns::*;
 
-pub const MAX_LANTERNS: usize = 8;
-
-/// Four lanterns on the balustrade posts beside the pavilion's entrance and at its back corners.
-fn default_positions() -> Vec<[f32; 3]> {
-    vec![[-2.1, 2.25, -4.2], [2.1, 2.25, -4.2], [-4.2, 2.25, 4.2], [4.2, 2.25, 4.2]]
-}
-
-settings! {
-    /// Tunables under `passes.lanterns`: point lights with cube-map shadows.
-    pub struct LanternParams {
-        /// Point lights (default false). Off, or while the sun is above `lit_below_deg`: nothing is recorded.
-        enabled: bool = false,
-        /// The lanterns are lit while the sun's elevation is below this, degrees (default 4, range -90 to 90; 90 keeps them always lit).
-        lit_below_deg: f32 = 4.0 => -90.0..=90.0,
-        /// Light positions in world metres (default four on the balustrade posts; at most 8).
-        positions: Vec<[f32; 3]> = default_positions(),
-        /// Luminous power of each lantern, lumens (default 600, about a 40 W bulb or a large torch; range 0-100000).
-        luminous_power_lm: f32 = 600.0 => 0.0..=100000.0,
-        /// Colour temperature of the flame, kelvin (default 1900, range 1000-12000).
-        color_temperature_k: f32 = 1900.0 => 1000.0..=12000.0,
-        /// Distance at which the light has faded to zero, metres (default 16, range 0.5-200).
-        range_m: f32 = 16.0 => 0.5..=200.0,
-        /// Radius of the glowing source, metres (default 0.08, range 0.01-2): bounds the light near it.
-        source_radius_m: f32 = 0.08 => 0.01..=2.0,
-        /// Flicker depth (default 0.25, range 0-1): 0 steady, 1 the flames dim to nothing at times.
-        flicker: f32 = 0.25 => 0.0..=1.0,
-        /// Cube-map shadows (default true).
-        shadows: bool = true,
-        /// Size of each cube face in texels (default 512, range 64-2048).
-        shadow_resolution: u32 = 512 => 64..=2048,
-        /// PCF spread: Low 0.5, Medium 1, High 1.5 (default), Reference 2.5 texels (3×3 hardware 2×2 taps).
-        quality: Quality = Quality::High,
+crate::uniform! {
+    /// Mirrors `Lanterns` in shaders/lib/lanterns.wgsl.
+    pub struct LanternsGpu {
+        pub params: [f32; 4],
+        pub lights: [[f32; 4]; MAX_LANTERNS],
+        pub colors: [[f32; 4]; MAX_LANTERNS],
+        pub faces: [[[f32; 4]; 4]; MAX_LANTERNS * 6],
     }
-}
-
-/// Mirrors `Lanterns` in shaders/lib/lanterns.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct LanternsGpu {
-    pub params: [f32; 4],
-    pub lights: [[f32; 4]; MAX_LANTERNS],
-    pub colors: [[f32; 4]; MAX_LANTERNS],
-    pub faces: [[[f32; 4]; 4]; MAX_LANTERNS * 6],
 }
 
 /// Linear sRGB of a black body at `kelvin`, scaled to unit luminance (Kang et al. 2002's
@@ -164,7 +134,7 @@ pub const LIGHT_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/lanterns_light.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
-        &[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::Uniform, F), BindingDecl::new(2, BindingKind::Uniform, F)],
+        &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::render::passes::lanterns::LanternsGpu::LAYOUT, F), BindingDecl::uniform(2, &crate::render::passes::lighting::LightingGpu::LAYOUT, F)],
         &[
             BindingDecl::new(0, BindingKind::Texture { dim: TexDim::D2 }, F),
             BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F),
@@ -176,9 +146,26 @@ pub const LIGHT_PIPELINE: PipelineDecl = PipelineDecl {
     ],
 };
 
+/// The lanterns of this frame, as the passes they light read them.
+#[derive(Clone)]
+pub struct LanternLights {
+    /// The `Lanterns` uniform (no lights when unlit).
+    pub uniform: wgpu::Buffer,
+    /// Whether they burn this frame.
+    pub lit: bool,
+    /// The flames, for the particles: each just below its light, with its flicker strength.
+    pub flames: Vec<[f32; 4]>,
+}
+
+/// Whether the lanterns burn: `Ok`, or why not.
+pub fn when(p: &LanternParams, sun_elevation_deg: f32) -> Result<(), Skip> {
+    let why = if p.enabled { "the sun is above passes.lanterns.lit_below_deg" } else { "passes.lanterns.enabled is false" };
+    super::gate(lit(p, sun_elevation_deg), why)
+}
+
 pub struct LanternsPass {
     light_pipeline: PipelineId,
-    pub uniform: wgpu::Buffer,
+    uniform: wgpu::Buffer,
     map: Option<Target>,
     dummy: Target,
     face_buffers: Vec<wgpu::Buffer>,
@@ -206,9 +193,16 @@ impl LanternsPass {
         self.map.as_ref()
     }
 
-    /// Adds the lit lanterns' light to the HDR target (after `record` wrote the uniform).
-    pub fn record_light(&self, f: &mut Frame, targets: &Targets, compare: &wgpu::Sampler, lighting_params: &wgpu::Buffer) -> bool {
-        let Some(pipeline) = f.cache.get_render(self.light_pipeline) else { return false };
+    /// The lights of a frame in which they do not burn: the uniform says there are none.
+    pub fn off(&mut self, queue: &wgpu::Queue, p: &LanternParams, t: f32) -> LanternLights {
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&gpu(p, false, t)));
+        LanternLights { uniform: self.uniform.clone(), lit: false, flames: Vec::new() }
+    }
+
+    /// Adds the lit lanterns' light to the HDR target (timed as `lanterns`); nothing when unlit.
+    pub fn record_light(&self, f: &mut Frame, targets: &Targets, lights: &LanternLights, shadows: &ShadowMaps, lit: &Lit) {
+        let Some(pipeline) = f.cache.get_render(self.light_pipeline).filter(|_| lights.lit) else { return };
+        let (compare, lighting_params) = (&shadows.sampler, &lit.params);
         let tex = wgpu::BindingResource::TextureView;
         let g0 = super::bind_group(
             f.device,
@@ -234,25 +228,36 @@ impl LanternsPass {
         pass.set_bind_group(0, &g0, &[]);
         pass.set_bind_group(1, &g1, &[]);
         pass.draw(0..3, 0..1);
-        true
     }
 
-    /// Writes the uniform; renders the cube faces when they are stale. Returns (ok, rendered).
-    pub fn record(&mut self, f: &mut Frame, scene: &GpuScene, depth_pipeline: PipelineId, g: &LanternsGpu, p: &LanternParams) -> (bool, bool) {
+    /// Lights the lanterns at animation time `t` (their flicker): writes the uniform and
+    /// renders their cube shadows when the lights or the scene changed.
+    pub fn record(&mut self, f: &mut Frame, scene: &GpuScene, caster: DepthCaster, p: &LanternParams, t: f32) -> Outcome<LanternLights> {
+        let g = &gpu(p, true, t);
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(g));
         let n = g.params[0] as usize;
+        let flames = (0..n.min(MAX_LANTERNS))
+            .map(|i| {
+                let l = g.lights[i];
+                // The flame sits just below the light's centre.
+                [l[0], l[1] - 0.12, l[2], flame_strength(t, i, p.flicker)]
+            })
+            .collect();
+        let out = LanternLights { uniform: self.uniform.clone(), lit: true, flames };
+        let reused = "lit; cube shadows unchanged, reused";
         if !p.shadows || n == 0 {
-            return (true, false);
+            return ran(out, reused);
         }
+        let depth_pipeline = caster.pipeline;
         let res = p.shadow_resolution.clamp(16, 4096);
         let mut key: Vec<u32> = vec![res, n as u32];
         key.extend(g.lights[..n].iter().flatten().map(|x| x.to_bits()));
         let (lo, hi) = scene.caster_bounds;
         key.extend(lo.to_array().iter().chain(hi.to_array().iter()).map(|x| x.to_bits()));
         if self.map.is_some() && key == self.key && self.scene.as_ref() == Some(&scene.objects) {
-            return (true, false);
+            return ran(out, reused);
         }
-        let Some(pipeline) = f.cache.get_render(depth_pipeline) else { return (false, false) };
+        let Some(pipeline) = f.cache.get_render(depth_pipeline) else { return Err(Skip::NOT_COMPILED) };
         let layers = (n * 6) as u32;
         if self.map.as_ref().is_none_or(|t| t.texture.width() != res || t.texture.depth_or_array_layers() != layers) {
             self.map = Some(Target::new(f.device, "lanterns::shadow", res, res, layers, DEPTH_FORMAT));
@@ -260,9 +265,9 @@ impl LanternsPass {
         while self.face_buffers.len() < n * 6 {
             self.face_buffers.push(super::params_uniform_sized(f.device, "lanterns::face", 64));
         }
-        let Some(map) = self.map.as_ref() else { return (false, false) };
+        let Some(map) = self.map.as_ref() else { return Err(Skip::NOT_COMPILED) };
         for layer in 0..n * 6 {
-            f.queue.write_buffer(&self.face_buffers[layer], 0, bytemuck::bytes_of(&g.faces[layer]));
+            f.queue.write_buffer(&self.face_buffers[layer], 0, bytemuck::bytes_of(&CascadeViewGpu { light_from_world: g.faces[layer] }));
             let resources = [self.face_buffers[layer].as_entire_binding(), scene.objects.as_entire_binding()];
             let bind = super::bind_group(f.device, "lanterns::face", f.cache.layout(depth_pipeline, 0), &resources);
             let view = map.layer_view(layer as u32);
@@ -285,7 +290,32 @@ impl LanternsPass {
         self.renders += (n * 6) as u32;
         self.key = key;
         self.scene = Some(scene.objects.clone());
-        (true, true)
+        ran(out, "lit; cube shadows re-rendered (lights or scene changed)")
+    }
+}
+
+impl Pass for LanternsPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&LIGHT_PIPELINE];
+    const TAPS: &'static [&'static str] = &["lanterns.face0", "lanterns.face1", "lanterns.face2", "lanterns.face3", "lanterns.face4", "lanterns.face5"];
+
+    fn new(init: &mut PassInit) -> Self {
+        LanternsPass::new(init.device, init.cache)
+    }
+
+    fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+        let i: u32 = name["lanterns.face".len()..].parse().ok().filter(|&i| i < 6).ok_or_else(|| super::unknown_tap(name))?;
+        let map = self
+            .map_target()
+            .filter(|_| last.ran("lanterns").is_ok() || self.renders > 0)
+            .ok_or("the lanterns have no shadows (not lit, or shadows off)")?;
+        let s = map.texture.width();
+        Ok(TapSpec { source: TapSource::Depth(map.array_view(), i), kind: TapKind::ShadowDepth, size: (s, s) })
+    }
+
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        // Their light pass filters the cube shadows; the faces are rendered once.
+        let knobs = PassKnobs::new("lanterns", &["lanterns"], base, |p| p.passes.lanterns.enabled = true, |p| p.passes.lanterns.quality = Quality::Reference);
+        Some(knobs.knob("quality", &Quality::ALL, |p, q| p.passes.lanterns.quality = q))
     }
 }
 

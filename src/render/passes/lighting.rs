@@ -6,22 +6,19 @@
 //! Taps: lighting.hdr, lighting.brdf_lut.
 //! Shaders: shaders/passes/lighting.wgsl, lighting_brdf_lut.wgsl (BRDF: shaders/lib/brdf.wgsl)
 
+use super::clouds::CloudShadow;
+use super::environment::Environment;
+use super::gbuffer::GBuffer;
+use super::shadows::ShadowMaps;
+use super::ssao::Occlusion;
+use super::{ran, LastFrame, Outcome, Pass, PassInit, Skip, TapSpec};
+use crate::render::taps::{TapKind, TapSource};
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId};
 use crate::render::targets::{Targets, HDR_FORMAT};
-use crate::settings;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-settings! {
-    /// Tunables under `passes.lighting`.
-    pub struct LightingParams {
-        /// Multiplier on the environment's diffuse sky light (default 1, range 0-4).
-        ambient_intensity: f32 = 1.0 => 0.0..=4.0,
-        /// Multiplier on the environment seen in reflections (default 1, range 0-4).
-        specular_ambient_intensity: f32 = 1.0 => 0.0..=4.0,
-    }
-}
+pub use crate::settings::passes::lighting::*;
 
 const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
 
@@ -31,10 +28,10 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
         &[
-            BindingDecl::new(0, BindingKind::Uniform, F),
-            BindingDecl::new(1, BindingKind::Uniform, F),
-            BindingDecl::new(2, BindingKind::Uniform, F),
-            BindingDecl::new(3, BindingKind::Uniform, F),
+            BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F),
+            BindingDecl::uniform(1, &crate::render::passes::shadows::CascadesGpu::LAYOUT, F),
+            BindingDecl::uniform(2, &crate::render::passes::lighting::LightingGpu::LAYOUT, F),
+            BindingDecl::uniform(3, &crate::render::passes::clouds::CloudsGpu::LAYOUT, F),
         ],
         &[
             BindingDecl::new(0, BindingKind::Texture { dim: TexDim::D2 }, F),
@@ -71,11 +68,38 @@ pub const BRDF_LUT_PIPELINE: PipelineDecl = PipelineDecl {
     )]],
 };
 
+/// What lighting reads besides its own settings: the G-buffer and every light's inputs.
+pub struct LightingInputs<'a> {
+    pub gbuffer: &'a GBuffer,
+    pub shadows: &'a ShadowMaps,
+    pub environment: &'a Environment,
+    pub clouds: &'a CloudShadow,
+    pub occlusion: &'a Occlusion,
+    /// Fraction of up-facing surfaces under snow (0 without snow).
+    pub snow_cover: f32,
+}
+
+/// The lit frame (in the HDR target) and the lighting parameters other lights reuse.
+#[derive(Clone)]
+pub struct Lit {
+    /// The `LightingParams` uniform (the lanterns' light reads the snow cover from it).
+    pub params: wgpu::Buffer,
+}
+
+crate::uniform! {
+    /// Mirrors `LightingParams` in shaders/lib/lighting.wgsl.
+    pub struct LightingGpu {
+        /// Ambient intensity, specular ambient intensity, shadows on (1/0), specular mip count.
+        pub params: [f32; 4],
+        /// Settled snow cover (0-1), unused ×3.
+        pub snow: [f32; 4],
+    }
+}
+
 pub struct LightingPass {
     pipeline: PipelineId,
     lut_pipeline: PipelineId,
-    /// Its parameters (the lanterns' light reads the snow cover from it too).
-    pub uniform: wgpu::Buffer,
+    uniform: wgpu::Buffer,
     /// The split-sum table (r: scale A, g: bias B on F0) by N·V and roughness.
     pub brdf_lut: wgpu::Texture,
     pub brdf_lut_view: wgpu::TextureView,
@@ -88,7 +112,7 @@ impl LightingPass {
             &PIPELINE,
             super::fullscreen(HDR_FORMAT),
         );
-        let uniform = super::params_uniform_sized(device, "lighting::params", 32);
+        let uniform = super::uniform_buffer::<LightingGpu>(device, "lighting::params");
         let brdf_lut = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("lighting::brdf_lut"),
             size: wgpu::Extent3d { width: BRDF_LUT_SIZE, height: BRDF_LUT_SIZE, depth_or_array_layers: 1 },
@@ -119,35 +143,28 @@ impl LightingPass {
         self.lut_ready = true;
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub fn record(
-        &mut self,
-        f: &mut Frame,
-        shadows: &super::shadows::ShadowsPass,
-        shadows_on: bool,
-        env: &super::environment::EnvMaps,
-        env_sampler: &wgpu::Sampler,
-        clouds: (&wgpu::Buffer, &wgpu::TextureView, &wgpu::Sampler),
-        ssao: &wgpu::TextureView,
-        targets: &Targets,
-        p: &LightingParams,
-        snow_cover: f32,
-    ) -> bool {
+    /// Lights the G-buffer into the HDR target.
+    pub fn record(&mut self, f: &mut Frame, targets: &Targets, inputs: LightingInputs, p: &LightingParams) -> Outcome<Lit> {
+        let LightingInputs { gbuffer: gbuf, shadows, environment, clouds, occlusion, snow_cover } = inputs;
+        let (env, env_sampler, shadows_on) = (&environment.maps, &environment.sampler, shadows.on);
         self.ensure_lut(f);
-        let params = [p.ambient_intensity, p.specular_ambient_intensity, if shadows_on { 1.0 } else { 0.0 }, env.specular.mips as f32, snow_cover, 0.0, 0.0, 0.0];
-        f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
-        let frame = [f.view.as_entire_binding(), shadows.uniform.as_entire_binding(), self.uniform.as_entire_binding(), clouds.0.as_entire_binding()];
+        let params = LightingGpu {
+            params: [p.ambient_intensity, p.specular_ambient_intensity, if shadows_on { 1.0 } else { 0.0 }, env.specular.mips as f32],
+            snow: [snow_cover, 0.0, 0.0, 0.0],
+        };
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
+        let frame = [f.view.as_entire_binding(), shadows.uniform.as_entire_binding(), self.uniform.as_entire_binding(), clouds.uniform.as_entire_binding()];
         let g0 = super::bind_group(f.device, "lighting::frame", f.cache.layout(self.pipeline, 0), &frame);
         let tex = wgpu::BindingResource::TextureView;
         let inputs = [
-            tex(&targets.albedo.view),
-            tex(&targets.normal.view),
-            tex(&targets.material.view),
-            tex(&targets.emissive.view),
-            tex(&targets.depth.view),
-            tex(shadows.map_view()),
+            tex(&gbuf.albedo),
+            tex(&gbuf.normal),
+            tex(&gbuf.material),
+            tex(&gbuf.emissive),
+            tex(&gbuf.depth),
+            tex(&shadows.map),
             wgpu::BindingResource::Sampler(&shadows.sampler),
-            tex(shadows.moments_view()),
+            tex(&shadows.moments),
         ];
         let g1 = super::bind_group(f.device, "lighting::gbuffer", f.cache.layout(self.pipeline, 1), &inputs);
         let ibl = [
@@ -155,12 +172,12 @@ impl LightingPass {
             tex(&env.specular.view),
             tex(&self.brdf_lut_view),
             wgpu::BindingResource::Sampler(env_sampler),
-            tex(clouds.1),
-            wgpu::BindingResource::Sampler(clouds.2),
-            tex(ssao),
+            tex(&clouds.weather),
+            wgpu::BindingResource::Sampler(&clouds.sampler),
+            tex(&occlusion.ao),
         ];
         let g2 = super::bind_group(f.device, "lighting::environment", f.cache.layout(self.pipeline, 2), &ibl);
-        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
+        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return Err(Skip::NOT_COMPILED) };
         let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
         let mut pass = f.fullscreen_pass("lighting", &targets.hdr.view, clear);
         pass.set_pipeline(pipeline);
@@ -168,6 +185,22 @@ impl LightingPass {
         pass.set_bind_group(1, &g1, &[]);
         pass.set_bind_group(2, &g2, &[]);
         pass.draw(0..3, 0..1);
-        true
+        ran(Lit { params: self.uniform.clone() }, "always")
+    }
+}
+
+impl Pass for LightingPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &BRDF_LUT_PIPELINE];
+    const TAPS: &'static [&'static str] = &["lighting.hdr", "lighting.brdf_lut"];
+
+    fn new(init: &mut PassInit) -> Self {
+        LightingPass::new(init.device, init.cache)
+    }
+
+    fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+        Ok(match name {
+            "lighting.hdr" => last.full(&last.targets.hdr.view, 0, TapKind::Hdr),
+            _ => TapSpec { source: TapSource::Color(self.brdf_lut_view.clone(), 0), kind: TapKind::Data, size: (BRDF_LUT_SIZE, BRDF_LUT_SIZE) },
+        })
     }
 }

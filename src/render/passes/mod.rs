@@ -19,27 +19,15 @@ pub mod tonemap;
 pub mod volumetrics;
 pub mod water;
 
-pub use bloom::BloomParams;
-pub use clouds::CloudParams;
-pub use dof::DofParams;
-pub use environment::EnvironmentParams;
-pub use flare::FlareParams;
-pub use fxaa::FxaaParams;
-pub use gbuffer::GBufferParams;
-pub use lanterns::LanternParams;
-pub use lighting::LightingParams;
-pub use ocean::OceanParams;
-pub use particles::ParticleParams;
-pub use shadows::{ShadowFilter, ShadowParams};
-pub use sky::SkyParams;
-pub use ssao::SsaoParams;
-pub use volumetrics::VolumetricsParams;
-pub use water::WaterParams;
-pub use tonemap::{TonemapParams, ToneMapper};
+pub use crate::settings::passes::*;
 
 use wgpu::util::DeviceExt;
 
-use crate::render::pipelines::{PipelineKind, RenderState};
+use crate::render::frame::FrameSetup;
+use crate::render::pipelines::{PipelineCache, PipelineKind, RenderState};
+use crate::render::targets::Targets;
+use crate::render::taps::{TapKind, TapSource};
+use crate::settings::preset::Preset;
 use crate::shader::PipelineDecl;
 
 /// A pass as the UI and reports list it.
@@ -50,104 +38,213 @@ pub struct PassInfo {
     pub taps: &'static [&'static str],
 }
 
-/// Every pass in frame order.
-pub const PASSES: &[PassInfo] = &[
-    PassInfo {
-        name: "sky",
-        doc: "atmosphere LUTs (Hillaire 2020); later the sky, sun, moon, stars and aerial perspective",
-        taps: &["sky.transmittance", "sky.multiscatter", "sky.view", "sky.aerial"],
-    },
-    PassInfo { name: "environment", doc: "sky and clouds captured into a cube map, filtered for image-based light", taps: &[] },
-    PassInfo {
-        name: "ocean",
-        doc: "FFT ocean: spectrum evolved and inverse-transformed per cascade on the GPU",
-        taps: &[
-            "ocean.spectrum",
-            "ocean.cascade0.displacement",
-            "ocean.cascade0.slope",
-            "ocean.cascade0.jacobian",
-            "ocean.cascade0.foam",
-            "ocean.cascade1.displacement",
-            "ocean.cascade1.slope",
-            "ocean.cascade1.jacobian",
-            "ocean.cascade1.foam",
-            "ocean.cascade2.displacement",
-            "ocean.cascade2.slope",
-            "ocean.cascade2.jacobian",
-            "ocean.cascade2.foam",
-        ],
-    },
-    PassInfo {
-        name: "shadows",
-        doc: "cascaded shadow maps of the sun (or the moon at night)",
-        taps: &["shadows.cascade0", "shadows.cascade1", "shadows.cascade2", "shadows.cascade3"],
-    },
-    PassInfo {
-        name: "lanterns",
-        doc: "point lights lit at dusk and night, with cube-map shadows (re-rendered only when they change), added after lighting",
-        taps: &["lanterns.face0", "lanterns.face1", "lanterns.face2", "lanterns.face3", "lanterns.face4", "lanterns.face5"],
-    },
-    PassInfo {
-        name: "gbuffer",
-        doc: "materials into the G-buffer",
-        taps: &["gbuffer.albedo", "gbuffer.normal", "gbuffer.roughness", "gbuffer.metalness", "gbuffer.ao", "gbuffer.emissive", "gbuffer.depth"],
-    },
-    PassInfo { name: "ssao", doc: "ambient occlusion of the sky light: hemisphere kernel (fast) or GTAO", taps: &["ssao.raw", "ssao.blurred"] },
-    PassInfo { name: "lighting", doc: "directional light (PBR, shadowed) and image-based sky light", taps: &["lighting.hdr", "lighting.brdf_lut"] },
-    PassInfo { name: "water", doc: "the ocean surface: reflection, refraction, glint, foam, subsurface glow", taps: &[] },
-    PassInfo { name: "clouds", doc: "ray-marched volumetric clouds and the 2D layer", taps: &["clouds.transmittance", "clouds.density", "clouds.weather"] },
-    PassInfo { name: "volumetrics", doc: "light shafts in height fog through the shadow map", taps: &["volumetrics.inscatter", "volumetrics.transmittance"] },
-    PassInfo { name: "dof", doc: "depth of field of a thin-lens camera: depth-band box blur or gather bokeh", taps: &["dof.coc"] },
-    PassInfo { name: "particles", doc: "GPU-simulated snow and lantern flames, lit, soft, fogged and blurred by the lens", taps: &[] },
-    PassInfo { name: "bloom", doc: "light spilling around bright things (mip chain or Gaussian)", taps: &["bloom.mip0", "bloom.mip1", "bloom.mip2", "bloom.mip3"] },
-    PassInfo { name: "flare", doc: "lens ghosts and halo from the sun, moon and lanterns, occluded by geometry and clouds", taps: &[] },
-    PassInfo { name: "tonemap", doc: "HDR (with bloom) to display sRGB, dithered", taps: &["tonemap.ldr"] },
-    PassInfo { name: "fxaa", doc: "FXAA 3.11 on the display image", taps: &["fxaa.ldr"] },
-];
+/// Why a pass did not run this frame, said so a user can act on it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Skip(pub std::borrow::Cow<'static, str>);
 
-/// Every pipeline the renderer creates, for `pavilion check`.
-pub const PIPELINES: &[&PipelineDecl] = &[
-    &shadows::PIPELINE,
-    &shadows::MOMENTS_PIPELINE,
-    &shadows::BLUR_PIPELINE,
-    &lanterns::LIGHT_PIPELINE,
-    &gbuffer::PIPELINE,
-    &ssao::PIPELINE,
-    &ssao::BLUR_PIPELINE,
-    &lighting::PIPELINE,
-    &lighting::BRDF_LUT_PIPELINE,
-    &sky::TRANSMITTANCE_PIPELINE,
-    &sky::MULTISCATTER_PIPELINE,
-    &sky::VIEW_PIPELINE,
-    &sky::AERIAL_PIPELINE,
-    &sky::PIPELINE,
-    &environment::CAPTURE_PIPELINE,
-    &environment::FILTER_PIPELINE,
-    &clouds::NOISE_SHAPE_PIPELINE,
-    &clouds::NOISE_DETAIL_PIPELINE,
-    &clouds::NOISE_WEATHER_PIPELINE,
-    &clouds::PIPELINE,
-    &clouds::COMPOSITE_PIPELINE,
-    &ocean::EVOLVE_PIPELINE,
-    &ocean::FFT_PIPELINE,
-    &ocean::RESOLVE_PIPELINE,
-    &water::PIPELINE,
-    &volumetrics::PIPELINE,
-    &volumetrics::COMPOSITE_PIPELINE,
-    &particles::SIM_PIPELINE,
-    &particles::PIPELINE,
-    &dof::COC_PIPELINE,
-    &dof::TILES_PIPELINE,
-    &dof::PIPELINE,
-    &bloom::PIPELINE,
-    &flare::PIPELINE,
-    &tonemap::PIPELINE,
-    &fxaa::PIPELINE,
-    &crate::render::taps::COLOR_PIPELINE,
-    &crate::render::taps::DEPTH_PIPELINE,
-    &crate::render::brdf::PROBE_PIPELINE,
-    &crate::render::brdf::PHASE_PROBE_PIPELINE,
-];
+impl Skip {
+    /// A pipeline the pass needs has not compiled (its errors are in the console).
+    pub const NOT_COMPILED: Skip = Skip(std::borrow::Cow::Borrowed("its pipeline has not compiled"));
+}
+
+/// What a pass hands the passes after it, with why it ran; `recorded` is false when its
+/// output from an earlier frame is still valid and nothing had to be recorded.
+pub struct Done<T> {
+    pub out: T,
+    pub why: &'static str,
+    pub recorded: bool,
+}
+
+/// A pass's result: its typed output, or why it was skipped.
+pub type Outcome<T> = Result<Done<T>, Skip>;
+
+/// The pass recorded its work this frame, for the reason `why`.
+pub fn ran<T>(out: T, why: &'static str) -> Outcome<T> {
+    Ok(Done { out, why, recorded: true })
+}
+
+/// The pass recorded nothing: its earlier output still holds, for the reason `why`.
+pub fn reused<T>(out: T, why: &'static str) -> Outcome<T> {
+    Ok(Done { out, why, recorded: false })
+}
+
+/// `Ok` when `cond` holds, else a skip for the reason `why`.
+pub fn gate(cond: bool, why: &'static str) -> Result<(), Skip> {
+    if cond { Ok(()) } else { Err(Skip(why.into())) }
+}
+
+/// `Ok` when `passes.<pass>.enabled` is on, else the skip that says it is off.
+pub fn enabled(on: bool, pass: &'static str) -> Result<(), Skip> {
+    if on { Ok(()) } else { Err(Skip(format!("passes.{pass}.enabled is false").into())) }
+}
+
+/// What a pass is created with.
+pub struct PassInit<'a> {
+    pub device: &'a wgpu::Device,
+    pub queue: &'a wgpu::Queue,
+    pub cache: &'a mut PipelineCache,
+    /// Blue noise shared by the passes that jitter their marches (clouds, volumetrics).
+    pub blue_noise: &'a wgpu::TextureView,
+}
+
+/// The last frame, as a pass's taps see it.
+pub struct LastFrame<'a> {
+    pub targets: &'a Targets,
+    pub frame: &'a FrameSetup,
+    /// The passes that ran.
+    pub ran: &'a [&'static str],
+    /// The view's environment the frame was lit by, when captured.
+    pub environment: Option<&'a environment::Environment>,
+    /// The ocean fields the frame used, when the ocean ran.
+    pub ocean: Option<&'a ocean::OceanFields>,
+}
+
+impl LastFrame<'_> {
+    /// `Ok` if `pass` ran in the last frame, else the error a tap of it reports.
+    pub fn ran(&self, pass: &str) -> Result<(), String> {
+        if self.ran.contains(&pass) { Ok(()) } else { Err(format!("the {pass} pass did not run in the last frame")) }
+    }
+
+    /// A tap of one channel (or all, 0) of a frame-sized target.
+    pub fn full(&self, view: &wgpu::TextureView, channel: u32, kind: TapKind) -> TapSpec {
+        TapSpec { source: TapSource::Color(view.clone(), channel), kind, size: (self.targets.width, self.targets.height) }
+    }
+}
+
+/// Where a tap lives: the texture to copy, how to read it, its size.
+pub struct TapSpec {
+    pub source: TapSource,
+    pub kind: TapKind,
+    pub size: (u32, u32),
+}
+
+impl TapSpec {
+    /// A colour target's channel (0 = all) at the target's own size.
+    pub fn of(t: &crate::render::targets::Target, channel: u32, kind: TapKind) -> TapSpec {
+        TapSpec { source: TapSource::Color(t.view.clone(), channel), kind, size: (t.texture.width(), t.texture.height()) }
+    }
+}
+
+/// The error for a tap name a pass does not have.
+pub fn unknown_tap(name: &str) -> String {
+    format!("unknown tap '{name}'; taps are: {}", tap_names().join(", "))
+}
+
+/// What every pass declares besides its typed `record`: the pipelines it builds, its taps
+/// and its quality knobs. Registered once in [`crate::for_each_pass`].
+pub trait Pass: Sized {
+    /// Every pipeline the pass creates (validated by `pavilion check`).
+    const PIPELINES: &'static [&'static PipelineDecl];
+    /// Its debug taps, each `<pass>.<thing>`.
+    const TAPS: &'static [&'static str] = &[];
+    fn new(init: &mut PassInit) -> Self;
+    /// Where tap `name` (one of [`Pass::TAPS`]) of the last frame lives, or why it does not exist.
+    fn tap(&self, name: &str, _last: &LastFrame) -> Result<TapSpec, String> {
+        Err(unknown_tap(name))
+    }
+    /// The knobs `tradeoff` measures and the workbench's frame budget chooses from; `None`
+    /// for a pass without quality levels.
+    fn knobs(_base: &Preset) -> Option<PassKnobs> {
+        None
+    }
+}
+
+/// One setting of one knob.
+#[derive(Clone, Debug)]
+pub struct Variant {
+    pub knob: &'static str,
+    pub value: String,
+    pub preset: Preset,
+}
+
+/// The knobs of a pass and its reference.
+pub struct PassKnobs {
+    pub pass: &'static str,
+    /// The passes whose GPU time the knobs change (shadow filtering runs in `lighting`).
+    pub cost: &'static [&'static str],
+    pub reference: Preset,
+    pub variants: Vec<Variant>,
+    /// The base preset with the pass turned on: what each variant changes one knob of.
+    pub on: Preset,
+}
+
+impl PassKnobs {
+    /// Knobs of `pass` measured in the passes `cost`; `on` turns the pass on in `base` (and
+    /// anything else every variant needs), `reference` sets every knob at its most accurate.
+    pub fn new(pass: &'static str, cost: &'static [&'static str], base: &Preset, on: impl Fn(&mut Preset), reference: impl Fn(&mut Preset)) -> PassKnobs {
+        let mut base = base.clone();
+        on(&mut base);
+        let mut r = base.clone();
+        reference(&mut r);
+        PassKnobs { pass, cost, reference: r, variants: Vec::new(), on: base }
+    }
+
+    /// Adds one variant per value of knob `knob`, each `set` on the pass turned on.
+    pub fn knob<T: std::fmt::Debug + Copy>(mut self, knob: &'static str, values: &[T], set: impl Fn(&mut Preset, T)) -> PassKnobs {
+        for &v in values {
+            let mut p = self.on.clone();
+            set(&mut p, v);
+            self.variants.push(Variant { knob, value: format!("{v:?}"), preset: p });
+        }
+        self
+    }
+}
+
+/// The renderer's passes, the pass list, taps, knobs and pipelines, from the registry.
+macro_rules! pass_set {
+    ($($name:ident: $params:ident, $pass:ident, $doc:literal;)*) => {
+        /// Every pass of the renderer, one field per registry line.
+        pub struct PassSet {
+            $( pub $name: $name::$pass, )*
+        }
+
+        impl PassSet {
+            pub fn new(init: &mut PassInit) -> PassSet {
+                PassSet { $( $name: <$name::$pass as Pass>::new(init), )* }
+            }
+
+            /// Where tap `name` of the last frame lives: the pass its prefix names answers.
+            pub fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+                let pass = name.split('.').next().unwrap_or_default();
+                match pass {
+                    $( stringify!($name) if <$name::$pass as Pass>::TAPS.contains(&name) => self.$name.tap(name, last), )*
+                    _ => Err(unknown_tap(name)),
+                }
+            }
+        }
+
+        /// Every pass in frame order.
+        pub const PASSES: &[PassInfo] = &[$( PassInfo { name: stringify!($name), doc: $doc, taps: <$name::$pass as Pass>::TAPS }, )*];
+
+        /// The knobs of pass `name`, from `base`; `None` when it has no quality levels.
+        pub fn knobs(base: &Preset, name: &str) -> Option<PassKnobs> {
+            match name {
+                $( stringify!($name) => <$name::$pass as Pass>::knobs(base), )*
+                _ => None,
+            }
+        }
+
+        /// Every pipeline the renderer creates, for `pavilion check`.
+        pub fn pipelines() -> Vec<&'static PipelineDecl> {
+            let mut all: Vec<&'static PipelineDecl> = Vec::new();
+            $( all.extend_from_slice(<$name::$pass as Pass>::PIPELINES); )*
+            all.extend([&crate::render::taps::COLOR_PIPELINE, &crate::render::taps::DEPTH_PIPELINE, &crate::render::brdf::PROBE_PIPELINE, &crate::render::brdf::PHASE_PROBE_PIPELINE]);
+            all
+        }
+    };
+}
+
+crate::for_each_pass!(pass_set);
+
+/// Names of every tap, in frame order.
+pub fn tap_names() -> Vec<&'static str> {
+    PASSES.iter().flat_map(|p| p.taps.iter().copied()).collect()
+}
+
+/// The passes that have quality levels (knobs), in frame order.
+pub fn passes_with_levels() -> Vec<&'static str> {
+    PASSES.iter().map(|p| p.name).filter(|n| knobs(&Preset::default(), n).is_some()).collect()
+}
 
 /// A render pass that draws one full-screen triangle into `target`.
 pub fn fullscreen_pass<'e>(
@@ -228,6 +325,11 @@ pub fn linear_sampler(device: &wgpu::Device, label: &'static str, address: wgpu:
         min_filter: wgpu::FilterMode::Linear,
         ..Default::default()
     })
+}
+
+/// A uniform buffer for one `T` (a struct declared with [`crate::uniform`]).
+pub fn uniform_buffer<T: bytemuck::Pod>(device: &wgpu::Device, label: &'static str) -> wgpu::Buffer {
+    params_uniform_sized(device, label, std::mem::size_of::<T>() as u64)
 }
 
 /// A uniform buffer of `size` bytes for a pass's parameters.

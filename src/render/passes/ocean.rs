@@ -8,63 +8,17 @@
 //! Taps: ocean.spectrum, ocean.cascade{0,1,2}.{displacement,slope,jacobian,foam}.
 //! Shaders: shaders/passes/ocean_evolve.wgsl, ocean_fft.wgsl, ocean_resolve.wgsl
 
-use serde::{Deserialize, Serialize};
 
+use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use crate::render::taps::{TapKind, TapSource};
+use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind};
 use crate::scene::ocean::{Cascade, PATCH_LENGTHS};
-use crate::scene::Quality;
-use crate::settings;
+use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-/// Which wave spectrum.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum SpectrumKind {
-    /// Phillips (Tessendorf; the seed's), amplitude in the seed's units.
-    Phillips,
-    /// JONSWAP (Hasselmann et al. 1973) for a fetch-limited sea, physical units, plus swell.
-    #[default]
-    Jonswap,
-}
-
-settings! {
-    /// Tunables under `passes.ocean`.
-    pub struct OceanParams {
-        /// Simulate the FFT ocean (default false). Off: the pass records nothing and the water pass does not run.
-        enabled: bool = false,
-        /// FFT size per cascade: Low 64, Medium 128, High 256, Reference 512 (default Medium).
-        quality: Quality = Quality::Medium,
-        /// Phillips or Jonswap (default Jonswap).
-        spectrum: SpectrumKind = SpectrumKind::Jonswap,
-        /// Wind speed at 10 m, m/s (default 7, range 0-50). The seed used 30.
-        wind_speed: f32 = 7.0 => 0.0..=50.0,
-        /// Direction the wind blows towards, degrees clockwise from north (default 30, range -360 to 360).
-        wind_direction_deg: f32 = 30.0 => -360.0..=360.0,
-        /// Fetch: the distance over which the wind has blown, km (default 20, range 0.1-10000). Short fetch, young steep sea.
-        fetch_km: f32 = 20.0 => 0.1..=10000.0,
-        /// Spreading exponent s of cos^(2s)(θ/2) about the wind (default 6, range 0.5-64). Higher is more aligned.
-        spread: f32 = 6.0 => 0.5..=64.0,
-        /// Strength of a long swell from afar (default 0.3, range 0-4).
-        swell: f32 = 0.3 => 0.0..=4.0,
-        /// Direction the swell travels towards, degrees clockwise from north (default 70, range -360 to 360).
-        swell_direction_deg: f32 = 70.0 => -360.0..=360.0,
-        /// Phillips amplitude A (default 0.001, the seed's; range 0-1). Jonswap ignores it.
-        phillips_amplitude: f32 = 0.001 => 0.0..=1.0,
-        /// Horizontal displacement scale λ (default 0.8, range 0-2). Sharper crests; too high folds the surface.
-        choppiness: f32 = 0.8 => 0.0..=2.0,
-        /// Waves shorter than this are suppressed by exp(-k² l²), m (default 0.02, range 0-10).
-        small_wave_cutoff_m: f32 = 0.02 => 0.0..=10.0,
-        /// Foam where the Jacobian falls below this (default 0.6, range -2 to 2); higher gives more foam.
-        foam_threshold: f32 = 0.6 => -2.0..=2.0,
-        /// Foam per unit of Jacobian below the threshold (default 2, range 0-100).
-        foam_gain: f32 = 2.0 => 0.0..=100.0,
-        /// Time for foam to fade to 1/e, seconds (default 2, range 0.01-60).
-        foam_decay_s: f32 = 2.0 => 0.01..=60.0,
-        /// Seed of the random sea (default 1, range 0-1000000).
-        seed: u32 = 1 => 0..=1000000,
-    }
-}
+pub use crate::settings::passes::ocean::*;
 
 pub const CASCADES: usize = 3;
 
@@ -79,7 +33,6 @@ pub fn fft_size(q: Quality) -> usize {
 }
 
 const C: wgpu::ShaderStages = wgpu::ShaderStages::COMPUTE;
-const U: BindingKind = BindingKind::Uniform;
 const RO: BindingKind = BindingKind::Storage { read_only: true };
 const RW: BindingKind = BindingKind::Storage { read_only: false };
 const STORE: BindingKind = BindingKind::StorageTexture { format: wgpu::TextureFormat::Rgba16Float, dim: TexDim::D2Array };
@@ -89,14 +42,14 @@ pub const EVOLVE_PIPELINE: PipelineDecl = PipelineDecl {
     label: "ocean::evolve",
     shader: "passes/ocean_evolve.wgsl",
     entries: CS,
-    groups: &[&[BindingDecl::new(0, U, C), BindingDecl::new(1, RO, C), BindingDecl::new(2, RW, C), BindingDecl::new(3, RW, C), BindingDecl::new(4, STORE, C)]],
+    groups: &[&[BindingDecl::uniform(0, &crate::render::passes::ocean::OceanFrameGpu::LAYOUT, C), BindingDecl::new(1, RO, C), BindingDecl::new(2, RW, C), BindingDecl::new(3, RW, C), BindingDecl::new(4, STORE, C)]],
 };
 
 pub const FFT_PIPELINE: PipelineDecl = PipelineDecl {
     label: "ocean::fft",
     shader: "passes/ocean_fft.wgsl",
     entries: CS,
-    groups: &[&[BindingDecl::new(0, U, C), BindingDecl::new(1, RO, C), BindingDecl::new(2, RO, C), BindingDecl::new(3, RW, C), BindingDecl::new(4, RW, C)]],
+    groups: &[&[BindingDecl::uniform(0, &crate::render::passes::ocean::FftStageGpu::LAYOUT, C), BindingDecl::new(1, RO, C), BindingDecl::new(2, RO, C), BindingDecl::new(3, RW, C), BindingDecl::new(4, RW, C)]],
 };
 
 pub const RESOLVE_PIPELINE: PipelineDecl = PipelineDecl {
@@ -104,7 +57,7 @@ pub const RESOLVE_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/ocean_resolve.wgsl",
     entries: CS,
     groups: &[&[
-        BindingDecl::new(0, U, C),
+        BindingDecl::uniform(0, &crate::render::passes::ocean::OceanFrameGpu::LAYOUT, C),
         BindingDecl::new(1, RO, C),
         BindingDecl::new(2, RO, C),
         BindingDecl::new(3, BindingKind::TextureUnfilterable { dim: TexDim::D2Array }, C),
@@ -113,16 +66,25 @@ pub const RESOLVE_PIPELINE: PipelineDecl = PipelineDecl {
     ]],
 };
 
-/// Mirrors `OceanFrame` in shaders/lib/ocean.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-struct OceanFrameGpu {
-    params: [f32; 4],
-    lengths: [f32; 4],
-    foam: [f32; 4],
+crate::uniform! {
+    /// Mirrors `OceanFrame` in shaders/lib/ocean.wgsl.
+    pub struct OceanFrameGpu {
+        pub params: [f32; 4],
+        pub lengths: [f32; 4],
+        pub foam: [f32; 4],
+    }
+}
+
+crate::uniform! {
+    /// Mirrors `Stage` in shaders/passes/ocean_fft.wgsl.
+    pub struct FftStageGpu {
+        /// N, butterfly span (1 << stage), columns (1) or rows (0), unused.
+        pub params: [u32; 4],
+    }
 }
 
 /// An array texture of the three cascades with its views.
+#[derive(Clone)]
 pub struct CascadeTexture {
     pub texture: wgpu::Texture,
     pub view: wgpu::TextureView,
@@ -162,7 +124,33 @@ struct Sized {
     stages: Vec<wgpu::Buffer>,
     spectrum: CascadeTexture,
     displacement: CascadeTexture,
-    derivatives: [CascadeTexture; 2],
+}
+
+/// The ocean of one frame, as the water reads it: displacement, and slopes, Jacobian and foam
+/// per cascade, with the slope variance the shading adds below the grid.
+#[derive(Clone)]
+pub struct OceanFields {
+    pub n: u32,
+    pub spectrum: CascadeTexture,
+    pub displacement: CascadeTexture,
+    pub derivatives: CascadeTexture,
+    pub slope_variance: [f32; CASCADES],
+}
+
+/// A view's ocean history: the foam carries from frame to frame (see [`crate::render::View`]).
+#[derive(Default)]
+pub struct OceanHistory {
+    /// The previous and the current derivatives (foam in w), at one FFT size.
+    derivatives: Option<(usize, [CascadeTexture; 2])>,
+    current: usize,
+    last_time: Option<f32>,
+}
+
+impl OceanHistory {
+    /// The next frame starts its foam afresh.
+    pub fn reset(&mut self) {
+        self.last_time = None;
+    }
 }
 
 pub struct OceanPass {
@@ -173,9 +161,6 @@ pub struct OceanPass {
     sized: Option<Sized>,
     /// The parameters h0 was sampled from.
     spectrum_of: Option<(OceanParams, usize)>,
-    /// Which derivatives texture holds the current frame; the time of the last frame.
-    current: usize,
-    last_time: Option<f32>,
     /// Slope variance of each cascade (for the water's roughness at distance).
     pub slope_variance: [f32; CASCADES],
     pub uploads: u32,
@@ -195,8 +180,6 @@ impl OceanPass {
             }),
             sized: None,
             spectrum_of: None,
-            current: 0,
-            last_time: None,
             slope_variance: [0.0; CASCADES],
             uploads: 0,
         }
@@ -210,11 +193,11 @@ impl OceanPass {
         // One uniform per stage: the stage table is fixed for a size.
         let stage_buffers = [0u32, 1]
             .iter()
-            .flat_map(|&columns| (0..log).map(move |s| [n as u32, 1u32 << s, columns, 0u32]))
+            .flat_map(|&columns| (0..log).map(move |s| FftStageGpu { params: [n as u32, 1u32 << s, columns, 0u32] }))
             .map(|data| {
                 wgpu::util::DeviceExt::create_buffer_init(
                     device,
-                    &wgpu::util::BufferInitDescriptor { label: Some("ocean::stage"), contents: bytemuck::cast_slice(&data), usage: wgpu::BufferUsages::UNIFORM },
+                    &wgpu::util::BufferInitDescriptor { label: Some("ocean::stage"), contents: bytemuck::bytes_of(&data), usage: wgpu::BufferUsages::UNIFORM },
                 )
             })
             .collect();
@@ -225,22 +208,25 @@ impl OceanPass {
             stages: stage_buffers,
             spectrum: CascadeTexture::new(device, "ocean::spectrum", n as u32),
             displacement: CascadeTexture::new(device, "ocean::displacement", n as u32),
-            derivatives: [CascadeTexture::new(device, "ocean::derivatives0", n as u32), CascadeTexture::new(device, "ocean::derivatives1", n as u32)],
         }
     }
 
-    /// Evolves and transforms the ocean to `time_s`; false if a pipeline is missing.
-    pub fn record(&mut self, f: &mut Frame, p: &OceanParams, time_s: f32) -> bool {
+    /// Evolves and transforms the ocean to `time_s`, the foam carried on from the view's last frame.
+    pub fn record(&mut self, f: &mut Frame, history: &mut OceanHistory, p: &OceanParams, time_s: f32) -> Outcome<OceanFields> {
         let n = fft_size(p.quality);
         if self.sized.as_ref().is_none_or(|s| s.n != n) {
             self.sized = Some(Self::make_sized(f.device, n));
             self.spectrum_of = None;
-            self.last_time = None;
+        }
+        if history.derivatives.as_ref().is_none_or(|(hn, _)| *hn != n) {
+            let make = |label| CascadeTexture::new(f.device, label, n as u32);
+            history.derivatives = Some((n, [make("ocean::derivatives0"), make("ocean::derivatives1")]));
+            (history.current, history.last_time) = (0, None);
         }
         let (Some(evolve), Some(fft), Some(resolve)) = (f.cache.get_compute(self.evolve), f.cache.get_compute(self.fft), f.cache.get_compute(self.resolve)) else {
-            return false;
+            return Err(Skip::NOT_COMPILED);
         };
-        let Some(sized) = self.sized.as_ref() else { return false };
+        let (Some(sized), Some((_, derivatives))) = (self.sized.as_ref(), history.derivatives.as_ref()) else { return Err(Skip::NOT_COMPILED) };
         // The spectrum depends on everything but the foam and the quality's timing.
         let key = (OceanParams { foam_threshold: 0.0, foam_gain: 0.0, foam_decay_s: 0.0, choppiness: 0.0, ..p.clone() }, n);
         if self.spectrum_of.as_ref() != Some(&key) {
@@ -254,8 +240,8 @@ impl OceanPass {
             self.spectrum_of = Some(key);
             self.uploads += 1;
         }
-        let dt = self.last_time.map_or(0.0, |t| (time_s - t).abs().min(1.0));
-        let keep = if self.last_time.is_some() { 1.0 } else { 0.0 };
+        let dt = history.last_time.map_or(0.0, |t| (time_s - t).abs().min(1.0));
+        let keep = if history.last_time.is_some() { 1.0 } else { 0.0 };
         let frame = OceanFrameGpu {
             params: [n as f32, crate::scene::ocean::loop_time(time_s), p.choppiness, p.foam_decay_s],
             lengths: [PATCH_LENGTHS[0], PATCH_LENGTHS[1], PATCH_LENGTHS[2], std::f32::consts::TAU / crate::scene::ocean::LOOP_S],
@@ -286,7 +272,7 @@ impl OceanPass {
             })
             .collect();
         let result = if sized.stages.len() % 2 == 0 { 0 } else { 2 };
-        let next = 1 - self.current;
+        let next = 1 - history.current;
         let r_bind = super::bind_group(
             f.device,
             "ocean::resolve",
@@ -295,9 +281,9 @@ impl OceanPass {
                 self.uniform.as_entire_binding(),
                 w[result].as_entire_binding(),
                 w[result + 1].as_entire_binding(),
-                tex(&sized.derivatives[self.current].view),
+                tex(&derivatives[history.current].view),
                 tex(&sized.displacement.view),
-                tex(&sized.derivatives[next].view),
+                tex(&derivatives[next].view),
             ],
         );
         let g = (n as u32).div_ceil(8);
@@ -314,18 +300,16 @@ impl OceanPass {
         pass.set_bind_group(0, &r_bind, &[]);
         pass.dispatch_workgroups(g, g, CASCADES as u32);
         drop(pass);
-        self.current = next;
-        self.last_time = Some(time_s);
-        true
-    }
-
-    /// The displacement and the current derivatives textures.
-    pub fn textures(&self) -> Option<(&CascadeTexture, &CascadeTexture)> {
-        self.sized.as_ref().map(|s| (&s.displacement, &s.derivatives[self.current]))
-    }
-
-    pub fn spectrum_texture(&self) -> Option<&CascadeTexture> {
-        self.sized.as_ref().map(|s| &s.spectrum)
+        history.current = next;
+        history.last_time = Some(time_s);
+        let fields = OceanFields {
+            n: n as u32,
+            spectrum: sized.spectrum.clone(),
+            displacement: sized.displacement.clone(),
+            derivatives: derivatives[next].clone(),
+            slope_variance: self.slope_variance,
+        };
+        ran(fields, "passes.ocean.enabled")
     }
 
     pub fn size(&self) -> Option<usize> {
@@ -343,4 +327,60 @@ impl OceanPass {
         };
         Ok((read(&s.work[result])?, read(&s.work[result + 1])?))
     }
+}
+
+impl Pass for OceanPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&EVOLVE_PIPELINE, &FFT_PIPELINE, &RESOLVE_PIPELINE];
+    const TAPS: &'static [&'static str] = &[
+        "ocean.spectrum",
+        "ocean.cascade0.displacement",
+        "ocean.cascade0.slope",
+        "ocean.cascade0.jacobian",
+        "ocean.cascade0.foam",
+        "ocean.cascade1.displacement",
+        "ocean.cascade1.slope",
+        "ocean.cascade1.jacobian",
+        "ocean.cascade1.foam",
+        "ocean.cascade2.displacement",
+        "ocean.cascade2.slope",
+        "ocean.cascade2.jacobian",
+        "ocean.cascade2.foam",
+    ];
+
+    fn new(init: &mut PassInit) -> Self {
+        OceanPass::new(init.device, init.cache)
+    }
+
+    fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+        last.ran("ocean")?;
+        field_tap(last.ocean.ok_or("the ocean has not run")?, name)
+    }
+
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        let on = |p: &mut Preset| p.passes.ocean.enabled = true;
+        let knobs = PassKnobs::new("ocean", &["ocean", "water"], base, on, |p| p.passes.ocean.quality = Quality::Reference);
+        Some(knobs.knob("quality (FFT size)", &Quality::ALL, |p, q| p.passes.ocean.quality = q))
+    }
+}
+
+/// A tap of an ocean's fields (also after an ocean step outside a frame).
+pub fn field_tap(fields: &OceanFields, n: &str) -> Result<TapSpec, String> {
+    let size = fields.n;
+    let (view, ch) = if n == "ocean.spectrum" {
+        (fields.spectrum.layer(0), 0)
+    } else {
+        let unknown = || super::unknown_tap(n);
+        let rest = n.strip_prefix("ocean.cascade").ok_or_else(unknown)?;
+        let (i, what) = rest.split_once('.').ok_or_else(unknown)?;
+        let i: u32 = i.parse().ok().filter(|&i| i < 3).ok_or_else(unknown)?;
+        let (t, ch) = match what {
+            "displacement" => (&fields.displacement, 0),
+            "slope" => (&fields.derivatives, 0),
+            "jacobian" => (&fields.derivatives, 3),
+            "foam" => (&fields.derivatives, 4),
+            _ => return Err(unknown()),
+        };
+        (t.layer(i), ch)
+    };
+    Ok(TapSpec { source: TapSource::Color(view, ch), kind: TapKind::Data, size: (size, size) })
 }

@@ -11,73 +11,37 @@
 //! (the particle buffer is read back by `Renderer::particle_state`).
 //! Shaders: shaders/passes/particles_sim.wgsl, particles.wgsl (state: shaders/lib/particles.wgsl)
 
+use super::dof::Lens;
+use super::lanterns::LanternLights;
+use super::shadows::ShadowMaps;
+use super::volumetrics::Fog;
+use super::{ran, Outcome, Pass, PassInit, Skip};
+use crate::render::frame::FrameSetup;
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind};
 use crate::render::targets::{Target, Targets, HDR_FORMAT};
-use crate::settings;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
+pub use crate::settings::passes::particles::*;
 
 /// The simulation's time step, seconds: one per rendered frame.
 pub const FRAME_DT: f32 = 1.0 / 60.0;
 /// Bytes per particle (three vec4s).
 pub const PARTICLE_BYTES: u64 = 48;
 
-settings! {
-    /// Tunables under `passes.particles`.
-    pub struct ParticleParams {
-        /// Particles (default false). Off, or with no snow and no lit lantern: nothing is recorded.
-        enabled: bool = false,
-        /// Seed of every random choice (default 1, range 0-1000000): the same seed gives the same particles.
-        seed: u32 = 1 => 0..=1000000,
-        /// Seconds simulated before the first frame of a sequence (default 6, range 0-60).
-        warmup_s: f32 = 6.0 => 0.0..=60.0,
-        /// Falling snow (default false).
-        snow: bool = false,
-        /// Number of snow flakes (default 20000, range 0-262144).
-        snow_count: u32 = 20000 => 0..=262144,
-        /// Half-width of the box of snow that follows the camera, metres (default 25, range 2-200).
-        snow_radius_m: f32 = 25.0 => 2.0..=200.0,
-        /// Height of that box above the camera (or the water), metres (default 18, range 2-200).
-        snow_height_m: f32 = 18.0 => 2.0..=200.0,
-        /// Terminal fall speed, m/s (default 1.0, snow falls at 0.5-1.5; range 0.05-10).
-        fall_speed: f32 = 1.0 => 0.05..=10.0,
-        /// Wind that carries the flakes, m/s in world x, y, z (default 1.2, 0, 0.6; range -30 to 30).
-        wind: [f32; 3] = [1.2, 0.0, 0.6] => -30.0..=30.0,
-        /// Sway of each flake around the wind, m/s (default 0.35, range 0-5).
-        turbulence: f32 = 0.35 => 0.0..=5.0,
-        /// Flake radius, metres (default 0.012, range 0.001-0.2).
-        flake_size_m: f32 = 0.012 => 0.001..=0.2,
-        /// Settled snow on upward-facing surfaces, 0 none to 1 covered (default 0, range 0-1).
-        snow_cover: f32 = 0.0 => 0.0..=1.0,
-        /// Flames in the lit lanterns (default true when particles are on).
-        fire: bool = true,
-        /// Flame particles per lantern (default 160, range 0-4096).
-        fire_count: u32 = 160 => 0..=4096,
-        /// Rise speed of the flame, m/s (default 0.9, range 0.05-10).
-        fire_rise: f32 = 0.9 => 0.05..=10.0,
-        /// Height of the flame, metres (default 0.3, range 0.02-5).
-        fire_height_m: f32 = 0.3 => 0.02..=5.0,
-        /// Radius of one flame particle, metres (default 0.045, range 0.002-1).
-        fire_size_m: f32 = 0.045 => 0.002..=1.0,
-        /// Luminance of one young flame particle, cd/m² (default 80, range 0-1000000). Overlapping particles add up: the flame's core is some twenty times brighter, about a wood fire's.
-        fire_luminance: f32 = 80.0 => 0.0..=1000000.0,
+crate::uniform! {
+    /// Mirrors `ParticleSim` in shaders/lib/particles.wgsl.
+    pub struct ParticleSimGpu {
+        pub counts: [u32; 4],
+        pub step: [f32; 4],
+        pub camera: [f32; 4],
+        pub snow: [f32; 4],
+        pub wind: [f32; 4],
+        pub fire: [f32; 4],
+        pub emitters: [[f32; 4]; 8],
+        pub lens: [f32; 4],
+        pub blur: [f32; 4],
     }
-}
-
-/// Mirrors `ParticleSim` in shaders/lib/particles.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct ParticleSimGpu {
-    pub counts: [u32; 4],
-    pub step: [f32; 4],
-    pub camera: [f32; 4],
-    pub snow: [f32; 4],
-    pub wind: [f32; 4],
-    pub fire: [f32; 4],
-    pub emitters: [[f32; 4]; 8],
-    pub lens: [f32; 4],
-    pub blur: [f32; 4],
 }
 
 const C: wgpu::ShaderStages = wgpu::ShaderStages::COMPUTE;
@@ -88,7 +52,7 @@ pub const SIM_PIPELINE: PipelineDecl = PipelineDecl {
     label: "particles::sim",
     shader: "passes/particles_sim.wgsl",
     entries: &[EntryDecl { name: "cs_main", stage: Stage::Compute }],
-    groups: &[&[BindingDecl::new(0, BindingKind::Uniform, C), BindingDecl::new(1, BindingKind::Storage { read_only: false }, C)]],
+    groups: &[&[BindingDecl::uniform(0, &crate::render::passes::particles::ParticleSimGpu::LAYOUT, C), BindingDecl::new(1, BindingKind::Storage { read_only: false }, C)]],
 };
 
 pub const PIPELINE: PipelineDecl = PipelineDecl {
@@ -97,11 +61,11 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
         &[
-            BindingDecl::new(0, BindingKind::Uniform, VF),
-            BindingDecl::new(1, BindingKind::Uniform, VF),
+            BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, VF),
+            BindingDecl::uniform(1, &crate::render::passes::particles::ParticleSimGpu::LAYOUT, VF),
             BindingDecl::new(2, BindingKind::Storage { read_only: true }, wgpu::ShaderStages::VERTEX),
-            BindingDecl::new(3, BindingKind::Uniform, VF),
-            BindingDecl::new(4, BindingKind::Uniform, VF),
+            BindingDecl::uniform(3, &crate::render::passes::lanterns::LanternsGpu::LAYOUT, VF),
+            BindingDecl::uniform(4, &crate::render::passes::shadows::CascadesGpu::LAYOUT, VF),
         ],
         &[
             // The vertex stage reads the centre's depth for the lens's autofocus.
@@ -121,17 +85,41 @@ fn sequence_key(g: &ParticleSimGpu) -> Vec<u32> {
     k
 }
 
+/// A view's particle simulation (see [`crate::render::View`]): it carries from frame to frame.
+#[derive(Default)]
+pub struct ParticleState {
+    /// 12 words per particle (see [`PARTICLE_BYTES`]).
+    pub buffer: Option<wgpu::Buffer>,
+    /// What the simulation was started for; a change starts it again.
+    key: Vec<u32>,
+    /// Particles in the buffer.
+    pub count: u32,
+}
+
+impl ParticleState {
+    /// The next frame starts a new simulation (with its warm-up).
+    pub fn reset(&mut self) {
+        self.key.clear();
+    }
+}
+
+/// What the particles are lit, fogged and blurred by.
+pub struct ParticleInputs<'a> {
+    pub lanterns: &'a LanternLights,
+    pub shadows: &'a ShadowMaps,
+    pub fog: Option<&'a Fog>,
+    pub lens: Option<&'a Lens>,
+    /// Seconds since the sequence started, and the 1/60 s steps this frame advances.
+    pub clock: (f32, u32),
+}
+
 pub struct ParticlesPass {
     sim_pipeline: PipelineId,
     pipeline: PipelineId,
     uniform: wgpu::Buffer,
-    pub buffer: Option<wgpu::Buffer>,
     no_fog: Target,
     fog_sampler: wgpu::Sampler,
-    key: Vec<u32>,
     cleared: bool,
-    /// Particles in the buffer.
-    pub count: u32,
 }
 
 /// The uniform for this frame. `emitters` are the lit lanterns' positions with their flame strength.
@@ -158,63 +146,46 @@ impl ParticlesPass {
             sim_pipeline: cache.register(&SIM_PIPELINE, PipelineKind::Compute),
             pipeline: cache.register(&PIPELINE, draw),
             uniform: super::params_uniform_sized(device, "particles::sim", std::mem::size_of::<ParticleSimGpu>() as u64),
-            buffer: None,
             no_fog: Target::new(device, "particles::no_fog", 1, 1, 1, HDR_FORMAT),
             fog_sampler: super::linear_sampler(device, "particles::fog", wgpu::AddressMode::ClampToEdge),
-            key: Vec::new(),
             cleared: false,
-            count: 0,
         }
     }
 
-    /// Forgets the state: the next frame starts a new simulation (with its warm-up).
-    pub fn reset(&mut self) {
-        self.key.clear();
-    }
-
-    /// Advances the simulation from `clock.0` (s since the sequence started) by `clock.1` steps
-    /// and draws it.
-    #[allow(clippy::too_many_arguments)]
-    pub fn record(
-        &mut self,
-        f: &mut Frame,
-        targets: &Targets,
-        fog: Option<&Target>,
-        lights: (&wgpu::Buffer, &super::shadows::ShadowsPass),
-        mut g: ParticleSimGpu,
-        clock: (f32, u32),
-        p: &ParticleParams,
-    ) -> bool {
-        // Seconds since the sequence started, and the steps this frame advances.
-        let (t, frame_steps) = clock;
-        let (lanterns, shadows) = lights;
+    /// Advances the view's simulation by the inputs' clock and draws it.
+    pub fn record(&mut self, f: &mut Frame, state: &mut ParticleState, targets: &Targets, inputs: ParticleInputs, frame: &FrameSetup, p: &ParticleParams) -> Outcome<()> {
+        let ParticleInputs { lanterns, shadows, fog, lens, clock: (t, frame_steps) } = inputs;
+        let mut g = sim_gpu(p, frame.camera.position, &lanterns.flames, frame.sky_luminance);
+        if let Some(l) = lens {
+            (g.lens, g.blur) = (l.lens, [l.max_coc_px, 1.0, 0.0, 0.0]);
+        }
         let count = g.counts[0] + g.counts[1] * g.counts[2];
         if count == 0 {
-            return true;
+            return Err(Skip("nothing to simulate: snow is off and no flame burns (fire off or no lantern lit)".into()));
         }
-        let (Some(sim), Some(draw)) = (f.cache.get_compute(self.sim_pipeline), f.cache.get_render(self.pipeline)) else { return false };
+        let (Some(sim), Some(draw)) = (f.cache.get_compute(self.sim_pipeline), f.cache.get_render(self.pipeline)) else { return Err(Skip::NOT_COMPILED) };
         if !self.cleared {
             let _ = super::fullscreen_pass(&mut f.enc, "particles::no_fog", &self.no_fog.view, wgpu::LoadOp::Clear(wgpu::Color { r: 0.0, g: 0.0, b: 0.0, a: 1.0 }), None);
             self.cleared = true;
         }
         let key = sequence_key(&g);
-        let fresh = key != self.key || self.buffer.is_none() || t <= 0.0;
-        if self.buffer.as_ref().is_none_or(|b| b.size() < count as u64 * PARTICLE_BYTES) {
-            self.buffer = Some(f.device.create_buffer(&wgpu::BufferDescriptor {
+        let fresh = key != state.key || state.buffer.is_none() || t <= 0.0;
+        if state.buffer.as_ref().is_none_or(|b| b.size() < count as u64 * PARTICLE_BYTES) {
+            state.buffer = Some(f.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("particles::state"),
                 size: count as u64 * PARTICLE_BYTES,
                 usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
                 mapped_at_creation: false,
             }));
         }
-        let Some(buffer) = self.buffer.as_ref() else { return false };
+        let Some(buffer) = state.buffer.as_ref() else { return Err(Skip::NOT_COMPILED) };
         // A new sequence initialises and runs the warm-up; otherwise one step per frame.
         let steps = if fresh { (p.warmup_s / FRAME_DT).round() as u32 } else { frame_steps };
         let start = if fresh { t - p.warmup_s } else { t };
         g.step = [FRAME_DT, steps as f32, if fresh { 0.0 } else { 1.0 }, start];
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&g));
-        self.key = key;
-        self.count = count;
+        state.key = key;
+        state.count = count;
         let bind = super::bind_group(f.device, "particles::sim", f.cache.layout(self.sim_pipeline, 0), &[self.uniform.as_entire_binding(), buffer.as_entire_binding()]);
         {
             let mut pass = f.enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("particles"), timestamp_writes: f.timer.compute_pass("particles") });
@@ -227,9 +198,9 @@ impl ParticlesPass {
             f.device,
             "particles::draw",
             f.cache.layout(self.pipeline, 0),
-            &[f.view.as_entire_binding(), self.uniform.as_entire_binding(), buffer.as_entire_binding(), lanterns.as_entire_binding(), shadows.uniform.as_entire_binding()],
+            &[f.view.as_entire_binding(), self.uniform.as_entire_binding(), buffer.as_entire_binding(), lanterns.uniform.as_entire_binding(), shadows.uniform.as_entire_binding()],
         );
-        let fog_view = fog.map_or(&self.no_fog.view, |t| &t.view);
+        let fog_view = fog.map_or(&self.no_fog.view, |t| &t.inscatter);
         let g1 = super::bind_group(
             f.device,
             "particles::scene",
@@ -238,7 +209,7 @@ impl ParticlesPass {
                 tex(&targets.depth.view),
                 tex(fog_view),
                 wgpu::BindingResource::Sampler(&self.fog_sampler),
-                tex(shadows.map_view()),
+                tex(&shadows.map),
                 wgpu::BindingResource::Sampler(&shadows.sampler),
             ],
         );
@@ -247,6 +218,14 @@ impl ParticlesPass {
         pass.set_bind_group(0, &g0, &[]);
         pass.set_bind_group(1, &g1, &[]);
         pass.draw(0..6, 0..count);
-        true
+        ran((), "passes.particles.enabled")
+    }
+}
+
+impl Pass for ParticlesPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&SIM_PIPELINE, &PIPELINE];
+
+    fn new(init: &mut PassInit) -> Self {
+        ParticlesPass::new(init.device, init.cache)
     }
 }

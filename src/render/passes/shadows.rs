@@ -11,63 +11,19 @@
 //! cascade, so they scale with the cascade's resolution (no acne, no peter-panning).
 
 use glam::{Vec3, Vec4};
-use serde::{Deserialize, Serialize};
 use wgpu::util::DeviceExt;
 
+use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use crate::render::taps::{TapKind, TapSource};
+use crate::settings::preset::Preset;
 use crate::render::frame::{Frame, FrameSetup};
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::scene_gpu::GpuScene;
 use crate::render::targets::{Target, DEPTH_FORMAT};
-use crate::scene::Quality;
-use crate::settings;
+use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-/// How the sun's shadow map is filtered.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ShadowFilter {
-    /// Percentage-closer filtering of the depth map (the quality sets the kernel).
-    #[default]
-    Pcf,
-    /// Variance shadow maps (Donnelly & Lauritzen 2006): blurred depth moments and Chebyshev's bound.
-    Vsm,
-    /// Exponential variance shadow maps (Lauritzen 2008): warped moments, far less light bleeding.
-    Evsm,
-}
-
-settings! {
-    /// Tunables under `passes.shadows`.
-    pub struct ShadowParams {
-        /// Whether the sun casts shadows (default true). Off: the pass records nothing and lighting treats everything as lit.
-        enabled: bool = true,
-        /// PCF kernel size: Low 1×1, Medium 3×3, High 5×5 (default), Reference 9×9 taps.
-        quality: Quality = Quality::High,
-        /// Number of cascades (default 3, range 1-4). More keeps detail near the camera over a long distance.
-        cascades: u32 = 3 => 1..=4,
-        /// Shadow-map size per cascade in texels (default 2048, range 256-4096). Memory grows with its square.
-        resolution: u32 = 2048 => 256..=4096,
-        /// View distance the cascades cover, metres (default 160, range 10-2000). Beyond it everything is lit.
-        distance_m: f32 = 160.0 => 10.0..=2000.0,
-        /// Blend of logarithmic (1) and uniform (0) cascade splits (default 0.8, range 0-1).
-        split_lambda: f32 = 0.8 => 0.0..=1.0,
-        /// Half-width of the PCF kernel in texels (default 1.5, range 0-8). Wider is softer and blurs contact detail.
-        pcf_radius_texels: f32 = 1.5 => 0.0..=8.0,
-        /// Receiver offset along the normal, in texels, scaled by the slope (default 1.5, range 0-8). Raise if acne shows on slopes.
-        normal_offset_texels: f32 = 1.5 => 0.0..=8.0,
-        /// Constant depth bias in texels (default 1.0, range 0-8). Too large detaches shadows from their casters.
-        depth_bias_texels: f32 = 1.0 => 0.0..=8.0,
-        /// Fraction of each cascade over which it blends into the next (default 0.1, range 0-0.5).
-        blend_band: f32 = 0.1 => 0.0..=0.5,
-        /// Pcf (default), Vsm or Evsm. The variance filters soften by blurring moments at half the map's resolution.
-        filter: ShadowFilter = ShadowFilter::Pcf,
-        /// Variance filters: radius of the moments' Gaussian blur in (half-resolution) texels (default 2, range 0-8).
-        blur_texels: f32 = 2.0 => 0.0..=8.0,
-        /// Variance filters: light-bleeding reduction, the part of Chebyshev's bound cut off (default 0.3, range 0-0.95). Higher removes leaks and darkens penumbrae.
-        light_bleed_reduction: f32 = 0.3 => 0.0..=0.95,
-        /// EVSM: exponent of the positive warp (default 40, range 1-42; 42 is the largest 32-bit floats hold).
-        evsm_exponent: f32 = 40.0 => 1.0..=42.0,
-    }
-}
+pub use crate::settings::passes::shadows::*;
 
 pub const MAX_CASCADES: usize = 4;
 
@@ -76,22 +32,22 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/shadows.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }],
     groups: &[&[
-        BindingDecl::new(0, BindingKind::Uniform, wgpu::ShaderStages::VERTEX),
+        BindingDecl::uniform(0, &crate::render::passes::shadows::CascadeViewGpu::LAYOUT, wgpu::ShaderStages::VERTEX),
         BindingDecl::new(1, BindingKind::Storage { read_only: true }, wgpu::ShaderStages::VERTEX),
     ]],
 };
 
-/// Mirrors `Cascades` in shaders/lib/shadow.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct CascadesGpu {
-    pub light_from_world: [[[f32; 4]; 4]; MAX_CASCADES],
-    pub splits: [f32; 4],
-    pub texel_world: [f32; 4],
-    pub depth_range: [f32; 4],
-    pub params: [f32; 4],
-    pub filtering: [f32; 4],
-    pub variance: [f32; 4],
+crate::uniform! {
+    /// Mirrors `Cascades` in shaders/lib/shadow.wgsl.
+    pub struct CascadesGpu {
+        pub light_from_world: [[[f32; 4]; 4]; MAX_CASCADES],
+        pub splits: [f32; 4],
+        pub texel_world: [f32; 4],
+        pub depth_range: [f32; 4],
+        pub params: [f32; 4],
+        pub filtering: [f32; 4],
+        pub variance: [f32; 4],
+    }
 }
 
 pub fn pcf_taps(q: Quality) -> u32 {
@@ -110,7 +66,7 @@ pub const MOMENTS_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/shadows_moments.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[&[
-        BindingDecl::new(0, BindingKind::Uniform, wgpu::ShaderStages::FRAGMENT),
+        BindingDecl::uniform(0, &crate::render::passes::shadows::MomentsGpu::LAYOUT, wgpu::ShaderStages::FRAGMENT),
         BindingDecl::new(1, BindingKind::DepthTexture { dim: TexDim::D2Array }, wgpu::ShaderStages::FRAGMENT),
     ]],
 };
@@ -120,7 +76,7 @@ pub const BLUR_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/shadows_blur.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[&[
-        BindingDecl::new(0, BindingKind::Uniform, wgpu::ShaderStages::FRAGMENT),
+        BindingDecl::uniform(0, &crate::render::passes::shadows::ShadowBlurGpu::LAYOUT, wgpu::ShaderStages::FRAGMENT),
         BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2Array }, wgpu::ShaderStages::FRAGMENT),
     ]],
 };
@@ -132,15 +88,57 @@ struct Moments {
     uniforms: Vec<wgpu::Buffer>,
 }
 
-pub struct ShadowsPass {
-    /// Scene depth from a light (the lanterns' cube faces use it too).
+crate::uniform! {
+    /// Mirrors `CascadeView` in shaders/passes/shadows.wgsl: one cascade's (or cube face's) clip_from_world.
+    pub struct CascadeViewGpu {
+        /// Clip from world of the light's view.
+        pub light_from_world: [[f32; 4]; 4],
+    }
+}
+crate::uniform! {
+    /// Mirrors `MomentParams` in shaders/passes/shadows_moments.wgsl.
+    pub struct MomentsGpu {
+        /// Mode (1 VSM, 2 EVSM), EVSM exponent, cascade layer, unused.
+        pub params: [f32; 4],
+    }
+}
+crate::uniform! {
+    /// Mirrors `BlurParams` in shaders/passes/shadows_blur.wgsl.
+    pub struct ShadowBlurGpu {
+        /// Radius (texels), direction (0 horizontal, 1 vertical), source layer, unused.
+        pub params: [f32; 4],
+    }
+}
+
+/// The sun's (or moon's) shadows as the shadowed passes read them.
+#[derive(Clone)]
+pub struct ShadowMaps {
+    /// The `Cascades` uniform (zeroed: no shadows).
+    pub uniform: wgpu::Buffer,
+    /// Depth per cascade, as a 2D array.
+    pub map: wgpu::TextureView,
+    /// Blurred moments per cascade (a placeholder unless a variance filter is on).
+    pub moments: wgpu::TextureView,
+    pub sampler: wgpu::Sampler,
+    /// Whether the maps hold this frame's shadows.
+    pub on: bool,
+}
+
+/// How to render scene depth from a light: the lanterns' cube faces use the same pipeline.
+#[derive(Clone, Copy)]
+pub struct DepthCaster {
     pub pipeline: PipelineId,
+}
+
+pub struct ShadowsPass {
+    /// Scene depth from a light.
+    pipeline: PipelineId,
     map: Option<(Target, u32, u32)>,
     dummy: Target,
     cascade_buffers: Vec<wgpu::Buffer>,
     /// The `Cascades` uniform the lighting pass reads.
-    pub uniform: wgpu::Buffer,
-    pub sampler: wgpu::Sampler,
+    uniform: wgpu::Buffer,
+    sampler: wgpu::Sampler,
     last: CascadesGpu,
     moments_pipeline: PipelineId,
     blur_pipeline: PipelineId,
@@ -197,18 +195,28 @@ impl ShadowsPass {
         ShadowsPass { pipeline, map: None, dummy, cascade_buffers, uniform, sampler, last, moments_pipeline, blur_pipeline, moments: None, moments_dummy }
     }
 
+    /// What the shadowed passes read; `on` says whether it holds this frame's shadows.
+    fn maps(&self, on: bool) -> ShadowMaps {
+        ShadowMaps { uniform: self.uniform.clone(), map: self.map_view().clone(), moments: self.moments_view().clone(), sampler: self.sampler.clone(), on }
+    }
+
+    /// The depth pipeline, for other lights' shadow maps.
+    pub fn caster(&self) -> DepthCaster {
+        DepthCaster { pipeline: self.pipeline }
+    }
+
     /// The shadow map as a 2D array view (a 1×1 placeholder when the pass is off).
-    pub fn map_view(&self) -> &wgpu::TextureView {
+    fn map_view(&self) -> &wgpu::TextureView {
         self.map.as_ref().map_or(&self.dummy.view, |(t, _, _)| &t.view)
     }
 
     /// The blurred moments (a placeholder unless a variance filter is on).
-    pub fn moments_view(&self) -> &wgpu::TextureView {
+    fn moments_view(&self) -> &wgpu::TextureView {
         self.moments.as_ref().filter(|_| self.last.variance[0] > 0.0).map_or(&self.moments_dummy.view, |m| &m.maps.view)
     }
 
     /// Moments of every cascade, at half resolution, blurred horizontally then vertically.
-    fn record_moments(&mut self, f: &mut Frame, p: &ShadowParams, count: u32, res: u32) -> bool {
+    fn record_moments(&mut self, f: &mut Frame, p: &ShadowParams, count: u32, res: u32) -> Result<(), Skip> {
         let half = (res / 2).max(1);
         if self.moments.as_ref().is_none_or(|m| m.maps.texture.width() != half || m.maps.texture.depth_or_array_layers() != count.max(2)) {
             self.moments = Some(Moments {
@@ -220,7 +228,7 @@ impl ShadowsPass {
         let (Some(mp), Some(bp), Some(m), Some((map, _, _))) =
             (f.cache.get_render(self.moments_pipeline), f.cache.get_render(self.blur_pipeline), self.moments.as_ref(), self.map.as_ref())
         else {
-            return false;
+            return Err(Skip::NOT_COMPILED);
         };
         let mode = if p.filter == ShadowFilter::Evsm { 2.0 } else { 1.0 };
         let map_view = map.array_view();
@@ -230,10 +238,10 @@ impl ShadowsPass {
         let tex = wgpu::BindingResource::TextureView;
         for i in 0..count as usize {
             let u = &m.uniforms[i * 3..i * 3 + 3];
-            f.queue.write_buffer(&u[0], 0, bytemuck::cast_slice(&[mode, p.evsm_exponent, i as f32, 0.0]));
+            f.queue.write_buffer(&u[0], 0, bytemuck::bytes_of(&MomentsGpu { params: [mode, p.evsm_exponent, i as f32, 0.0] }));
             // The horizontal blur reads layer i of the maps, the vertical one the scratch's layer 0.
-            f.queue.write_buffer(&u[1], 0, bytemuck::cast_slice(&[p.blur_texels, 0.0, i as f32, 0.0]));
-            f.queue.write_buffer(&u[2], 0, bytemuck::cast_slice(&[p.blur_texels, 1.0, 0.0, 0.0]));
+            f.queue.write_buffer(&u[1], 0, bytemuck::bytes_of(&ShadowBlurGpu { params: [p.blur_texels, 0.0, i as f32, 0.0] }));
+            f.queue.write_buffer(&u[2], 0, bytemuck::bytes_of(&ShadowBlurGpu { params: [p.blur_texels, 1.0, 0.0, 0.0] }));
             let layer = m.maps.layer_view(i as u32);
             let g_moments = super::bind_group(f.device, "shadows::moments", f.cache.layout(self.moments_pipeline, 0), &[u[0].as_entire_binding(), tex(&map_view)]);
             // Moments into the cascade's layer, blurred across into the scratch, then down back into it.
@@ -247,7 +255,7 @@ impl ShadowsPass {
                 pass.draw(0..3, 0..1);
             }
         }
-        true
+        Ok(())
     }
 
     pub fn map_target(&self) -> Option<&Target> {
@@ -259,13 +267,7 @@ impl ShadowsPass {
     }
 
     /// Fits the cascades for this frame and renders each one's depth.
-    pub fn record(
-        &mut self,
-        f: &mut Frame,
-        scene: &GpuScene,
-        frame: &FrameSetup,
-        p: &ShadowParams,
-    ) -> bool {
+    pub fn record(&mut self, f: &mut Frame, scene: &GpuScene, frame: &FrameSetup, p: &ShadowParams) -> Outcome<ShadowMaps> {
         let count = p.cascades.clamp(1, MAX_CASCADES as u32);
         let res = p.resolution.clamp(16, 8192);
         if self.map.as_ref().is_none_or(|(_, c, r)| *c != count || *r != res) {
@@ -275,10 +277,10 @@ impl ShadowsPass {
         let cascades = fit_cascades(frame, scene.caster_bounds, p, count, res);
         self.last = cascades;
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&cascades));
-        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
-        let Some((map, _, _)) = self.map.as_ref() else { return false };
+        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return Err(Skip::NOT_COMPILED) };
+        let Some((map, _, _)) = self.map.as_ref() else { return Err(Skip::NOT_COMPILED) };
         for i in 0..count as usize {
-            f.queue.write_buffer(&self.cascade_buffers[i], 0, bytemuck::bytes_of(&cascades.light_from_world[i]));
+            f.queue.write_buffer(&self.cascade_buffers[i], 0, bytemuck::bytes_of(&CascadeViewGpu { light_from_world: cascades.light_from_world[i] }));
             let resources = [self.cascade_buffers[i].as_entire_binding(), scene.objects.as_entire_binding()];
             let bind = super::bind_group(f.device, "shadows::cascade", f.cache.layout(self.pipeline, 0), &resources);
             let layer = map.layer_view(i as u32);
@@ -299,15 +301,16 @@ impl ShadowsPass {
             scene.draw(&mut pass, true, None);
         }
         if p.filter != ShadowFilter::Pcf {
-            return self.record_moments(f, p, count, res);
+            self.record_moments(f, p, count, res)?;
         }
-        true
+        ran(self.maps(true), "shadows enabled")
     }
 
-    /// The uniform for lighting when shadows are off.
-    pub fn disable(&mut self, queue: &wgpu::Queue) {
+    /// No shadows this frame: the uniform says so to the passes that read it.
+    pub fn off(&mut self, queue: &wgpu::Queue) -> ShadowMaps {
         self.last = bytemuck::Zeroable::zeroed();
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&self.last));
+        self.maps(false)
     }
 }
 
@@ -370,4 +373,37 @@ pub fn fit_cascades(frame: &FrameSetup, casters: (Vec3, Vec3), p: &ShadowParams,
     };
     out.variance = [mode, p.light_bleed_reduction, p.evsm_exponent, (res / 2).max(1) as f32];
     out
+}
+
+impl Pass for ShadowsPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &MOMENTS_PIPELINE, &BLUR_PIPELINE];
+    const TAPS: &'static [&'static str] = &["shadows.cascade0", "shadows.cascade1", "shadows.cascade2", "shadows.cascade3"];
+
+    fn new(init: &mut PassInit) -> Self {
+        ShadowsPass::new(init.device, init.cache)
+    }
+
+    fn tap(&self, name: &str, _last: &LastFrame) -> Result<TapSpec, String> {
+        let i: u32 = name["shadows.cascade".len()..].parse().map_err(|_| super::unknown_tap(name))?;
+        let count = self.cascades().params[0] as u32;
+        let map = self
+            .map_target()
+            .filter(|_| i < count)
+            .ok_or_else(|| format!("tap '{name}' does not exist in this frame (the frame has {count} shadow cascades)"))?;
+        let s = map.texture.width();
+        Ok(TapSpec { source: TapSource::Depth(map.array_view(), i), kind: TapKind::ShadowDepth, size: (s, s) })
+    }
+
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        let reference = |p: &mut Preset| {
+            let s = &mut p.passes.shadows;
+            (s.quality, s.resolution, s.cascades) = (Quality::Reference, 4096, 4);
+        };
+        let knobs = PassKnobs::new("shadows", &["shadows", "lighting"], base, |p| p.passes.shadows.enabled = true, reference)
+            .knob("quality", &Quality::ALL, |p, q| p.passes.shadows.quality = q)
+            .knob("resolution", &[512u32, 1024, 2048, 4096], |p, r| p.passes.shadows.resolution = r)
+            .knob("cascades", &[1u32, 2, 3, 4], |p, c| p.passes.shadows.cascades = c)
+            .knob("filter", &[ShadowFilter::Vsm, ShadowFilter::Evsm], |p, f| p.passes.shadows.filter = f);
+        Some(knobs)
+    }
 }

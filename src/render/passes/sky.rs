@@ -8,65 +8,17 @@
 //! sky.view, sky.aerial.
 //! Shaders: shaders/passes/sky*.wgsl (model: shaders/lib/atmosphere.wgsl, sky_model.wgsl)
 
-use crate::render::frame::Frame;
+use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use crate::render::taps::{TapKind, TapSource};
+use crate::settings::preset::Preset;
+use crate::render::frame::{Frame, ViewGpu};
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind};
 use crate::render::targets::{Targets, HDR_FORMAT};
 use crate::scene::atmosphere::{Atmosphere, AtmosphereGpu};
-use crate::scene::Quality;
-use crate::settings;
+use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-settings! {
-    /// Tunables under `passes.sky`: the atmosphere model (defaults from Hillaire 2020) and
-    /// what is drawn.
-    pub struct SkyParams {
-        /// Draw the sky behind the scene (default true). Off leaves the background black; the atmosphere still lights the scene and the environment.
-        enabled: bool = true,
-        /// Low/Medium/High: sky-view LUT with 16/24/32 march steps; Reference: a per-pixel march of 256 steps with the light's transmittance integrated directly (slow; the ground truth).
-        quality: Quality = Quality::High,
-        /// Draw the sun disc (default true).
-        sun_disc: bool = true,
-        /// Draw the moon (default true).
-        moon_disc: bool = true,
-        /// Brightness multiplier of the stars (default 1, range 0-100; 0 hides them). Real magnitudes at 1.
-        stars: f32 = 1.0 => 0.0..=100.0,
-        /// Luminance of the night sky's airglow and unresolved starlight above the atmosphere, cd/m^2 (default 0.0002, a dark rural site; range 0-0.1). Raise it to mimic light pollution.
-        airglow: f32 = 0.0002 => 0.0..=0.1,
-        /// Multiplier on the sky's luminance (default 1, range 0-10), for looks.
-        intensity: f32 = 1.0 => 0.0..=10.0,
-        /// Apply aerial perspective (the atmosphere between the camera and the scene) to geometry (default true).
-        aerial_perspective: bool = true,
-        /// Multiplier on distances for aerial perspective (default 1, range 0-100), to exaggerate haze for looks.
-        aerial_distance_scale: f32 = 1.0 => 0.0..=100.0,
-        /// Include multiple scattering (Hillaire's LUT) (default true). Off darkens twilight and the horizon.
-        multiple_scattering: bool = true,
-        /// Albedo of the planet's ground seen below the horizon and bouncing light into the sky (default 0.1, range 0-1).
-        ground_albedo: f32 = 0.1 => 0.0..=1.0,
-        /// Rayleigh scattering at sea level, 1/Mm (1e-6/m) per RGB channel (default 5.802, 13.558, 33.1; range 0-1000).
-        rayleigh_scattering: [f32; 3] = [5.802, 13.558, 33.1] => 0.0..=1000.0,
-        /// Rayleigh scale height in km (default 8, range 0.1-100).
-        rayleigh_scale_height_km: f32 = 8.0 => 0.1..=100.0,
-        /// Mie (aerosol) scattering at sea level, 1/Mm (default 3.996, range 0-10000). Raise for haze.
-        mie_scattering: f32 = 3.996 => 0.0..=10000.0,
-        /// Mie absorption at sea level, 1/Mm (default 0.444, so extinction is 4.44; range 0-10000).
-        mie_absorption: f32 = 0.444 => 0.0..=10000.0,
-        /// Mie scale height in km (default 1.2, range 0.1-100).
-        mie_scale_height_km: f32 = 1.2 => 0.1..=100.0,
-        /// Mie phase asymmetry g (Cornette–Shanks; default 0.8, range -0.999 to 0.999). Higher concentrates the glow around the sun.
-        mie_g: f32 = 0.8 => -0.999..=0.999,
-        /// Ozone absorption at its peak, 1/Mm per RGB channel (default 0.650, 1.881, 0.085; range 0-1000). Ozone keeps the twilight zenith blue.
-        ozone_absorption: [f32; 3] = [0.650, 1.881, 0.085] => 0.0..=1000.0,
-        /// Altitude of the ozone tent's peak in km (default 25, range 0-1000).
-        ozone_peak_km: f32 = 25.0 => 0.0..=1000.0,
-        /// Half width of the ozone tent in km (default 15: from 10 to 40 km; range 0.1-1000).
-        ozone_half_width_km: f32 = 15.0 => 0.1..=1000.0,
-        /// Planet radius in km (default 6360, range 100-100000).
-        ground_radius_km: f32 = 6360.0 => 100.0..=100000.0,
-        /// Thickness of the atmosphere in km (default 100, range 1-1000).
-        atmosphere_height_km: f32 = 100.0 => 1.0..=1000.0,
-    }
-}
+pub use crate::settings::passes::sky::*;
 
 pub const TRANSMITTANCE_SIZE: (u32, u32) = (256, 64);
 pub const MULTISCATTER_SIZE: u32 = 32;
@@ -85,7 +37,7 @@ pub const TRANSMITTANCE_PIPELINE: PipelineDecl = PipelineDecl {
     label: "sky::transmittance",
     shader: "passes/sky_transmittance.wgsl",
     entries: CS,
-    groups: &[&[BindingDecl::new(0, BindingKind::Uniform, C), BindingDecl::new(1, STORE_2D, C)]],
+    groups: &[&[BindingDecl::uniform(0, &crate::scene::atmosphere::AtmosphereGpu::LAYOUT, C), BindingDecl::new(1, STORE_2D, C)]],
 };
 
 pub const MULTISCATTER_PIPELINE: PipelineDecl = PipelineDecl {
@@ -93,7 +45,7 @@ pub const MULTISCATTER_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/sky_multiscatter.wgsl",
     entries: CS,
     groups: &[&[
-        BindingDecl::new(0, BindingKind::Uniform, C),
+        BindingDecl::uniform(0, &crate::scene::atmosphere::AtmosphereGpu::LAYOUT, C),
         BindingDecl::new(1, TEX_2D, C),
         BindingDecl::new(2, BindingKind::Sampler, C),
         BindingDecl::new(3, STORE_2D, C),
@@ -107,7 +59,7 @@ const LUT_INPUTS_VIEW: &[BindingDecl] = &[
     BindingDecl::new(3, STORE_2D, C),
 ];
 const LUT_FRAME: &[BindingDecl] =
-    &[BindingDecl::new(0, BindingKind::Uniform, C), BindingDecl::new(1, BindingKind::Uniform, C), BindingDecl::new(2, BindingKind::Uniform, C)];
+    &[BindingDecl::uniform(0, &ViewGpu::LAYOUT, C), BindingDecl::uniform(1, &AtmosphereGpu::LAYOUT, C), BindingDecl::uniform(2, &SkyLutGpu::LAYOUT, C)];
 
 pub const VIEW_PIPELINE: PipelineDecl =
     PipelineDecl { label: "sky::view", shader: "passes/sky_view.wgsl", entries: CS, groups: &[LUT_FRAME, LUT_INPUTS_VIEW] };
@@ -132,7 +84,7 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/sky.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
-        &[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::Uniform, F), BindingDecl::new(2, BindingKind::Uniform, F)],
+        &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::scene::atmosphere::AtmosphereGpu::LAYOUT, F), BindingDecl::uniform(2, &crate::render::passes::sky::SkyGpu::LAYOUT, F)],
         &[
             BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
             BindingDecl::new(1, TEX_2D, F),
@@ -188,6 +140,37 @@ pub fn view_steps(q: Quality) -> u32 {
     }
 }
 pub const REFERENCE_STEPS: u32 = 256;
+
+/// The atmosphere's lookup tables for this frame, as the passes that see the sky read them.
+#[derive(Clone)]
+pub struct SkyLuts {
+    /// The `Atmosphere` uniform.
+    pub atmosphere: wgpu::Buffer,
+    pub transmittance: wgpu::TextureView,
+    pub multiscatter: wgpu::TextureView,
+    pub sky_view: wgpu::TextureView,
+    pub aerial: wgpu::TextureView,
+    pub clamp_sampler: wgpu::Sampler,
+    /// Wraps in azimuth, for the sky view.
+    pub wrap_sampler: wgpu::Sampler,
+}
+
+crate::uniform! {
+    /// Mirrors `SkyLutParams` in shaders/passes/sky_view.wgsl and sky_aerial.wgsl.
+    pub struct SkyLutGpu {
+        /// Steps (view) or steps per slice (aerial), intensity, 1 / aerial distance scale, unused.
+        pub params: [f32; 4],
+    }
+}
+crate::uniform! {
+    /// Mirrors `SkyParams` in shaders/passes/sky.wgsl.
+    pub struct SkyGpu {
+        /// Sun disc (1/0), intensity, moon disc (1/0), ray-marched reference (1/0).
+        pub params: [f32; 4],
+        /// Reference steps, aerial perspective (1/0), background (1/0), unused.
+        pub more: [f32; 4],
+    }
+}
 
 pub struct SkyPass {
     transmittance_pipeline: PipelineId,
@@ -245,15 +228,15 @@ impl SkyPass {
     }
 
     /// Computes the LUTs the frame needs: transmittance and multiple scattering only if the
-    /// atmosphere changed, then the sky view and aerial perspective. False if a pipeline is missing.
-    pub fn prepare(&mut self, f: &mut Frame, p: &SkyParams) -> bool {
+    /// atmosphere changed, then the sky view and aerial perspective.
+    pub fn prepare(&mut self, f: &mut Frame, p: &SkyParams) -> Result<SkyLuts, Skip> {
         let atmosphere = Atmosphere::from_params(p).gpu();
         let rebake = self.baked != Some(atmosphere);
         let ids = [self.transmittance_pipeline, self.multiscatter_pipeline, self.view_pipeline, self.aerial_pipeline];
-        let Some(pipes) = ids.iter().map(|&id| f.cache.get_compute(id)).collect::<Option<Vec<_>>>() else { return false };
+        let Some(pipes) = ids.iter().map(|&id| f.cache.get_compute(id)).collect::<Option<Vec<_>>>() else { return Err(Skip::NOT_COMPILED) };
         f.queue.write_buffer(&self.atmosphere_buffer, 0, bytemuck::bytes_of(&atmosphere));
-        f.queue.write_buffer(&self.lut_uniform, 0, bytemuck::cast_slice(&[view_steps(p.quality) as f32, p.intensity, 1.0, 0.0]));
-        f.queue.write_buffer(&self.aerial_uniform, 0, bytemuck::cast_slice(&[4.0f32, p.intensity, p.aerial_distance_scale, 0.0]));
+        f.queue.write_buffer(&self.lut_uniform, 0, bytemuck::bytes_of(&SkyLutGpu { params: [view_steps(p.quality) as f32, p.intensity, 1.0, 0.0] }));
+        f.queue.write_buffer(&self.aerial_uniform, 0, bytemuck::bytes_of(&SkyLutGpu { params: [4.0f32, p.intensity, p.aerial_distance_scale, 0.0] }));
         let tex = wgpu::BindingResource::TextureView;
         let samp = wgpu::BindingResource::Sampler(&self.clamp_sampler);
         let atm = self.atmosphere_buffer.as_entire_binding();
@@ -302,23 +285,25 @@ impl SkyPass {
             self.baked = Some(atmosphere);
             self.bakes += 1;
         }
-        true
+        Ok(SkyLuts {
+            atmosphere: self.atmosphere_buffer.clone(),
+            transmittance: self.transmittance.view.clone(),
+            multiscatter: self.multiscatter.view.clone(),
+            sky_view: self.sky_view.view.clone(),
+            aerial: self.aerial.view.clone(),
+            clamp_sampler: self.clamp_sampler.clone(),
+            wrap_sampler: self.wrap_sampler.clone(),
+        })
     }
 
     /// Draws the sky and applies aerial perspective over the lit scene.
-    pub fn record(&self, f: &mut Frame, targets: &Targets, p: &SkyParams) -> bool {
+    pub fn record(&self, f: &mut Frame, targets: &Targets, p: &SkyParams) -> Outcome<()> {
         let b = |x: bool| if x { 1.0f32 } else { 0.0 };
-        let params = [
-            b(p.sun_disc),
-            p.intensity,
-            b(p.moon_disc),
-            b(p.quality == Quality::Reference),
-            REFERENCE_STEPS as f32,
-            b(p.aerial_perspective),
-            b(p.enabled),
-            0.0,
-        ];
-        f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
+        let params = SkyGpu {
+            params: [b(p.sun_disc), p.intensity, b(p.moon_disc), b(p.quality == Quality::Reference)],
+            more: [REFERENCE_STEPS as f32, b(p.aerial_perspective), b(p.enabled), 0.0],
+        };
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
         let g0 = super::bind_group(
             f.device,
             "sky::frame",
@@ -336,12 +321,36 @@ impl SkyPass {
             wgpu::BindingResource::Sampler(&self.wrap_sampler),
         ];
         let g1 = super::bind_group(f.device, "sky::inputs", f.cache.layout(self.pipeline, 1), &inputs);
-        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return false };
+        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return Err(Skip::NOT_COMPILED) };
         let mut pass = f.fullscreen_pass("sky", &targets.hdr.view, wgpu::LoadOp::Load);
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &g0, &[]);
         pass.set_bind_group(1, &g1, &[]);
         pass.draw(0..3, 0..1);
-        true
+        ran((), if p.enabled { "sky enabled" } else { "aerial perspective only (passes.sky.enabled is false)" })
+    }
+}
+
+impl Pass for SkyPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&TRANSMITTANCE_PIPELINE, &MULTISCATTER_PIPELINE, &VIEW_PIPELINE, &AERIAL_PIPELINE, &PIPELINE];
+    const TAPS: &'static [&'static str] = &["sky.transmittance", "sky.multiscatter", "sky.view", "sky.aerial"];
+
+    fn new(init: &mut PassInit) -> Self {
+        SkyPass::new(init.device, init.cache)
+    }
+
+    fn tap(&self, name: &str, _last: &LastFrame) -> Result<TapSpec, String> {
+        let color = |view: wgpu::TextureView, kind, size| TapSpec { source: TapSource::Color(view, 0), kind, size };
+        Ok(match name {
+            "sky.transmittance" => color(self.transmittance.view.clone(), TapKind::Color, TRANSMITTANCE_SIZE),
+            "sky.multiscatter" => color(self.multiscatter.view.clone(), TapKind::Hdr, (MULTISCATTER_SIZE, MULTISCATTER_SIZE)),
+            "sky.view" => color(self.sky_view.view.clone(), TapKind::Hdr, SKY_VIEW_SIZE),
+            _ => color(self.aerial.layer_view(8), TapKind::Hdr, (AERIAL_SIZE, AERIAL_SIZE)),
+        })
+    }
+
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        let knobs = PassKnobs::new("sky", &["sky"], base, |_| {}, |p| p.passes.sky.quality = Quality::Reference);
+        Some(knobs.knob("quality", &Quality::ALL, |p, q| p.passes.sky.quality = q))
     }
 }

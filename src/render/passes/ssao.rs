@@ -7,33 +7,17 @@
 //! multiplying the environment light). Taps: ssao.raw, ssao.blurred.
 //! Shaders: shaders/passes/ssao.wgsl, ssao_blur.wgsl
 
+use super::gbuffer::GBuffer;
+use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use crate::render::taps::{TapKind};
+use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId};
-use crate::render::targets::{Target, Targets};
-use crate::scene::Quality;
-use crate::settings;
+use crate::render::targets::Target;
+use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-settings! {
-    /// Tunables under `passes.ssao`.
-    pub struct SsaoParams {
-        /// Ambient occlusion (default false). Off: the pass records nothing and the sky light is unoccluded.
-        enabled: bool = false,
-        /// Low / Medium: hemisphere kernel with 8 / 16 samples; High: GTAO 3 slices × 6 steps (default); Reference: GTAO 32 × 32, no noise or blur.
-        quality: Quality = Quality::High,
-        /// World-space radius of the occlusion search, metres (default 1, range 0.05-10).
-        radius_m: f32 = 1.0 => 0.05..=10.0,
-        /// Exponent on the visibility (default 1, range 0-4): 0 removes the effect, above 1 darkens creases more.
-        intensity: f32 = 1.0 => 0.0..=4.0,
-        /// Hemisphere method: depth bias against self-occlusion, metres (default 0.025, range 0-0.5).
-        bias_m: f32 = 0.025 => 0.0..=0.5,
-        /// Overrides the sample count (hemisphere) or slice count (GTAO) when non-zero (default 0, range 0-64).
-        samples: u32 = 0 => 0..=64,
-        /// Blur radius in pixels, a (2r)² depth-aware box (default 2 = the seed's 4×4, range 0-4; Reference never blurs).
-        blur_radius_px: u32 = 2 => 0..=4,
-    }
-}
+pub use crate::settings::passes::ssao::*;
 
 /// (method, samples or slices, steps per side, jitter, blur) of a level.
 pub fn level(p: &SsaoParams) -> (u32, u32, u32, bool, u32) {
@@ -54,7 +38,7 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/ssao.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
-        &[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::Uniform, F)],
+        &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::render::passes::ssao::SsaoGpu::LAYOUT, F)],
         &[BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F), BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F)],
     ],
 };
@@ -64,10 +48,34 @@ pub const BLUR_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/ssao_blur.wgsl",
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
     groups: &[
-        &[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::Uniform, F)],
+        &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::render::passes::ssao::SsaoBlurGpu::LAYOUT, F)],
         &[BindingDecl::new(0, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F), BindingDecl::new(1, BindingKind::DepthTexture { dim: TexDim::D2 }, F)],
     ],
 };
+
+/// The occlusion of the sky light, as lighting reads it (white: none).
+#[derive(Clone)]
+pub struct Occlusion {
+    /// r: visibility 0-1.
+    pub ao: wgpu::TextureView,
+}
+
+crate::uniform! {
+    /// Mirrors `SsaoParams` in shaders/passes/ssao.wgsl.
+    pub struct SsaoGpu {
+        /// Method (0 hemisphere, 1 GTAO), samples or slices, steps per side, jitter (1/0).
+        pub method: [f32; 4],
+        /// Radius (m), intensity, depth bias (m), pixels per metre at 1 m.
+        pub shape: [f32; 4],
+    }
+}
+crate::uniform! {
+    /// Mirrors `BlurParams` in shaders/passes/ssao_blur.wgsl.
+    pub struct SsaoBlurGpu {
+        /// Blur radius (px), depth tolerance (relative), unused, unused.
+        pub params: [f32; 4],
+    }
+}
 
 pub struct SsaoPass {
     pipeline: PipelineId,
@@ -79,7 +87,6 @@ pub struct SsaoPass {
     /// What lighting reads when the pass is off: fully open.
     white: Target,
     written_white: bool,
-    pub ran: bool,
 }
 
 impl SsaoPass {
@@ -87,34 +94,26 @@ impl SsaoPass {
         SsaoPass {
             pipeline: cache.register(&PIPELINE, super::fullscreen(AO_FORMAT)),
             blur_pipeline: cache.register(&BLUR_PIPELINE, super::fullscreen(AO_FORMAT)),
-            uniform: super::params_uniform_sized(device, "ssao::params", 32),
-            blur_uniform: super::params_uniform(device, "ssao::blur"),
+            uniform: super::uniform_buffer::<SsaoGpu>(device, "ssao::params"),
+            blur_uniform: super::uniform_buffer::<SsaoBlurGpu>(device, "ssao::blur"),
             targets: None,
             white: Target::new(device, "ssao::none", 1, 1, 1, AO_FORMAT),
             written_white: false,
-            ran: false,
         }
     }
 
-    /// The occlusion lighting should read: the blurred result when the pass ran, else white.
-    pub fn output(&self) -> &wgpu::TextureView {
-        match (&self.targets, self.ran) {
-            (Some((_, blurred)), true) => &blurred.view,
-            _ => &self.white.view,
-        }
-    }
-
-    /// Clears the placeholder to 1 once (render targets start undefined).
-    pub fn disable(&mut self, f: &mut Frame) {
-        self.ran = false;
+    /// No occlusion this frame: a white placeholder (cleared to 1 once: targets start undefined).
+    pub fn off(&mut self, f: &mut Frame) -> Occlusion {
         if !self.written_white {
             let _ = super::fullscreen_pass(&mut f.enc, "ssao::none", &self.white.view, wgpu::LoadOp::Clear(wgpu::Color::WHITE), None);
             self.written_white = true;
         }
+        Occlusion { ao: self.white.view.clone() }
     }
 
-    pub fn record(&mut self, f: &mut Frame, targets: &Targets, fov_deg: f32, p: &SsaoParams) -> bool {
-        self.disable(f);
+    pub fn record(&mut self, f: &mut Frame, gbuf: &GBuffer, fov_deg: f32, p: &SsaoParams) -> Outcome<Occlusion> {
+        self.off(f);
+        let targets = gbuf;
         if self.targets.as_ref().is_none_or(|(t, _)| t.texture.width() != targets.width || t.texture.height() != targets.height) {
             self.targets = Some((
                 Target::new(f.device, "ssao::raw", targets.width, targets.height, 1, AO_FORMAT),
@@ -124,19 +123,19 @@ impl SsaoPass {
         let (Some(pipeline), Some(blur_pipeline), Some((raw, blurred))) =
             (f.cache.get_render(self.pipeline), f.cache.get_render(self.blur_pipeline), self.targets.as_ref())
         else {
-            return false;
+            return Err(Skip::NOT_COMPILED);
         };
         let (method, n, steps, jitter, blur) = level(p);
         // Pixels per metre at 1 m distance: half the image height over tan(fov / 2).
         let proj_scale = 0.5 * targets.height as f32 / (0.5 * fov_deg.to_radians()).tan();
-        let params = [method as f32, n as f32, steps as f32, if jitter { 1.0 } else { 0.0 }, p.radius_m, p.intensity, p.bias_m, proj_scale];
-        f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
-        f.queue.write_buffer(&self.blur_uniform, 0, bytemuck::cast_slice(&[blur as f32, 0.05, 0.0, 0.0]));
+        let params = SsaoGpu { method: [method as f32, n as f32, steps as f32, if jitter { 1.0 } else { 0.0 }], shape: [p.radius_m, p.intensity, p.bias_m, proj_scale] };
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
+        f.queue.write_buffer(&self.blur_uniform, 0, bytemuck::bytes_of(&SsaoBlurGpu { params: [blur as f32, 0.05, 0.0, 0.0] }));
         let tex = wgpu::BindingResource::TextureView;
         let g0 = super::bind_group(f.device, "ssao::frame", f.cache.layout(self.pipeline, 0), &[f.view.as_entire_binding(), self.uniform.as_entire_binding()]);
-        let g1 = super::bind_group(f.device, "ssao::gbuffer", f.cache.layout(self.pipeline, 1), &[tex(&targets.depth.view), tex(&targets.normal.view)]);
+        let g1 = super::bind_group(f.device, "ssao::gbuffer", f.cache.layout(self.pipeline, 1), &[tex(&gbuf.depth), tex(&gbuf.normal)]);
         let b0 = super::bind_group(f.device, "ssao::blur_frame", f.cache.layout(self.blur_pipeline, 0), &[f.view.as_entire_binding(), self.blur_uniform.as_entire_binding()]);
-        let b1 = super::bind_group(f.device, "ssao::blur_in", f.cache.layout(self.blur_pipeline, 1), &[tex(&raw.view), tex(&targets.depth.view)]);
+        let b1 = super::bind_group(f.device, "ssao::blur_in", f.cache.layout(self.blur_pipeline, 1), &[tex(&raw.view), tex(&gbuf.depth)]);
         {
             let mut pass = f.fullscreen_pass("ssao", &raw.view, wgpu::LoadOp::Clear(wgpu::Color::WHITE));
             pass.set_pipeline(pipeline);
@@ -150,7 +149,26 @@ impl SsaoPass {
         pass.set_bind_group(1, &b1, &[]);
         pass.draw(0..3, 0..1);
         drop(pass);
-        self.ran = true;
-        true
+        ran(Occlusion { ao: blurred.view.clone() }, "passes.ssao.enabled")
+    }
+}
+
+impl Pass for SsaoPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &BLUR_PIPELINE];
+    const TAPS: &'static [&'static str] = &["ssao.raw", "ssao.blurred"];
+
+    fn new(init: &mut PassInit) -> Self {
+        SsaoPass::new(init.device, init.cache)
+    }
+
+    fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+        last.ran("ssao")?;
+        let (raw, blurred) = self.targets.as_ref().ok_or("the ssao pass has no targets yet")?;
+        Ok(last.full(&if name == "ssao.raw" { raw } else { blurred }.view, 1, TapKind::Data))
+    }
+
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        let knobs = PassKnobs::new("ssao", &["ssao", "lighting"], base, |p| p.passes.ssao.enabled = true, |p| p.passes.ssao.quality = Quality::Reference);
+        Some(knobs.knob("quality", &Quality::ALL, |p, q| p.passes.ssao.quality = q))
     }
 }

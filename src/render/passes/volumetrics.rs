@@ -5,39 +5,18 @@
 //! Taps: volumetrics.inscatter, volumetrics.transmittance.
 //! Shaders: shaders/passes/volumetrics.wgsl, volumetrics_composite.wgsl
 
+use super::shadows::ShadowMaps;
+use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use crate::render::frame::FrameSetup;
+use crate::render::taps::{TapKind};
+use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId};
 use crate::render::targets::{Target, Targets, HDR_FORMAT};
-use crate::scene::Quality;
-use crate::settings;
+use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
-
-settings! {
-    /// Tunables under `passes.volumetrics`.
-    pub struct VolumetricsParams {
-        /// Scatter light in a height fog (default false). Off: the pass records nothing.
-        enabled: bool = false,
-        /// Low: half resolution, 16 steps; Medium: half resolution, 32 steps; High: full resolution, 48 steps; Reference: full resolution, 256 steps, no jitter.
-        quality: Quality = Quality::Medium,
-        /// Overrides the level's step count when non-zero (default 0, range 0-1024).
-        steps: u32 = 0 => 0..=1024,
-        /// Extinction of the fog at sea level, 1/m (default 0.002, range 0-1). 0.002 is a light haze; 0.05 a thick mist.
-        density: f32 = 0.002 => 0.0..=1.0,
-        /// Height over which the density falls by e, metres (default 40, range 0.1-10000).
-        height_scale_m: f32 = 40.0 => 0.1..=10000.0,
-        /// Henyey–Greenstein asymmetry g (default 0.6, range -0.999 to 0.999); the seed used 0.9. Positive scatters forward (bright towards the sun).
-        g: f32 = 0.6 => -0.999..=0.999,
-        /// Multiplier on the directional light in the fog (default 1, range 0-100), for looks.
-        intensity: f32 = 1.0 => 0.0..=100.0,
-        /// Multiplier on the sky light the fog scatters (default 1, range 0-10).
-        ambient: f32 = 1.0 => 0.0..=10.0,
-        /// Longest distance marched, metres (default 400, range 1-100000); the sky beyond is left clear.
-        max_distance_m: f32 = 400.0 => 1.0..=100000.0,
-        /// Sample the shadow map at each step (default true). Off gives fog without shafts.
-        shadows: bool = true,
-    }
-}
+pub use crate::settings::passes::volumetrics::*;
 
 /// (steps, resolution scale, jitter) of a level.
 pub fn level(p: &VolumetricsParams) -> (u32, f32, bool) {
@@ -58,7 +37,7 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/volumetrics.wgsl",
     entries: FULLSCREEN,
     groups: &[
-        &[BindingDecl::new(0, BindingKind::Uniform, F), BindingDecl::new(1, BindingKind::Uniform, F), BindingDecl::new(2, BindingKind::Uniform, F)],
+        &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::render::passes::shadows::CascadesGpu::LAYOUT, F), BindingDecl::uniform(2, &crate::render::passes::volumetrics::VolumetricsGpu::LAYOUT, F)],
         &[
             BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
             BindingDecl::new(1, BindingKind::DepthTexture { dim: TexDim::D2Array }, F),
@@ -73,11 +52,29 @@ pub const COMPOSITE_PIPELINE: PipelineDecl = PipelineDecl {
     shader: "passes/volumetrics_composite.wgsl",
     entries: FULLSCREEN,
     groups: &[&[
-        BindingDecl::new(0, BindingKind::Uniform, F),
+        BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F),
         BindingDecl::new(1, BindingKind::Texture { dim: TexDim::D2 }, F),
         BindingDecl::new(2, BindingKind::Sampler, F),
     ]],
 };
+
+/// The fog of this frame: rgb in-scattered light, a transmittance, at the march's resolution.
+#[derive(Clone)]
+pub struct Fog {
+    pub inscatter: wgpu::TextureView,
+}
+
+crate::uniform! {
+    /// Mirrors `VolumetricsParams` in shaders/passes/volumetrics.wgsl.
+    pub struct VolumetricsGpu {
+        /// Density (1/m), height scale (m), HG g, max distance (m).
+        pub medium: [f32; 4],
+        /// Steps, resolution scale, jitter (1/0), shadows (1/0).
+        pub march: [f32; 4],
+        /// rgb pre-exposed ambient, intensity.
+        pub ambient: [f32; 4],
+    }
+}
 
 pub struct VolumetricsPass {
     pipeline: PipelineId,
@@ -85,10 +82,11 @@ pub struct VolumetricsPass {
     uniform: wgpu::Buffer,
     target: Option<Target>,
     linear: wgpu::Sampler,
+    blue_noise: wgpu::TextureView,
 }
 
 impl VolumetricsPass {
-    pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
+    pub fn new(device: &wgpu::Device, cache: &mut PipelineCache, blue_noise: &wgpu::TextureView) -> Self {
         VolumetricsPass {
             pipeline: cache.register(&PIPELINE, super::fullscreen(HDR_FORMAT)),
             composite: cache.register(&COMPOSITE_PIPELINE, super::fullscreen_over(HDR_FORMAT)),
@@ -100,38 +98,33 @@ impl VolumetricsPass {
             }),
             target: None,
             linear: super::linear_sampler(device, "volumetrics::linear", wgpu::AddressMode::ClampToEdge),
+            blue_noise: blue_noise.clone(),
         }
     }
 
     /// `ambient` is the sky radiance the fog scatters (cd/m^2, linear RGB).
     #[allow(clippy::too_many_arguments)]
-    pub fn record(
-        &mut self,
-        f: &mut Frame,
-        targets: &Targets,
-        shadows: &super::shadows::ShadowsPass,
-        shadows_on: bool,
-        blue_noise: &wgpu::TextureView,
-        ambient: glam::Vec3,
-        pre_exposure: f32,
-        p: &VolumetricsParams,
-    ) -> bool {
+    /// Marches the fog towards each pixel, lit by the directional light through `shadows` and
+    /// by the sky's luminance, and composites it over the HDR target.
+    pub fn record(&mut self, f: &mut Frame, targets: &Targets, shadows: &ShadowMaps, frame: &FrameSetup, p: &VolumetricsParams) -> Outcome<Fog> {
+        let (shadows_on, blue_noise) = (shadows.on, &self.blue_noise);
+        let (ambient, pre_exposure) = (glam::Vec3::splat(frame.sky_luminance), frame.pre_exposure);
         let (steps, scale, jitter) = level(p);
         let (w, h) = (((targets.width as f32 * scale).round() as u32).max(1), ((targets.height as f32 * scale).round() as u32).max(1));
         if self.target.as_ref().is_none_or(|t| t.texture.width() != w || t.texture.height() != h) {
             self.target = Some(Target::new(f.device, "volumetrics::march", w, h, 1, HDR_FORMAT));
         }
         let (Some(march), Some(composite), Some(target)) = (f.cache.get_render(self.pipeline), f.cache.get_render(self.composite), self.target.as_ref()) else {
-            return false;
+            return Err(Skip::NOT_COMPILED);
         };
         let a = ambient * pre_exposure * p.ambient;
         let b = |x: bool| if x { 1.0f32 } else { 0.0 };
-        let params = [
-            p.density, p.height_scale_m, p.g, p.max_distance_m,
-            steps as f32, scale, b(jitter), b(shadows_on && p.shadows),
-            a.x, a.y, a.z, p.intensity,
-        ];
-        f.queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&params));
+        let params = VolumetricsGpu {
+            medium: [p.density, p.height_scale_m, p.g, p.max_distance_m],
+            march: [steps as f32, scale, b(jitter), b(shadows_on && p.shadows)],
+            ambient: [a.x, a.y, a.z, p.intensity],
+        };
+        f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
         let tex = wgpu::BindingResource::TextureView;
         let g0 = super::bind_group(
             f.device,
@@ -143,7 +136,7 @@ impl VolumetricsPass {
             f.device,
             "volumetrics::inputs",
             f.cache.layout(self.pipeline, 1),
-            &[tex(&targets.depth.view), tex(shadows.map_view()), wgpu::BindingResource::Sampler(&shadows.sampler), tex(blue_noise)],
+            &[tex(&targets.depth.view), tex(&shadows.map), wgpu::BindingResource::Sampler(&shadows.sampler), tex(blue_noise)],
         );
         let c0 = super::bind_group(
             f.device,
@@ -162,10 +155,32 @@ impl VolumetricsPass {
         pass.set_pipeline(composite);
         pass.set_bind_group(0, &c0, &[]);
         pass.draw(0..3, 0..1);
-        true
+        ran(Fog { inscatter: target.view.clone() }, "volumetrics enabled")
     }
 
     pub fn march_target(&self) -> Option<&Target> {
         self.target.as_ref()
+    }
+}
+
+impl Pass for VolumetricsPass {
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &COMPOSITE_PIPELINE];
+    const TAPS: &'static [&'static str] = &["volumetrics.inscatter", "volumetrics.transmittance"];
+
+    fn new(init: &mut PassInit) -> Self {
+        VolumetricsPass::new(init.device, init.cache, init.blue_noise)
+    }
+
+    fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
+        last.ran("volumetrics")?;
+        let t = self.march_target().ok_or("the volumetrics pass has no targets yet")?;
+        Ok(if name == "volumetrics.transmittance" { TapSpec::of(t, 4, TapKind::Data) } else { TapSpec::of(t, 0, TapKind::Hdr) })
+    }
+
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        let knobs = PassKnobs::new("volumetrics", &["volumetrics"], base, |p| p.passes.volumetrics.enabled = true, |p| p.passes.volumetrics.quality = Quality::Reference)
+            .knob("quality", &Quality::ALL, |p, q| p.passes.volumetrics.quality = q)
+            .knob("steps (High)", &[8u32, 16, 32, 64, 128], |p, s| (p.passes.volumetrics.quality, p.passes.volumetrics.steps) = (Quality::High, s));
+        Some(knobs)
     }
 }

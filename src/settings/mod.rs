@@ -1,6 +1,35 @@
-//! Documented settings: one macro declares a settings struct, its defaults, the documented
-//! range of each numeric field and the doc text the workbench shows, so the schema, the range
-//! checks and the extremes tests cannot drift apart.
+//! The settings: every pass's tunables (`passes/`), the preset schema (`preset`), and the
+//! machinery that declares them. A leaf module: it uses only `util`, so both `scene/` and
+//! `render/` import it and neither imports the other's settings.
+//!
+//! One macro declares a settings struct, its defaults, the documented range of each numeric
+//! field and the doc text the workbench shows, so the schema, the range checks and the
+//! extremes tests cannot drift apart.
+
+pub mod control;
+pub mod passes;
+pub mod preset;
+pub mod ron_locate;
+pub mod ron_patch;
+
+use serde::{Deserialize, Serialize};
+
+pub use control::{Control, ControlKind, Value};
+
+/// The quality level of an expensive pass. `Reference` is the slow ground truth that lower
+/// levels are measured against.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Quality {
+    Low,
+    Medium,
+    #[default]
+    High,
+    Reference,
+}
+
+impl Quality {
+    pub const ALL: [Quality; 4] = [Quality::Low, Quality::Medium, Quality::High, Quality::Reference];
+}
 
 /// A numeric range violation found after parsing, with the dotted field path.
 #[derive(Clone, Debug, PartialEq)]
@@ -17,6 +46,8 @@ pub struct FieldInfo {
     pub doc: &'static str,
     /// Documented inclusive range of numeric fields.
     pub range: Option<(f64, f64)>,
+    /// The control that edits it.
+    pub kind: ControlKind,
 }
 
 /// Implemented by every struct made with [`settings!`].
@@ -32,6 +63,10 @@ pub trait Settings {
     fn get_numbers(&self, name: &str) -> Option<Vec<f64>>;
     /// Sets component `i` of numeric field `name`; false if there is no such field.
     fn set_component(&mut self, name: &str, i: usize, value: f64) -> bool;
+    /// The value of any field `name`, as its control shows it.
+    fn value(&self, name: &str) -> Option<Value>;
+    /// Sets field `name` from its control; false if there is no such field or `v` is the wrong kind.
+    fn set_value(&mut self, name: &str, v: &Value) -> bool;
 }
 
 /// Numbers inside a field, for range checks and for the extremes suite.
@@ -130,17 +165,18 @@ macro_rules! settings {
             }
         }
 
-        impl $crate::scene::settings::Settings for $name {
-            fn fields() -> Vec<$crate::scene::settings::FieldInfo> {
-                vec![ $( $crate::scene::settings::FieldInfo {
+        impl $crate::settings::Settings for $name {
+            fn fields() -> Vec<$crate::settings::FieldInfo> {
+                vec![ $( $crate::settings::FieldInfo {
                     name: stringify!($field),
                     doc: concat!($($doc, "\n",)* ""),
                     range: $crate::settings!(@range $($lo, $hi)?),
+                    kind: <$ty as $crate::settings::Control>::kind(),
                 }, )* ]
             }
 
             #[allow(unused_variables)]
-            fn check_ranges(&self, path: &str, out: &mut Vec<$crate::scene::settings::RangeError>) {
+            fn check_ranges(&self, path: &str, out: &mut Vec<$crate::settings::RangeError>) {
                 $( $crate::settings!(@check self, $field, path, out $(, $lo, $hi)?); )*
             }
 
@@ -156,6 +192,20 @@ macro_rules! settings {
                 None
             }
 
+            fn value(&self, name: &str) -> Option<$crate::settings::Value> {
+                $( if name == stringify!($field) {
+                    return Some($crate::settings::Control::value(&self.$field));
+                } )*
+                None
+            }
+
+            fn set_value(&mut self, name: &str, v: &$crate::settings::Value) -> bool {
+                $( if name == stringify!($field) {
+                    return $crate::settings::Control::set_value(&mut self.$field, v);
+                } )*
+                false
+            }
+
             #[allow(unused_variables)]
             fn set_component(&mut self, name: &str, i: usize, value: f64) -> bool {
                 $( $crate::settings!(@setc self, $field, name, i, value $(, $lo, $hi)?); )*
@@ -167,28 +217,30 @@ macro_rules! settings {
     (@range $lo:literal, $hi:literal) => { Some(($lo as f64, $hi as f64)) };
     (@check $s:ident, $field:ident, $path:ident, $out:ident) => {};
     (@check $s:ident, $field:ident, $path:ident, $out:ident, $lo:literal, $hi:literal) => {
-        $crate::scene::settings::check_numeric(
+        $crate::settings::check_numeric(
             &$s.$field, $lo as f64, $hi as f64, format!("{}.{}", $path, stringify!($field)), $out,
         );
     };
     (@get $s:ident, $field:ident, $name:ident) => {};
     (@get $s:ident, $field:ident, $name:ident, $lo:literal, $hi:literal) => {
         if $name == stringify!($field) {
-            return Some($crate::scene::settings::Numeric::components(&$s.$field));
+            return Some($crate::settings::Numeric::components(&$s.$field));
         }
     };
     (@setc $s:ident, $field:ident, $name:ident, $i:ident, $value:ident) => {};
     (@setc $s:ident, $field:ident, $name:ident, $i:ident, $value:ident, $lo:literal, $hi:literal) => {
         if $name == stringify!($field) {
-            $crate::scene::settings::Numeric::set_component(&mut $s.$field, $i, $value);
+            $crate::settings::Numeric::set_component(&mut $s.$field, $i, $value);
             return true;
         }
     };
     (@set $s:ident, $field:ident, $name:ident, $value:ident) => {};
     (@set $s:ident, $field:ident, $name:ident, $value:ident, $lo:literal, $hi:literal) => {
         if $name == stringify!($field) {
-            $crate::scene::settings::Numeric::set_all(&mut $s.$field, $value);
+            $crate::settings::Numeric::set_all(&mut $s.$field, $value);
             return true;
         }
     };
 }
+
+crate::choice_controls!(Quality, preset::ExposureMode, passes::BloomMethod, passes::SpectrumKind, passes::ShadowFilter, passes::ToneMapper);

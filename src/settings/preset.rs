@@ -7,27 +7,10 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::passes::*;
 use super::ron_locate;
-use super::settings::{FieldInfo, RangeError, Settings};
-use crate::render::passes::{
-    BloomParams, CloudParams, DofParams, EnvironmentParams, FlareParams, FxaaParams, GBufferParams, LanternParams, LightingParams, OceanParams, ParticleParams, ShadowParams, SkyParams, SsaoParams, TonemapParams, VolumetricsParams, WaterParams,
-};
+use super::{FieldInfo, RangeError, Settings};
 use crate::settings;
-
-/// The quality level of an expensive pass. `Reference` is the slow ground truth that lower
-/// levels are measured against.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Quality {
-    Low,
-    Medium,
-    #[default]
-    High,
-    Reference,
-}
-
-impl Quality {
-    pub const ALL: [Quality; 4] = [Quality::Low, Quality::Medium, Quality::High, Quality::Reference];
-}
 
 settings! {
     /// The viewpoint. Right-handed, Y up, metres.
@@ -139,29 +122,6 @@ settings! {
     }
 }
 
-/// Every pass's parameters, under `passes.<name>`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Passes {
-    pub shadows: ShadowParams,
-    pub lanterns: LanternParams,
-    pub gbuffer: GBufferParams,
-    pub ssao: SsaoParams,
-    pub lighting: LightingParams,
-    pub sky: SkyParams,
-    pub environment: EnvironmentParams,
-    pub ocean: OceanParams,
-    pub water: WaterParams,
-    pub clouds: CloudParams,
-    pub volumetrics: VolumetricsParams,
-    pub particles: ParticleParams,
-    pub dof: DofParams,
-    pub bloom: BloomParams,
-    pub flare: FlareParams,
-    pub tonemap: TonemapParams,
-    pub fxaa: FxaaParams,
-}
-
 /// A scene preset.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -238,7 +198,7 @@ impl Preset {
             while source[off..].starts_with([' ', '\t']) {
                 off += 1;
             }
-            let (line, col, _) = crate::shader::diagnostics::line_col(source, off);
+            let (line, col, _) = crate::util::line_col(source, off);
             let mut field = ron_locate::key_at(source, off);
             if let ron::Error::NoSuchStructField { found: name, .. } = &e.code {
                 // The error sits on the unknown key itself; name the full path of it.
@@ -256,7 +216,7 @@ impl Preset {
             .map(|r| {
                 let off = ron_locate::find_key(source, &r.path);
                 let (line, col) = off.map_or((1, 1), |o| {
-                    let (l, c, _) = crate::shader::diagnostics::line_col(source, o);
+                    let (l, c, _) = crate::util::line_col(source, o);
                     (l, c)
                 });
                 PresetError { path: display.to_owned(), line, col, field: Some(r.path), message: r.message }
@@ -283,29 +243,13 @@ impl Preset {
             m.check_ranges(&format!("materials.{name}"), &mut out);
         }
         let p = &self.passes;
-        p.shadows.check_ranges("passes.shadows", &mut out);
-        p.lanterns.check_ranges("passes.lanterns", &mut out);
-        if p.lanterns.positions.len() > crate::render::passes::lanterns::MAX_LANTERNS {
-            out.push(RangeError { path: "passes.lanterns.positions".into(), message: format!("at most {} lanterns", crate::render::passes::lanterns::MAX_LANTERNS) });
+        p.check_ranges(&mut out);
+        if p.lanterns.positions.len() > MAX_LANTERNS {
+            out.push(RangeError { path: "passes.lanterns.positions".into(), message: format!("at most {} lanterns", MAX_LANTERNS) });
         }
         if p.lanterns.positions.iter().flatten().any(|x| !x.is_finite() || x.abs() > 100000.0) {
             out.push(RangeError { path: "passes.lanterns.positions".into(), message: "positions must be finite, within 100000 m".into() });
         }
-        p.gbuffer.check_ranges("passes.gbuffer", &mut out);
-        p.ssao.check_ranges("passes.ssao", &mut out);
-        p.lighting.check_ranges("passes.lighting", &mut out);
-        p.sky.check_ranges("passes.sky", &mut out);
-        p.environment.check_ranges("passes.environment", &mut out);
-        p.ocean.check_ranges("passes.ocean", &mut out);
-        p.water.check_ranges("passes.water", &mut out);
-        p.clouds.check_ranges("passes.clouds", &mut out);
-        p.volumetrics.check_ranges("passes.volumetrics", &mut out);
-        p.particles.check_ranges("passes.particles", &mut out);
-        p.dof.check_ranges("passes.dof", &mut out);
-        p.bloom.check_ranges("passes.bloom", &mut out);
-        p.flare.check_ranges("passes.flare", &mut out);
-        p.tonemap.check_ranges("passes.tonemap", &mut out);
-        p.fxaa.check_ranges("passes.fxaa", &mut out);
         if self.camera.near_m >= self.camera.far_m {
             out.push(RangeError { path: "camera.far_m".into(), message: "far_m must be greater than near_m".into() });
         }
@@ -325,30 +269,15 @@ impl Preset {
 impl Preset {
     /// The settings struct at `key` (a prefix from [`schema`], not `materials.*`).
     pub fn section_mut(&mut self, key: &str) -> Option<&mut dyn Settings> {
-        let p = &mut self.passes;
+        if let Some(pass) = key.strip_prefix("passes.") {
+            return self.passes.section_mut(pass);
+        }
         Some(match key {
             "camera" => &mut self.camera,
             "time" => &mut self.time,
             "sun" => &mut self.sun,
             "moon" => &mut self.moon,
             "exposure" => &mut self.exposure,
-            "passes.shadows" => &mut p.shadows,
-            "passes.lanterns" => &mut p.lanterns,
-            "passes.gbuffer" => &mut p.gbuffer,
-            "passes.ssao" => &mut p.ssao,
-            "passes.lighting" => &mut p.lighting,
-            "passes.sky" => &mut p.sky,
-            "passes.environment" => &mut p.environment,
-            "passes.ocean" => &mut p.ocean,
-            "passes.water" => &mut p.water,
-            "passes.clouds" => &mut p.clouds,
-            "passes.volumetrics" => &mut p.volumetrics,
-            "passes.particles" => &mut p.particles,
-            "passes.dof" => &mut p.dof,
-            "passes.bloom" => &mut p.bloom,
-            "passes.flare" => &mut p.flare,
-            "passes.tonemap" => &mut p.tonemap,
-            "passes.fxaa" => &mut p.fxaa,
             _ => return None,
         })
     }
@@ -370,31 +299,16 @@ impl Preset {
 /// Every documented setting of the schema: (preset key prefix, fields). The extremes suite
 /// and the workbench read this table, so it lists every settings struct exactly once.
 pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {
-    vec![
+    let mut out = vec![
         ("camera", CameraParams::fields()),
         ("time", TimeParams::fields()),
         ("sun", SunParams::fields()),
         ("moon", MoonParams::fields()),
         ("exposure", ExposureParams::fields()),
         ("materials.*", MaterialOverride::fields()),
-        ("passes.shadows", ShadowParams::fields()),
-        ("passes.lanterns", LanternParams::fields()),
-        ("passes.gbuffer", GBufferParams::fields()),
-        ("passes.ssao", SsaoParams::fields()),
-        ("passes.lighting", LightingParams::fields()),
-        ("passes.sky", SkyParams::fields()),
-        ("passes.environment", EnvironmentParams::fields()),
-        ("passes.ocean", OceanParams::fields()),
-        ("passes.water", WaterParams::fields()),
-        ("passes.clouds", CloudParams::fields()),
-        ("passes.volumetrics", VolumetricsParams::fields()),
-        ("passes.particles", ParticleParams::fields()),
-        ("passes.dof", DofParams::fields()),
-        ("passes.bloom", BloomParams::fields()),
-        ("passes.flare", FlareParams::fields()),
-        ("passes.tonemap", TonemapParams::fields()),
-        ("passes.fxaa", FxaaParams::fields()),
-    ]
+    ];
+    out.extend(Passes::schema());
+    out
 }
 
 /// Saves a preset atomically without dropping anything the file had. The changed values are
@@ -418,12 +332,12 @@ pub fn save(path: &Path, previous_source: &str, preset: &Preset) -> Result<(), S
             }
             if path.exists() && !previous_source.is_empty() {
                 let bak = path.with_extension("ron.bak");
-                crate::capture::write_atomic(&bak, previous_source.as_bytes()).map_err(|e| e.to_string())?;
+                crate::util::write_atomic(&bak, previous_source.as_bytes()).map_err(|e| e.to_string())?;
             }
             canonical
         }
     };
-    crate::capture::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
+    crate::util::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
 }
 
 /// Parses `HH:MM` into hours.
