@@ -240,6 +240,14 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     let importers = pavilion::render::passes::pipelines().iter().filter(|d| r.cache.library().dependents("lib/view.wgsl").iter().any(|x| x == d.shader)).count();
     assert_eq!(rebuilt, importers, "view.wgsl feeds exactly the pipelines whose shaders import it");
     assert!(rebuilt >= 8, "gbuffer, lighting, the sky's LUTs and main pass, environment, clouds, volumetrics: {rebuilt}");
+
+    // A uniform struct edited out of step with the Rust struct is refused the same way.
+    std::fs::write(&path, good.replace("struct TonemapParams {", "struct TonemapParams {\n    extra: vec4<f32>,")).expect("write");
+    let (_, errors) = r.cache.reload("passes/tonemap.wgsl");
+    assert!(errors.iter().any(|e| e.message.contains("TonemapGpu") && e.path.ends_with("passes/tonemap.wgsl")), "{errors:?}");
+    let report = r.render_frame(&mut v, &s, &lp.preset, 64, 36);
+    assert!(report.ran().contains(&"tonemap"), "the last good tone mapper keeps running");
+    assert_eq!(r.final_image().expect("final").rgba, before);
     std::fs::write(&path, good).expect("restore");
     let (_, errors) = r.cache.reload("passes/tonemap.wgsl");
     assert!(errors.is_empty());
@@ -333,25 +341,6 @@ fn fxaa_leaves_flat_images_unchanged_and_softens_edges() {
     let changed = before.chunks(4).zip(after.chunks(4)).filter(|(a, b)| a != b).count();
     let total = before.len() / 4;
     assert!(changed > 0 && changed < total / 3, "FXAA touched {changed} of {total} pixels");
-}
-
-#[test]
-fn a_uniform_struct_out_of_step_is_refused_and_the_last_good_pipeline_kept() {
-    let dir = common::shader_copy();
-    let mut r = Renderer::new(common::gpu(), dir.path()).expect("renderer");
-    let mut v = pavilion::render::View::new();
-    let lp = preset("scenes/tests/sky_only.ron");
-    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
-    r.render_frame(&mut v, &s, &lp.preset, 64, 36);
-    let before = r.final_image().expect("final").rgba;
-    let path = dir.path().join("passes/tonemap.wgsl");
-    let good = std::fs::read_to_string(&path).expect("read");
-    std::fs::write(&path, good.replace("struct TonemapParams {", "struct TonemapParams {\n    extra: vec4<f32>,")).expect("write");
-    let (_, errors) = r.cache.reload("passes/tonemap.wgsl");
-    assert!(errors.iter().any(|e| e.message.contains("TonemapGpu")), "{errors:?}");
-    let report = r.render_frame(&mut v, &s, &lp.preset, 64, 36);
-    assert!(report.ran().contains(&"tonemap"), "the last good tone mapper keeps running");
-    assert!(r.final_image().expect("final").rgba == before);
 }
 
 /// Every skip says why, as a value the pass or the recipe gave: a pass whose shader never

@@ -87,6 +87,8 @@ pub struct Workbench {
     view_b: ViewState,
     /// B's frame history (clouds, environment, particles), apart from A's.
     view_b_history: View,
+    /// The taps the last frame has (asked once per frame, not once per UI update).
+    taps: Vec<&'static str>,
 }
 
 /// Where unsaved edits are kept until they are saved (not `.ron`, so `check` ignores it).
@@ -134,6 +136,7 @@ impl Workbench {
             ab_split: None,
             view_b: ViewState::default(),
             view_b_history: View::new(),
+            taps: Vec::new(),
             saved,
         }
     }
@@ -302,6 +305,7 @@ impl Workbench {
         let report = self.live.render(w, h);
         self.last_frame_ms = t.elapsed().as_secs_f64() * 1e3;
         self.last_report = Some(report);
+        self.taps = crate::render::Renderer::tap_names().into_iter().filter(|t| self.live.renderer.tap_exists(t)).collect();
         let final_name = if report_ran(&self.last_report, "fxaa") { "fxaa.ldr" } else { "tonemap.ldr" };
         let name = self.selected.unwrap_or(final_name);
         match self.live.renderer.read_tap(name) {
@@ -435,7 +439,6 @@ impl Workbench {
 
     fn passes_panel(&mut self, ui: &mut egui::Ui) {
         // The view controls first, so they stay in reach however long the list of taps is.
-        ui.heading("View");
         if self.view.settings_ui(ui, &mut self.settings) {
             self.view.refresh(&self.settings);
             self.view_b.refresh(&self.settings);
@@ -455,7 +458,7 @@ impl Workbench {
                     None => String::new(),
                 };
                 ui.label(egui::RichText::new(format!("{}  {timing}", pass.name)).strong()).on_hover_text(pass.doc);
-                for &tap in pass.taps.iter().filter(|t| self.live.renderer.tap_exists(t)) {
+                for &tap in pass.taps.iter().filter(|t| self.taps.contains(t)) {
                     if ui.selectable_label(self.selected == Some(tap), format!("   {tap}")).clicked() {
                         self.selected = Some(tap);
                         self.dirty_frame = true;
