@@ -99,3 +99,28 @@ fn render_timelapse_writes_a_day_of_frames_and_a_contact_sheet() {
     let (bad, text) = run(pavilion().args(["render", "scenes/tests/sky_only.ron", "--timelapse", "0"]));
     assert!(!bad && text.contains("--timelapse"), "{text}");
 }
+
+/// The README's one set-up line installs every package `.ci/run` installs, so its two
+/// commands are enough on a fresh machine.
+#[test]
+fn the_readme_setup_line_names_every_package_ci_installs() {
+    let ci = std::fs::read_to_string(common::repo().join(".ci/run")).expect(".ci/run");
+    let list = ci.lines().find_map(|l| l.trim().strip_prefix("packages=(")).expect("packages=( in .ci/run");
+    let packages: Vec<&str> = list.trim_end_matches(')').split_whitespace().collect();
+    assert!(packages.contains(&"mesa-vulkan-drivers") && packages.len() >= 4, "{packages:?}");
+    let readme = std::fs::read_to_string(common::repo().join("README.md")).expect("README");
+    let setup = readme.lines().find(|l| l.contains("apt-get install")).expect("a set-up line in the README");
+    for p in packages {
+        assert!(setup.split_whitespace().any(|w| w == p), "the README's set-up line lacks {p}: {setup}");
+    }
+}
+
+/// Workbench autosaves sit beside the user's preset; git ignores them.
+#[test]
+fn autosaves_are_ignored_by_git() {
+    let path = pavilion::app::autosave_path(std::path::Path::new("scenes/lakeside.ron"));
+    let name = path.file_name().and_then(|n| n.to_str()).expect("name").to_owned();
+    let ignore = std::fs::read_to_string(common::repo().join(".gitignore")).expect(".gitignore");
+    let ignored = ignore.lines().filter_map(|l| l.trim().strip_prefix('*')).any(|suffix| name.ends_with(suffix));
+    assert!(ignored, "{name} is not ignored by .gitignore:\n{ignore}");
+}
