@@ -181,8 +181,99 @@ fn sunlight_reddens_towards_the_horizon_through_the_atmosphere() {
     assert!(noon.sun_lux.y > 80_000.0 && noon.sun_lux.y < 120_000.0, "noon sunlight {}", noon.sun_lux);
 }
 
+/// Gauss–Legendre nodes and weights on [0, 1].
+fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|i| {
+            // Newton's iteration on P_n from Chebyshev's guess.
+            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            let mut dp = 1.0;
+            for _ in 0..100 {
+                let (mut p0, mut p1) = (1.0, x);
+                for k in 2..=n {
+                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                    (p0, p1) = (p1, p2);
+                }
+                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                let dx = p1 / dp;
+                x -= dx;
+                if dx.abs() < 1e-15 {
+                    break;
+                }
+            }
+            let w = 2.0 / ((1.0 - x * x) * dp * dp);
+            (0.5 * (1.0 - x), 0.5 * w)
+        })
+        .collect()
+}
+
+/// The split-sum (A, B) of the height-correlated Smith GGX BRDF at `mu` = N·V by a product
+/// quadrature: over the GGX measure of half vectors (its CDF variable ξ, composite
+/// Gauss–Legendre) and, for each, over the azimuths where the reflected direction is above
+/// the horizon (found in closed form, so the integrand is smooth where it is integrated).
+fn split_sum_quadrature(mu: f64, alpha: f64, panels: usize, nodes: usize, phi_nodes: usize) -> (f64, f64) {
+    let a2 = alpha * alpha;
+    let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
+    let (gx, gp) = (gauss_legendre(nodes), gauss_legendre(phi_nodes));
+    let vis = |nv: f64, nl: f64| 0.5 / (nl * (nv * nv * (1.0 - a2) + a2).sqrt() + nv * (nl * nl * (1.0 - a2) + a2).sqrt());
+    let (mut a, mut b) = (0.0, 0.0);
+    // Panels graded towards both ends, most of all ξ = 1 (half vectors near the horizon), where
+    // grazing views vary fastest.
+    let edge = |k: usize| {
+        let t = 0.5 - 0.5 * (std::f64::consts::PI * k as f64 / panels as f64).cos();
+        1.0 - (1.0 - t).powi(2)
+    };
+    for panel in 0..panels {
+        let (lo, hi) = (edge(panel), edge(panel + 1));
+        for &(x, wx) in &gx {
+            let xi = lo + (hi - lo) * x;
+            let cos_h = ((1.0 - xi) / (1.0 + (a2 - 1.0) * xi)).sqrt();
+            let sin_h = (1.0 - cos_h * cos_h).max(0.0).sqrt();
+            // N·L = 2 (V·H) cos θh − μ > 0 ⇔ cos φ > c.
+            let rhs = mu * (1.0 - 2.0 * cos_h * cos_h);
+            let c = if sin_v * sin_h > 0.0 { rhs / (2.0 * sin_v * sin_h * cos_h) } else if rhs < 0.0 { -2.0 } else { 2.0 };
+            let phi0 = c.clamp(-1.0, 1.0).acos();
+            if phi0 <= 0.0 {
+                continue;
+            }
+            let (mut sa, mut sb) = (0.0, 0.0);
+            for &(y, wy) in &gp {
+                let phi = y * phi0;
+                let v_dot_h = sin_v * sin_h * phi.cos() + mu * cos_h;
+                let n_dot_l = 2.0 * v_dot_h * cos_h - mu;
+                if n_dot_l <= 0.0 || v_dot_h <= 0.0 {
+                    continue;
+                }
+                // D cos θh dω_h = dξ dφ / 2π and dω_l = 4 (V·H) dω_h.
+                let g = vis(mu, n_dot_l) * n_dot_l * 4.0 * v_dot_h / cos_h;
+                let fc = (1.0 - v_dot_h).powi(5);
+                sa += wy * (1.0 - fc) * g;
+                sb += wy * fc * g;
+            }
+            // Both halves of the azimuth range, φ0 wide each.
+            let scale = wx * (hi - lo) * 2.0 * phi0 / (2.0 * std::f64::consts::PI);
+            a += sa * scale;
+            b += sb * scale;
+        }
+    }
+    (a, b)
+}
+
 #[test]
-fn brdf_table_is_bounded_and_matches_the_directional_albedo() {
+fn the_brdf_quadrature_is_exact_where_the_albedo_is_known_and_converged() {
+    // With F = 1 at normal incidence and α = 1, the albedo is 1 − ln 2 exactly.
+    let (a, b) = split_sum_quadrature(1.0, 1.0, 32, 8, 48);
+    // (The albedo's kink where N·L reaches 0 limits the product rule to about 1e-5 here.)
+    assert!((a + b - (1.0 - std::f64::consts::LN_2)).abs() < 5e-5, "A + B = {}", a + b);
+    for (mu, alpha) in [(0.0078, 1.0), (0.0078, 0.05), (0.0390625, 0.0269), (0.3, 0.0001), (0.99, 0.5)] {
+        let coarse = split_sum_quadrature(mu, alpha, 32, 8, 48);
+        let fine = split_sum_quadrature(mu, alpha, 64, 8, 96);
+        assert!((coarse.0 - fine.0).abs() < 2e-5 && (coarse.1 - fine.1).abs() < 2e-5, "μ {mu} α {alpha}: {coarse:?} vs {fine:?}");
+    }
+}
+
+#[test]
+fn brdf_table_matches_a_quadrature_over_the_whole_table() {
     let mut r = renderer();
     let mut v = pavilion::render::View::new();
     let lp = preset("scenes/tests/sky_only.ron");
@@ -190,16 +281,22 @@ fn brdf_table_is_bounded_and_matches_the_directional_albedo() {
     r.render_frame(&mut v, &s, &lp.preset, 16, 9);
     let tap = r.read_tap("lighting.brdf_lut").expect("tap");
     let n = tap.width as usize;
+    let mut worst = (0.0f64, 0, 0);
     for y in 0..n {
+        let roughness = (y as f32 + 0.5) / n as f32;
+        let alpha = pavilion::render::brdf::alpha_from_roughness(roughness) as f64;
         for x in 0..n {
+            let mu = (x as f64 + 0.5) / n as f64;
+            let (qa, qb) = split_sum_quadrature(mu, alpha, 32, 8, 48);
             let i = (y * n + x) * 4;
-            let (a, b) = (tap.rgba[i], tap.rgba[i + 1]);
+            let (a, b) = (tap.rgba[i] as f64, tap.rgba[i + 1] as f64);
             assert!(a >= 0.0 && b >= 0.0 && a + b <= 1.001, "texel ({x},{y}): A {a} B {b}");
+            let err = (a - qa).abs().max((b - qb).abs());
+            if err > worst.0 {
+                worst = (err, x, y);
+            }
         }
     }
-    // Roughness 1 at normal incidence with F = 1: albedo 1 - ln 2 with exact Smith G; the
-    // height-correlated V and 512 samples land within 3 %.
-    let last = ((n - 1) * n + (n - 1)) * 4;
-    let albedo = tap.rgba[last] + tap.rgba[last + 1];
-    assert!((albedo - (1.0 - std::f32::consts::LN_2)).abs() < 0.03, "albedo at N.V ~ 1, roughness ~ 1: {albedo}");
+    println!("split-sum table against the quadrature: worst {:.2e} at N·V texel {}, roughness texel {}", worst.0, worst.1, worst.2);
+    assert!(worst.0 <= 1e-3, "worst error {:.2e} at N·V texel {}, roughness texel {}", worst.0, worst.1, worst.2);
 }
