@@ -179,13 +179,13 @@ pub struct LanternsPass {
 
 impl LanternsPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
-        let uniform = super::params_uniform_sized(device, "lanterns::lights", std::mem::size_of::<LanternsGpu>() as u64);
+        let uniform = super::uniform_buffer::<LanternsGpu>(device, "lanterns::lights");
         let kind = super::blended(HDR_FORMAT, super::add_blend());
         LanternsPass { light_pipeline: cache.register(&LIGHT_PIPELINE, kind), uniform, map: None, dummy: Target::new(device, "lanterns::none", 1, 1, 2, DEPTH_FORMAT), face_buffers: Vec::new(), key: Vec::new(), scene: None, renders: 0 }
     }
 
     /// The shadow faces as a 2D array view (a placeholder when there are none).
-    pub fn map_view(&self) -> &wgpu::TextureView {
+    fn map_view(&self) -> &wgpu::TextureView {
         self.map.as_ref().map_or(&self.dummy.view, |t| &t.view)
     }
 
@@ -263,7 +263,7 @@ impl LanternsPass {
             self.map = Some(Target::new(f.device, "lanterns::shadow", res, res, layers, DEPTH_FORMAT));
         }
         while self.face_buffers.len() < n * 6 {
-            self.face_buffers.push(super::params_uniform_sized(f.device, "lanterns::face", 64));
+            self.face_buffers.push(super::uniform_buffer::<CascadeViewGpu>(f.device, "lanterns::face"));
         }
         let Some(map) = self.map.as_ref() else { return Err(Skip::NOT_COMPILED) };
         for layer in 0..n * 6 {

@@ -21,8 +21,6 @@ pub mod water;
 
 pub use crate::settings::passes::*;
 
-use wgpu::util::DeviceExt;
-
 use crate::render::frame::FrameSetup;
 use crate::render::pipelines::{PipelineCache, PipelineKind, RenderState};
 use crate::render::targets::Targets;
@@ -335,15 +333,6 @@ pub fn uniform_buffer<T: bytemuck::Pod>(device: &wgpu::Device, label: &'static s
 /// A uniform buffer of `size` bytes for a pass's parameters.
 pub fn params_uniform_sized(device: &wgpu::Device, label: &'static str, size: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false })
-}
-
-/// A one-`vec4` uniform buffer for a pass's parameters.
-pub fn params_uniform(device: &wgpu::Device, label: &'static str) -> wgpu::Buffer {
-    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some(label),
-        contents: &[0u8; 16],
-        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-    })
 }
 
 /// A bind group with `resources` at bindings 0, 1, 2, ... in order.

@@ -145,7 +145,7 @@ impl ParticlesPass {
         ParticlesPass {
             sim_pipeline: cache.register(&SIM_PIPELINE, PipelineKind::Compute),
             pipeline: cache.register(&PIPELINE, draw),
-            uniform: super::params_uniform_sized(device, "particles::sim", std::mem::size_of::<ParticleSimGpu>() as u64),
+            uniform: super::uniform_buffer::<ParticleSimGpu>(device, "particles::sim"),
             no_fog: Target::new(device, "particles::no_fog", 1, 1, 1, HDR_FORMAT),
             fog_sampler: super::linear_sampler(device, "particles::fog", wgpu::AddressMode::ClampToEdge),
             cleared: false,

@@ -222,7 +222,7 @@ impl ShadowsPass {
             self.moments = Some(Moments {
                 maps: Target::new(f.device, "shadows::moments", half, half, count.max(2), MOMENTS_FORMAT),
                 scratch: Target::new(f.device, "shadows::moments_scratch", half, half, 2, MOMENTS_FORMAT),
-                uniforms: (0..MAX_CASCADES * 3).map(|_| super::params_uniform(f.device, "shadows::moments_params")).collect(),
+                uniforms: (0..MAX_CASCADES * 3).map(|_| super::uniform_buffer::<MomentsGpu>(f.device, "shadows::moments_params")).collect(),
             });
         }
         let (Some(mp), Some(bp), Some(m), Some((map, _, _))) =
