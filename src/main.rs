@@ -104,6 +104,22 @@ enum Command {
         #[arg(long, default_value_t = 5)]
         frames: u32,
     },
+    /// The rendered sky's relative luminance (L / L_zenith in 15 directions, a 4° camera at the
+    /// origin, manual exposure) against a CIE standard sky, at each sun elevation.
+    SkyCompare {
+        /// The preset whose atmosphere, date and place are measured.
+        #[arg(default_value = "scenes/tests/sky_only.ron")]
+        scene: PathBuf,
+        /// Sun elevations in degrees, comma-separated.
+        #[arg(long, default_value = "20,45,70")]
+        elevations: String,
+        /// CIE standard sky: 12 (clear), 13 (clear, turbid) or 0 (the traditional overcast sky).
+        #[arg(long, default_value_t = 12)]
+        cie: u32,
+        /// Also write the comparison as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Render every numeric setting at both ends of its documented range; fail on any NaN/Inf.
     Extremes {
         scene: PathBuf,
@@ -306,6 +322,27 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Watch { scene, out, size } => watch(cli.adapter.as_deref(), &shaders, &scene, &out, parse_size(&size)?),
         Command::OceanBench { scene, frames } => ocean_bench(cli.adapter.as_deref(), &shaders, &scene, frames.max(1)),
+        Command::SkyCompare { scene, elevations, cie, json } => {
+            use pavilion::measure::cie;
+            let sky = cie::CieSky::by_kind(cie).ok_or_else(|| anyhow!("--cie {cie}: the standard skies compared are 12, 13 and 0 (overcast)"))?;
+            let elevations: Vec<f64> = elevations
+                .split(',')
+                .map(|e| e.trim().parse::<f64>().map_err(|_| anyhow!("--elevations: '{e}' is not a number of degrees")))
+                .collect::<Result<_>>()?;
+            let lp = load_preset(&scene)?;
+            let (_gpu, mut renderer, gpu_scene) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
+            let mut all = Vec::new();
+            for e in elevations {
+                let c = cie::compare(&mut renderer, &gpu_scene, &lp.preset, e, sky).map_err(|e| anyhow!(e))?;
+                println!("{}", c.table());
+                all.push(c);
+            }
+            if let Some(path) = json {
+                capture::write_atomic(&path, serde_json::to_string_pretty(&all)?.as_bytes())?;
+                println!("wrote {}", path.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Extremes { scene, size } => {
             let lp = load_preset(&scene)?;
             let size = parse_size(&size)?;

@@ -124,3 +124,17 @@ fn autosaves_are_ignored_by_git() {
     let ignored = ignore.lines().filter_map(|l| l.trim().strip_prefix('*')).any(|suffix| name.ends_with(suffix));
     assert!(ignored, "{name} is not ignored by .gitignore:\n{ignore}");
 }
+
+#[test]
+fn sky_compare_prints_the_rendered_sky_against_the_cie_standard() {
+    let (ok, out) = common::output(common::pavilion().args(["sky-compare", "scenes/tests/sky_only.ron", "--elevations", "45", "--cie", "12"]));
+    assert!(ok, "{out}");
+    assert!(out.contains("against CIE type 12") && out.contains("mean |ln(ratio)|"), "{out}");
+    let rows: Vec<Vec<f64>> = out.lines().filter_map(|l| l.split_whitespace().map(|w| w.parse::<f64>().ok()).collect::<Option<Vec<f64>>>()).filter(|r| r.len() == 6).collect();
+    assert_eq!(rows.len(), 15, "{out}");
+    for r in &rows {
+        assert!(r.iter().all(|x| x.is_finite()) && r[3] > 0.0 && r[4] > 0.0, "{r:?}");
+    }
+    let (ok, out) = common::output(common::pavilion().args(["sky-compare", "--cie", "7"]));
+    assert!(!ok && out.contains("12, 13 and 0"), "{out}");
+}

@@ -1,7 +1,9 @@
 //! Measurement: per-pass timings (`bench`), the speed–accuracy trade of quality levels
-//! (`tradeoff`), and the sweep of every setting's documented extremes (`extremes`).
+//! (`tradeoff`), the sweep of every setting's documented extremes (`extremes`), and the sky
+//! against the CIE standard skies (`sky-compare`).
 
 pub mod bench;
+pub mod cie;
 pub mod extremes;
 pub mod plot;
 pub mod tradeoff;
