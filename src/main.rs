@@ -119,6 +119,9 @@ enum Command {
         /// Also write the comparison as JSON.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Also plot L/L_zenith rendered against the standard's curves, one panel per elevation (PNG).
+        #[arg(long)]
+        plot: Option<PathBuf>,
     },
     /// Render every numeric setting at both ends of its documented range; fail on any NaN/Inf.
     Extremes {
@@ -322,14 +325,16 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Watch { scene, out, size } => watch(cli.adapter.as_deref(), &shaders, &scene, &out, parse_size(&size)?),
         Command::OceanBench { scene, frames } => ocean_bench(cli.adapter.as_deref(), &shaders, &scene, frames.max(1)),
-        Command::SkyCompare { scene, elevations, cie, json } => {
+        Command::SkyCompare { scene, elevations, cie, json, plot } => {
             use pavilion::measure::cie;
             let sky = cie::CieSky::by_kind(cie).ok_or_else(|| anyhow!("--cie {cie}: the standard skies compared are 12, 13 and 0 (overcast)"))?;
             let elevations: Vec<f64> = elevations
                 .split(',')
                 .map(|e| e.trim().parse::<f64>().map_err(|_| anyhow!("--elevations: '{e}' is not a number of degrees")))
                 .collect::<Result<_>>()?;
-            let lp = load_preset(&scene)?;
+            let mut lp = load_preset(&scene)?;
+            // The sky alone: the scene's geometry would stand in the 4° views from the origin.
+            lp.preset.assets.clear();
             let (_gpu, mut renderer, gpu_scene) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
             let mut all = Vec::new();
             for e in elevations {
@@ -339,6 +344,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             if let Some(path) = json {
                 capture::write_atomic(&path, serde_json::to_string_pretty(&all)?.as_bytes())?;
+                println!("wrote {}", path.display());
+            }
+            if let Some(path) = plot {
+                let (w, h) = (420 * all.len().max(1) as u32, 420);
+                let title = format!("{}: rendered sky against {}", lp.preset.name, if cie == 0 { "the CIE overcast sky".to_owned() } else { format!("CIE standard sky type {cie}") });
+                let img = pavilion::measure::plot::sky_plot(&title, &all, w, h).map_err(|e| anyhow!(e))?;
+                capture::write_png(&path, w, h, &img)?;
                 println!("wrote {}", path.display());
             }
             Ok(ExitCode::SUCCESS)

@@ -214,7 +214,9 @@ fn flare_needs_a_visible_source() {
         assert!(report.ran().contains(&"flare"));
         let after = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
         if expect_change {
-            assert!(after > before * 1.001, "looking at the sun the flare added nothing ({before} -> {after})");
+            // The frame is mostly the bright aureole of a 20° sun through the day's aerosol, so
+            // the ghosts' share of the mean is small; where the flare must not show it is exactly 0.
+            assert!(after > before * 1.0002, "looking at the sun the flare added nothing ({before} -> {after})");
             // The same view under a thick, full cloud deck: the clouds' transmittance hides the sun.
             let clear_gain = after - before;
             let mut overcast = p.clone();

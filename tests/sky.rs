@@ -147,7 +147,7 @@ fn luts_and_environment_recompute_only_when_their_inputs_change() {
     assert_eq!(r.passes.sky.bakes, 1, "the sun moving does not rebake the transmittance and multiple-scattering LUTs");
     assert_eq!(r.passes.environment.captures, 2, "the environment follows the time of day");
     assert!(report.ran().contains(&"environment"));
-    p.passes.sky.mie_scattering *= 4.0;
+    p.passes.sky.aerosol_optical_depth *= 4.0;
     r.render_frame(&mut v, &s, &p, 32, 18);
     assert_eq!(r.passes.sky.bakes, 2, "new atmosphere parameters rebake the LUTs");
 }
@@ -170,7 +170,8 @@ fn the_full_moon_lights_the_night_and_casts_shadows() {
 
 #[test]
 fn sunlight_reddens_towards_the_horizon_through_the_atmosphere() {
-    let lp = preset("scenes/lakeside.ron");
+    // A cloudless sky: the clouds dim the light by their own amount.
+    let lp = preset("scenes/tests/sky_only.ron");
     let mut p = lp.preset.clone();
     p.time.hour = 12.0;
     let noon = pavilion::render::frame::FrameSetup::new(&p, 64, 36);
@@ -299,4 +300,78 @@ fn brdf_table_matches_a_quadrature_over_the_whole_table() {
     }
     println!("split-sum table against the quadrature: worst {:.2e} at N·V texel {}, roughness texel {}", worst.0, worst.1, worst.2);
     assert!(worst.0 <= 1e-3, "worst error {:.2e} at N·V texel {}, roughness texel {}", worst.0, worst.1, worst.2);
+}
+
+/// The scene-free renderer and sky of a test preset, for the CIE comparisons.
+fn sky_setup(rel: &str) -> (Renderer, pavilion::render::scene_gpu::GpuScene, Preset) {
+    let r = renderer();
+    let mut lp = preset(rel);
+    lp.preset.assets.clear();
+    let s = r.upload_scene(&scene::load_assets(&lp).expect("assets"), &lp.preset);
+    (r, s, lp.preset)
+}
+
+#[test]
+fn the_clear_sky_follows_the_cie_standard_clear_skies() {
+    use pavilion::measure::cie::{compare, CieSky};
+    let (mut r, s, p) = sky_setup("scenes/tests/sky_only.ron");
+    // The default turbidity (an average clear day) against type 12.
+    for elevation in [20.0, 45.0, 70.0] {
+        let c = compare(&mut r, &s, &p, elevation, CieSky::CLEAR).expect("compare");
+        println!("{}", c.table());
+        assert!(c.mean_abs_log_ratio <= 0.22, "sun {elevation}°: mean |ln| {} against type 12", c.mean_abs_log_ratio);
+        if elevation == 45.0 {
+            // Krochmann and Kittler's clear-sky zenith luminance, (1.376 T - 1.81) tan(h) + 0.38
+            // kcd/m², for Linke turbidity T from 2 to 4 at a sun 45° up: 1.3 to 4.1 kcd/m².
+            assert!(c.zenith_cd_m2 > 1300.0 && c.zenith_cd_m2 < 4100.0, "zenith {} cd/m²", c.zenith_cd_m2);
+        }
+    }
+    // A turbid day against type 13, and it is the better fit of the two.
+    let mut turbid = p.clone();
+    turbid.passes.sky.aerosol_optical_depth = 0.3;
+    for elevation in [20.0, 45.0, 70.0] {
+        let c = compare(&mut r, &s, &turbid, elevation, CieSky::TURBID).expect("compare");
+        println!("{}", c.table());
+        assert!(c.mean_abs_log_ratio <= 0.22, "turbid, sun {elevation}°: mean |ln| {} against type 13", c.mean_abs_log_ratio);
+    }
+    let clean = compare(&mut r, &s, &p, 45.0, CieSky::TURBID).expect("compare").mean_abs_log_ratio;
+    let hazy = compare(&mut r, &s, &turbid, 45.0, CieSky::TURBID).expect("compare").mean_abs_log_ratio;
+    assert!(hazy < clean, "the turbid sky is nearer type 13 ({hazy}) than the clear one ({clean})");
+    // Aerosol-free air is not a clear day: it misses type 12 (the sky before turbidity was a setting).
+    let mut rayleigh = p.clone();
+    rayleigh.passes.sky.aerosol_optical_depth = 0.0;
+    let bare = compare(&mut r, &s, &rayleigh, 45.0, CieSky::CLEAR).expect("compare").mean_abs_log_ratio;
+    assert!(bare > 0.22, "a sky without aerosol at {bare} of type 12");
+}
+
+#[test]
+fn the_overcast_deck_follows_the_cie_overcast_gradation() {
+    use pavilion::measure::cie::{compare, CieSky};
+    let (mut r, s, p) = sky_setup("scenes/overcast.ron");
+    let c = compare(&mut r, &s, &p, 45.0, CieSky::OVERCAST).expect("compare");
+    println!("{}", c.table());
+    assert!(c.max_deviation_above_15deg <= 0.20, "overcast gradation off by {} above 15°", c.max_deviation_above_15deg);
+    // The horizon is darker than the zenith, as (1 + 2 cos Z) / 3 has it (0.45 at 10° up).
+    let horizon = c.samples.iter().find(|x| x.elevation_deg == 10.0).expect("10° ring");
+    assert!(horizon.rendered < 0.6, "horizon at {} of the zenith", horizon.rendered);
+}
+
+#[test]
+fn sun_and_sky_give_a_horizontal_surface_daylight_illuminance() {
+    use pavilion::measure::cie::horizontal_illuminance;
+    let (mut r, s, mut p) = sky_setup("scenes/tests/sky_only.ron");
+    let view = &mut pavilion::render::View::new();
+    // Near noon on 21 June at 30° N the sun is 83° up: global ~100-130 klx, a clear sky's
+    // diffuse part 10-25 % of it (e.g. Kittler and Darula's daylight climate data).
+    p.time.hour = 12.0;
+    let noon = horizontal_illuminance(&mut r, view, &s, &p).expect("illuminance");
+    println!("noon: {noon:?}");
+    assert!(noon.global_lux > 95_000.0 && noon.global_lux < 135_000.0, "{noon:?}");
+    let diffuse = noon.sky_lux / noon.global_lux;
+    assert!(diffuse > 0.08 && diffuse < 0.25, "diffuse fraction {diffuse}");
+    // Mid-morning (the sun 40° up): less light, the sky's share larger.
+    p.time.hour = 9.0;
+    let morning = horizontal_illuminance(&mut r, view, &s, &p).expect("illuminance");
+    println!("morning: {morning:?}");
+    assert!(morning.global_lux < 0.9 * noon.global_lux && morning.sky_lux / morning.global_lux > diffuse, "{morning:?}");
 }

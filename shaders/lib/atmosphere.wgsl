@@ -10,8 +10,10 @@
 struct Atmosphere {
     // rgb Rayleigh scattering (1/km), w Rayleigh scale height (km).
     rayleigh: vec4<f32>,
-    // x Mie scattering, y Mie extinction (1/km), z Mie scale height (km), w Mie g.
-    mie: vec4<f32>,
+    // rgb Mie (aerosol) scattering (1/km), w Mie scale height (km).
+    mie_scattering: vec4<f32>,
+    // rgb Mie extinction (1/km), w Mie Cornette-Shanks g.
+    mie_extinction: vec4<f32>,
     // rgb ozone absorption at its peak (1/km), w peak altitude (km).
     ozone: vec4<f32>,
     // x ground radius, y top radius (km), z ozone tent half width (km), w ground albedo.
@@ -30,19 +32,19 @@ const AERIAL_MAX_KM: f32 = 32.0;
 
 struct Medium {
     rayleigh: vec3<f32>,
-    mie: f32,
+    mie: vec3<f32>,
     extinction: vec3<f32>,
 };
 
 fn medium_at(a: Atmosphere, altitude: f32) -> Medium {
     let h = max(altitude, 0.0);
     let dr = exp(-h / a.rayleigh.w);
-    let dm = exp(-h / a.mie.z);
+    let dm = exp(-h / a.mie_scattering.w);
     let dozone = max(0.0, 1.0 - abs(h - a.ozone.w) / a.radii.z);
     var m: Medium;
     m.rayleigh = a.rayleigh.rgb * dr;
-    m.mie = a.mie.x * dm;
-    m.extinction = m.rayleigh + vec3<f32>(a.mie.y * dm) + a.ozone.rgb * dozone;
+    m.mie = a.mie_scattering.rgb * dm;
+    m.extinction = m.rayleigh + a.mie_extinction.rgb * dm + a.ozone.rgb * dozone;
     return m;
 }
 
@@ -231,8 +233,8 @@ fn light_scattering(a: Atmosphere, tlut: texture_2d<f32>, mslut: texture_2d<f32>
         t_light = light_transmittance(a, tlut, samp, r, mu_l);
     }
     let c = dot(dir, light);
-    let single = t_light * (m.rayleigh * rayleigh_phase(c) + vec3<f32>(m.mie * cornette_shanks_phase(a.mie.w, c)));
-    let ms = multiscatter(a, mslut, samp, r, mu_l) * (m.rayleigh + vec3<f32>(m.mie));
+    let single = t_light * (m.rayleigh * rayleigh_phase(c) + m.mie * cornette_shanks_phase(a.mie_extinction.w, c));
+    let ms = multiscatter(a, mslut, samp, r, mu_l) * (m.rayleigh + m.mie);
     return e * (single + ms);
 }
 

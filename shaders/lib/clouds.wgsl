@@ -177,6 +177,10 @@ fn march_clouds_full(view: View, atm: Atmosphere, c: CloudParams, shape_tex: tex
             let n = max(steps, 1u);
             let dt = (t1 - t0) / f32(n);
             let cos_l = dot(dir, c.light_dir.xyz);
+            // Limb darkening of a layer's diffuse light: the radiance leaving a thick
+            // plane-parallel scattering layer goes as 2/3 + mu (Eddington), mu the cosine to the
+            // layer's normal; stratus is a layer, towering cumulus has no one normal.
+            let limb = mix((2.0 / 3.0 + abs(dir.y)) / (5.0 / 3.0), 1.0, c.layer.w);
             var trans = 1.0;
             var weighted = 0.0;
             var wsum = 0.0;
@@ -203,11 +207,11 @@ fn march_clouds_full(view: View, atm: Atmosphere, c: CloudParams, shape_tex: tex
                     g *= 0.5;
                 }
                 // Light that diffused through a thick layer: the diffusion limit, ~1 / (1 + 0.15 tau).
-                ms += 0.5 / (4.0 * PI) / (1.0 + 0.15 * tau_l);
+                let diffuse = 0.5 / (4.0 * PI) / (1.0 + 0.15 * tau_l) * limb;
                 let powder = mix(1.0, 1.0 - exp(-2.0 * sigma * 60.0), c.phase.w * saturate(0.5 - 0.5 * cos_l) * 2.0);
                 let h = height_fraction(c, alt);
-                let ambient = mix(c.ambient_bottom.rgb, c.ambient_top.rgb, h) * c.light.x;
-                let s = sigma * (c.light_e.rgb * tl * ms * powder + ambient);
+                let ambient = mix(c.ambient_bottom.rgb, c.ambient_top.rgb, h) * c.light.x * limb;
+                let s = sigma * (c.light_e.rgb * tl * (ms + diffuse) * powder + ambient);
                 let step_t = exp(-sigma * dt);
                 out.rgb += trans * (s - s * step_t) / max(sigma, 1e-9);
                 weighted += (trans - trans * step_t) * tt;
@@ -215,6 +219,9 @@ fn march_clouds_full(view: View, atm: Atmosphere, c: CloudParams, shape_tex: tex
                 trans *= step_t;
                 out.tau += sigma * dt;
                 if trans < 0.005 {
+                    // The rest of the ray is not marched: count it opaque, or the sun's disc
+                    // behind a thick deck would shine through the remainder.
+                    trans = 0.0;
                     break;
                 }
             }

@@ -3,7 +3,7 @@
 // sky's froxel LUT at the clouds' weighted distance.
 // Reads: gbuffer.depth, sky.transmittance, sky.aerial, clouds.shape/detail/weather.
 // Writes: clouds.march (rgb pre-exposed luminance, a transmittance), clouds.data (r optical
-// depth, g distance in km). Taps: clouds.transmittance, clouds.density.
+// depth, g distance in km, b 1 where the ray stopped at the scene's geometry). Taps: clouds.transmittance, clouds.density.
 #import pavilion::view::{View, ray_from_pixel, world_from_pixel}
 #import pavilion::math::{finite_rgb, fullscreen_position}
 #import pavilion::noise::pixel_jitter
@@ -67,10 +67,18 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> MarchOut {
         let slice = min(aerial_slice(s.depth * 0.001), AERIAL_SLICES) - 1.0;
         let i = u32(clamp(floor(slice), 0.0, AERIAL_SLICES - 1.0));
         let ap = textureSampleLevel(aerial_lut, clamp_sampler, uv, i, 0.0);
-        rgb = rgb * ap.a + ap.rgb * (1.0 - s.a);
+        var air = ap.rgb;
+        if view.camera_pos.y < clouds.layer.x {
+            // The air under the layer is in its shadow: the direct light reaches it dimmed by the
+            // layer's average cover, and the cloud base's own light takes the rest of its place.
+            let through = clouds.ambient_bottom.w;
+            let base = s.rgb / max(1.0 - s.a, 1e-3);
+            air = ap.rgb * through + base * (1.0 - ap.a) * (1.0 - through);
+        }
+        rgb = rgb * ap.a + air * (1.0 - s.a);
     }
     var out: MarchOut;
     out.color = vec4<f32>(finite_rgb(rgb), clamp(s.a, 0.0, 1.0));
-    out.data = vec4<f32>(min(s.tau, 60000.0), min(s.depth * 0.001, 60000.0), 0.0, 1.0);
+    out.data = vec4<f32>(min(s.tau, 60000.0), min(s.depth * 0.001, 60000.0), select(0.0, 1.0, depth > 0.0), 1.0);
     return out;
 }

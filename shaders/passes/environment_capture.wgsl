@@ -11,9 +11,10 @@
 #import pavilion::atmosphere::{Atmosphere, sky_view_uv, atmosphere_origin}
 
 struct EnvParams {
-    // x face size (texels), y/z unused, w the face (0-5).
+    // x face size (texels), y the layer's limb-darkening weight (1 stratus, 0 cumulus), z unused,
+    // w the face (0-5).
     params: vec4<f32>,
-    // rgb the clouds' radiance (pre-exposed), a their opacity (0 without clouds).
+    // rgb the clouds' radiance straight up (pre-exposed), a their opacity (0 without clouds).
     cloud: vec4<f32>,
 };
 
@@ -38,6 +39,8 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     l += vec3<f32>(0.8, 1.0, 0.9) * view.sky.w * view.camera_pos.w * smoothstep(-0.02, 0.2, dir.y) * 0.7;
     // The layer thins towards the horizon, where the sky shows through the gaps in perspective.
     let cover = env.cloud.a * smoothstep(0.0, 0.15, dir.y);
-    l = mix(l, env.cloud.rgb, cover);
+    // A layer's base darkens towards its limb as 2/3 + mu (the march's limb darkening).
+    let limb = mix(1.0, (2.0 / 3.0 + max(dir.y, 0.0)) / (5.0 / 3.0), env.params.y);
+    l = mix(l, env.cloud.rgb * limb, cover);
     return vec4<f32>(finite_rgb(l), 1.0);
 }

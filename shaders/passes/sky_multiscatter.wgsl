@@ -49,7 +49,7 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
             let p = origin + dir * ((f32(i) + 0.5) * dt);
             let pr = length(p);
             let m = medium_at(a, pr - a.radii.x);
-            let scat = m.rayleigh + vec3<f32>(m.mie);
+            let scat = m.rayleigh + m.mie;
             let ext = max(m.extinction, vec3<f32>(1e-9));
             let step_t = exp(-m.extinction * dt);
             let integral = (vec3<f32>(1.0) - step_t) / ext;

@@ -13,6 +13,6 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let uv = (vec2<f32>(id.xy) + 0.5) / TRANSMITTANCE_SIZE;
     let rm = transmittance_r_mu(atmosphere, uv);
-    let t = exp(-optical_depth(atmosphere, rm.x, rm.y, 40u));
+    let t = exp(-optical_depth(atmosphere, rm.x, rm.y, 256u));
     textureStore(out_lut, vec2<i32>(id.xy), vec4<f32>(t, 1.0));
 }

@@ -51,14 +51,14 @@ impl CieSky {
     }
 }
 
-/// One sampled direction.
+/// One sampled direction, or for the overcast sky one ring of directions at an elevation.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Sample {
     pub elevation_deg: f64,
-    /// Azimuth from the sun's, degrees.
-    pub azimuth_from_sun_deg: f64,
-    /// Angular distance from the sun, degrees.
-    pub from_sun_deg: f64,
+    /// Azimuth from the sun's, degrees (none for a ring).
+    pub azimuth_from_sun_deg: Option<f64>,
+    /// Angular distance from the sun, degrees (none for a ring).
+    pub from_sun_deg: Option<f64>,
     pub rendered: f64,
     pub standard: f64,
 }
@@ -68,16 +68,30 @@ pub struct Sample {
 pub struct Comparison {
     pub sun_elevation_deg: f64,
     pub cie_type: u32,
-    /// Zenith luminance of the render, cd/m².
+    /// Zenith luminance of the render, cd/m² (for the overcast sky, the mean of the ring at
+    /// `ZENITH_RING_DEG`).
     pub zenith_cd_m2: f64,
     pub samples: Vec<Sample>,
     /// Mean |ln(rendered / standard)| over the samples.
     pub mean_abs_log_ratio: f64,
+    /// The largest |rendered / standard - 1| over the samples at least 15° up.
+    pub max_deviation_above_15deg: f64,
+    /// What this sky and sun give a horizontal surface.
+    pub horizontal: HorizontalIlluminance,
 }
 
-/// The directions compared: three elevations by five azimuths from the sun.
+/// The directions compared with the clear skies: three elevations by five azimuths from the sun.
 pub const ELEVATIONS_DEG: [f64; 3] = [15.0, 40.0, 65.0];
 pub const AZIMUTHS_DEG: [f64; 5] = [0.0, 45.0, 90.0, 135.0, 180.0];
+/// The overcast sky depends on elevation alone (its gradation): rings of eight azimuths at
+/// these elevations, each averaged, relative to the ring nearest the zenith. The average is
+/// what the standard describes; a single 4° view sees one patch of the deck's texture.
+pub const OVERCAST_ELEVATIONS_DEG: [f64; 7] = [10.0, 15.0, 25.0, 40.0, 55.0, 70.0, 85.0];
+pub const ZENITH_RING_DEG: f64 = 85.0;
+const RING_AZIMUTHS: usize = 8;
+/// The overcast rings are averaged over this many cloud fields (the preset's wind turned by
+/// 90° each time, which moves the deck hundreds of kilometres at the preset's hour).
+const CLOUD_FIELDS: usize = 4;
 
 /// The hour (on the preset's day and place) at which the sun stands `elevation_deg` above
 /// the horizon in the morning, by bisection; None if it never climbs that high.
@@ -99,14 +113,17 @@ pub fn hour_for_elevation(p: &Preset, elevation_deg: f64) -> Option<f32> {
 }
 
 /// The rendered luminance (cd/m²) at the centre of a 4° view along `dir`.
-fn luminance_towards(renderer: &mut Renderer, scene: &GpuScene, p: &Preset, dir: Vec3) -> Result<f64, String> {
+/// Each view starts a fresh sequence in `view` (no temporal history, frame 0), keeping only
+/// the captured environment.
+fn luminance_towards(renderer: &mut Renderer, view: &mut View, scene: &GpuScene, p: &Preset, dir: Vec3) -> Result<f64, String> {
     let mut q = p.clone();
     let eye = Vec3::new(0.0, 1.5, 0.0);
     q.camera.position = eye.to_array();
     q.camera.target = (eye + dir).to_array();
     q.camera.fov_deg = 4.0;
     let size = 16;
-    let report = renderer.render_frame(&mut View::new(), scene, &q, size, size);
+    view.restart();
+    let report = renderer.render_frame(view, scene, &q, size, size);
     let tap = renderer.read_tap("lighting.hdr")?;
     let pre_exposure = crate::render::frame::pre_exposure(report.ev100) as f64;
     let lum = |c: &[f32]| 0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64;
@@ -129,6 +146,7 @@ pub fn compare(renderer: &mut Renderer, scene: &GpuScene, base: &Preset, sun_ele
     // What the standards describe: the sky itself, without the disc's glare or the scene.
     (p.passes.sky.enabled, p.passes.sky.sun_disc, p.passes.sky.moon_disc, p.passes.sky.stars) = (true, false, false, 0.0);
     (p.passes.bloom.enabled, p.passes.flare.enabled, p.passes.dof.enabled) = (false, false, false);
+    (p.passes.ocean.enabled, p.passes.particles.enabled) = (false, false);
     let sun = crate::scene::sun::dir_to_sun(&p.time);
     let sun_azimuth = (sun.x as f64).atan2(sun.z as f64);
     let sun_zenith = (sun.y as f64).clamp(-1.0, 1.0).acos();
@@ -136,42 +154,164 @@ pub fn compare(renderer: &mut Renderer, scene: &GpuScene, base: &Preset, sun_ele
         let (e, a) = (elev_deg.to_radians(), az);
         Vec3::new((e.cos() * a.sin()) as f32, e.sin() as f32, (e.cos() * a.cos()) as f32)
     };
-    // Straight up makes the camera's up vector degenerate: 89.5° is within the 4° view of it.
-    let zenith = luminance_towards(renderer, scene, &p, dir(89.5, sun_azimuth))?;
     let mut samples = Vec::new();
-    for elevation in ELEVATIONS_DEG {
-        for az in AZIMUTHS_DEG {
-            let d = dir(elevation, sun_azimuth + az.to_radians());
-            let z = (90.0 - elevation).to_radians();
-            let chi = (sun_zenith.cos() * z.cos() + sun_zenith.sin() * z.sin() * az.to_radians().cos()).clamp(-1.0, 1.0).acos();
-            let l = luminance_towards(renderer, scene, &p, d)?;
+    let view = &mut View::new();
+    let zenith;
+    if sky.kind == 0 {
+        // Four wind directions put four unrelated patches of the deck overhead.
+        let winds: Vec<Preset> = (0..CLOUD_FIELDS)
+            .map(|k| {
+                let mut q = p.clone();
+                q.passes.clouds.wind_direction_deg = (q.passes.clouds.wind_direction_deg + 90.0 * k as f32) % 360.0;
+                q
+            })
+            .collect();
+        let mut ring = |elevation: f64| -> Result<f64, String> {
+            let mut sum = 0.0;
+            for q in &winds {
+                for k in 0..RING_AZIMUTHS {
+                    let az = sun_azimuth + std::f64::consts::TAU * k as f64 / RING_AZIMUTHS as f64;
+                    sum += luminance_towards(renderer, view, scene, q, dir(elevation, az))?;
+                }
+            }
+            Ok(sum / (RING_AZIMUTHS * winds.len()) as f64)
+        };
+        zenith = ring(ZENITH_RING_DEG)?;
+        let standard_at = |e: f64| sky.relative((90.0 - e).to_radians(), 0.0, sun_zenith);
+        for elevation in OVERCAST_ELEVATIONS_DEG {
+            let l = ring(elevation)?;
             samples.push(Sample {
                 elevation_deg: elevation,
-                azimuth_from_sun_deg: az,
-                from_sun_deg: chi.to_degrees(),
+                azimuth_from_sun_deg: None,
+                from_sun_deg: None,
                 rendered: l / zenith,
-                standard: sky.relative(z, chi, sun_zenith),
+                standard: standard_at(elevation) / standard_at(ZENITH_RING_DEG),
             });
+        }
+    } else {
+        // Straight up makes the camera's up vector degenerate: 89.5° is within the 4° view of it.
+        zenith = luminance_towards(renderer, view, scene, &p, dir(89.5, sun_azimuth))?;
+        for elevation in ELEVATIONS_DEG {
+            for az in AZIMUTHS_DEG {
+                let d = dir(elevation, sun_azimuth + az.to_radians());
+                let z = (90.0 - elevation).to_radians();
+                let chi = (sun_zenith.cos() * z.cos() + sun_zenith.sin() * z.sin() * az.to_radians().cos()).clamp(-1.0, 1.0).acos();
+                let l = luminance_towards(renderer, view, scene, &p, d)?;
+                samples.push(Sample {
+                    elevation_deg: elevation,
+                    azimuth_from_sun_deg: Some(az),
+                    from_sun_deg: Some(chi.to_degrees()),
+                    rendered: l / zenith,
+                    standard: sky.relative(z, chi, sun_zenith),
+                });
+            }
         }
     }
     let mean = samples.iter().map(|s| (s.rendered / s.standard).ln().abs()).sum::<f64>() / samples.len() as f64;
-    Ok(Comparison { sun_elevation_deg, cie_type: sky.kind, zenith_cd_m2: zenith, samples, mean_abs_log_ratio: mean })
+    let horizontal = horizontal_illuminance(renderer, view, scene, &p)?;
+    let max_dev = samples.iter().filter(|s| s.elevation_deg >= 15.0).map(|s| (s.rendered / s.standard - 1.0).abs()).fold(0.0, f64::max);
+    Ok(Comparison {
+        sun_elevation_deg,
+        cie_type: sky.kind,
+        zenith_cd_m2: zenith,
+        samples,
+        mean_abs_log_ratio: mean,
+        max_deviation_above_15deg: max_dev,
+        horizontal,
+    })
+}
+
+/// What the sky and the sun give a horizontal surface, lux: the sun's direct light as it
+/// reaches the scene (the directional light) times the sine of its elevation, and the sky's
+/// luminance in the view's captured environment integrated as L cos θ dΩ over the upper
+/// hemisphere (the discs are not in the capture: they are the directional light).
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct HorizontalIlluminance {
+    pub sun_lux: f64,
+    pub sky_lux: f64,
+    pub global_lux: f64,
+}
+
+/// A cube texel's direction in wgpu's convention (faces +X, -X, +Y, -Y, +Z, -Z; u right, v
+/// down), as `cube_dir` in shaders/lib/cubemap.wgsl.
+fn cube_dir(face: usize, u: f64, v: f64) -> [f64; 3] {
+    let s = if face % 2 == 1 { -1.0 } else { 1.0 };
+    let d = match face / 2 {
+        0 => [s, -v, -s * u],
+        1 => [u, s, s * v],
+        _ => [s * u, -v, s],
+    };
+    let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    [d[0] / n, d[1] / n, d[2] / n]
+}
+
+/// Solid angle of the texel of a `size`-texel face centred at (u, v) in [-1, 1]².
+fn texel_solid_angle(u: f64, v: f64, size: usize) -> f64 {
+    let h = 1.0 / size as f64;
+    let a = |x: f64, y: f64| (x * y).atan2((x * x + y * y + 1.0).sqrt());
+    a(u - h, v - h) - a(u - h, v + h) - a(u + h, v - h) + a(u + h, v + h)
+}
+
+/// Renders `p` once (the environment captured for its sky) and measures the illuminance on a
+/// horizontal surface.
+pub fn horizontal_illuminance(renderer: &mut Renderer, view: &mut View, scene: &GpuScene, p: &Preset) -> Result<HorizontalIlluminance, String> {
+    view.restart();
+    let report = renderer.render_frame(view, scene, p, 16, 16);
+    let pre_exposure = crate::render::frame::pre_exposure(report.ev100) as f64;
+    let lum = |c: &[f32]| 0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64;
+    let mut sky = 0.0;
+    for face in 0..6 {
+        let tap = renderer.read_tap(&format!("environment.face{face}"))?;
+        let n = tap.width as usize;
+        for y in 0..n {
+            for x in 0..n {
+                let (u, v) = ((2.0 * x as f64 + 1.0) / n as f64 - 1.0, (2.0 * y as f64 + 1.0) / n as f64 - 1.0);
+                let cos = cube_dir(face, u, v)[1];
+                if cos > 0.0 {
+                    let i = (y * n + x) * 4;
+                    sky += lum(&tap.rgba[i..i + 4]) / pre_exposure * cos * texel_solid_angle(u, v, n);
+                }
+            }
+        }
+    }
+    let frame = crate::render::frame::FrameSetup::new(p, 16, 16);
+    let sun = if frame.light == crate::render::frame::LightSource::Sun { frame.light_lux } else { Vec3::ZERO };
+    let sun_lux = (0.2126 * sun.x + 0.7152 * sun.y + 0.0722 * sun.z) as f64 * (frame.dir_to_sun.y.max(0.0) as f64);
+    Ok(HorizontalIlluminance { sun_lux, sky_lux: sky, global_lux: sun_lux + sky })
 }
 
 impl Comparison {
     /// The table `sky-compare` prints.
     pub fn table(&self) -> String {
         let name = if self.cie_type == 0 { "the CIE overcast sky".to_owned() } else { format!("CIE type {}", self.cie_type) };
+        let ring = if self.cie_type == 0 { format!(" (rings of {RING_AZIMUTHS} azimuths over {CLOUD_FIELDS} cloud fields, relative to the ring at {ZENITH_RING_DEG}°)") } else { String::new() };
         let mut s = format!(
-            "sun {:.1}° up, against {name}: zenith {:.0} cd/m², mean |ln(ratio)| {:.3}\n{:>6} {:>8} {:>9} {:>9} {:>9} {:>7}\n",
-            self.sun_elevation_deg, self.zenith_cd_m2, self.mean_abs_log_ratio, "elev", "az-sun", "from sun", "rendered", "standard", "ratio"
+            "sun {:.1}° up, against {name}{ring}: zenith {:.0} cd/m², mean |ln(ratio)| {:.3}, largest deviation 15° and up {:.0}%\n{:>6} {:>8} {:>9} {:>9} {:>9} {:>7}\n",
+            self.sun_elevation_deg,
+            self.zenith_cd_m2,
+            self.mean_abs_log_ratio,
+            self.max_deviation_above_15deg * 100.0,
+            "elev",
+            "az-sun",
+            "from sun",
+            "rendered",
+            "standard",
+            "ratio"
         );
+        let opt = |v: Option<f64>, prec: usize| v.map_or("ring".to_owned(), |v| format!("{v:.prec$}"));
+        let h = &self.horizontal;
+        s.push_str(&format!(
+            "horizontal illuminance: sun {:.1} klx + sky {:.1} klx = {:.1} klx\n",
+            h.sun_lux * 1e-3,
+            h.sky_lux * 1e-3,
+            h.global_lux * 1e-3
+        ));
         for x in &self.samples {
             s.push_str(&format!(
-                "{:>6.0} {:>8.0} {:>9.1} {:>9.3} {:>9.3} {:>7.2}\n",
+                "{:>6.0} {:>8} {:>9} {:>9.3} {:>9.3} {:>7.2}\n",
                 x.elevation_deg,
-                x.azimuth_from_sun_deg,
-                x.from_sun_deg,
+                opt(x.azimuth_from_sun_deg, 0),
+                opt(x.from_sun_deg, 1),
                 x.rendered,
                 x.standard,
                 x.rendered / x.standard

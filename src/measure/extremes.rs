@@ -32,6 +32,10 @@ pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
             let Some((lo, hi)) = f.range else { continue };
             for v in [lo, hi] {
                 let mut p = base.clone();
+                // The expert aerosol coefficients act only in their own mode.
+                if key.ends_with("sky") && f.name.starts_with("mie_") {
+                    p.passes.sky.aerosol = crate::settings::passes::AerosolModel::Coefficients;
+                }
                 // Cross-field rules (near < far, target != position) can reject an extreme
                 // alone; those combinations are preset errors, not renders.
                 if p.set_number(key, f.name, v) && p.range_errors().is_empty() {

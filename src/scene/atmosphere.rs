@@ -6,14 +6,75 @@
 
 use glam::Vec3;
 
-use crate::settings::passes::SkyParams;
+use crate::settings::passes::{AerosolModel, SkyParams};
+
+/// The wavelengths (nm) the red, green and blue channels stand for: those of the Rayleigh
+/// coefficients (Bruneton and Neyret 2008, Hillaire 2020).
+pub const CHANNEL_WAVELENGTHS_NM: [f32; 3] = [680.0, 550.0, 440.0];
+
+/// The aerosol layer's optical properties: what the Mie terms of the atmosphere are made of.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aerosol {
+    /// Scattering at sea level, 1/km per channel.
+    pub scattering: Vec3,
+    /// Extinction (scattering + absorption) at sea level, 1/km per channel.
+    pub extinction: Vec3,
+    /// Scale height of the exponential profile, km.
+    pub scale_height: f32,
+    /// Cornette–Shanks phase parameter (not the mean cosine: see `cornette_shanks_asymmetry`).
+    pub phase_g: f32,
+}
+
+impl Aerosol {
+    /// Single-scattering albedo of the average continental aerosol at 550 nm (OPAC
+    /// "continental average", Hess et al. 1998: 0.925).
+    pub const SINGLE_SCATTERING_ALBEDO: f32 = 0.925;
+    /// Its asymmetry parameter, the phase function's mean cosine (OPAC: 0.70 at 550 nm).
+    pub const ASYMMETRY: f32 = 0.70;
+    /// Scale height of the aerosol, km: most of it lives in the boundary layer.
+    pub const SCALE_HEIGHT_KM: f32 = 1.2;
+
+    /// The aerosol implied by an optical depth `aod` at 550 nm and an Ångström exponent
+    /// `alpha`: extinction at sea level aod / H at 550 nm, scaled by (λ / 550)^-α per channel,
+    /// with the continental single-scattering albedo and asymmetry above.
+    pub fn from_turbidity(aod: f32, alpha: f32) -> Aerosol {
+        let h = Self::SCALE_HEIGHT_KM;
+        let at = |nm: f32| aod.max(0.0) / h * (nm / 550.0).powf(-alpha);
+        let extinction = Vec3::from(CHANNEL_WAVELENGTHS_NM.map(at));
+        Aerosol {
+            scattering: extinction * Self::SINGLE_SCATTERING_ALBEDO,
+            extinction,
+            scale_height: h,
+            phase_g: cornette_shanks_g_for_asymmetry(Self::ASYMMETRY),
+        }
+    }
+
+    /// What a preset's sky settings say.
+    pub fn from_params(p: &SkyParams) -> Aerosol {
+        match p.aerosol {
+            AerosolModel::Turbidity => Aerosol::from_turbidity(p.aerosol_optical_depth, p.angstrom_exponent),
+            AerosolModel::Coefficients => Aerosol {
+                // The preset states coefficients per megametre (1e-6/m = 1e-3/km).
+                scattering: Vec3::splat(p.mie_scattering * 1e-3),
+                extinction: Vec3::splat((p.mie_scattering + p.mie_absorption) * 1e-3),
+                scale_height: p.mie_scale_height_km,
+                phase_g: p.mie_g,
+            },
+        }
+    }
+
+    /// Vertical optical depth, sea level to space, per channel.
+    pub fn optical_depth(&self) -> Vec3 {
+        self.extinction * self.scale_height
+    }
+}
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Atmosphere {
     pub rayleigh: Vec3,
     pub rayleigh_height: f32,
-    pub mie_scattering: f32,
-    pub mie_extinction: f32,
+    pub mie_scattering: Vec3,
+    pub mie_extinction: Vec3,
     pub mie_height: f32,
     pub mie_g: f32,
     pub ozone: Vec3,
@@ -29,7 +90,8 @@ crate::uniform! {
     /// Mirrors `Atmosphere` in shaders/lib/atmosphere.wgsl.
     pub struct AtmosphereGpu {
         pub rayleigh: [f32; 4],
-        pub mie: [f32; 4],
+        pub mie_scattering: [f32; 4],
+        pub mie_extinction: [f32; 4],
         pub ozone: [f32; 4],
         pub radii: [f32; 4],
         pub misc: [f32; 4],
@@ -39,14 +101,14 @@ crate::uniform! {
 impl Atmosphere {
     pub fn from_params(p: &SkyParams) -> Atmosphere {
         // The preset states coefficients per megametre (1e-6/m = 1e-3/km).
-        let per_km = |v: f32| v * 1e-3;
+        let aerosol = Aerosol::from_params(p);
         Atmosphere {
             rayleigh: Vec3::from(p.rayleigh_scattering) * 1e-3,
             rayleigh_height: p.rayleigh_scale_height_km,
-            mie_scattering: per_km(p.mie_scattering),
-            mie_extinction: per_km(p.mie_scattering + p.mie_absorption),
-            mie_height: p.mie_scale_height_km,
-            mie_g: p.mie_g,
+            mie_scattering: aerosol.scattering,
+            mie_extinction: aerosol.extinction,
+            mie_height: aerosol.scale_height,
+            mie_g: aerosol.phase_g,
             ozone: Vec3::from(p.ozone_absorption) * 1e-3,
             ozone_peak: p.ozone_peak_km,
             ozone_half_width: p.ozone_half_width_km,
@@ -61,7 +123,8 @@ impl Atmosphere {
         let v4 = |v: Vec3, w: f32| [v.x, v.y, v.z, w];
         AtmosphereGpu {
             rayleigh: v4(self.rayleigh, self.rayleigh_height),
-            mie: [self.mie_scattering, self.mie_extinction, self.mie_height, self.mie_g],
+            mie_scattering: v4(self.mie_scattering, self.mie_height),
+            mie_extinction: v4(self.mie_extinction, self.mie_g),
             ozone: v4(self.ozone, self.ozone_peak),
             radii: [self.ground_radius, self.top_radius, self.ozone_half_width, self.ground_albedo],
             misc: [if self.multiple_scattering { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
@@ -74,11 +137,11 @@ impl Atmosphere {
         let r = (-h / self.rayleigh_height).exp();
         let m = (-h / self.mie_height).exp();
         let o = (1.0 - (h - self.ozone_peak).abs() / self.ozone_half_width).max(0.0);
-        self.rayleigh * r + Vec3::splat(self.mie_extinction * m) + self.ozone * o
+        self.rayleigh * r + self.mie_extinction * m + self.ozone * o
     }
 
-    /// Rayleigh (rgb) and Mie scattering coefficients (1/km) at altitude `h`.
-    pub fn scattering(&self, h: f32) -> (Vec3, f32) {
+    /// Rayleigh and Mie scattering coefficients (1/km per channel) at altitude `h`.
+    pub fn scattering(&self, h: f32) -> (Vec3, Vec3) {
         let h = h.max(0.0);
         (self.rayleigh * (-h / self.rayleigh_height).exp(), self.mie_scattering * (-h / self.mie_height).exp())
     }
@@ -137,8 +200,8 @@ impl Atmosphere {
             depth += self.extinction(hh) * dt;
             let t_view = Vec3::new((-depth.x).exp(), (-depth.y).exp(), (-depth.z).exp());
             let t_light = self.transmittance(pr_len, p.dot(light) / pr_len, 12);
-            let ms = if self.multiple_scattering { 1.0 + 2.0 * (sr.y + sm) / self.extinction(hh).y.max(1e-9) } else { 1.0 };
-            lum += t_view * t_light * (sr * pr + Vec3::splat(sm * pm)) * ms * dt;
+            let ms = if self.multiple_scattering { 1.0 + 2.0 * (sr.y + sm.y) / self.extinction(hh).y.max(1e-9) } else { 1.0 };
+            lum += t_view * t_light * (sr * pr + sm * pm) * ms * dt;
         }
         lum * e_top
     }
@@ -185,6 +248,24 @@ pub fn cornette_shanks_phase(g: f32, cos: f32) -> f32 {
     let k = 3.0 / (8.0 * std::f32::consts::PI) * (1.0 - g * g) / (2.0 + g * g);
     let d = phase_denominator(g, cos);
     k * (1.0 + cos * cos) / (d * d.sqrt())
+}
+
+/// The mean cosine of the Cornette–Shanks phase function with parameter `g`:
+/// 3g(4 + g²) / (5(2 + g²)), from integrating (1 + cos²) cos against the HG lobe.
+pub fn cornette_shanks_asymmetry(g: f32) -> f32 {
+    3.0 * g * (4.0 + g * g) / (5.0 * (2.0 + g * g))
+}
+
+/// The Cornette–Shanks parameter whose mean cosine is `asymmetry` (|asymmetry| < 1), by
+/// bisection on the monotonic `cornette_shanks_asymmetry`.
+pub fn cornette_shanks_g_for_asymmetry(asymmetry: f32) -> f32 {
+    let target = asymmetry.clamp(-0.999, 0.999);
+    let (mut lo, mut hi) = (-0.999f32, 0.999f32);
+    for _ in 0..40 {
+        let m = 0.5 * (lo + hi);
+        if cornette_shanks_asymmetry(m) < target { lo = m } else { hi = m }
+    }
+    0.5 * (lo + hi)
 }
 
 /// A blend of two HG lobes (forward `g0`, backward `g1`, weight `w` on the first): what the
@@ -235,8 +316,35 @@ mod tests {
     }
 
     #[test]
+    fn the_cornette_shanks_asymmetry_is_its_integrated_mean_cosine() {
+        for g in [-0.9f32, -0.5, 0.0, 0.3, 0.637, 0.8, 0.95] {
+            let (_, mean) = integrate(|c| cornette_shanks_phase(g, c));
+            assert!((mean - cornette_shanks_asymmetry(g) as f64).abs() < 1e-3, "g={g}: {mean} vs {}", cornette_shanks_asymmetry(g));
+            let back = cornette_shanks_g_for_asymmetry(cornette_shanks_asymmetry(g));
+            assert!((back - g).abs() < 1e-4, "{g} -> {back}");
+        }
+    }
+
+    #[test]
+    fn turbidity_sets_the_optical_depth_and_its_spectrum() {
+        let a = Aerosol::from_turbidity(0.2, 1.3);
+        let tau = a.optical_depth();
+        assert!((tau.y - 0.2).abs() < 1e-5, "550 nm: {tau}");
+        // Ångström's law between the channels' wavelengths.
+        let alpha = -(tau.z / tau.x).ln() / (440f32 / 680.0).ln();
+        assert!((alpha - 1.3).abs() < 1e-4, "{alpha}");
+        assert!((a.scattering.y / a.extinction.y - Aerosol::SINGLE_SCATTERING_ALBEDO).abs() < 1e-6);
+        assert!((cornette_shanks_asymmetry(a.phase_g) - Aerosol::ASYMMETRY).abs() < 1e-4);
+        // Coarse particles (α = 0) are grey.
+        let grey = Aerosol::from_turbidity(0.2, 0.0).optical_depth();
+        assert!((grey.x - grey.z).abs() < 1e-6);
+        assert_eq!(Aerosol::from_turbidity(0.0, 1.3).extinction, Vec3::ZERO);
+    }
+
+    #[test]
     fn transmittance_reddens_towards_the_horizon() {
-        let a = Atmosphere::from_params(&SkyParams::default());
+        let p = SkyParams { aerosol: AerosolModel::Coefficients, ..SkyParams::default() };
+        let a = Atmosphere::from_params(&p);
         let r = a.ground_radius + 0.01;
         let zenith = a.transmittance(r, 1.0, 500);
         let horizon = a.transmittance(r, 0.0, 500);

@@ -85,26 +85,57 @@ pub fn light_through_clouds(p: &CloudParams, dir: Vec3) -> f32 {
     if !p.enabled || p.coverage <= 0.0 {
         return 1.0;
     }
-    let tau = p.density * p.thickness_m * 0.25 / dir.y.max(0.1);
+    let tau = layer_optical_depth(p) / dir.y.max(0.1);
     1.0 - p.coverage.powf(1.5) * (1.0 - (-tau).exp())
 }
 
-/// The layer's average cover for the environment capture: rgb radiance of the cloud base
-/// (pre-exposed) and the opacity of the cover, from coverage, density and thickness.
-pub fn environment_cover(p: &CloudParams, gpu: &CloudsGpu, atmosphere: &Atmosphere) -> [f32; 4] {
+/// Mean of the shape noise's remapped base where the layer is covered (what `cloud_density`
+/// in shaders/lib/clouds.wgsl multiplies the height profile by), before erosion.
+const SHAPE_NOISE_MEAN: f32 = 0.5;
+
+/// Vertical optical depth of the layer where it is covered: `density` times the integral of
+/// the march's height profile for the preset's cloud type (smoothstep up to `rise`, down from
+/// `fall_start` to `fall_end`, as in `cloud_density`) times the shape noise's mean.
+pub fn layer_optical_depth(p: &CloudParams) -> f32 {
+    let kind = p.cloud_type.clamp(0.0, 1.0);
+    let mix = |a: f32, b: f32| a + (b - a) * kind;
+    let (rise, fall_start, fall_end) = (mix(0.1, 0.15), mix(0.2, 0.6), mix(0.35, 1.0));
+    let smooth = |e0: f32, e1: f32, x: f32| {
+        let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
+    };
+    let n = 64;
+    let profile: f32 = (0..n).map(|i| (i as f32 + 0.5) / n as f32).map(|h| smooth(0.0, rise, h) * (1.0 - smooth(fall_start, fall_end, h))).sum::<f32>() / n as f32;
+    p.density * p.thickness_m * profile * SHAPE_NOISE_MEAN
+}
+
+/// The cloud layer as the environment capture draws it: one average cover over the sky.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CloudCover {
+    /// rgb the radiance of the layer's base seen straight up (pre-exposed), a its opacity.
+    pub zenith_rgba: [f32; 4],
+    /// How much the layer is a plane-parallel layer (1 stratus, 0 towering cumulus): the
+    /// weight of its limb darkening, as in the march.
+    pub stratiform: f32,
+}
+
+/// The layer's average cover for the environment capture, from coverage, density and
+/// thickness, lit as the march lights the base of a thick layer: the light diffused through
+/// it (the march's diffusion term at the layer's slant optical depth) and the sky light below.
+pub fn environment_cover(p: &CloudParams, gpu: &CloudsGpu, atmosphere: &Atmosphere) -> CloudCover {
     if !p.enabled || p.coverage <= 0.0 {
-        return [0.0; 4];
+        return CloudCover::default();
     }
-    let tau = p.density * p.thickness_m * 0.25;
+    let tau = layer_optical_depth(p);
     let opacity = p.coverage.powf(1.5) * (1.0 - (-tau).exp());
     let light_dir = Vec3::from_slice(&gpu.light_dir[..3]);
-    let top_km = (p.bottom_m + p.thickness_m) * 1e-3;
-    let tl = atmosphere.transmittance(atmosphere.ground_radius + top_km, light_dir.y, 32);
+    let base_km = p.bottom_m * 1e-3;
+    let tl = atmosphere.transmittance(atmosphere.ground_radius + base_km, light_dir.y, 32);
     let e = Vec3::from_slice(&gpu.light_e[..3]);
-    // Light through a thick layer falls off with its optical depth (diffusion, ~1/(1 + tau/4)).
-    let through = 1.0 / (1.0 + 0.25 * tau * p.coverage);
-    let base = e * tl * light_dir.y.max(0.0) / std::f32::consts::PI * through + Vec3::from_slice(&gpu.ambient_top[..3]) * p.ambient * 0.6;
-    [base.x, base.y, base.z, opacity.min(1.0)]
+    // Below the horizon the light reaches the layer's top only at grazing slants.
+    let diffuse = if light_dir.y > -0.12 { 0.5 / (4.0 * std::f32::consts::PI) / (1.0 + 0.15 * tau / light_dir.y.max(0.05)) } else { 0.0 };
+    let base = e * tl * diffuse + Vec3::from_slice(&gpu.ambient_bottom[..3]) * p.ambient;
+    CloudCover { zenith_rgba: [base.x, base.y, base.z, opacity.min(1.0)], stratiform: 1.0 - p.cloud_type }
 }
 
 const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
@@ -168,6 +199,7 @@ pub const COMPOSITE_PIPELINE: PipelineDecl = PipelineDecl {
         BindingDecl::new(3, T2, F),
         BindingDecl::new(4, T2, F),
         BindingDecl::new(5, S, F),
+        BindingDecl::new(6, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
     ]],
 };
 
@@ -421,6 +453,7 @@ impl CloudsPass {
                 tex(&ct.data.view),
                 tex(&read.view),
                 wgpu::BindingResource::Sampler(&self.linear),
+                tex(&targets.depth.view),
             ],
         );
         let attach = |view| {

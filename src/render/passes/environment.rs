@@ -213,7 +213,7 @@ impl EnvironmentPass {
 
     /// Captures and filters the view's environment if what it sees changed since its last
     /// capture. `key` identifies that (the view uniform's sky fields, atmosphere and clouds).
-    pub fn record(&mut self, f: &mut Frame, cache: &mut EnvironmentCache, p: &EnvironmentParams, sky: &SkyLuts, cloud_cover: [f32; 4], key: Vec<u32>) -> Outcome<Environment> {
+    pub fn record(&mut self, f: &mut Frame, cache: &mut EnvironmentCache, p: &EnvironmentParams, sky: &SkyLuts, cloud_cover: super::clouds::CloudCover, key: Vec<u32>) -> Outcome<Environment> {
         let size = p.resolution.clamp(8, 256).next_power_of_two().min(256);
         if cache.maps.as_ref().is_none_or(|m| m.cube.size != size) {
             cache.maps = Some(EnvMaps {
@@ -227,17 +227,17 @@ impl EnvironmentPass {
         let out = Environment { maps, sampler: self.sampler.clone() };
         let mut key = key;
         key.extend([size]);
-        key.extend(cloud_cover.iter().map(|x| x.to_bits()));
+        key.extend(cloud_cover.zenith_rgba.iter().chain([&cloud_cover.stratiform]).map(|x| x.to_bits()));
         if cache.key.as_ref() == Some(&key) {
             return reused(out, "the sky it captured is unchanged; the maps are reused");
         }
-        let cloud_cover = if p.clouds { cloud_cover } else { [0.0; 4] };
+        let cloud_cover = if p.clouds { cloud_cover } else { Default::default() };
         let (Some(capture), Some(filter)) = (f.cache.get_render(self.capture), f.cache.get_compute(self.filter)) else { return Err(Skip::NOT_COMPILED) };
         let maps = &out.maps;
         let tex = wgpu::BindingResource::TextureView;
         let face_binds: Vec<wgpu::BindGroup> = (0..6)
             .map(|face| {
-                let params = EnvCaptureGpu { params: [size as f32, 0.0, 0.0, face as f32], cloud: cloud_cover };
+                let params = EnvCaptureGpu { params: [size as f32, cloud_cover.stratiform, 0.0, face as f32], cloud: cloud_cover.zenith_rgba };
                 f.queue.write_buffer(&self.face_uniforms[face], 0, bytemuck::bytes_of(&params));
                 super::bind_group(
                     f.device,

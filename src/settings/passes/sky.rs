@@ -1,7 +1,21 @@
 //! Settings of the `sky` pass: `passes.sky` in a preset. The pass is `render/passes/sky.rs`.
 
+use serde::{Deserialize, Serialize};
 use crate::settings::Quality;
 use crate::settings;
+
+/// How the aerosol (Mie) layer of the atmosphere is specified.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AerosolModel {
+    /// From a turbidity: `aerosol_optical_depth` at 550 nm and `angstrom_exponent` set the
+    /// spectral scattering and absorption; the phase asymmetry and scale height follow from
+    /// them (`scene/atmosphere.rs`, `Aerosol::from_turbidity`). The `mie_*` settings are unused.
+    #[default]
+    Turbidity,
+    /// The `mie_*` coefficients as given, grey (the same in every channel): for experts and
+    /// for reproducing Hillaire's reference atmosphere.
+    Coefficients,
+}
 
 settings! {
     /// Tunables under `passes.sky`: the atmosphere model (defaults from Hillaire 2020) and
@@ -29,17 +43,23 @@ settings! {
         multiple_scattering: bool = true,
         /// Albedo of the planet's ground seen below the horizon and bouncing light into the sky (default 0.1, range 0-1).
         ground_albedo: f32 = 0.1 => 0.0..=1.0,
+        /// How the aerosol is specified: `Turbidity` (default) from the optical depth and Ångström exponent below, or `Coefficients` from the `mie_*` settings.
+        aerosol: AerosolModel = AerosolModel::Turbidity,
+        /// Aerosol optical depth at 550 nm, vertical from sea level to space (default 0.12, an average clear day; range 0-5). About 0.05 is very clean air, 0.3 hazy, above 1 smoke or dust. Used with `aerosol: Turbidity`.
+        aerosol_optical_depth: f32 = 0.12 => 0.0..=5.0,
+        /// Ångström exponent α: the aerosol's optical depth goes as (λ / 550 nm)^-α (default 1.3, Ångström's continental average; range 0-3). Near 0 for coarse sea salt and dust, about 2 for fine smoke. Used with `aerosol: Turbidity`.
+        angstrom_exponent: f32 = 1.3 => 0.0..=3.0,
         /// Rayleigh scattering at sea level, 1/Mm (1e-6/m) per RGB channel (default 5.802, 13.558, 33.1; range 0-1000).
         rayleigh_scattering: [f32; 3] = [5.802, 13.558, 33.1] => 0.0..=1000.0,
         /// Rayleigh scale height in km (default 8, range 0.1-100).
         rayleigh_scale_height_km: f32 = 8.0 => 0.1..=100.0,
-        /// Mie (aerosol) scattering at sea level, 1/Mm (default 3.996, range 0-10000). Raise for haze.
+        /// With `aerosol: Coefficients`: Mie (aerosol) scattering at sea level, 1/Mm (default 3.996, Hillaire's; range 0-10000). Raise for haze.
         mie_scattering: f32 = 3.996 => 0.0..=10000.0,
-        /// Mie absorption at sea level, 1/Mm (default 0.444, so extinction is 4.44; range 0-10000).
+        /// With `aerosol: Coefficients`: Mie absorption at sea level, 1/Mm (default 0.444, so extinction is 4.44; range 0-10000).
         mie_absorption: f32 = 0.444 => 0.0..=10000.0,
-        /// Mie scale height in km (default 1.2, range 0.1-100).
+        /// With `aerosol: Coefficients`: Mie scale height in km (default 1.2, range 0.1-100).
         mie_scale_height_km: f32 = 1.2 => 0.1..=100.0,
-        /// Mie phase asymmetry g (Cornette–Shanks; default 0.8, range -0.999 to 0.999). Higher concentrates the glow around the sun.
+        /// With `aerosol: Coefficients`: Mie phase parameter g (Cornette–Shanks; default 0.8, range -0.999 to 0.999). Higher concentrates the glow around the sun.
         mie_g: f32 = 0.8 => -0.999..=0.999,
         /// Ozone absorption at its peak, 1/Mm per RGB channel (default 0.650, 1.881, 0.085; range 0-1000). Ozone keeps the twilight zenith blue.
         ozone_absorption: [f32; 3] = [0.650, 1.881, 0.085] => 0.0..=1000.0,
