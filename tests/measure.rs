@@ -33,6 +33,14 @@ fn bench_writes_a_table_and_json_for_every_pass() {
         }
     }
     assert!(v["target_bytes"].as_u64().unwrap_or(0) > 96 * 54 * 40);
+    // The floor, timed in the same run: a full-screen copy costs less than the lit frame's
+    // heaviest passes, and the table quotes them as its multiples.
+    if v["passes"].as_array().is_some_and(|ps| ps.iter().any(|p| p["gpu_ms"]["median"].is_f64())) {
+        let floor = v["floor_ms"].as_f64().expect("floor_ms with timestamp queries");
+        let total = v["gpu_total_ms"].as_f64().expect("total");
+        assert!(floor > 0.0 && floor < total, "floor {floor} ms, frame {total} ms");
+        assert!(text.contains("× floor") && text.lines().any(|l| l.starts_with("floor")), "{text}");
+    }
 }
 
 #[test]

@@ -1,5 +1,6 @@
 //! `pavilion bench`: per-pass GPU time (timestamp queries) and CPU time per frame over N
-//! frames after warm-up, and the GPU memory of the frame's render targets.
+//! frames after warm-up, each against a trivial full-screen pass timed in the same run, and
+//! the GPU memory of the frame's render targets.
 
 use super::Stats;
 use crate::render::scene_gpu::GpuScene;
@@ -26,6 +27,10 @@ pub struct BenchReport {
     pub passes: Vec<PassBench>,
     /// Sum of the passes' median GPU times.
     pub gpu_total_ms: Option<f64>,
+    /// Median GPU time of a trivial full-screen pass (one HDR texel copied per pixel) at the
+    /// same size, timed after each measured frame: the table quotes every pass and the total
+    /// as a multiple of it, which holds across machines where milliseconds do not.
+    pub floor_ms: Option<f64>,
     /// Wall time of a whole frame on the CPU, submission to completion.
     pub cpu_frame_ms: Stats,
     /// Bytes of GPU memory held by the frame's render targets and shadow maps.
@@ -37,7 +42,14 @@ pub fn run(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, name: &st
     for _ in 0..warmup {
         renderer.render_frame(&mut view, scene, preset, size.0, size.1);
     }
-    let reports: Vec<_> = (0..frames.max(1)).map(|_| renderer.render_frame(&mut view, scene, preset, size.0, size.1)).collect();
+    let mut floor = Vec::new();
+    let reports: Vec<_> = (0..frames.max(1))
+        .map(|_| {
+            let r = renderer.render_frame(&mut view, scene, preset, size.0, size.1);
+            floor.extend(renderer.floor_ms(size.0, size.1));
+            r
+        })
+        .collect();
     let names: Vec<&'static str> = reports[0].passes.iter().map(|p| p.name).collect();
     let passes: Vec<PassBench> = names
         .iter()
@@ -57,6 +69,7 @@ pub fn run(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, name: &st
         warmup_frames: warmup,
         frames: frames.max(1),
         gpu_total_ms: (!total.is_empty()).then(|| total.iter().sum()),
+        floor_ms: Stats::of(&floor).map(|s| s.median),
         passes,
         cpu_frame_ms: Stats::of(&cpu).unwrap_or_default(),
         target_bytes: renderer.target_bytes(),
@@ -66,18 +79,22 @@ pub fn run(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, name: &st
 impl BenchReport {
     pub fn table(&self) -> String {
         let mut s = format!(
-            "{} at {}x{} on {} ({} frames after {} warm-up)\n{:<10} {:>9} {:>9} {:>9} {:>9}\n",
-            self.scene, self.width, self.height, self.adapter, self.frames, self.warmup_frames, "pass", "median", "p10", "p90", "max"
+            "{} at {}x{} on {} ({} frames after {} warm-up)\n{:<10} {:>9} {:>9} {:>9} {:>9} {:>8}\n",
+            self.scene, self.width, self.height, self.adapter, self.frames, self.warmup_frames, "pass", "median", "p10", "p90", "max", "× floor"
         );
+        let ratio = |ms: f64| self.floor_ms.filter(|f| *f > 0.0).map_or("-".to_owned(), |f| format!("{:.1}", ms / f));
         for p in &self.passes {
             match p.gpu_ms {
-                Some(t) => s.push_str(&format!("{:<10} {:>9.3} {:>9.3} {:>9.3} {:>9.3}\n", p.name, t.median, t.p10, t.p90, t.max)),
+                Some(t) => s.push_str(&format!("{:<10} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>8}\n", p.name, t.median, t.p10, t.p90, t.max, ratio(t.median))),
                 None if p.frames_run == 0 => s.push_str(&format!("{:<10} {:>9}\n", p.name, "skipped")),
                 None => s.push_str(&format!("{:<10} {:>9}\n", p.name, "n/a")),
             }
         }
         if let Some(t) = self.gpu_total_ms {
-            s.push_str(&format!("{:<10} {:>9.3}  (GPU ms, sum of medians)\n", "total", t));
+            s.push_str(&format!("{:<10} {:>9.3} {:>29} {:>8}  (GPU ms, sum of medians)\n", "total", t, "", ratio(t)));
+        }
+        if let Some(f) = self.floor_ms {
+            s.push_str(&format!("{:<10} {:>9.3}  (GPU ms of a trivial full-screen pass at this size, the unit of × floor)\n", "floor", f));
         }
         let c = self.cpu_frame_ms;
         s.push_str(&format!("CPU frame  {:>9.3} {:>9.3} {:>9.3} {:>9.3}  (ms, wall)\n", c.median, c.p10, c.p90, c.max));

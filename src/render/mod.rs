@@ -3,6 +3,7 @@
 
 pub mod blue_noise;
 pub mod brdf;
+pub mod floor;
 pub mod frame;
 pub mod passes;
 pub mod pipelines;
@@ -85,6 +86,7 @@ pub struct Renderer {
     taps: TapPass,
     probe: Option<PipelineId>,
     phase_probe: Option<PipelineId>,
+    floor: floor::FloorPass,
     targets: Option<Targets>,
     /// What the taps read: the last frame rendered, in whichever view.
     last: Option<LastRendered>,
@@ -119,6 +121,7 @@ impl Renderer {
             timer: GpuTimer::new(&device, gpu.timestamps),
             probe: None,
             phase_probe: None,
+            floor: Default::default(),
             targets: None,
             last: None,
             view_buffer,
@@ -313,6 +316,12 @@ impl Renderer {
             return self.read_tap("fxaa.ldr");
         }
         self.read_tap("tonemap.ldr")
+    }
+
+    /// GPU milliseconds of a trivial full-screen pass (one HDR texel copied per pixel) at
+    /// `width`×`height`: the floor `bench` quotes the passes against. None without timestamps.
+    pub fn floor_ms(&mut self, width: u32, height: u32) -> Option<f64> {
+        self.floor.time(&self.device, &self.queue, &mut self.cache, &self.view_buffer, &mut self.timer, width, height)
     }
 
     /// Evaluates the shader BRDF for each probe on the GPU (returns rgb per probe).
