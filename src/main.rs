@@ -35,6 +35,10 @@ enum Command {
         /// Save a screenshot of the window after the first full-resolution frame, then exit.
         #[arg(long)]
         screenshot: Option<PathBuf>,
+        /// When the window closes or on Ctrl-C / SIGTERM, write JSON with every UI frame's,
+        /// render's and edit-to-pixels duration (ms) to this file.
+        #[arg(long)]
+        stats: Option<PathBuf>,
     },
     /// Render a preset headless: the final PNG, the HDR EXR, and any taps.
     Render {
@@ -226,10 +230,10 @@ fn parse_size(s: &str) -> Result<(u32, u32)> {
 
 fn run(cli: Cli) -> Result<ExitCode> {
     let shaders = shader_root(cli.shaders);
-    let command = cli.command.unwrap_or(Command::Open { scene: PathBuf::from("scenes/lakeside.ron"), screenshot: None });
+    let command = cli.command.unwrap_or(Command::Open { scene: PathBuf::from("scenes/lakeside.ron"), screenshot: None, stats: None });
     match command {
-        Command::Open { scene, screenshot } => {
-            pavilion::app::open(pavilion::app::OpenOptions { adapter: cli.adapter, shaders, preset: scene, screenshot })?;
+        Command::Open { scene, screenshot, stats } => {
+            pavilion::app::open(pavilion::app::OpenOptions { adapter: cli.adapter, shaders, preset: scene, screenshot, stats })?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenes } => Ok(check(&shaders, &scenes)),

@@ -96,3 +96,49 @@ fn without_a_display_it_says_how_to_run_headless() {
     assert!(!out.status.success());
     assert!(text.contains("no display") && text.contains("pavilion render") && text.contains("xvfb-run"), "{text}");
 }
+
+/// `open --stats`: a SIGTERM writes what the session measured — every UI frame, every render
+/// and the time from a shader saved on disk to the first render after its reload.
+#[test]
+fn the_workbench_writes_its_responsiveness_on_sigterm() {
+    let (_x, display) = xvfb();
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let stats = dir.path().join("stats.json");
+    let mut child = common::pavilion()
+        .arg("--shaders")
+        .arg(shaders.path())
+        .args(["open", "scenes/tests/sky_only.ron", "--stats"])
+        .arg(&stats)
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    // Edits every few seconds, so one lands once the window is up whatever this machine's speed.
+    std::thread::sleep(Duration::from_secs(10));
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    for i in 0..6 {
+        let mut text = std::fs::read_to_string(&tonemap).expect("tonemap.wgsl");
+        text.push_str(&format!("// edit {i}\n"));
+        std::fs::write(&tonemap, text).expect("write");
+        std::thread::sleep(Duration::from_secs(5));
+    }
+    let killed = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().expect("kill");
+    assert!(killed.success());
+    let start = Instant::now();
+    while child.try_wait().expect("wait").is_none() {
+        assert!(start.elapsed() < Duration::from_secs(30), "the workbench did not stop on SIGTERM");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let out = child.wait_with_output().expect("output");
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats).unwrap_or_else(|e| panic!("stats: {e}\n{text}"))).expect("json");
+    let list = |k: &str| v[k].as_array().unwrap_or_else(|| panic!("{k} in {v}")).iter().map(|x| x.as_f64().expect("number")).collect::<Vec<f64>>();
+    let (ui, render, edit) = (list("ui_frame_ms"), list("render_ms"), list("edit_to_pixels_ms"));
+    assert!(ui.len() >= 2 && render.len() >= 2, "{v}");
+    assert!(!edit.is_empty(), "a saved shader reached the screen: {v}\n{text}");
+    assert!(ui.iter().chain(&render).chain(&edit).all(|x| x.is_finite() && *x >= 0.0), "{v}");
+    assert_eq!(v["summary"]["render_ms"]["count"].as_u64(), Some(render.len() as u64));
+}

@@ -25,6 +25,56 @@ pub struct OpenOptions {
     pub preset: PathBuf,
     /// Save a screenshot of the window after the first full-resolution frame, then exit.
     pub screenshot: Option<PathBuf>,
+    /// Write the responsiveness record here when the window closes or on Ctrl-C / SIGTERM.
+    pub stats: Option<PathBuf>,
+}
+
+/// What `pavilion open --stats FILE` writes: how responsive the session was, measured from
+/// inside it (milliseconds, in the order they happened).
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct UiStats {
+    /// Wall time of every UI frame: the whole of each `ui` update, renders included.
+    pub ui_frame_ms: Vec<f64>,
+    /// Wall time of every finished render of the viewport (A and B).
+    pub render_ms: Vec<f64>,
+    /// From the change of a file on disk (shader or preset) to the end of the first render
+    /// after its successful reload.
+    pub edit_to_pixels_ms: Vec<f64>,
+}
+
+impl UiStats {
+    /// Writes the record atomically as JSON, with medians and 95th percentiles beside it.
+    pub fn write(&self, path: &Path) -> std::io::Result<()> {
+        let summary = |v: &[f64]| {
+            let mut s = v.to_vec();
+            s.sort_by(f64::total_cmp);
+            let at = |q: f64| s.get(((s.len() as f64 - 1.0) * q).round() as usize).copied();
+            serde_json::json!({ "count": s.len(), "median": at(0.5), "p95": at(0.95) })
+        };
+        let v = serde_json::json!({
+            "ui_frame_ms": self.ui_frame_ms,
+            "render_ms": self.render_ms,
+            "edit_to_pixels_ms": self.edit_to_pixels_ms,
+            "summary": {
+                "ui_frame_ms": summary(&self.ui_frame_ms),
+                "render_ms": summary(&self.render_ms),
+                "edit_to_pixels_ms": summary(&self.edit_to_pixels_ms),
+            },
+        });
+        let text = serde_json::to_string_pretty(&v).map_err(std::io::Error::other)?;
+        crate::capture::write_atomic(path, text.as_bytes())
+    }
+}
+
+/// The stats a workbench records and where they go (shared with the signal handler).
+type StatsSink = (PathBuf, std::sync::Arc<std::sync::Mutex<UiStats>>);
+
+fn write_stats(sink: &StatsSink) {
+    let stats = sink.1.lock().map(|s| s.clone()).unwrap_or_default();
+    match stats.write(&sink.0) {
+        Ok(()) => println!("wrote {}", sink.0.display()),
+        Err(e) => eprintln!("--stats {}: {e}", sink.0.display()),
+    }
 }
 
 /// Opens the workbench window. Fails with a clear message when there is no display.
@@ -51,7 +101,18 @@ pub fn open(opts: OpenOptions) -> anyhow::Result<()> {
         wgpu_options: egui_wgpu::WgpuConfiguration { wgpu_setup: setup, ..Default::default() },
         ..Default::default()
     };
-    let app = Workbench::new(live, watcher, opts.preset.clone(), opts.screenshot);
+    let mut app = Workbench::new(live, watcher, opts.preset.clone(), opts.screenshot);
+    if let Some(path) = opts.stats {
+        let sink: StatsSink = (path, Default::default());
+        let on_signal = sink.clone();
+        // Ctrl-C or SIGTERM: the record is written from the handler, whatever the UI is doing.
+        ctrlc::set_handler(move || {
+            write_stats(&on_signal);
+            std::process::exit(0);
+        })
+        .map_err(|e| anyhow::anyhow!("cannot handle Ctrl-C and SIGTERM for --stats: {e}"))?;
+        app.stats = Some(sink);
+    }
     eframe::run_native("Pavilion", options, Box::new(|_cc| Ok(Box::new(app)))).map_err(|e| anyhow::anyhow!("the window failed: {e}"))
 }
 
@@ -89,6 +150,10 @@ pub struct Workbench {
     view_b_history: View,
     /// The taps the last frame has (asked once per frame, not once per UI update).
     taps: Vec<&'static str>,
+    /// `--stats`: the responsiveness record and its file.
+    stats: Option<StatsSink>,
+    /// When the file behind the oldest reload not yet on screen changed.
+    pending_edit: Option<Instant>,
 }
 
 /// Where unsaved edits are kept until they are saved (not `.ron`, so `check` ignores it).
@@ -137,7 +202,15 @@ impl Workbench {
             view_b: ViewState::default(),
             view_b_history: View::new(),
             taps: Vec::new(),
+            stats: None,
+            pending_edit: None,
             saved,
+        }
+    }
+
+    fn record(&self, what: impl FnOnce(&mut UiStats)) {
+        if let Some(mut s) = self.stats.as_ref().and_then(|(_, s)| s.lock().ok()) {
+            what(&mut s);
         }
     }
 
@@ -207,6 +280,9 @@ impl Workbench {
                 Change::Shader(rel) => {
                     let r = self.live.reload_shader(&rel);
                     self.log_reload(&r, c.at);
+                    if r.ok {
+                        self.pending_edit.get_or_insert(c.at);
+                    }
                     self.dirty_frame = true;
                 }
                 Change::Preset if self.dirty() => self.disk_changed = true,
@@ -214,6 +290,7 @@ impl Workbench {
                     let r = self.live.reload_preset();
                     if r.ok {
                         self.saved = self.live.preset.preset.clone();
+                        self.pending_edit.get_or_insert(c.at);
                     }
                     self.log_reload(&r, c.at);
                     self.dirty_frame = true;
@@ -327,11 +404,30 @@ impl Workbench {
             self.live.scene.apply_overrides(&queue, &self.live.preset.preset.materials);
         }
         self.frames += 1;
+        let (render_ms, edit) = (t.elapsed().as_secs_f64() * 1e3, self.pending_edit.take());
+        self.record(|s| {
+            s.render_ms.push(render_ms);
+            s.edit_to_pixels_ms.extend(edit.map(|at| at.elapsed().as_secs_f64() * 1e3));
+        });
     }
 }
 
 impl eframe::App for Workbench {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let started = Instant::now();
+        self.ui_frame(ui);
+        self.record(|s| s.ui_frame_ms.push(started.elapsed().as_secs_f64() * 1e3));
+    }
+
+    fn on_exit(&mut self) {
+        if let Some(sink) = &self.stats {
+            write_stats(sink);
+        }
+    }
+}
+
+impl Workbench {
+    fn ui_frame(&mut self, ui: &mut egui::Ui) {
         self.poll_files();
         self.autosave();
         let ctx = ui.ctx().clone();
