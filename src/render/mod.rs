@@ -121,7 +121,7 @@ impl Renderer {
             timer: GpuTimer::new(&device, gpu.timestamps),
             probe: None,
             phase_probe: None,
-            floor: Default::default(),
+            floor: floor::FloorPass::new(&mut cache),
             targets: None,
             last: None,
             view_buffer,
@@ -321,7 +321,11 @@ impl Renderer {
     /// GPU milliseconds of a trivial full-screen pass (one HDR texel copied per pixel) at
     /// `width`×`height`: the floor `bench` quotes the passes against. None without timestamps.
     pub fn floor_ms(&mut self, width: u32, height: u32) -> Option<f64> {
-        self.floor.time(&self.device, &self.queue, &mut self.cache, &self.view_buffer, &mut self.timer, width, height)
+        let mut f = Frame::begin(&self.device, &self.queue, &self.cache, &self.view_buffer, &mut self.timer);
+        if !self.floor.record(&mut f, width, height) {
+            return None;
+        }
+        f.finish_timings().into_iter().find(|t| t.name == "floor").and_then(|t| t.gpu_ms)
     }
 
     /// Evaluates the shader BRDF for each probe on the GPU (returns rgb per probe).
