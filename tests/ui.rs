@@ -16,32 +16,23 @@ impl Drop for Xvfb {
     }
 }
 
-/// Starts Xvfb on a free display number.
+/// Starts Xvfb on a display it picks itself (-displayfd), so tests running side by side never
+/// share one server (and lose it when the other test's Xvfb stops).
 fn xvfb() -> (Xvfb, String) {
-    for n in 90..140 {
-        if std::path::Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() || std::path::Path::new(&format!("/tmp/.X{n}-lock")).exists() {
-            continue;
-        }
-        let child = Command::new("Xvfb")
-            .arg(format!(":{n}"))
-            .args(["-screen", "0", "1400x900x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("Xvfb is installed (Debian's xvfb; .ci/run installs it)");
-        let mut guard = Xvfb(child);
-        let start = Instant::now();
-        while start.elapsed() < Duration::from_secs(10) {
-            if std::path::Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
-                return (guard, format!(":{n}"));
-            }
-            if let Ok(Some(_)) = guard.0.try_wait() {
-                break;
-            }
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    }
-    panic!("could not start Xvfb on any display :90..:139");
+    use std::io::BufRead;
+    let mut child = Command::new("Xvfb")
+        .args(["-displayfd", "1", "-screen", "0", "1400x900x24", "-nolisten", "tcp"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("Xvfb is installed (Debian's xvfb; .ci/run installs it)");
+    let stdout = child.stdout.take().expect("Xvfb's stdout");
+    let guard = Xvfb(child);
+    // Xvfb writes the display number once it accepts connections.
+    let mut line = String::new();
+    std::io::BufReader::new(stdout).read_line(&mut line).expect("Xvfb's display number");
+    let n: u32 = line.trim().parse().unwrap_or_else(|_| panic!("Xvfb did not start (it said {line:?})"));
+    (guard, format!(":{n}"))
 }
 
 #[test]

@@ -179,3 +179,25 @@ fn a_b_of_identical_presets_shows_identical_halves_and_inspects_each_half() {
     let right = h.state().inspect(0.75, 0.5).expect("value under B");
     assert!(left.starts_with("A ") && right.starts_with("B "), "{left} / {right}");
 }
+
+/// The viewport renders in physical pixels: at two pixels per point the frame has four times
+/// the pixels of the same window at one.
+#[test]
+fn the_viewport_renders_in_physical_pixels() {
+    let shaders = common::shader_copy();
+    let mut sizes = Vec::new();
+    for ppp in [1.0f32, 2.0] {
+        let dir = tempfile::tempdir().expect("tmp");
+        let preset_path = dir.path().join("sky.ron");
+        std::fs::copy(common::repo().join("scenes/tests/sky_only.ron"), &preset_path).expect("copy");
+        let live = Live::new(common::gpu(), shaders.path(), &preset_path).expect("live scene");
+        let watcher = Watcher::new(shaders.path(), Some(&preset_path)).expect("watcher");
+        let app = Workbench::new(live, watcher, preset_path.clone(), None);
+        let mut h = Harness::builder().with_size(egui::vec2(1000.0, 700.0)).with_pixels_per_point(ppp).build_eframe(|_cc| app);
+        h.state_mut().request_frame();
+        steps(&mut h, 2);
+        sizes.push(h.state().shown().1.len() as f64);
+    }
+    let ratio = sizes[1] / sizes[0].max(1.0);
+    assert!((ratio - 4.0).abs() < 0.2, "pixels at 2 and 1 pixels per point: {sizes:?}");
+}

@@ -369,6 +369,7 @@ impl Workbench {
         }
     }
 
+    /// Renders at `size` physical pixels (times the render scale unless `full`).
     fn render(&mut self, size: egui::Vec2, full: bool) {
         let scale = if full { 1.0 } else { self.render_scale };
         let w = ((size.x * scale) as u32).max(8);
@@ -641,6 +642,8 @@ impl Workbench {
     fn viewport(&mut self, ui: &mut egui::Ui) {
         let size = ui.available_size();
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        // Rendered in physical pixels: on a HiDPI screen a point is several of them.
+        let pixels = size * ui.ctx().pixels_per_point();
         // Orbit with the left button, dolly with the wheel.
         let cam = &mut self.live.preset.preset.camera;
         let mut moved = false;
@@ -694,11 +697,11 @@ impl Workbench {
         }
         if self.dirty_frame {
             self.dirty_frame = false;
-            self.render(size, false);
+            self.render(pixels, false);
             self.refine_at = Some(Instant::now() + Duration::from_millis(300));
         } else if self.refine_at.is_some_and(|t| Instant::now() >= t) {
             self.refine_at = None;
-            self.render(size, true);
+            self.render(pixels, true);
         }
         self.view.refresh_if_needed(&self.settings);
         let painter = ui.painter_at(rect);
