@@ -35,20 +35,17 @@ fn xvfb() -> (Xvfb, String) {
     (guard, format!(":{n}"))
 }
 
+/// Starts `command` on the X display `display` (and not on any Wayland one), output captured.
+fn on_display(command: &mut Command, display: &str) -> Child {
+    command.env("DISPLAY", display).env_remove("WAYLAND_DISPLAY").stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("spawn")
+}
+
 #[test]
 fn the_workbench_opens_in_a_real_window_and_shows_the_render() {
     let (_x, display) = xvfb();
     let dir = tempfile::tempdir().expect("tmp");
     let shot = dir.path().join("workbench.png");
-    let mut child = common::pavilion()
-        .args(["open", "scenes/tests/sky_only.ron", "--screenshot"])
-        .arg(&shot)
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
+    let mut child = on_display(common::pavilion().args(["open", "scenes/tests/sky_only.ron", "--screenshot"]).arg(&shot), &display);
     let start = Instant::now();
     let status = loop {
         if let Some(s) = child.try_wait().expect("wait") {
@@ -96,17 +93,7 @@ fn the_workbench_writes_its_responsiveness_on_sigterm() {
     let shaders = common::shader_copy();
     let dir = tempfile::tempdir().expect("tmp");
     let stats = dir.path().join("stats.json");
-    let mut child = common::pavilion()
-        .arg("--shaders")
-        .arg(shaders.path())
-        .args(["open", "scenes/tests/sky_only.ron", "--stats"])
-        .arg(&stats)
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
+    let mut child = on_display(common::pavilion().arg("--shaders").arg(shaders.path()).args(["open", "scenes/tests/sky_only.ron", "--stats"]).arg(&stats), &display);
     // Edits every few seconds, so one lands once the window is up whatever this machine's speed.
     std::thread::sleep(Duration::from_secs(10));
     let tonemap = shaders.path().join("passes/tonemap.wgsl");
