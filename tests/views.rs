@@ -78,3 +78,29 @@ fn restarting_a_view_repeats_its_first_frame() {
     r.render_frame(&mut v, &s, &p, 64, 36);
     assert!(r.final_image().expect("restarted").rgba == first, "a restarted view starts its sequence again");
 }
+
+/// The sun's cascades are drawn again only when what they show changes: a still frame reuses
+/// them and is the same image as one that drew them; moving the camera or the sun, or changing
+/// a shadow setting, draws them again.
+#[test]
+fn still_frames_reuse_the_sun_cascades_and_look_the_same() {
+    let (mut r, lp, s) = setup("scenes/tests/pavilion_afternoon.ron");
+    let mut p = lp.preset.clone();
+    let ran = |r: &mut Renderer, p: &Preset| r.render_frame(&mut View::new(), &s, p, 96, 54).ran().contains(&"shadows");
+    assert!(ran(&mut r, &p), "the first frame draws the cascades");
+    let drawn = r.final_image().expect("image").rgba;
+    assert!(!ran(&mut r, &p), "a still frame reuses them");
+    assert!(r.final_image().expect("image").rgba == drawn, "the reused maps give the same image");
+    r.passes.shadows.reuse = false;
+    assert!(ran(&mut r, &p), "without reuse every frame draws them");
+    r.passes.shadows.reuse = true;
+    p.camera.position[0] += 1.0;
+    assert!(ran(&mut r, &p), "the camera moved: the cascades follow it");
+    p.time.hour += 0.1;
+    assert!(ran(&mut r, &p), "the sun moved");
+    p.passes.shadows.resolution = 512;
+    assert!(ran(&mut r, &p), "another resolution");
+    p.passes.shadows.evsm_exponent += 1.0;
+    assert!(ran(&mut r, &p), "another filter setting");
+    assert!(!ran(&mut r, &p), "and still again: reused");
+}

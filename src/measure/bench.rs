@@ -39,6 +39,8 @@ pub struct BenchReport {
 
 pub fn run(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, name: &str, adapter: String, size: (u32, u32), warmup: u32, frames: u32) -> BenchReport {
     let mut view = crate::render::View::new();
+    // Each frame does every pass's whole work: what is kept between still frames is not timed.
+    renderer.passes.shadows.reuse = false;
     for _ in 0..warmup {
         renderer.render_frame(&mut view, scene, preset, size.0, size.1);
     }

@@ -56,6 +56,8 @@ pub fn run(
     frames: u32,
     mut progress: impl FnMut(&str),
 ) -> Result<Vec<Row>, String> {
+    // Each frame does the passes' whole work, still as the frames are.
+    renderer.passes.shadows.reuse = false;
     let (_, _, reference) = measure(renderer, scene, &knobs.reference, knobs.cost, size, frames)?;
     progress("reference");
     let mut rows = Vec::new();

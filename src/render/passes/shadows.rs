@@ -13,7 +13,7 @@
 use glam::{Vec3, Vec4};
 use wgpu::util::DeviceExt;
 
-use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use super::{ran, reused, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
 use crate::render::taps::{TapKind, TapSource};
 use crate::settings::preset::Preset;
 use crate::render::frame::{Frame, FrameSetup};
@@ -144,6 +144,21 @@ pub struct ShadowsPass {
     blur_pipeline: PipelineId,
     moments: Option<Moments>,
     moments_dummy: Target,
+    /// What the maps were last drawn from.
+    drawn: Option<DrawnFrom>,
+    /// Keep the maps while what they were drawn from holds (default true). `bench` and
+    /// `tradeoff` turn it off: they time the pass's work, frame after still frame.
+    pub reuse: bool,
+}
+
+/// Everything the sun's cascades depend on: while it is the same, the maps are still right
+/// (the light, the camera's cascade fit, the settings, the casters and the pipelines).
+#[derive(PartialEq)]
+struct DrawnFrom {
+    cascades: Vec<u8>,
+    settings: [u32; 5],
+    casters: [wgpu::Buffer; 3],
+    pipelines: [Option<wgpu::RenderPipeline>; 3],
 }
 
 impl ShadowsPass {
@@ -192,7 +207,7 @@ impl ShadowsPass {
         let moments_pipeline = cache.register(&MOMENTS_PIPELINE, super::fullscreen(MOMENTS_FORMAT));
         let blur_pipeline = cache.register(&BLUR_PIPELINE, super::fullscreen(MOMENTS_FORMAT));
         let moments_dummy = Target::new(device, "shadows::no_moments", 1, 1, 2, MOMENTS_FORMAT);
-        ShadowsPass { pipeline, map: None, dummy, cascade_buffers, uniform, sampler, last, moments_pipeline, blur_pipeline, moments: None, moments_dummy }
+        ShadowsPass { pipeline, map: None, dummy, cascade_buffers, uniform, sampler, last, moments_pipeline, blur_pipeline, moments: None, moments_dummy, drawn: None, reuse: true }
     }
 
     /// What the shadowed passes read; `on` says whether it holds this frame's shadows.
@@ -273,10 +288,21 @@ impl ShadowsPass {
         if self.map.as_ref().is_none_or(|(_, c, r)| *c != count || *r != res) {
             // Always at least two layers so the view is an array even for one cascade.
             self.map = Some((Target::new(f.device, "shadows::map", res, res, count.max(2), DEPTH_FORMAT), count, res));
+            self.drawn = None;
         }
         let cascades = fit_cascades(frame, scene.caster_bounds, p, count, res);
         self.last = cascades;
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&cascades));
+        let drawn = DrawnFrom {
+            cascades: bytemuck::bytes_of(&cascades).to_vec(),
+            settings: [count, res, p.filter as u32, p.evsm_exponent.to_bits(), p.blur_texels.to_bits()],
+            casters: [scene.vertices.clone(), scene.indices.clone(), scene.objects.clone()],
+            pipelines: [self.pipeline, self.moments_pipeline, self.blur_pipeline].map(|id| f.cache.get_render(id).cloned()),
+        };
+        if self.reuse && self.drawn.as_ref() == Some(&drawn) {
+            return reused(self.maps(true), "the light, the cascades and the casters are unchanged; the maps are reused");
+        }
+        self.drawn = None;
         let Some(pipeline) = f.cache.get_render(self.pipeline) else { return Err(Skip::NOT_COMPILED) };
         let Some((map, _, _)) = self.map.as_ref() else { return Err(Skip::NOT_COMPILED) };
         for i in 0..count as usize {
@@ -303,6 +329,7 @@ impl ShadowsPass {
         if p.filter != ShadowFilter::Pcf {
             self.record_moments(f, p, count, res)?;
         }
+        self.drawn = Some(drawn);
         ran(self.maps(true), "shadows enabled")
     }
 
