@@ -41,6 +41,12 @@ impl CieSky {
         1.0 + self.c * ((self.d * chi).exp() - (self.d * std::f64::consts::FRAC_PI_2).exp()) + self.e * chi.cos().powi(2)
     }
 
+    /// Angular distance from the sun of the element at zenith angle `zenith` and azimuth
+    /// `azimuth_from_sun` from the sun's, for the sun at zenith angle `sun_zenith` (radians).
+    pub fn angle_from_sun(zenith: f64, azimuth_from_sun: f64, sun_zenith: f64) -> f64 {
+        (sun_zenith.cos() * zenith.cos() + sun_zenith.sin() * zenith.sin() * azimuth_from_sun.cos()).clamp(-1.0, 1.0).acos()
+    }
+
     /// L / L_zenith of the element at zenith angle `zenith` and angular distance `chi` from
     /// the sun, for the sun at zenith angle `sun_zenith` (radians).
     pub fn relative(&self, zenith: f64, chi: f64, sun_zenith: f64) -> f64 {
@@ -195,7 +201,7 @@ pub fn compare(renderer: &mut Renderer, scene: &GpuScene, base: &Preset, sun_ele
             for az in AZIMUTHS_DEG {
                 let d = dir(elevation, sun_azimuth + az.to_radians());
                 let z = (90.0 - elevation).to_radians();
-                let chi = (sun_zenith.cos() * z.cos() + sun_zenith.sin() * z.sin() * az.to_radians().cos()).clamp(-1.0, 1.0).acos();
+                let chi = CieSky::angle_from_sun(z, az.to_radians(), sun_zenith);
                 let l = luminance_towards(renderer, view, scene, &p, d)?;
                 samples.push(Sample {
                     elevation_deg: elevation,

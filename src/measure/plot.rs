@@ -140,7 +140,7 @@ pub fn sky_plot(title: &str, comparisons: &[super::cie::Comparison], width: u32,
                     let z = (90.0 - e).to_radians();
                     let curve = (0..=180).map(|a| {
                         let az = (a as f64).to_radians();
-                        let chi = (sun_zenith.cos() * z.cos() + sun_zenith.sin() * z.sin() * az.cos()).clamp(-1.0, 1.0).acos();
+                        let chi = CieSky::angle_from_sun(z, az, sun_zenith);
                         (a as f64, sky.relative(z, chi, sun_zenith))
                     });
                     chart
