@@ -29,6 +29,23 @@ pub struct Reload {
     pub latency_ms: f64,
 }
 
+/// Parses a preset file, its errors located as `watch` and the workbench report them.
+pub fn load_preset(path: &Path) -> Result<LoadedPreset, Vec<ErrorLoc>> {
+    Preset::load(path).map_err(|errs| {
+        errs.into_iter()
+            .map(|e| ErrorLoc {
+                path: e.path,
+                line: e.line,
+                col: e.col,
+                message: match e.field {
+                    Some(f) => format!("field `{f}`: {}", e.message),
+                    None => e.message,
+                },
+            })
+            .collect()
+    })
+}
+
 pub struct Live {
     pub renderer: Renderer,
     pub preset: LoadedPreset,
@@ -70,23 +87,9 @@ impl Live {
     pub fn reload_preset(&mut self) -> Reload {
         let file = self.preset_path.display().to_string();
         let fail = |errors: Vec<ErrorLoc>| Reload { file: file.clone(), ok: false, errors, pipelines_rebuilt: 0, latency_ms: 0.0 };
-        let next = match Preset::load(&self.preset_path) {
+        let next = match load_preset(&self.preset_path) {
             Ok(p) => p,
-            Err(errs) => {
-                return fail(
-                    errs.into_iter()
-                        .map(|e| ErrorLoc {
-                            path: e.path,
-                            line: e.line,
-                            col: e.col,
-                            message: match e.field {
-                                Some(f) => format!("field `{f}`: {}", e.message),
-                                None => e.message,
-                            },
-                        })
-                        .collect(),
-                );
-            }
+            Err(errors) => return fail(errors),
         };
         if next.preset.assets != self.preset.preset.assets {
             match scene::load_assets(&next) {

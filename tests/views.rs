@@ -104,3 +104,25 @@ fn still_frames_reuse_the_sun_cascades_and_look_the_same() {
     assert!(ran(&mut r, &p), "another filter setting");
     assert!(!ran(&mut r, &p), "and still again: reused");
 }
+
+/// The workbench submits a frame pass by pass (so its UI's paint waits behind one pass, not a
+/// frame): the pictures are the same as from one submission, for every pass the presets run.
+#[test]
+fn a_frame_submitted_pass_by_pass_is_the_same_picture() {
+    for rel in ["scenes/lakeside.ron", "scenes/night_lanterns.ron", "scenes/snow.ron"] {
+        let (mut r, lp, s) = setup(rel);
+        let mut frames = Vec::new();
+        for sliced in [false, true] {
+            r.slice_submissions = sliced;
+            let mut v = View::new();
+            let mut last = Vec::new();
+            for _ in 0..2 {
+                r.render_frame(&mut v, &s, &lp.preset, 96, 54);
+                last = r.final_image().expect("image").rgba;
+            }
+            frames.push(last);
+        }
+        assert!(frames[0] == frames[1], "{rel}: submitted pass by pass, the frame differs");
+    }
+}
+

@@ -13,8 +13,20 @@ use pavilion::live::Live;
 use pavilion::scene::Preset;
 use pavilion::shader::watcher::Watcher;
 
+/// Steps the UI `n` times, then until the render thread has answered everything asked of it.
 fn steps(h: &mut Harness<'_, Workbench>, n: usize) {
     for _ in 0..n {
+        h.step();
+    }
+    settle(h);
+}
+
+/// Steps until the workbench is idle (the frame and its refinement rendered, reloads answered).
+fn settle(h: &mut Harness<'_, Workbench>) {
+    let started = std::time::Instant::now();
+    while !h.state().idle() {
+        assert!(started.elapsed() < Duration::from_secs(180), "the workbench never settled");
+        std::thread::sleep(Duration::from_millis(5));
         h.step();
     }
 }
@@ -200,4 +212,26 @@ fn the_viewport_renders_in_physical_pixels() {
     }
     let ratio = sizes[1] / sizes[0].max(1.0);
     assert!((ratio - 4.0).abs() < 0.2, "pixels at 2 and 1 pixels per point: {sizes:?}");
+}
+
+/// The renderer runs on its own thread: a saved shader edit is built there and shown, and the
+/// version before it is one click away — rebuilt from memory, the file on disk left as it is.
+#[test]
+fn a_shader_edit_can_be_gone_back_on_without_touching_the_file() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/sky_only.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    let before = h.state().shown().1.to_vec();
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    let good = std::fs::read_to_string(&tonemap).expect("read");
+    let edited = good.replace("    return vec4<f32>(m, 1.0);", "    return vec4<f32>(m.bgr, 1.0);");
+    assert_ne!(edited, good, "the tone mapper's last line moved; update this test");
+    std::fs::write(&tonemap, &edited).expect("write");
+    assert!(step_until(&mut h, |w| w.idle() && w.shown().1 != &before[..]), "the edit reached the screen: {:?}", h.state().console());
+    settle(&mut h);
+    h.get_by_label_contains("use the previous passes/tonemap.wgsl").click();
+    steps(&mut h, 2);
+    assert!(h.state().shown().1 == &before[..], "back to the picture before the edit: {:?}", h.state().console());
+    assert_eq!(std::fs::read_to_string(&tonemap).expect("read"), edited, "the file on disk is the user's");
 }

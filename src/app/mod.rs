@@ -4,6 +4,7 @@
 //! are sliders with their documentation as tooltips; shaders and the preset hot-reload.
 //! This is the only module that uses egui.
 
+mod render_thread;
 mod view;
 
 use std::path::{Path, PathBuf};
@@ -12,10 +13,12 @@ use std::time::{Duration, Instant};
 use crate::gpu::Gpu;
 use crate::live::{Live, Reload};
 use crate::render::passes::PASSES;
-use crate::render::{FrameReport, View};
+use crate::render::FrameReport;
+use crate::scene::LoadedPreset;
 use crate::settings::preset::{schema, Preset};
 use crate::settings::{ControlKind, FieldInfo, Settings, Value};
 use crate::shader::watcher::{Change, Watcher};
+use render_thread::{Command, MaterialInfo, RenderThread, Reply, Request};
 use view::{ViewSettings, ViewState};
 
 /// Options of `pavilion open`.
@@ -33,9 +36,13 @@ pub struct OpenOptions {
 /// inside it (milliseconds, in the order they happened).
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct UiStats {
-    /// Wall time of every UI frame: the whole of each `ui` update, renders included.
+    /// Wall time of every UI frame: the whole of each `ui` update (the renderer runs on its own
+    /// thread and is not waited for).
     pub ui_frame_ms: Vec<f64>,
-    /// Wall time of every finished render of the viewport (A and B).
+    /// The whole of every UI frame as eframe measures it: `ui`, tessellation and painting (the
+    /// wait for the display's vsync excluded), one frame late.
+    pub paint_frame_ms: Vec<f64>,
+    /// Wall time of every finished render of the viewport (A and B, with the tap's readback).
     pub render_ms: Vec<f64>,
     /// From the change of a file on disk (shader or preset) to the end of the first render
     /// after its successful reload.
@@ -53,10 +60,12 @@ impl UiStats {
         };
         let v = serde_json::json!({
             "ui_frame_ms": self.ui_frame_ms,
+            "paint_frame_ms": self.paint_frame_ms,
             "render_ms": self.render_ms,
             "edit_to_pixels_ms": self.edit_to_pixels_ms,
             "summary": {
                 "ui_frame_ms": summary(&self.ui_frame_ms),
+                "paint_frame_ms": summary(&self.paint_frame_ms),
                 "render_ms": summary(&self.render_ms),
                 "edit_to_pixels_ms": summary(&self.edit_to_pixels_ms),
             },
@@ -118,7 +127,15 @@ pub fn open(opts: OpenOptions) -> anyhow::Result<()> {
 
 /// The workbench's state; public so UI tests can drive it in a headless harness.
 pub struct Workbench {
-    live: Live,
+    /// The preset as edited; each request carries a copy of it to the render thread.
+    preset: LoadedPreset,
+    thread: RenderThread,
+    /// False once the render thread has stopped (it panicked); the UI stays up to save.
+    thread_alive: bool,
+    shader_root: PathBuf,
+    materials: Vec<MaterialInfo>,
+    /// Every pipeline's errors, as of the last reload.
+    pipeline_errors: Vec<String>,
     watcher: Watcher,
     preset_path: PathBuf,
     /// The preset as last loaded or saved: edits are compared against it.
@@ -130,11 +147,23 @@ pub struct Workbench {
     /// Fraction of the viewport's size rendered (lavapipe is slow: render small, then refine).
     render_scale: f32,
     dirty_frame: bool,
-    /// When the last frame was rendered (the particles' clock follows the wall time).
+    /// When the last frame was asked for (the particles' clock follows the wall time).
     last_render: Option<Instant>,
     last_report: Option<FrameReport>,
     last_frame_ms: f64,
     refine_at: Option<Instant>,
+    /// The newest request's number; answers come back in this order.
+    generation: u64,
+    /// The frame being rendered: its number, when it was asked for, whether it is full size.
+    in_flight: Option<(u64, Instant, bool)>,
+    /// Whether the frame on screen is the full-resolution one.
+    shown_full: bool,
+    /// The viewport's size in physical pixels when the last frame was asked for.
+    asked_size: (u32, u32),
+    /// Shader reloads sent and not answered: when the file changed, the first frame to show it.
+    reloads: std::collections::VecDeque<(Instant, u64)>,
+    /// The shader file whose version before its last good reload can be gone back to.
+    previous_shader: Option<String>,
     console: Vec<String>,
     disk_changed: bool,
     screenshot: Option<PathBuf>,
@@ -146,14 +175,15 @@ pub struct Workbench {
     /// A/B: show the saved preset beside the current state, split at this fraction.
     ab_split: Option<f32>,
     view_b: ViewState,
-    /// B's frame history (clouds, environment, particles), apart from A's.
-    view_b_history: View,
     /// The taps the last frame has (asked once per frame, not once per UI update).
     taps: Vec<&'static str>,
+    /// Whether the render thread and the watcher have this UI's context to wake it with.
+    woken: bool,
     /// `--stats`: the responsiveness record and its file.
     stats: Option<StatsSink>,
-    /// When the file behind the oldest reload not yet on screen changed.
-    pending_edit: Option<Instant>,
+    /// When the file behind the oldest reload not yet on screen changed, and the first
+    /// request that shows it.
+    pending_edit: Option<(Instant, u64)>,
 }
 
 /// Where unsaved edits are kept until they are saved (not `.ron`, so `check` ignores it).
@@ -166,17 +196,21 @@ pub fn autosave_path(preset: &Path) -> PathBuf {
 const AUTOSAVE_EVERY: Duration = Duration::from_secs(2);
 
 impl Workbench {
+    /// The workbench on `live`, which moves to the render thread.
     pub fn new(live: Live, watcher: Watcher, preset_path: PathBuf, screenshot: Option<PathBuf>) -> Self {
         let saved = live.preset.preset.clone();
-        let mut console = Vec::new();
-        for (label, errs) in live.renderer.pipeline_errors() {
-            for e in errs {
-                console.push(format!("pipeline {label}: {e}"));
-            }
-        }
+        let pipeline_errors = render_thread::pipeline_errors(&live.renderer);
+        let console = pipeline_errors.iter().map(|e| format!("pipeline {e}")).collect();
+        let (preset, materials) = (live.preset.clone(), render_thread::materials(&live));
+        let shader_root = live.renderer.cache.library().root().to_path_buf();
         Workbench {
             save_as: preset_path.display().to_string(),
-            live,
+            preset,
+            thread: RenderThread::spawn(live),
+            thread_alive: true,
+            shader_root,
+            materials,
+            pipeline_errors,
             watcher,
             view: ViewState::default(),
             settings: ViewSettings::default(),
@@ -187,6 +221,12 @@ impl Workbench {
             last_report: None,
             last_frame_ms: 0.0,
             refine_at: None,
+            generation: 0,
+            in_flight: None,
+            shown_full: false,
+            asked_size: (0, 0),
+            reloads: Default::default(),
+            previous_shader: None,
             console,
             disk_changed: false,
             preset_path: preset_path.clone(),
@@ -200,8 +240,8 @@ impl Workbench {
             last_autosave: Instant::now(),
             ab_split: None,
             view_b: ViewState::default(),
-            view_b_history: View::new(),
             taps: Vec::new(),
+            woken: false,
             stats: None,
             pending_edit: None,
             saved,
@@ -222,7 +262,7 @@ impl Workbench {
         self.last_autosave = Instant::now();
         let path = autosave_path(&self.preset_path);
         if self.dirty() {
-            if let Ok(text) = self.live.preset.preset.to_ron() {
+            if let Ok(text) = self.preset.preset.to_ron() {
                 if let Err(e) = crate::util::write_atomic(&path, text.as_bytes()) {
                     self.console.push(format!("autosave {}: {e}", path.display()));
                 }
@@ -234,12 +274,12 @@ impl Workbench {
 
     /// Whether the preset has edits that are not saved.
     pub fn dirty(&self) -> bool {
-        self.live.preset.preset != self.saved
+        self.preset.preset != self.saved
     }
 
     /// The preset as currently edited.
     pub fn preset(&self) -> &Preset {
-        &self.live.preset.preset
+        &self.preset.preset
     }
 
     /// Lines of the shader console, oldest first.
@@ -255,6 +295,12 @@ impl Workbench {
     /// Renders a new frame at the next update, as an edit would.
     pub fn request_frame(&mut self) {
         self.dirty_frame = true;
+    }
+
+    /// True when nothing is waiting: no edit to render, no frame or reload on the render
+    /// thread, no refinement due (tests and screenshots wait for this).
+    pub fn idle(&self) -> bool {
+        !self.thread_alive || (!self.dirty_frame && self.in_flight.is_none() && self.refine_at.is_none() && self.reloads.is_empty())
     }
 
     /// The tap in the viewport and its pixels as displayed (RGBA8).
@@ -278,35 +324,118 @@ impl Workbench {
         for c in changes {
             match c.change {
                 Change::Shader(rel) => {
-                    let r = self.live.reload_shader(&rel);
-                    self.log_reload(&r, c.at);
-                    if r.ok {
-                        self.pending_edit.get_or_insert(c.at);
+                    // Composed, validated and built on the render thread; answered in `receive`.
+                    if self.thread.send(Command::ReloadShader { rel, at: c.at }) {
+                        self.reloads.push_back((c.at, self.generation + 1));
                     }
-                    self.dirty_frame = true;
                 }
                 Change::Preset if self.dirty() => self.disk_changed = true,
-                Change::Preset => {
-                    let r = self.live.reload_preset();
-                    if r.ok {
-                        self.saved = self.live.preset.preset.clone();
-                        self.pending_edit.get_or_insert(c.at);
-                    }
-                    self.log_reload(&r, c.at);
-                    self.dirty_frame = true;
-                }
+                Change::Preset => self.reload_preset(c.at),
             }
         }
+    }
+
+    /// Re-reads the preset file. A broken one changes nothing; new assets are loaded only
+    /// when the asset list changed (material overrides follow with the next frame).
+    fn reload_preset(&mut self, at: Instant) {
+        let file = self.preset_path.display().to_string();
+        let result = crate::live::load_preset(&self.preset_path).and_then(|next| {
+            if next.preset.assets != self.preset.preset.assets {
+                let assets = crate::scene::load_assets(&next).map_err(|e| vec![crate::live::ErrorLoc { path: e.path, line: 0, col: 0, message: e.message }])?;
+                self.thread.send(Command::Upload(Box::new(assets), Box::new(next.preset.clone())));
+            }
+            Ok(next)
+        });
+        let r = match result {
+            Ok(next) => {
+                self.preset = next;
+                self.saved = self.preset.preset.clone();
+                self.pending_edit.get_or_insert((at, self.generation + 1));
+                self.dirty_frame = true;
+                Reload { file, ok: true, errors: vec![], pipelines_rebuilt: 0, latency_ms: 0.0 }
+            }
+            Err(errors) => Reload { file, ok: false, errors, pipelines_rebuilt: 0, latency_ms: 0.0 },
+        };
+        self.log_reload(&r, at);
+    }
+
+    /// Takes what the render thread has answered since the last UI frame.
+    fn receive(&mut self) {
+        loop {
+            let reply = match self.thread.try_recv() {
+                Ok(Some(r)) => r,
+                Ok(None) => return,
+                Err(()) => {
+                    if self.thread_alive {
+                        self.thread_alive = false;
+                        self.in_flight = None;
+                        self.console.push("the renderer stopped (the terminal says why); save your edits and reopen the workbench".into());
+                    }
+                    return;
+                }
+            };
+            match reply {
+                Reply::Frame(f) => self.show(*f),
+                Reply::Cancelled { generation } => {
+                    if self.in_flight.is_some_and(|(g, _, _)| g <= generation) {
+                        self.in_flight = None;
+                    }
+                }
+                Reply::Reloaded { reload, at, errors, previous } => {
+                    let sent = self.reloads.pop_front().map_or(self.generation + 1, |(_, g)| g);
+                    self.log_reload(&reload, at);
+                    if reload.ok {
+                        self.pending_edit.get_or_insert((at, sent));
+                    }
+                    self.pipeline_errors = errors;
+                    self.previous_shader = previous;
+                    self.dirty_frame = true;
+                }
+                Reply::Scene { materials } => self.materials = materials,
+            }
+        }
+    }
+
+    /// Puts a rendered frame on screen (answers come in the order they were asked for).
+    fn show(&mut self, f: render_thread::Rendered) {
+        if self.in_flight.is_some_and(|(g, _, _)| g <= f.generation) {
+            self.in_flight = None;
+        }
+        self.last_frame_ms = f.ms;
+        self.last_report = Some(f.report);
+        self.taps = f.taps;
+        match f.a {
+            Ok(tap) => self.view.set(tap),
+            Err(e) => self.console.push(format!("view: {e}")),
+        }
+        if let Some(b) = f.b {
+            self.view_b.set(b);
+        }
+        self.shown_full = f.full;
+        // Still after the preview: the full resolution follows.
+        if !f.full && !self.dirty_frame {
+            self.refine_at = Some(Instant::now() + Duration::from_millis(300));
+        }
+        self.frames += 1;
+        let edit = self.pending_edit.filter(|&(_, g)| f.generation >= g);
+        if edit.is_some() {
+            self.pending_edit = None;
+        }
+        let render_ms = f.ms;
+        self.record(|s| {
+            s.render_ms.push(render_ms);
+            s.edit_to_pixels_ms.extend(edit.map(|(at, _)| at.elapsed().as_secs_f64() * 1e3));
+        });
     }
 
     /// Saves the preset to `path` (Save, or Save as when `path` is another file, which then
     /// becomes the one edited).
     pub fn save_to(&mut self, path: &Path) {
-        match crate::settings::preset::save(path, &self.live.preset.source, &self.live.preset.preset) {
+        match crate::settings::preset::save(path, &self.preset.source, &self.preset.preset) {
             Ok(()) => {
-                self.saved = self.live.preset.preset.clone();
+                self.saved = self.preset.preset.clone();
                 if let Ok(text) = std::fs::read_to_string(path) {
-                    self.live.preset.source = text;
+                    self.preset.source = text;
                 }
                 let _ = std::fs::remove_file(autosave_path(&self.preset_path));
                 self.console.push(format!("saved {}", path.display()));
@@ -323,10 +452,12 @@ impl Workbench {
     fn follow_preset(&mut self, path: &Path) {
         self.preset_path = path.to_path_buf();
         self.save_as = path.display().to_string();
-        self.live.set_preset_path(path);
-        self.live.preset.path = path.to_path_buf();
-        match Watcher::new(self.live.renderer.cache.library().root(), Some(path)) {
-            Ok(w) => self.watcher = w,
+        self.preset.path = path.to_path_buf();
+        match Watcher::new(&self.shader_root, Some(path)) {
+            Ok(w) => {
+                self.watcher = w;
+                self.woken = false;
+            }
             Err(e) => self.console.push(format!("not watching {}: {e}", path.display())),
         }
     }
@@ -335,8 +466,7 @@ impl Workbench {
     /// sides start a new sequence, so they step in lock-step from the same state.
     pub fn set_ab(&mut self, split: Option<f32>) {
         if split.is_some() && self.ab_split.is_none() {
-            self.live.view.restart();
-            self.view_b_history = View::new();
+            self.thread.send(Command::RestartViews);
         }
         self.ab_split = split;
         self.dirty_frame = true;
@@ -358,9 +488,9 @@ impl Workbench {
         };
         match crate::scene::load_assets(&next) {
             Ok(assets) => {
-                self.live.scene = self.live.renderer.upload_scene(&assets, &next.preset);
+                self.thread.send(Command::Upload(Box::new(assets), Box::new(next.preset.clone())));
                 self.saved = next.preset.clone();
-                self.live.preset = next;
+                self.preset = next;
                 self.follow_preset(path);
                 self.console.push(format!("opened {}", path.display()));
                 self.dirty_frame = true;
@@ -369,8 +499,9 @@ impl Workbench {
         }
     }
 
-    /// Renders at `size` physical pixels (times the render scale unless `full`).
-    fn render(&mut self, size: egui::Vec2, full: bool) {
+    /// Asks for a frame at `size` physical pixels (times the render scale unless `full`).
+    fn request(&mut self, size: egui::Vec2, full: bool) {
+        let full = full || self.render_scale >= 1.0;
         let scale = if full { 1.0 } else { self.render_scale };
         let w = ((size.x * scale) as u32).max(8);
         let h = ((size.y * scale) as u32).max(8);
@@ -378,46 +509,30 @@ impl Workbench {
         // half a second's worth, so a stall does not fast-forward the snow).
         let since = self.last_render.map_or(0.0, |t| t.elapsed().as_secs_f32());
         self.last_render = Some(Instant::now());
-        self.live.view.anim_steps = ((since / crate::render::passes::particles::FRAME_DT).round() as u32).clamp(1, 30);
-        let t = Instant::now();
-        let report = self.live.render(w, h);
-        self.last_frame_ms = t.elapsed().as_secs_f64() * 1e3;
-        self.last_report = Some(report);
-        self.taps = crate::render::Renderer::tap_names().into_iter().filter(|t| self.live.renderer.tap_exists(t)).collect();
-        let final_name = if report_ran(&self.last_report, "fxaa") { "fxaa.ldr" } else { "tonemap.ldr" };
-        let name = self.selected.unwrap_or(final_name);
-        match self.live.renderer.read_tap(name) {
-            Ok(tap) => self.view.set(tap),
-            Err(e) => self.console.push(format!("view {name}: {e}")),
-        }
-        if self.ab_split.is_some() {
-            // The saved preset with the same camera, so the split compares like with like.
+        let anim_steps = ((since / crate::render::passes::particles::FRAME_DT).round() as u32).clamp(1, 30);
+        // B: the saved preset with the same camera, so the split compares like with like.
+        let b = self.ab_split.map(|_| {
             let mut b = self.saved.clone();
-            b.camera = self.live.preset.preset.camera.clone();
-            let queue = self.live.renderer.queue.clone();
-            self.live.scene.apply_overrides(&queue, &b.materials);
-            // B keeps its own history, on A's clock.
-            self.view_b_history.anim_steps = self.live.view.anim_steps;
-            self.live.renderer.render_frame(&mut self.view_b_history, &self.live.scene, &b, w, h);
-            if let Ok(tap) = self.live.renderer.read_tap(name) {
-                self.view_b.set(tap);
-            }
-            self.live.scene.apply_overrides(&queue, &self.live.preset.preset.materials);
-        }
-        self.frames += 1;
-        let (render_ms, edit) = (t.elapsed().as_secs_f64() * 1e3, self.pending_edit.take());
-        self.record(|s| {
-            s.render_ms.push(render_ms);
-            s.edit_to_pixels_ms.extend(edit.map(|at| at.elapsed().as_secs_f64() * 1e3));
+            b.camera = self.preset.preset.camera.clone();
+            b
         });
+        self.generation += 1;
+        let request = Request { generation: self.generation, preset: self.preset.preset.clone(), b, width: w, height: h, full, tap: self.selected, anim_steps };
+        if self.thread.send(Command::Render(Box::new(request))) {
+            self.in_flight = Some((self.generation, Instant::now(), full));
+        }
     }
 }
 
 impl eframe::App for Workbench {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let started = Instant::now();
         self.ui_frame(ui);
-        self.record(|s| s.ui_frame_ms.push(started.elapsed().as_secs_f64() * 1e3));
+        let previous = frame.info().cpu_usage;
+        self.record(|s| {
+            s.ui_frame_ms.push(started.elapsed().as_secs_f64() * 1e3);
+            s.paint_frame_ms.extend(previous.map(|x| x as f64 * 1e3));
+        });
     }
 
     fn on_exit(&mut self) {
@@ -429,6 +544,14 @@ impl eframe::App for Workbench {
 
 impl Workbench {
     fn ui_frame(&mut self, ui: &mut egui::Ui) {
+        if !self.woken {
+            // The render thread and the file watcher wake the UI: it need not poll them.
+            self.woken = true;
+            self.thread.send(Command::Repaint(ui.ctx().clone()));
+            let ctx = ui.ctx().clone();
+            self.watcher.on_change(move || ctx.request_repaint());
+        }
+        self.receive();
         self.poll_files();
         self.autosave();
         let ctx = ui.ctx().clone();
@@ -441,7 +564,7 @@ impl Workbench {
         egui::CentralPanel::default_margins().show(ui, |ui| self.viewport(ui));
 
         if let Some(path) = self.screenshot.clone() {
-            if self.frames >= 2 && self.refine_at.is_none() && !self.screenshot_requested {
+            if self.frames >= 2 && self.shown_full && self.idle() && !self.screenshot_requested {
                 self.screenshot_requested = true;
                 let cb_ctx = ctx.clone();
                 ctx.request_screenshot(move |img| {
@@ -457,10 +580,16 @@ impl Workbench {
             }
             ctx.request_repaint();
         }
-        if self.refine_at.is_some() || self.dirty_frame {
+        if self.dirty_frame && self.in_flight.is_none() {
             ctx.request_repaint();
+        } else if let Some(t) = self.refine_at {
+            ctx.request_repaint_after(t.saturating_duration_since(Instant::now()));
+        } else if self.in_flight.is_some() {
+            // The render thread wakes the UI when the frame is ready; this keeps the clock moving.
+            ctx.request_repaint_after(Duration::from_millis(250));
         } else {
-            ctx.request_repaint_after(Duration::from_millis(100));
+            // Input, the render thread and the file watcher wake the UI; this is for the autosave.
+            ctx.request_repaint_after(AUTOSAVE_EVERY);
         }
     }
 }
@@ -483,9 +612,8 @@ impl Workbench {
                 let p = PathBuf::from(self.save_as.trim());
                 self.open_preset(&p);
             }
-            if ui.button("Revert").clicked() {
-                self.live.preset.preset = self.saved.clone();
-                self.live.scene.apply_overrides(&self.live.renderer.queue, &self.saved.materials);
+            if ui.button("Revert").on_hover_text("Back to the preset as saved.").clicked() {
+                self.preset.preset = self.saved.clone();
                 self.dirty_frame = true;
             }
             let mut ab = self.ab_split.is_some();
@@ -496,7 +624,15 @@ impl Workbench {
                 ui.add(egui::Slider::new(split, 0.0..=1.0).show_value(false));
             }
             ui.separator();
-            ui.label(format!("frame {:.0} ms", self.last_frame_ms));
+            match self.in_flight {
+                Some((_, since, _)) if since.elapsed() > Duration::from_millis(250) => {
+                    ui.colored_label(egui::Color32::YELLOW, format!("rendering… {:.0} ms", since.elapsed().as_secs_f64() * 1e3))
+                        .on_hover_text("The frame is still on the GPU; the workbench goes on meanwhile. Edits made now are drawn next.");
+                }
+                _ => {
+                    ui.label(format!("frame {:.0} ms", self.last_frame_ms));
+                }
+            }
             ui.add(egui::Slider::new(&mut self.render_scale, 0.1..=1.0).text("render scale"))
                 .on_hover_text("Fraction of the viewport's resolution rendered while you interact; the full resolution follows when you stop.");
         });
@@ -504,8 +640,7 @@ impl Workbench {
             ui.horizontal(|ui| {
                 ui.colored_label(egui::Color32::YELLOW, "Unsaved edits of this preset from an earlier session were kept.");
                 if ui.button("Restore them").clicked() {
-                    self.live.preset.preset = p;
-                    self.live.scene.apply_overrides(&self.live.renderer.queue, &self.live.preset.preset.materials);
+                    self.preset.preset = p;
                     self.recovered = None;
                     self.dirty_frame = true;
                 }
@@ -519,13 +654,8 @@ impl Workbench {
             ui.horizontal(|ui| {
                 ui.colored_label(egui::Color32::YELLOW, "The preset changed on disk, and you have unsaved edits.");
                 if ui.button("Load the file (discard my edits)").clicked() {
-                    let r = self.live.reload_preset();
-                    if r.ok {
-                        self.saved = self.live.preset.preset.clone();
-                    }
-                    self.log_reload(&r, Instant::now());
+                    self.reload_preset(Instant::now());
                     self.disk_changed = false;
-                    self.dirty_frame = true;
                 }
                 if ui.button("Keep my edits").clicked() {
                     self.disk_changed = false;
@@ -567,7 +697,7 @@ impl Workbench {
 
     fn settings_panel(&mut self, ui: &mut egui::Ui) {
         let mut changed = false;
-        let preset = &mut self.live.preset.preset;
+        let preset = &mut self.preset.preset;
         ui.heading("Scene");
         // Every documented setting, its control chosen by its type: the schema is the list.
         for (key, fields) in schema() {
@@ -591,11 +721,11 @@ impl Workbench {
             }
         }
         ui.heading("Materials");
-        let names: Vec<String> = self.live.scene.materials.iter().map(|m| m.name.clone()).collect();
         let mut overrides_changed = false;
-        for name in names {
-            ui.collapsing(&name, |ui| {
-                let src = self.live.scene.materials.iter().find(|m| m.name == name).map(|m| m.source.clone());
+        for src in &self.materials {
+            let name = &src.name;
+            ui.collapsing(name, |ui| {
+                let src = Some(src);
                 let entry = preset.materials.entry(name.clone()).or_default();
                 let mut r = entry.roughness_factor.or(src.as_ref().map(|m| m.roughness)).unwrap_or(1.0);
                 let mut m = entry.metalness_factor.or(src.as_ref().map(|m| m.metalness)).unwrap_or(0.0);
@@ -616,9 +746,6 @@ impl Workbench {
         }
         // Opening a material's panel must not count as an edit.
         preset.materials.retain(|_, o| *o != Default::default());
-        if overrides_changed {
-            self.live.scene.apply_overrides(&self.live.renderer.queue, &preset.materials);
-        }
         if changed || overrides_changed {
             self.dirty_frame = true;
         }
@@ -630,8 +757,15 @@ impl Workbench {
             if ui.button("clear").clicked() {
                 self.console.clear();
             }
+            if let Some(rel) = self.previous_shader.clone() {
+                let tip = "Rebuild its pipelines from the version before the last reload (a slow or wrong edit); the file on disk is not touched.";
+                if ui.button(format!("use the previous {rel}")).on_hover_text(tip).clicked() && self.thread.send(Command::PreviousShader { rel }) {
+                    self.reloads.push_back((Instant::now(), self.generation + 1));
+                    self.previous_shader = None;
+                }
+            }
         });
-        egui::ScrollArea::vertical().stick_to_bottom(true).show(ui, |ui| {
+        egui::ScrollArea::vertical().stick_to_bottom(true).auto_shrink([false, false]).show(ui, |ui| {
             for line in &self.console {
                 let colour = if line.contains(": ") && !line.starts_with("reloaded") && !line.starts_with("saved") { egui::Color32::LIGHT_RED } else { egui::Color32::GRAY };
                 ui.label(egui::RichText::new(line).monospace().color(colour));
@@ -645,7 +779,7 @@ impl Workbench {
         // Rendered in physical pixels: on a HiDPI screen a point is several of them.
         let pixels = size * ui.ctx().pixels_per_point();
         // Orbit with the left button, dolly with the wheel.
-        let cam = &mut self.live.preset.preset.camera;
+        let cam = &mut self.preset.preset.camera;
         let mut moved = false;
         if response.dragged() {
             let d = response.drag_delta();
@@ -695,13 +829,28 @@ impl Workbench {
         if moved || (report_ran(&self.last_report, "particles") && self.screenshot.is_none()) {
             self.dirty_frame = true;
         }
-        if self.dirty_frame {
-            self.dirty_frame = false;
-            self.render(pixels, false);
-            self.refine_at = Some(Instant::now() + Duration::from_millis(300));
-        } else if self.refine_at.is_some_and(|t| Instant::now() >= t) {
-            self.refine_at = None;
-            self.render(pixels, true);
+        // A resized viewport is drawn anew at its size.
+        let size_px = (pixels.x.round() as u32, pixels.y.round() as u32);
+        if size_px != self.asked_size && self.frames > 0 {
+            self.dirty_frame = true;
+        }
+        // A refinement nobody waits for any more (the user moved on, a shader changed) ends at
+        // its next pass; a preview is let finish so that something answers a long drag.
+        if self.in_flight.is_some_and(|(_, _, full)| full) && (self.dirty_frame || !self.reloads.is_empty()) {
+            self.thread.cancel();
+        }
+        // One frame on the render thread at a time: edits made meanwhile go into the next one.
+        if self.in_flight.is_none() && self.thread_alive {
+            if self.dirty_frame {
+                self.dirty_frame = false;
+                self.refine_at = None;
+                self.asked_size = size_px;
+                self.request(pixels, false);
+            } else if self.refine_at.is_some_and(|t| Instant::now() >= t) {
+                self.refine_at = None;
+                self.asked_size = size_px;
+                self.request(pixels, true);
+            }
         }
         self.view.refresh_if_needed(&self.settings);
         let painter = ui.painter_at(rect);
@@ -726,9 +875,8 @@ impl Workbench {
             }
         }
         // Shader errors over the viewport, as in the console.
-        let errors: Vec<String> = self.live.renderer.pipeline_errors().iter().flat_map(|(l, es)| es.iter().map(move |e| format!("{l}: {e}"))).collect();
-        if !errors.is_empty() {
-            painter.text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, errors.join("\n\n"), egui::FontId::monospace(13.0), egui::Color32::LIGHT_RED);
+        if !self.pipeline_errors.is_empty() {
+            painter.text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, self.pipeline_errors.join("\n\n"), egui::FontId::monospace(13.0), egui::Color32::LIGHT_RED);
         }
     }
 }

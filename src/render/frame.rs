@@ -221,6 +221,12 @@ pub struct Frame<'a> {
     pub enc: wgpu::CommandEncoder,
     pub timer: &'a mut GpuTimer,
     log: Vec<PassRun>,
+    /// Submit and wait after every pass that recorded (see [`Frame::sliced`]).
+    slice: bool,
+    /// Set from another thread when this frame is no longer wanted (see [`Frame::cancelled_by`]).
+    cancel: Option<&'a std::sync::atomic::AtomicBool>,
+    /// Whether a pass was skipped because the frame was cancelled.
+    pub cancelled: bool,
 }
 
 impl<'a> Frame<'a> {
@@ -228,16 +234,49 @@ impl<'a> Frame<'a> {
     pub fn begin(device: &'a wgpu::Device, queue: &'a wgpu::Queue, cache: &'a PipelineCache, view: &'a wgpu::Buffer, timer: &'a mut GpuTimer) -> Frame<'a> {
         timer.begin_frame();
         let enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        Frame { device, queue, cache, view, enc, timer, log: Vec::new() }
+        Frame { device, queue, cache, view, enc, timer, log: Vec::new(), slice: false, cancel: None, cancelled: false }
+    }
+
+    /// Submits each pass on its own and waits for it before the next is recorded. On a
+    /// one-queue adapter another thread's submission (the workbench's paint) then waits behind
+    /// one pass, not behind the whole frame. The image is the same either way.
+    pub fn sliced(mut self, on: bool) -> Self {
+        self.slice = on;
+        self
+    }
+
+    /// Once `flag` is set, the passes not yet recorded skip (a frame nobody waits for any more
+    /// ends at the next pass boundary); the frame says so in [`Frame::cancelled`].
+    pub fn cancelled_by(mut self, flag: Option<&'a std::sync::atomic::AtomicBool>) -> Self {
+        self.cancel = flag;
+        self
+    }
+
+    fn flush(&mut self) {
+        let next = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        let done = std::mem::replace(&mut self.enc, next);
+        let index = self.queue.submit([done.finish()]);
+        // A lost device shows up again at the frame's end, where it is reported.
+        let _ = self.device.poll(wgpu::PollType::Wait { submission_index: Some(index), timeout: None });
     }
 
     /// Pass `name` of the recipe: records it when `gate` lets it (handing it what the gate
     /// carries), logs what happened — ran and why, reused, or skipped and why — and returns
     /// its output. The one place a pass's run is decided and explained.
     pub fn pass<G, T>(&mut self, name: &'static str, gate: Result<G, Skip>, record: impl FnOnce(&mut Self, G) -> Outcome<T>) -> Option<T> {
+        let gate = match self.cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
+            true => {
+                self.cancelled = true;
+                Err(Skip("cancelled: a newer frame was asked for".into()))
+            }
+            false => gate,
+        };
         match gate.and_then(|g| record(self, g)) {
             Ok(done) => {
                 self.log.push(PassRun { name, ran: done.recorded, reason: done.why.to_owned(), gpu_ms: None });
+                if self.slice && done.recorded {
+                    self.flush();
+                }
                 Some(done.out)
             }
             Err(Skip(why)) => {

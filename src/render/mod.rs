@@ -55,6 +55,9 @@ pub struct FrameReport {
     /// Which body was the directional light.
     pub light: frame::LightSource,
     pub cpu_ms: f64,
+    /// The frame was cancelled part way (the workbench asked for a newer one): not to be shown.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub cancelled: bool,
 }
 
 impl FrameReport {
@@ -67,6 +70,7 @@ impl FrameReport {
             sun_elevation_deg: frame.sun_elevation_deg(),
             light: frame.light,
             cpu_ms: started.elapsed().as_secs_f64() * 1e3,
+            cancelled: false,
         }
     }
 
@@ -90,6 +94,10 @@ pub struct Renderer {
     targets: Option<Targets>,
     /// What the taps read: the last frame rendered, in whichever view.
     last: Option<LastRendered>,
+    /// Submit frames pass by pass (the workbench's render thread; see [`Frame::sliced`]).
+    pub slice_submissions: bool,
+    /// Set from another thread to end the frame being rendered early (see [`Frame::cancelled_by`]).
+    pub cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// The last frame's setup, the passes it ran and the view-owned outputs its taps read.
@@ -124,6 +132,8 @@ impl Renderer {
             floor: floor::FloorPass::new(&mut cache),
             targets: None,
             last: None,
+            slice_submissions: false,
+            cancel: None,
             view_buffer,
             cache,
             device,
@@ -151,7 +161,7 @@ impl Renderer {
         };
         let view_gpu = frame.view_gpu(preset);
         self.queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&view_gpu));
-        let mut f = Frame::begin(&self.device, &self.queue, &self.cache, &self.view_buffer, &mut self.timer);
+        let mut f = Frame::begin(&self.device, &self.queue, &self.cache, &self.view_buffer, &mut self.timer).sliced(self.slice_submissions).cancelled_by(self.cancel.as_deref());
         let (ps, t) = (&mut self.passes, view.anim_time_s);
         let atmosphere = crate::scene::atmosphere::Atmosphere::from_params(&p.sky);
         let clouds_gpu = passes::clouds::CloudsGpu::new(&p.clouds, &frame, &atmosphere, p.clouds.enabled);
@@ -222,7 +232,9 @@ impl Renderer {
         f.pass("tonemap", Ok(()), |f, ()| ps.tonemap.record(f, targets, &p.tonemap, &bloom));
         f.pass("fxaa", enabled(p.fxaa.enabled, "fxaa"), |f, ()| ps.fxaa.record(f, targets, &p.fxaa));
 
-        let report = FrameReport::new(&frame, f.finish(), t0);
+        let cancelled = f.cancelled;
+        let mut report = FrameReport::new(&frame, f.finish(), t0);
+        report.cancelled = cancelled;
         let particles = view.particles.buffer.clone().map(|b| (b, view.particles.count));
         self.last = Some(LastRendered { frame: Some(frame.clone()), ran: report.ran(), environment: captured, ocean, particles });
         view.end(frame);

@@ -106,6 +106,18 @@ impl PipelineCache {
         if let Err(e) = self.library.reload(rel) {
             return (0, vec![e]);
         }
+        self.rebuild_dependents(rel)
+    }
+
+    /// Puts `source` in place of `rel` in memory (the file on disk is left as it is) and
+    /// rebuilds the pipelines that depend on it: going back to an earlier version of a shader.
+    pub fn set_source(&mut self, rel: &str, source: String) -> (usize, Vec<ShaderError>) {
+        let display = self.library.root().join(rel).display().to_string();
+        self.library.insert(rel, display, source);
+        self.rebuild_dependents(rel)
+    }
+
+    fn rebuild_dependents(&mut self, rel: &str) -> (usize, Vec<ShaderError>) {
         let affected = self.library.dependents(rel);
         let ids: Vec<PipelineId> = (0..self.entries.len())
             .filter(|&i| affected.iter().any(|a| a == self.entries[i].decl.shader))

@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{channel, Receiver, RecvTimeoutError};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use notify::{EventKind, RecursiveMode};
@@ -30,7 +31,11 @@ pub struct Watcher {
     rx: Receiver<DebounceEventResult>,
     shader_root: PathBuf,
     preset: Option<PathBuf>,
+    wake: Wake,
 }
+
+/// Called from the watcher's thread when events arrive (the workbench repaints on it).
+type Wake = Arc<Mutex<Option<Box<dyn Fn() + Send>>>>;
 
 /// Debounce window: editors write a file in several steps within a few milliseconds.
 pub const DEBOUNCE: Duration = Duration::from_millis(15);
@@ -38,7 +43,15 @@ pub const DEBOUNCE: Duration = Duration::from_millis(15);
 impl Watcher {
     pub fn new(shader_root: &Path, preset: Option<&Path>) -> Result<Watcher, String> {
         let (tx, rx) = channel();
-        let mut debouncer = new_debouncer(DEBOUNCE, Some(Duration::from_millis(5)), tx).map_err(|e| format!("cannot start the file watcher: {e}"))?;
+        let wake: Wake = Arc::default();
+        let waker = wake.clone();
+        let handler = move |events: DebounceEventResult| {
+            let _ = tx.send(events);
+            if let Some(f) = waker.lock().ok().as_deref().and_then(Option::as_ref) {
+                f();
+            }
+        };
+        let mut debouncer = new_debouncer(DEBOUNCE, Some(Duration::from_millis(5)), handler).map_err(|e| format!("cannot start the file watcher: {e}"))?;
         let shader_root = shader_root.canonicalize().map_err(|e| format!("{}: {e}", shader_root.display()))?;
         debouncer.watch(&shader_root, RecursiveMode::Recursive).map_err(|e| format!("cannot watch {}: {e}", shader_root.display()))?;
         let preset = match preset {
@@ -52,7 +65,15 @@ impl Watcher {
             }
             None => None,
         };
-        Ok(Watcher { _debouncer: debouncer, rx, shader_root, preset })
+        Ok(Watcher { _debouncer: debouncer, rx, shader_root, preset, wake })
+    }
+
+    /// Calls `f` (from another thread) whenever events arrive, so a UI that sleeps until it is
+    /// woken need not poll.
+    pub fn on_change(&self, f: impl Fn() + Send + 'static) {
+        if let Ok(mut w) = self.wake.lock() {
+            *w = Some(Box::new(f));
+        }
     }
 
     /// Waits up to `timeout` for changes; returns each changed file once, in arrival order.

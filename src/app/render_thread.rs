@@ -1,0 +1,256 @@
+//! The workbench's renderer on a thread of its own. The UI sends what it wants drawn and goes on
+//! drawing itself; this thread owns the renderer, the scene on the GPU and the views' history,
+//! renders pass by pass (so the UI's paint waits behind one pass at most on a one-queue adapter
+//! such as lavapipe), reads the shown tap back and answers. Shader reloads and scene uploads run
+//! here too, in the order they were asked for, so a frame never mixes old and new state.
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{channel, Receiver, Sender, TryRecvError};
+use std::sync::Arc;
+use std::time::Instant;
+
+use crate::live::{Live, Reload};
+use crate::render::taps::TapImage;
+use crate::render::{FrameReport, Renderer, View};
+use crate::scene::{Preset, SceneAssets};
+use crate::settings::preset::MaterialOverride;
+
+/// One frame the UI wants, with everything it is rendered from.
+pub struct Request {
+    /// Increases with every request: answers come back in this order.
+    pub generation: u64,
+    pub preset: Preset,
+    /// A/B: the right half's preset, rendered in its own view on the same clock.
+    pub b: Option<Preset>,
+    pub width: u32,
+    pub height: u32,
+    /// The full-resolution refinement (not the interactive preview).
+    pub full: bool,
+    /// The tap to show; None for the final image.
+    pub tap: Option<&'static str>,
+    /// Particle and flicker steps since the last frame.
+    pub anim_steps: u32,
+}
+
+/// A rendered frame: the shown tap of A (and B), read back.
+pub struct Rendered {
+    pub generation: u64,
+    pub full: bool,
+    pub report: FrameReport,
+    pub a: Result<TapImage, String>,
+    pub b: Option<TapImage>,
+    /// The taps this frame has.
+    pub taps: Vec<&'static str>,
+    /// Wall time of the render and its readback (ms).
+    pub ms: f64,
+}
+
+/// A material's name and the values its file gives (the sliders start from them).
+#[derive(Clone, Debug)]
+pub struct MaterialInfo {
+    pub name: String,
+    pub roughness: f32,
+    pub metalness: f32,
+}
+
+pub enum Command {
+    Render(Box<Request>),
+    /// Re-read a shader file (relative to the shader root) that changed at `at`.
+    ReloadShader { rel: String, at: Instant },
+    /// Go back to the version of `rel` before its last good reload, in memory only.
+    PreviousShader { rel: String },
+    /// A new scene: its assets and the preset whose material overrides apply.
+    Upload(Box<SceneAssets>, Box<Preset>),
+    /// Start both views' history afresh (A/B begins in lock-step).
+    RestartViews,
+    /// Wake this UI when an answer is ready.
+    Repaint(egui::Context),
+}
+
+pub enum Reply {
+    Frame(Box<Rendered>),
+    /// The frame was cancelled part way (see [`RenderThread::cancel`]); nothing to show.
+    Cancelled { generation: u64 },
+    /// A shader reload (or a return to the previous version) and every pipeline's errors after it.
+    Reloaded { reload: Reload, at: Instant, errors: Vec<String>, previous: Option<String> },
+    Scene { materials: Vec<MaterialInfo> },
+}
+
+/// The UI's end of the render thread.
+pub struct RenderThread {
+    commands: Sender<Command>,
+    replies: Receiver<Reply>,
+    cancel: Arc<AtomicBool>,
+}
+
+/// Every pipeline's errors, one line each (`label: path:line:col: message`).
+pub fn pipeline_errors(renderer: &Renderer) -> Vec<String> {
+    renderer.pipeline_errors().iter().flat_map(|(l, es)| es.iter().map(move |e| format!("{l}: {e}"))).collect()
+}
+
+pub fn materials(live: &Live) -> Vec<MaterialInfo> {
+    live.scene.materials.iter().map(|m| MaterialInfo { name: m.name.clone(), roughness: m.source.roughness, metalness: m.source.metalness }).collect()
+}
+
+impl RenderThread {
+    /// Moves the live scene onto a new thread.
+    pub fn spawn(live: Live) -> RenderThread {
+        let (commands, inbox) = channel();
+        let (outbox, replies) = channel();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let mut live = live;
+        live.renderer.cancel = Some(cancel.clone());
+        std::thread::Builder::new()
+            .name("pavilion-render".into())
+            .spawn(move || Worker::new(live, outbox).run(inbox))
+            .expect("the operating system refused to start the render thread");
+        RenderThread { commands, replies, cancel }
+    }
+
+    /// Ends the frame being rendered at its next pass boundary (it answers `Cancelled`).
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// Sends a command; false when the thread has stopped.
+    pub fn send(&self, c: Command) -> bool {
+        self.commands.send(c).is_ok()
+    }
+
+    /// The next answer, if one is ready; Err when the thread has stopped.
+    pub fn try_recv(&self) -> Result<Option<Reply>, ()> {
+        match self.replies.try_recv() {
+            Ok(r) => Ok(Some(r)),
+            Err(TryRecvError::Empty) => Ok(None),
+            Err(TryRecvError::Disconnected) => Err(()),
+        }
+    }
+}
+
+struct Worker {
+    live: Live,
+    view_b: View,
+    /// The material overrides written to the scene's uniforms.
+    applied: BTreeMap<String, MaterialOverride>,
+    /// Per shader file: the source its running pipelines were built from, and the one before.
+    good: HashMap<String, String>,
+    before: HashMap<String, String>,
+    outbox: Sender<Reply>,
+    repaint: Option<egui::Context>,
+}
+
+impl Worker {
+    fn new(mut live: Live, outbox: Sender<Reply>) -> Worker {
+        live.renderer.slice_submissions = true;
+        let applied = live.preset.preset.materials.clone();
+        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None }
+    }
+
+    fn run(mut self, inbox: Receiver<Command>) {
+        while let Ok(first) = inbox.recv() {
+            // Of the frames asked for meanwhile only the newest is drawn; the rest runs in order.
+            let batch: Vec<Command> = std::iter::once(first).chain(inbox.try_iter()).collect();
+            let newest = batch.iter().rposition(|c| matches!(c, Command::Render(_)));
+            for (i, c) in batch.into_iter().enumerate() {
+                let reply = match c {
+                    Command::Render(r) if Some(i) == newest => Some(self.render(*r)),
+                    Command::Render(_) => None,
+                    Command::ReloadShader { rel, at } => Some(self.reload(&rel, at)),
+                    Command::PreviousShader { rel } => self.previous(&rel),
+                    Command::Upload(assets, preset) => {
+                        self.live.scene = self.live.renderer.upload_scene(&assets, &preset);
+                        self.applied = preset.materials.clone();
+                        Some(Reply::Scene { materials: materials(&self.live) })
+                    }
+                    Command::RestartViews => {
+                        self.live.view.restart();
+                        self.view_b = View::new();
+                        None
+                    }
+                    Command::Repaint(ctx) => {
+                        self.repaint = Some(ctx);
+                        None
+                    }
+                };
+                if let Some(r) = reply {
+                    if self.outbox.send(r).is_err() {
+                        return;
+                    }
+                    if let Some(ctx) = &self.repaint {
+                        ctx.request_repaint();
+                    }
+                }
+            }
+        }
+    }
+
+    fn apply(&mut self, materials: &BTreeMap<String, MaterialOverride>) {
+        if *materials != self.applied {
+            self.live.scene.apply_overrides(&self.live.renderer.queue, materials);
+            self.applied = materials.clone();
+        }
+    }
+
+    fn render(&mut self, r: Request) -> Reply {
+        let t = Instant::now();
+        if let Some(c) = &self.live.renderer.cancel {
+            c.store(false, Ordering::Relaxed);
+        }
+        self.apply(&r.preset.materials);
+        self.live.preset.preset = r.preset;
+        self.live.view.anim_steps = r.anim_steps;
+        let report = self.live.render(r.width, r.height);
+        if report.cancelled {
+            return Reply::Cancelled { generation: r.generation };
+        }
+        let renderer = &self.live.renderer;
+        let taps = Renderer::tap_names().into_iter().filter(|t| renderer.tap_exists(t)).collect();
+        let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
+        let name = r.tap.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" });
+        let a = renderer.read_tap(name);
+        let b = r.b.and_then(|b| {
+            let a_materials = self.live.preset.preset.materials.clone();
+            self.apply(&b.materials);
+            self.view_b.anim_steps = r.anim_steps;
+            self.live.renderer.render_frame(&mut self.view_b, &self.live.scene, &b, r.width, r.height);
+            let tap = self.live.renderer.read_tap(name).ok();
+            self.apply(&a_materials);
+            tap
+        });
+        Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, taps, ms: t.elapsed().as_secs_f64() * 1e3 }))
+    }
+
+    fn source(&self, rel: &str) -> Option<String> {
+        self.live.renderer.cache.library().file(rel).map(|f| f.source.clone())
+    }
+
+    fn reload(&mut self, rel: &str, at: Instant) -> Reply {
+        if let Some(running) = self.source(rel) {
+            self.good.entry(rel.to_owned()).or_insert(running);
+        }
+        let reload = self.live.reload_shader(rel);
+        if let (true, Some(old), Some(new)) = (reload.ok, self.good.get(rel).cloned(), self.source(rel)) {
+            if old != new {
+                self.before.insert(rel.to_owned(), old);
+            }
+            self.good.insert(rel.to_owned(), new);
+        }
+        let previous = self.before.contains_key(rel).then(|| rel.to_owned());
+        Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous }
+    }
+
+    fn previous(&mut self, rel: &str) -> Option<Reply> {
+        let at = Instant::now();
+        let source = self.before.remove(rel)?;
+        let (rebuilt, errors) = self.live.renderer.cache.set_source(rel, source.clone());
+        let ok = errors.is_empty();
+        if ok {
+            self.good.insert(rel.to_owned(), source);
+        }
+        let errors_loc = errors.into_iter().map(|e| crate::live::ErrorLoc { path: e.path, line: e.line, col: e.col, message: e.message }).collect();
+        let file = format!("{rel} (the version before the last reload; the file on disk is unchanged)");
+        let reload = Reload { file, ok, errors: errors_loc, pipelines_rebuilt: rebuilt, latency_ms: 0.0 };
+        Some(Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous: None })
+    }
+}
