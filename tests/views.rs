@@ -126,3 +126,69 @@ fn a_frame_submitted_pass_by_pass_is_the_same_picture() {
     }
 }
 
+
+fn viewport_draw(r: &Renderer, tap: pavilion::render::viewport::TapTexture, s: &pavilion::render::viewport::ViewSettings) -> (Vec<u8>, pavilion::render::viewport::RangeStats) {
+    let pass = pavilion::render::viewport::ViewportPass::new(&r.device, r.cache.library().clone());
+    let (display, stats) = pass.draw(&r.device, &r.queue, &tap, s).expect("draw");
+    (pavilion::gpu::read_texture_rgba8(&r.device, &r.queue, &display.texture).expect("read"), stats)
+}
+
+/// The workbench's viewport draws a tap on the GPU: in each tap's own display encoding it is
+/// the CPU's encoding (what `render --tap` writes), and the range it finds is the image's.
+#[test]
+fn the_viewport_shows_each_kind_of_tap_as_the_cpu_encodes_it() {
+    let (mut r, lp, s) = setup("scenes/tests/pavilion_afternoon.ron");
+    r.render_frame(&mut View::new(), &s, &lp.preset, 96, 54);
+    for name in ["tonemap.ldr", "gbuffer.normal", "gbuffer.depth", "lighting.hdr", "gbuffer.roughness", "shadows.cascade0"] {
+        let cpu = r.read_tap(name).expect("tap");
+        let (shown, stats) = viewport_draw(&r, r.tap_texture(name).expect("tap texture"), &Default::default());
+        let expect = cpu.to_rgba8();
+        let worst = shown.iter().zip(&expect).map(|(a, b)| (*a as i32 - *b as i32).abs()).max().unwrap_or(255);
+        assert_eq!(shown.len(), expect.len(), "{name}");
+        assert!(worst <= 1, "{name}: the viewport differs from the CPU encoding by {worst}/255");
+        let rgb = cpu.rgba.chunks_exact(4).flat_map(|c| c[..3].to_vec());
+        let (lo, hi) = rgb.fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+        assert_eq!(stats.range, (lo, hi), "{name}: the range");
+        assert_eq!(stats.non_finite, 0, "{name}");
+    }
+}
+
+/// NaN shows magenta and ±Inf cyan, are counted, and stay out of the range; a manual range
+/// maps lo..hi to black..white.
+#[test]
+fn the_viewport_highlights_and_counts_non_finite_values() {
+    use pavilion::render::taps::TapKind;
+    use pavilion::render::viewport::{TapTexture, ViewSettings};
+    let (r, _, _) = setup("scenes/tests/sky_only.ron");
+    let values: [[f32; 4]; 4] = [[f32::NAN, 0.0, 0.0, 1.0], [f32::INFINITY, 0.0, 0.0, 1.0], [0.25; 4], [-2.0, 4.0, 0.5, 1.0]];
+    let texture = r.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("test::tap"),
+        size: wgpu::Extent3d { width: 4, height: 1, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    r.queue.write_texture(
+        wgpu::TexelCopyTextureInfo { texture: &texture, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+        bytemuck::cast_slice(&values),
+        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(64), rows_per_image: Some(1) },
+        wgpu::Extent3d { width: 4, height: 1, depth_or_array_layers: 1 },
+    );
+    let tap = TapTexture { name: "test".into(), kind: TapKind::Data, texture };
+    let (px, stats) = viewport_draw(&r, tap.clone(), &ViewSettings::default());
+    assert_eq!(&px[0..3], &[255, 0, 255], "NaN is magenta");
+    assert_eq!(&px[4..7], &[0, 255, 255], "Inf is cyan");
+    assert_eq!(stats.non_finite, 2, "one NaN and one Inf among the shown channels");
+    assert_eq!(stats.range, (-2.0, 4.0), "the finite range");
+    // Red alone, manual range 0..0.5: 0.25 is mid grey, -2 black.
+    let red = ViewSettings { channel: 1, auto_range: false, lo: 0.0, hi: 0.5, ..ViewSettings::default() };
+    let (px, stats) = viewport_draw(&r, tap.clone(), &red);
+    assert!((px[8] as i32 - 128).abs() <= 1 && px[8] == px[9] && px[9] == px[10], "{:?}", &px[8..12]);
+    assert_eq!(&px[12..15], &[0, 0, 0]);
+    assert_eq!(stats.range, (-2.0, 0.25), "the red channel's range");
+    let texel = pavilion::render::viewport::read_texel(&r.device, &r.queue, &tap, (3, 0)).expect("texel");
+    assert_eq!(texel, [-2.0, 4.0, 0.5, 1.0], "the inspector's texel is the raw value");
+}

@@ -186,9 +186,17 @@ fn a_b_of_identical_presets_shows_identical_halves_and_inspects_each_half() {
         let (a, b) = (h.state().shown().1.to_vec(), h.state().shown_b().to_vec());
         assert!(!a.is_empty() && a == b, "A and B of the same preset differ");
     }
-    // The inspector reads the half under the cursor.
-    let left = h.state().inspect(0.25, 0.5).expect("value under A");
-    let right = h.state().inspect(0.75, 0.5).expect("value under B");
+    // The inspector reads the half under the cursor: one texel, read back asynchronously.
+    let mut read = |u: f32| {
+        for _ in 0..200 {
+            if let Some(t) = h.state_mut().inspect(u, 0.5) {
+                return t;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        panic!("no value under {u}");
+    };
+    let (left, right) = (read(0.25), read(0.75));
     assert!(left.starts_with("A ") && right.starts_with("B "), "{left} / {right}");
 }
 
@@ -228,10 +236,11 @@ fn a_shader_edit_can_be_gone_back_on_without_touching_the_file() {
     let edited = good.replace("    return vec4<f32>(m, 1.0);", "    return vec4<f32>(m.bgr, 1.0);");
     assert_ne!(edited, good, "the tone mapper's last line moved; update this test");
     std::fs::write(&tonemap, &edited).expect("write");
-    assert!(step_until(&mut h, |w| w.idle() && w.shown().1 != &before[..]), "the edit reached the screen: {:?}", h.state().console());
+    assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.starts_with("reloaded"))), "the edit reloaded: {:?}", h.state().console());
     settle(&mut h);
+    assert!(h.state().shown().1 != before, "the edit reached the screen: {:?}", h.state().console());
     h.get_by_label_contains("use the previous passes/tonemap.wgsl").click();
     steps(&mut h, 2);
-    assert!(h.state().shown().1 == &before[..], "back to the picture before the edit: {:?}", h.state().console());
+    assert!(h.state().shown().1 == before, "back to the picture before the edit: {:?}", h.state().console());
     assert_eq!(std::fs::read_to_string(&tonemap).expect("read"), edited, "the file on disk is the user's");
 }

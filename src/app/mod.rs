@@ -19,7 +19,7 @@ use crate::settings::preset::{schema, Preset};
 use crate::settings::{ControlKind, FieldInfo, Settings, Value};
 use crate::shader::watcher::{Change, Watcher};
 use render_thread::{Command, MaterialInfo, RenderThread, Reply, Request};
-use view::{ViewSettings, ViewState};
+use view::{ViewSettings, ViewState, Viewer};
 
 /// Options of `pavilion open`.
 pub struct OpenOptions {
@@ -136,6 +136,10 @@ pub struct Workbench {
     materials: Vec<MaterialInfo>,
     /// Every pipeline's errors, as of the last reload.
     pipeline_errors: Vec<String>,
+    /// The viewport's thread, which draws taps for display on the renderer's device.
+    viewer: Viewer,
+    /// egui's wgpu state (None in a headless test harness: the image is drawn but not shown).
+    render_state: Option<egui_wgpu::RenderState>,
     watcher: Watcher,
     preset_path: PathBuf,
     /// The preset as last loaded or saved: edits are compared against it.
@@ -203,7 +207,13 @@ impl Workbench {
         let console = pipeline_errors.iter().map(|e| format!("pipeline {e}")).collect();
         let (preset, materials) = (live.preset.clone(), render_thread::materials(&live));
         let shader_root = live.renderer.cache.library().root().to_path_buf();
+        let (device, queue) = (live.renderer.device.clone(), live.renderer.queue.clone());
+        let viewport_pass = crate::render::viewport::ViewportPass::new(&device, live.renderer.cache.library().clone());
+        let mut console: Vec<String> = console;
+        console.extend(viewport_pass.errors().iter().flat_map(|(l, es)| es.iter().map(move |e| format!("pipeline {l}: {e}"))));
         Workbench {
+            viewer: Viewer::spawn(device, queue, viewport_pass),
+            render_state: None,
             save_as: preset_path.display().to_string(),
             preset,
             thread: RenderThread::spawn(live),
@@ -212,7 +222,7 @@ impl Workbench {
             materials,
             pipeline_errors,
             watcher,
-            view: ViewState::default(),
+            view: ViewState::new(0),
             settings: ViewSettings::default(),
             selected: None,
             render_scale: 0.5,
@@ -239,7 +249,7 @@ impl Workbench {
             frames: 0,
             last_autosave: Instant::now(),
             ab_split: None,
-            view_b: ViewState::default(),
+            view_b: ViewState::new(1),
             taps: Vec::new(),
             woken: false,
             stats: None,
@@ -287,9 +297,9 @@ impl Workbench {
         &self.console
     }
 
-    /// Image B of the A/B split as displayed (RGBA8; empty without A/B).
-    pub fn shown_b(&self) -> &[u8] {
-        self.view_b.pixels()
+    /// Image B of the A/B split as displayed (RGBA8, read back; empty without A/B).
+    pub fn shown_b(&self) -> Vec<u8> {
+        self.view_b.pixels(&self.viewer)
     }
 
     /// Renders a new frame at the next update, as an edit would.
@@ -300,12 +310,13 @@ impl Workbench {
     /// True when nothing is waiting: no edit to render, no frame or reload on the render
     /// thread, no refinement due (tests and screenshots wait for this).
     pub fn idle(&self) -> bool {
-        !self.thread_alive || (!self.dirty_frame && self.in_flight.is_none() && self.refine_at.is_none() && self.reloads.is_empty())
+        let viewport = self.view.waiting() || self.view_b.waiting();
+        !self.thread_alive || (!self.dirty_frame && self.in_flight.is_none() && self.refine_at.is_none() && self.reloads.is_empty() && !viewport)
     }
 
     /// The tap in the viewport and its pixels as displayed (RGBA8).
-    pub fn shown(&self) -> (Option<&str>, &[u8]) {
-        (self.view.tap_name(), self.view.pixels())
+    pub fn shown(&self) -> (Option<&str>, Vec<u8>) {
+        (self.view.tap_name(), self.view.pixels(&self.viewer))
     }
 
     fn log_reload(&mut self, r: &Reload, at: Instant) {
@@ -324,7 +335,9 @@ impl Workbench {
         for c in changes {
             match c.change {
                 Change::Shader(rel) => {
-                    // Composed, validated and built on the render thread; answered in `receive`.
+                    // The viewport's own pipelines on its thread, when the file is theirs...
+                    self.viewer.reload(&rel);
+                    // ... the frame's composed, validated and built on the render thread; answered in `receive`.
                     if self.thread.send(Command::ReloadShader { rel, at: c.at }) {
                         self.reloads.push_back((c.at, self.generation + 1));
                     }
@@ -527,6 +540,9 @@ impl Workbench {
 impl eframe::App for Workbench {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let started = Instant::now();
+        if self.render_state.is_none() {
+            self.render_state = frame.wgpu_render_state().cloned();
+        }
         self.ui_frame(ui);
         let previous = frame.info().cpu_usage;
         self.record(|s| {
@@ -548,10 +564,12 @@ impl Workbench {
             // The render thread and the file watcher wake the UI: it need not poll them.
             self.woken = true;
             self.thread.send(Command::Repaint(ui.ctx().clone()));
+            self.viewer.wake(ui.ctx().clone());
             let ctx = ui.ctx().clone();
             self.watcher.on_change(move || ctx.request_repaint());
         }
         self.receive();
+        self.take_viewer();
         self.poll_files();
         self.autosave();
         let ctx = ui.ctx().clone();
@@ -666,10 +684,8 @@ impl Workbench {
 
     fn passes_panel(&mut self, ui: &mut egui::Ui) {
         // The view controls first, so they stay in reach however long the list of taps is.
-        if self.view.settings_ui(ui, &mut self.settings) {
-            self.view.refresh(&self.settings);
-            self.view_b.refresh(&self.settings);
-        }
+        // A changed view setting redraws the viewport's image on the next update, not the frame.
+        self.view.settings_ui(ui, &mut self.settings);
         ui.separator();
         ui.heading("Passes");
         egui::ScrollArea::vertical().id_salt("passes_list").show(ui, |ui| {
@@ -852,17 +868,20 @@ impl Workbench {
                 self.request(pixels, true);
             }
         }
-        self.view.refresh_if_needed(&self.settings);
-        let painter = ui.painter_at(rect);
-        if let Some(tex) = self.view.texture(ui.ctx()) {
-            painter.image(tex.id(), rect, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+        self.view.refresh_if_needed(&self.viewer, &self.settings);
+        if self.ab_split.is_some() {
+            self.view_b.refresh_if_needed(&self.viewer, &self.settings);
         }
-        if let Some(split) = self.ab_split {
-            self.view_b.refresh_if_needed(&self.settings);
-            if let Some(tex) = self.view_b.texture(ui.ctx()) {
+        let painter = ui.painter_at(rect);
+        let rs = self.render_state.clone();
+        if let Some(tex) = rs.as_ref().and_then(|rs| self.view.texture_id(rs)) {
+            painter.image(tex, rect, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+        }
+        if let (Some(split), Some(tex)) = (self.ab_split, rs.as_ref().and_then(|rs| self.view_b.texture_id(rs))) {
+            {
                 let x = rect.left() + rect.width() * split;
                 let right = egui::Rect::from_min_max(egui::pos2(x, rect.top()), rect.max);
-                painter.image(tex.id(), right, egui::Rect::from_min_max(egui::pos2(split, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+                painter.image(tex, right, egui::Rect::from_min_max(egui::pos2(split, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
                 painter.line_segment([egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())], egui::Stroke::new(2.0, egui::Color32::WHITE));
                 painter.text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, "A: current", egui::FontId::proportional(14.0), egui::Color32::WHITE);
                 painter.text(egui::pos2(rect.right() - 8.0, rect.top() + 8.0), egui::Align2::RIGHT_TOP, "B: saved", egui::FontId::proportional(14.0), egui::Color32::WHITE);
@@ -883,11 +902,32 @@ impl Workbench {
 
 impl Workbench {
     /// The value under the viewport position `u`, `v` (0-1): from image B right of the A/B split.
-    pub fn inspect(&self, u: f32, v: f32) -> Option<String> {
+    /// The texel is read asynchronously: None (or the previous texel's value) until it arrives.
+    pub fn inspect(&mut self, u: f32, v: f32) -> Option<String> {
+        self.take_viewer();
         match self.ab_split {
-            Some(split) if u >= split => self.view_b.inspect(u, v).map(|t| format!("B  {t}")),
-            Some(_) => self.view.inspect(u, v).map(|t| format!("A  {t}")),
-            None => self.view.inspect(u, v),
+            Some(split) if u >= split => self.view_b.inspect(&self.viewer, u, v).map(|t| format!("B  {t}")),
+            Some(_) => self.view.inspect(&self.viewer, u, v).map(|t| format!("A  {t}")),
+            None => self.view.inspect(&self.viewer, u, v),
+        }
+    }
+
+    /// Takes what the viewport's thread has finished.
+    fn take_viewer(&mut self) {
+        for done in self.viewer.finished() {
+            let failed = match &done {
+                view::Done::Drawn { side: 1, .. } | view::Done::Texel { side: 1, .. } => self.view_b.finish(done),
+                view::Done::Reloaded { errors, .. } => {
+                    self.console.extend(errors.iter().cloned());
+                    self.view.redraw();
+                    self.view_b.redraw();
+                    None
+                }
+                _ => self.view.finish(done),
+            };
+            if let Some(e) = failed.filter(|e| self.console.last() != Some(e)) {
+                self.console.push(e);
+            }
         }
     }
 }
@@ -975,3 +1015,4 @@ fn field_control(ui: &mut egui::Ui, section: &mut dyn Settings, f: &FieldInfo) -
     }
     next != value && section.set_value(f.name, &next)
 }
+

@@ -1,7 +1,7 @@
 //! The workbench's renderer on a thread of its own. The UI sends what it wants drawn and goes on
 //! drawing itself; this thread owns the renderer, the scene on the GPU and the views' history,
 //! renders pass by pass (so the UI's paint waits behind one pass at most on a one-queue adapter
-//! such as lavapipe), reads the shown tap back and answers. Shader reloads and scene uploads run
+//! such as lavapipe), copies the shown tap to a texture of its own and answers. Shader reloads and scene uploads run
 //! here too, in the order they were asked for, so a frame never mixes old and new state.
 
 use std::collections::{BTreeMap, HashMap};
@@ -11,7 +11,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use crate::live::{Live, Reload};
-use crate::render::taps::TapImage;
+use crate::render::viewport::TapTexture;
 use crate::render::{FrameReport, Renderer, View};
 use crate::scene::{Preset, SceneAssets};
 use crate::settings::preset::MaterialOverride;
@@ -33,16 +33,16 @@ pub struct Request {
     pub anim_steps: u32,
 }
 
-/// A rendered frame: the shown tap of A (and B), read back.
+/// A rendered frame: the shown tap of A (and B), copied to textures of their own.
 pub struct Rendered {
     pub generation: u64,
     pub full: bool,
     pub report: FrameReport,
-    pub a: Result<TapImage, String>,
-    pub b: Option<TapImage>,
+    pub a: Result<TapTexture, String>,
+    pub b: Option<TapTexture>,
     /// The taps this frame has.
     pub taps: Vec<&'static str>,
-    /// Wall time of the render and its readback (ms).
+    /// Wall time of the render and the tap's copy (ms).
     pub ms: f64,
 }
 
@@ -208,13 +208,13 @@ impl Worker {
         let taps = Renderer::tap_names().into_iter().filter(|t| renderer.tap_exists(t)).collect();
         let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
         let name = r.tap.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" });
-        let a = renderer.read_tap(name);
+        let a = renderer.tap_texture(name);
         let b = r.b.and_then(|b| {
             let a_materials = self.live.preset.preset.materials.clone();
             self.apply(&b.materials);
             self.view_b.anim_steps = r.anim_steps;
             self.live.renderer.render_frame(&mut self.view_b, &self.live.scene, &b, r.width, r.height);
-            let tap = self.live.renderer.read_tap(name).ok();
+            let tap = self.live.renderer.tap_texture(name).ok();
             self.apply(&a_materials);
             tap
         });

@@ -1,148 +1,226 @@
-//! The viewport's image: a tap shown with a channel choice, a value range (auto or manual),
-//! optional false colour and NaN/Inf highlighting, and the raw value under the cursor.
+//! The viewport's image on screen: the tap drawn on the GPU (`render::viewport`: channel, value
+//! range, false colour, NaN/Inf highlight) and registered with egui as a native texture, so no
+//! frame is read back to the CPU. The drawing, the range's 16 bytes and the texel under the
+//! cursor are done by a thread of their own: on a one-queue adapter a submission waits behind
+//! the pass the renderer is running, and the window's thread must not wait with it.
 
-use crate::render::taps::{TapImage, TapKind};
+use std::sync::mpsc::{channel, Receiver, Sender};
 
-/// How a tap is displayed.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ViewSettings {
-    /// 0 = RGB, 1..4 = R, G, B, A alone.
-    pub channel: usize,
-    /// Map [lo, hi] to black..white instead of the tap's natural display encoding.
-    pub remap: bool,
-    /// Take [lo, hi] from the image's finite minimum and maximum.
-    pub auto_range: bool,
-    pub lo: f32,
-    pub hi: f32,
-    pub false_colour: bool,
-    /// Paint NaN magenta and ±Inf cyan.
-    pub highlight_non_finite: bool,
+pub use crate::render::viewport::ViewSettings;
+use crate::render::targets::Target;
+use crate::render::viewport::{RangeStats, TapTexture, ViewportPass};
+
+enum Job {
+    Draw { side: usize, id: u64, tap: TapTexture, settings: ViewSettings },
+    Texel { side: usize, id: u64, tap: TapTexture, at: (u32, u32) },
+    /// A shader file changed: the viewport's pipelines rebuild if they use it.
+    Reload(String),
+    Repaint(egui::Context),
 }
 
-impl Default for ViewSettings {
-    fn default() -> Self {
-        ViewSettings { channel: 0, remap: false, auto_range: true, lo: 0.0, hi: 1.0, false_colour: false, highlight_non_finite: true }
+pub enum Done {
+    Drawn { side: usize, id: u64, result: Result<(Target, RangeStats), String> },
+    Texel { side: usize, id: u64, at: (u32, u32), value: Result<[f32; 4], String> },
+    /// The viewport's pipelines were rebuilt; with their errors.
+    Reloaded { errors: Vec<String> },
+}
+
+/// The viewport's thread: draws taps for display and reads texels back.
+pub struct Viewer {
+    jobs: Sender<Job>,
+    done: Receiver<Done>,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+}
+
+impl Viewer {
+    pub fn spawn(device: wgpu::Device, queue: wgpu::Queue, pass: ViewportPass) -> Viewer {
+        let (jobs, inbox) = channel::<Job>();
+        let (outbox, done) = channel();
+        let (d, q) = (device.clone(), queue.clone());
+        std::thread::Builder::new()
+            .name("pavilion-viewport".into())
+            .spawn(move || {
+                let mut pass = pass;
+                let mut repaint: Option<egui::Context> = None;
+                while let Ok(first) = inbox.recv() {
+                    // Only the newest drawing and texel of each side are worth doing.
+                    let mut batch: Vec<Job> = std::iter::once(first).chain(inbox.try_iter()).collect();
+                    let newest = |batch: &[Job], i: usize| match &batch[i] {
+                        Job::Draw { side, .. } => !batch[i + 1..].iter().any(|j| matches!(j, Job::Draw { side: s, .. } if s == side)),
+                        Job::Texel { side, .. } => !batch[i + 1..].iter().any(|j| matches!(j, Job::Texel { side: s, .. } if s == side)),
+                        _ => true,
+                    };
+                    let keep: Vec<bool> = (0..batch.len()).map(|i| newest(&batch, i)).collect();
+                    for (job, keep) in batch.drain(..).zip(keep) {
+                        let reply = match job {
+                            _ if !keep => None,
+                            Job::Draw { side, id, tap, settings } => Some(Done::Drawn { side, id, result: pass.draw(&d, &q, &tap, &settings) }),
+                            Job::Texel { side, id, tap, at } => Some(Done::Texel { side, id, at, value: crate::render::viewport::read_texel(&d, &q, &tap, at) }),
+                            Job::Reload(rel) => {
+                                let (rebuilt, errors) = pass.cache.reload(&rel);
+                                (rebuilt > 0).then(|| Done::Reloaded { errors: errors.iter().map(|e| e.to_string()).collect() })
+                            }
+                            Job::Repaint(ctx) => {
+                                repaint = Some(ctx);
+                                None
+                            }
+                        };
+                        if let Some(r) = reply {
+                            if outbox.send(r).is_err() {
+                                return;
+                            }
+                            if let Some(ctx) = &repaint {
+                                ctx.request_repaint();
+                            }
+                        }
+                    }
+                }
+            })
+            .expect("the operating system refused to start the viewport thread");
+        Viewer { jobs, done, device, queue }
+    }
+
+    pub fn reload(&self, rel: &str) {
+        let _ = self.jobs.send(Job::Reload(rel.to_owned()));
+    }
+
+    pub fn wake(&self, ctx: egui::Context) {
+        let _ = self.jobs.send(Job::Repaint(ctx));
+    }
+
+    /// What the thread has finished since the last call.
+    pub fn finished(&self) -> Vec<Done> {
+        self.done.try_iter().collect()
     }
 }
 
+/// One side's image (A, or B of the A/B split).
 #[derive(Default)]
 pub struct ViewState {
-    tap: Option<TapImage>,
-    rgba: Vec<u8>,
-    texture: Option<egui::TextureHandle>,
-    stale: bool,
-    shown: Option<ViewSettings>,
-    /// Finite minimum and maximum of the shown channel(s).
-    pub range: (f32, f32),
-    pub non_finite: usize,
-}
-
-/// A perceptually ordered ramp (dark blue, teal, green, yellow) for false colour.
-fn ramp(t: f32) -> [u8; 3] {
-    let stops = [[0.05, 0.03, 0.35], [0.1, 0.45, 0.6], [0.3, 0.75, 0.35], [0.98, 0.9, 0.15]];
-    let t = t.clamp(0.0, 1.0) * 3.0;
-    let i = (t.floor() as usize).min(2);
-    let f = t - i as f32;
-    let c: Vec<u8> = (0..3).map(|k| ((stops[i][k] + (stops[i + 1][k] - stops[i][k]) * f) * 255.0) as u8).collect();
-    [c[0], c[1], c[2]]
+    side: usize,
+    tap: Option<TapTexture>,
+    /// Numbers each tap received; a drawing or texel answers for one of them.
+    tap_id: u64,
+    /// What was last asked to be drawn, and whether its answer is still out.
+    asked: Option<(u64, ViewSettings)>,
+    drawing: bool,
+    display: Option<Target>,
+    /// Bumped with every new display texture (egui is pointed at it).
+    display_version: u64,
+    egui: Option<(egui::TextureId, u64)>,
+    stats: RangeStats,
+    texel_asked: Option<(u32, u32)>,
+    texel_out: bool,
+    texel: Option<((u32, u32), [f32; 4])>,
 }
 
 impl ViewState {
+    pub fn new(side: usize) -> ViewState {
+        ViewState { side, ..Default::default() }
+    }
+
     pub fn tap_name(&self) -> Option<&str> {
         self.tap.as_ref().map(|t| t.name.as_str())
     }
 
-    pub fn pixels(&self) -> &[u8] {
-        &self.rgba
-    }
-
-    pub fn set(&mut self, tap: TapImage) {
+    pub fn set(&mut self, tap: TapTexture) {
         self.tap = Some(tap);
-        self.stale = true;
+        self.tap_id += 1;
+        self.texel_asked = None;
     }
 
-    pub fn refresh_if_needed(&mut self, s: &ViewSettings) {
-        if self.stale || self.shown.as_ref() != Some(s) {
-            self.refresh(s);
-        }
+    /// Draws the image again (its view pipeline changed).
+    pub fn redraw(&mut self) {
+        self.asked = None;
     }
 
-    /// Rebuilds the displayed pixels from the raw tap.
-    pub fn refresh(&mut self, s: &ViewSettings) {
-        self.stale = false;
-        self.shown = Some(s.clone());
+    /// Whether a drawing or a texel is still on its way.
+    pub fn waiting(&self) -> bool {
+        self.drawing || self.texel_out
+    }
+
+    /// Asks for a drawing when the tap or the settings changed since the last one.
+    pub fn refresh_if_needed(&mut self, viewer: &Viewer, s: &ViewSettings) {
         let Some(tap) = &self.tap else { return };
-        let pick = |c: &[f32]| -> [f32; 3] {
-            match s.channel {
-                0 => [c[0], c[1], c[2]],
-                k => [c[k - 1]; 3],
+        if self.asked.as_ref().is_some_and(|(id, a)| *id == self.tap_id && a == s) {
+            return;
+        }
+        let job = Job::Draw { side: self.side, id: self.tap_id, tap: tap.clone(), settings: s.clone() };
+        if viewer.jobs.send(job).is_ok() {
+            self.asked = Some((self.tap_id, s.clone()));
+            self.drawing = true;
+        }
+    }
+
+    /// Takes a finished job of this side; errors are returned for the console.
+    pub fn finish(&mut self, done: Done) -> Option<String> {
+        match done {
+            Done::Drawn { id, result, .. } => {
+                self.drawing = self.asked.as_ref().is_some_and(|(asked, _)| *asked != id);
+                match result {
+                    // An older tap's drawing is shown until the newer one's arrives.
+                    Ok((display, stats)) => {
+                        self.display = Some(display);
+                        self.display_version += 1;
+                        self.stats = stats;
+                        None
+                    }
+                    Err(e) => Some(e),
+                }
             }
+            Done::Texel { id, at, value, .. } => {
+                self.texel_out = false;
+                match value {
+                    Ok(v) if id == self.tap_id => {
+                        self.texel = Some((at, v));
+                        None
+                    }
+                    Ok(_) => None,
+                    Err(e) => Some(e),
+                }
+            }
+            Done::Reloaded { .. } => None,
+        }
+    }
+
+    /// The display texture as egui knows it (registered on first use, re-pointed when new).
+    pub fn texture_id(&mut self, rs: &egui_wgpu::RenderState) -> Option<egui::TextureId> {
+        let display = self.display.as_ref()?;
+        let version = self.display_version;
+        let id = match self.egui {
+            Some((id, v)) if v == version => id,
+            Some((id, _)) => {
+                rs.renderer.write().update_egui_texture_from_wgpu_texture(&rs.device, &display.view, wgpu::FilterMode::Linear, id);
+                id
+            }
+            None => rs.renderer.write().register_native_texture(&rs.device, &display.view, wgpu::FilterMode::Linear),
         };
-        let (mut lo, mut hi, mut bad) = (f32::INFINITY, f32::NEG_INFINITY, 0usize);
-        for c in tap.rgba.chunks_exact(4) {
-            for v in pick(c) {
-                if v.is_finite() {
-                    lo = lo.min(v);
-                    hi = hi.max(v);
-                } else {
-                    bad += 1;
-                }
-            }
-        }
-        self.range = if lo <= hi { (lo, hi) } else { (0.0, 0.0) };
-        self.non_finite = bad;
-        let (a, b) = if s.auto_range { self.range } else { (s.lo, s.hi) };
-        let span = (b - a).max(1e-12);
-        let natural = (!s.remap && !s.false_colour && s.channel == 0).then(|| tap.to_rgba8());
-        self.rgba = tap
-            .rgba
-            .chunks_exact(4)
-            .enumerate()
-            .flat_map(|(i, c)| {
-                let v = pick(c);
-                if s.highlight_non_finite && v.iter().any(|x| !x.is_finite()) {
-                    return if v.iter().any(|x| x.is_nan()) { [255, 0, 255, 255] } else { [0, 255, 255, 255] };
-                }
-                if let Some(n) = &natural {
-                    return [n[4 * i], n[4 * i + 1], n[4 * i + 2], 255];
-                }
-                if s.false_colour {
-                    let [r, g, b] = ramp((v[0] - a) / span);
-                    return [r, g, b, 255];
-                }
-                let m = |x: f32| (((x - a) / span).clamp(0.0, 1.0) * 255.0) as u8;
-                let raw = matches!(tap.kind, TapKind::Data | TapKind::ShadowDepth | TapKind::Depth { .. });
-                if raw || s.remap {
-                    [m(v[0]), m(v[1]), m(v[2]), 255]
-                } else {
-                    let e = |x: f32| (crate::util::linear_to_srgb((x - a) / span) * 255.0) as u8;
-                    [e(v[0]), e(v[1]), e(v[2]), 255]
-                }
-            })
-            .collect();
-        if let Some(t) = &mut self.texture {
-            t.set(egui::ColorImage::from_rgba_unmultiplied([tap.width as usize, tap.height as usize], &self.rgba), egui::TextureOptions::LINEAR);
-        }
+        self.egui = Some((id, version));
+        Some(id)
     }
 
-    pub fn texture(&mut self, ctx: &egui::Context) -> Option<&egui::TextureHandle> {
-        let tap = self.tap.as_ref()?;
-        if self.texture.is_none() && !self.rgba.is_empty() {
-            let img = egui::ColorImage::from_rgba_unmultiplied([tap.width as usize, tap.height as usize], &self.rgba);
-            self.texture = Some(ctx.load_texture("viewport", img, egui::TextureOptions::LINEAR));
-        }
-        self.texture.as_ref()
+    /// The image as displayed, RGBA8 (read back and waited for: for tests).
+    pub fn pixels(&self, viewer: &Viewer) -> Vec<u8> {
+        self.display.as_ref().and_then(|d| crate::gpu::read_texture_rgba8(&viewer.device, &viewer.queue, &d.texture).ok()).unwrap_or_default()
     }
 
-    /// The raw value at (u, v) in [0, 1]², as text.
-    pub fn inspect(&self, u: f32, v: f32) -> Option<String> {
+    /// The raw value at (u, v) in [0, 1]² as text: the last texel read (it names which), and
+    /// a read of this one asked for.
+    pub fn inspect(&mut self, viewer: &Viewer, u: f32, v: f32) -> Option<String> {
         let tap = self.tap.as_ref()?;
         if !(0.0..1.0).contains(&u) || !(0.0..1.0).contains(&v) {
             return None;
         }
-        let (x, y) = ((u * tap.width as f32) as usize, (v * tap.height as f32) as usize);
-        let i = (y * tap.width as usize + x) * 4;
-        let c = tap.rgba.get(i..i + 4)?;
+        let at = ((u * tap.texture.width() as f32) as u32, (v * tap.texture.height() as f32) as u32);
+        if !self.texel_out && self.texel_asked != Some(at) {
+            let job = Job::Texel { side: self.side, id: self.tap_id, tap: tap.clone(), at };
+            if viewer.jobs.send(job).is_ok() {
+                self.texel_asked = Some(at);
+                self.texel_out = true;
+            }
+        }
+        let ((x, y), c) = self.texel?;
         Some(format!("{} ({x}, {y}): {:.5} {:.5} {:.5} {:.5}", tap.name, c[0], c[1], c[2], c[3]))
     }
 
@@ -163,9 +241,9 @@ impl ViewState {
         }
         ui.checkbox(&mut s.false_colour, "false colour");
         ui.checkbox(&mut s.highlight_non_finite, "highlight NaN / Inf");
-        ui.label(format!("range {:.4} .. {:.4}", self.range.0, self.range.1));
-        if self.non_finite > 0 {
-            ui.colored_label(egui::Color32::from_rgb(255, 0, 255), format!("{} non-finite values", self.non_finite));
+        ui.label(format!("range {:.4} .. {:.4}", self.stats.range.0, self.stats.range.1));
+        if self.stats.non_finite > 0 {
+            ui.colored_label(egui::Color32::from_rgb(255, 0, 255), format!("{} non-finite values", self.stats.non_finite));
         }
         *s != before
     }

@@ -4,7 +4,7 @@
 mod readback;
 mod timing;
 
-pub use readback::{read_buffer, read_texture_rgba32f, ReadbackError};
+pub use readback::{read_buffer, read_texture_rgba32f, read_texture_rgba8, wait_for_queue, poll_until, ReadbackError};
 pub use timing::{GpuTimer, PassTiming};
 
 use thiserror::Error;

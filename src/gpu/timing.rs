@@ -127,10 +127,12 @@ impl GpuTimer {
         slice.map_async(wgpu::MapMode::Read, move |r| {
             let _ = tx.send(r);
         });
-        if device.poll(wgpu::PollType::wait_indefinitely()).is_err() {
-            return out;
-        }
-        if !matches!(rx.recv(), Ok(Ok(()))) {
+        let mut mapped = None;
+        let polled = super::poll_until(device, || {
+            mapped = mapped.take().or_else(|| rx.try_recv().ok());
+            mapped.is_some()
+        });
+        if polled.is_err() || !matches!(mapped, Some(Ok(()))) {
             return out;
         }
         let period_ns = queue.get_timestamp_period() as f64;

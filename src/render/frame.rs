@@ -255,9 +255,9 @@ impl<'a> Frame<'a> {
     fn flush(&mut self) {
         let next = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         let done = std::mem::replace(&mut self.enc, next);
-        let index = self.queue.submit([done.finish()]);
+        self.queue.submit([done.finish()]);
         // A lost device shows up again at the frame's end, where it is reported.
-        let _ = self.device.poll(wgpu::PollType::Wait { submission_index: Some(index), timeout: None });
+        let _ = crate::gpu::wait_for_queue(self.device, self.queue);
     }
 
     /// Pass `name` of the recipe: records it when `gate` lets it (handing it what the gate

@@ -11,6 +11,7 @@ pub mod scene_gpu;
 pub mod taps;
 pub mod targets;
 pub mod view;
+pub mod viewport;
 
 use std::path::Path;
 
@@ -291,6 +292,16 @@ impl Renderer {
         let last = self.last_frame().ok_or("no frame has been rendered yet")?;
         let spec = self.passes.tap(name, &last)?;
         self.read_spec(name, spec)
+    }
+
+    /// A tap of the last frame copied to a texture of its own, nothing read back (the workbench's
+    /// viewport shows it on the GPU).
+    pub fn tap_texture(&self, name: &str) -> Result<viewport::TapTexture, String> {
+        let last = self.last_frame().ok_or("no frame has been rendered yet")?;
+        let spec = self.passes.tap(name, &last)?;
+        let (w, h) = spec.size;
+        let out = self.taps.copy(&self.device, &self.queue, &self.cache, spec.source, w, h)?;
+        Ok(viewport::TapTexture { name: name.to_owned(), kind: spec.kind, texture: out.texture })
     }
 
     fn read_spec(&self, name: &str, spec: passes::TapSpec) -> Result<TapImage, String> {

@@ -119,6 +119,20 @@ impl TapPass {
         w: u32,
         h: u32,
     ) -> Result<Vec<f32>, String> {
+        let out = self.copy(device, queue, cache, source, w, h)?;
+        crate::gpu::read_texture_rgba32f(device, queue, &out.texture).map_err(|e| e.to_string())
+    }
+
+    /// Copies `source` (w×h) into a new Rgba32Float texture, on the GPU only.
+    pub fn copy(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        cache: &PipelineCache,
+        source: TapSource,
+        w: u32,
+        h: u32,
+    ) -> Result<super::targets::Target, String> {
         let (id, view, params) = match source {
             TapSource::Color(v, ch) => (self.color, v, [ch, 0, 0, 0]),
             TapSource::Depth(v, layer) => (self.depth, v, [0, layer, 0, 0]),
@@ -139,6 +153,6 @@ impl TapPass {
             pass.draw(0..3, 0..1);
         }
         queue.submit([enc.finish()]);
-        crate::gpu::read_texture_rgba32f(device, queue, &out.texture).map_err(|e| e.to_string())
+        Ok(out)
     }
 }
