@@ -306,7 +306,8 @@ impl Renderer {
 
     fn read_spec(&self, name: &str, spec: passes::TapSpec) -> Result<TapImage, String> {
         let (w, h) = spec.size;
-        let rgba = self.taps.read(&self.device, &self.queue, &self.cache, spec.source, w, h)?;
+        let out = self.taps.copy(&self.device, &self.queue, &self.cache, spec.source, w, h)?;
+        let rgba = crate::gpu::read_texture_rgba32f(&self.device, &self.queue, &out.texture).map_err(|e| e.to_string())?;
         Ok(TapImage { name: name.to_owned(), kind: spec.kind, width: w, height: h, rgba })
     }
 

@@ -109,20 +109,6 @@ impl TapPass {
         TapPass { color, depth, uniform }
     }
 
-    /// Copies `source` (w×h) into floats.
-    pub fn read(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        cache: &PipelineCache,
-        source: TapSource,
-        w: u32,
-        h: u32,
-    ) -> Result<Vec<f32>, String> {
-        let out = self.copy(device, queue, cache, source, w, h)?;
-        crate::gpu::read_texture_rgba32f(device, queue, &out.texture).map_err(|e| e.to_string())
-    }
-
     /// Copies `source` (w×h) into a new Rgba32Float texture, on the GPU only.
     pub fn copy(
         &self,
