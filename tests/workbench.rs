@@ -244,3 +244,24 @@ fn a_shader_edit_can_be_gone_back_on_without_touching_the_file() {
     assert!(h.state().shown().1 == before, "back to the picture before the edit: {:?}", h.state().console());
     assert_eq!(std::fs::read_to_string(&tonemap).expect("read"), edited, "the file on disk is the user's");
 }
+
+/// The interactive budget: previews shrink until they take the budget's time, as measured on
+/// this machine; off, they render at the render scale.
+#[test]
+fn previews_shrink_to_fit_the_interactive_budget() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/sky_only.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    let start = h.state().preview_scale();
+    // Ten microseconds: no frame anywhere renders and comes back that fast.
+    h.state_mut().set_interactive_budget(0.01);
+    for _ in 0..6 {
+        h.state_mut().request_frame();
+        steps(&mut h, 2);
+    }
+    let shrunk = h.state().preview_scale();
+    assert!(shrunk < start * 0.5, "the preview scale went from {start} to {shrunk}");
+    h.state_mut().set_interactive_budget(0.0);
+    assert_eq!(h.state().preview_scale(), 0.5, "off: the render scale");
+}

@@ -148,8 +148,18 @@ pub struct Workbench {
     view: ViewState,
     settings: ViewSettings,
     selected: Option<&'static str>,
-    /// Fraction of the viewport's size rendered (lavapipe is slow: render small, then refine).
+    /// Largest fraction of the viewport's size rendered while you interact (the full size
+    /// follows when you stop). 0.1–1, default 0.5.
     render_scale: f32,
+    /// `interactive_budget_ms`: the GPU time a preview frame may take (ms, 0 = off: always the
+    /// render scale). The preview's scale follows the frames' measured times on this machine
+    /// to fit it, between 0.1 and the render scale. 0–5000, default 250.
+    interactive_budget_ms: f32,
+    /// The preview scale the budget chose from the last previews.
+    budget_scale: f32,
+    /// Whether an autosave is being written (on a thread of its own: it syncs to disk).
+    autosave_busy: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    autosave_errors: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
     dirty_frame: bool,
     /// When the last frame was asked for (the particles' clock follows the wall time).
     last_render: Option<Instant>,
@@ -226,6 +236,10 @@ impl Workbench {
             settings: ViewSettings::default(),
             selected: None,
             render_scale: 0.5,
+            interactive_budget_ms: 250.0,
+            budget_scale: 0.5,
+            autosave_busy: Default::default(),
+            autosave_errors: Default::default(),
             dirty_frame: true,
             last_render: None,
             last_report: None,
@@ -271,13 +285,22 @@ impl Workbench {
         }
         self.last_autosave = Instant::now();
         let path = autosave_path(&self.preset_path);
+        use std::sync::atomic::Ordering;
         if self.dirty() {
-            if let Ok(text) = self.preset.preset.to_ron() {
-                if let Err(e) = crate::util::write_atomic(&path, text.as_bytes()) {
-                    self.console.push(format!("autosave {}: {e}", path.display()));
-                }
+            let Ok(text) = self.preset.preset.to_ron() else { return };
+            // Written on a thread of its own: a synced write can take a tenth of a second.
+            if !self.autosave_busy.swap(true, Ordering::AcqRel) {
+                let (busy, errors) = (self.autosave_busy.clone(), self.autosave_errors.clone());
+                std::thread::spawn(move || {
+                    if let Err(e) = crate::util::write_atomic(&path, text.as_bytes()) {
+                        if let Ok(mut v) = errors.lock() {
+                            v.push(format!("autosave {}: {e}", path.display()));
+                        }
+                    }
+                    busy.store(false, Ordering::Release);
+                });
             }
-        } else if self.recovered.is_none() && path.exists() {
+        } else if self.recovered.is_none() && !self.autosave_busy.load(Ordering::Acquire) && path.exists() {
             let _ = std::fs::remove_file(&path);
         }
     }
@@ -425,6 +448,17 @@ impl Workbench {
             self.view_b.set(b);
         }
         self.shown_full = f.full;
+        // The frame's GPU time (the wall time where the adapter has no timestamps): waits
+        // behind the window's own painting are not the renderer's to shrink.
+        let gpu: f64 = self.last_report.as_ref().map_or(0.0, |r| r.passes.iter().filter_map(|p| p.gpu_ms).sum());
+        let cost = if gpu > 0.0 { gpu } else { f.ms };
+        if !f.full && self.interactive_budget_ms > 0.0 && cost > 0.0 {
+            // Time goes roughly with the pixels, the square of the scale; half a step at a
+            // time, so that one slow frame does not swing it.
+            let used = self.preview_scale();
+            let fit = used * (self.interactive_budget_ms as f64 / cost).sqrt() as f32;
+            self.budget_scale = (used * fit).sqrt().clamp(0.1, self.render_scale);
+        }
         // Still after the preview: the full resolution follows.
         if !f.full && !self.dirty_frame {
             self.refine_at = Some(Instant::now() + Duration::from_millis(300));
@@ -512,10 +546,24 @@ impl Workbench {
         }
     }
 
+    /// Sets `interactive_budget_ms` (0: off).
+    pub fn set_interactive_budget(&mut self, ms: f32) {
+        self.interactive_budget_ms = ms.max(0.0);
+    }
+
+    /// The fraction of the viewport's size a preview renders at.
+    pub fn preview_scale(&self) -> f32 {
+        match self.interactive_budget_ms > 0.0 {
+            true => self.budget_scale.min(self.render_scale),
+            false => self.render_scale,
+        }
+    }
+
     /// Asks for a frame at `size` physical pixels (times the render scale unless `full`).
     fn request(&mut self, size: egui::Vec2, full: bool) {
-        let full = full || self.render_scale >= 1.0;
-        let scale = if full { 1.0 } else { self.render_scale };
+        let preview = self.preview_scale();
+        let full = full || preview >= 1.0;
+        let scale = if full { 1.0 } else { preview };
         let w = ((size.x * scale) as u32).max(8);
         let h = ((size.y * scale) as u32).max(8);
         // Particles and flicker run in real time: as many 1/60 s steps as have passed (at most
@@ -570,6 +618,9 @@ impl Workbench {
         }
         self.receive();
         self.take_viewer();
+        if let Some(mut errors) = self.autosave_errors.lock().ok().filter(|e| !e.is_empty()) {
+            self.console.append(&mut errors);
+        }
         self.poll_files();
         self.autosave();
         let ctx = ui.ctx().clone();
@@ -652,7 +703,12 @@ impl Workbench {
                 }
             }
             ui.add(egui::Slider::new(&mut self.render_scale, 0.1..=1.0).text("render scale"))
-                .on_hover_text("Fraction of the viewport's resolution rendered while you interact; the full resolution follows when you stop.");
+                .on_hover_text("Largest fraction of the viewport's resolution rendered while you interact; the full resolution follows when you stop.");
+            ui.add(egui::Slider::new(&mut self.interactive_budget_ms, 0.0..=5000.0).logarithmic(true).suffix(" ms").text("budget"))
+                .on_hover_text("interactive_budget_ms: the GPU time a preview frame may take (0: off). The preview's scale follows the measured frame times to fit it, between 0.1 and the render scale.");
+            if self.interactive_budget_ms > 0.0 {
+                ui.label(format!("preview {:.2}", self.preview_scale())).on_hover_text("The preview scale the budget chose from the last frames.");
+            }
         });
         if let Some(p) = self.recovered.clone() {
             ui.horizontal(|ui| {
