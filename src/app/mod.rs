@@ -654,8 +654,9 @@ impl Workbench {
         } else if let Some(t) = self.refine_at {
             ctx.request_repaint_after(t.saturating_duration_since(Instant::now()));
         } else if self.in_flight.is_some() {
-            // The render thread wakes the UI when the frame is ready; this keeps the clock moving.
-            ctx.request_repaint_after(Duration::from_millis(250));
+            // The render thread wakes the UI when the frame is ready; this keeps the clock moving,
+            // once a second: on a one-queue adapter every paint delays the frame's next pass.
+            ctx.request_repaint_after(Duration::from_secs(1));
         } else {
             // Input, the render thread and the file watcher wake the UI; this is for the autosave.
             ctx.request_repaint_after(AUTOSAVE_EVERY);
