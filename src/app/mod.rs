@@ -934,15 +934,14 @@ impl Workbench {
         if let Some(tex) = rs.as_ref().and_then(|rs| self.view.texture_id(rs)) {
             painter.image(tex, rect, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
         }
-        if let (Some(split), Some(tex)) = (self.ab_split, rs.as_ref().and_then(|rs| self.view_b.texture_id(rs))) {
-            {
-                let x = rect.left() + rect.width() * split;
-                let right = egui::Rect::from_min_max(egui::pos2(x, rect.top()), rect.max);
-                painter.image(tex, right, egui::Rect::from_min_max(egui::pos2(split, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
-                painter.line_segment([egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())], egui::Stroke::new(2.0, egui::Color32::WHITE));
-                painter.text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, "A: current", egui::FontId::proportional(14.0), egui::Color32::WHITE);
-                painter.text(egui::pos2(rect.right() - 8.0, rect.top() + 8.0), egui::Align2::RIGHT_TOP, "B: saved", egui::FontId::proportional(14.0), egui::Color32::WHITE);
-            }
+        let b = self.ab_split.and_then(|split| rs.as_ref().and_then(|rs| self.view_b.texture_id(rs)).map(|tex| (split, tex)));
+        if let Some((split, tex)) = b {
+            let x = rect.left() + rect.width() * split;
+            let right = egui::Rect::from_min_max(egui::pos2(x, rect.top()), rect.max);
+            painter.image(tex, right, egui::Rect::from_min_max(egui::pos2(split, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+            painter.line_segment([egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())], egui::Stroke::new(2.0, egui::Color32::WHITE));
+            painter.text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, "A: current", egui::FontId::proportional(14.0), egui::Color32::WHITE);
+            painter.text(egui::pos2(rect.right() - 8.0, rect.top() + 8.0), egui::Align2::RIGHT_TOP, "B: saved", egui::FontId::proportional(14.0), egui::Color32::WHITE);
         }
         if let Some(pos) = response.hover_pos() {
             let uv = (pos - rect.min) / rect.size();
