@@ -220,7 +220,7 @@ impl Workbench {
         let (device, queue) = (live.renderer.device.clone(), live.renderer.queue.clone());
         let viewport_pass = crate::render::viewport::ViewportPass::new(&device, live.renderer.cache.library().clone());
         let mut console: Vec<String> = console;
-        console.extend(viewport_pass.errors().iter().flat_map(|(l, es)| es.iter().map(move |e| format!("pipeline {l}: {e}"))));
+        console.extend(viewport_pass.cache.error_lines().into_iter().map(|e| format!("pipeline {e}")));
         Workbench {
             viewer: Viewer::spawn(device, queue, viewport_pass),
             render_state: None,

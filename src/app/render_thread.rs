@@ -86,7 +86,7 @@ pub struct RenderThread {
 
 /// Every pipeline's errors, one line each (`label: path:line:col: message`).
 pub fn pipeline_errors(renderer: &Renderer) -> Vec<String> {
-    renderer.pipeline_errors().iter().flat_map(|(l, es)| es.iter().map(move |e| format!("{l}: {e}"))).collect()
+    renderer.cache.error_lines()
 }
 
 pub fn materials(live: &Live) -> Vec<MaterialInfo> {

@@ -100,6 +100,11 @@ impl PipelineCache {
         self.entries.iter().filter_map(|e| e.error.as_deref().map(|er| (e.decl.label, er))).collect()
     }
 
+    /// Every error, one line each (`label: path:line:col: message`), for consoles.
+    pub fn error_lines(&self) -> Vec<String> {
+        self.all_errors().iter().flat_map(|(l, es)| es.iter().map(move |e| format!("{l}: {e}"))).collect()
+    }
+
     /// Re-reads `rel` from disk and rebuilds the pipelines whose shaders depend on it.
     /// Returns (rebuilt, errors of those that failed).
     pub fn reload(&mut self, rel: &str) -> (usize, Vec<ShaderError>) {

@@ -9,7 +9,7 @@ use super::pipelines::{PipelineCache, PipelineId, PipelineKind};
 use super::targets::Target;
 use super::taps::TapKind;
 use crate::shader::layout::TexDim;
-use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, ShaderError, Stage};
+use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
 
 const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
 const C: wgpu::ShaderStages = wgpu::ShaderStages::COMPUTE;
@@ -121,17 +121,11 @@ impl ViewportPass {
         ViewportPass { cache, view, range, uniform }
     }
 
-    /// Every error of the two pipelines.
-    pub fn errors(&self) -> Vec<(&'static str, &[ShaderError])> {
-        self.cache.all_errors()
-    }
-
     /// Draws `tap` with `settings` into a new display texture and finds its range; waits.
     pub fn draw(&self, device: &wgpu::Device, queue: &wgpu::Queue, tap: &TapTexture, settings: &ViewSettings) -> Result<(Target, RangeStats), String> {
         let (w, h) = (tap.texture.width(), tap.texture.height());
         let (Some(view), Some(range)) = (self.cache.get_render(self.view), self.cache.get_compute(self.range)) else {
-            let why: Vec<String> = self.errors().iter().flat_map(|(l, es)| es.iter().map(move |e| format!("{l}: {e}"))).collect();
-            return Err(format!("the viewport's pipelines did not build: {}", why.join("; ")));
+            return Err(format!("the viewport's pipelines did not build: {}", self.cache.error_lines().join("; ")));
         };
         let display = Target::new(device, "viewport::display", w, h, 1, DISPLAY_FORMAT);
         let stats = device.create_buffer(&wgpu::BufferDescriptor {
