@@ -96,8 +96,10 @@ fn a_user_tunes_saves_and_sees_shader_errors() {
     let sky = shaders.path().join("passes/sky.wgsl");
     let good = std::fs::read_to_string(&sky).expect("read");
     std::fs::write(&sky, good.replace("var l: vec3<f32>;", "var l: f32;")).expect("write");
+    // The reload is answered by the render thread after the frame it is rendering (the preset
+    // reload's, with its refinement): give it a minute on a loaded machine.
     let mut found = false;
-    for _ in 0..100 {
+    for _ in 0..2000 {
         std::thread::sleep(Duration::from_millis(30));
         h.step();
         if h.state().console().iter().any(|l| l.contains("passes/sky.wgsl:") && l.contains("var l")) || h.state().console().iter().any(|l| l.contains("sky.wgsl:")) {
