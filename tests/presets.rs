@@ -159,7 +159,7 @@ fn enum_settings_are_combos_of_their_variants() {
     use pavilion::settings::ControlKind;
     let find = |key: &str, name: &str| schema().into_iter().find(|(k, _)| *k == key).and_then(|(_, f)| f.into_iter().find(|f| f.name == name)).map(|f| f.kind);
     assert_eq!(find("passes.bloom", "method"), Some(ControlKind::Combo(vec!["MipChain", "Gaussian"])));
-    assert_eq!(find("passes.ocean", "spectrum"), Some(ControlKind::Combo(vec!["Phillips", "Jonswap"])));
+    assert_eq!(find("passes.ocean", "spectrum"), Some(ControlKind::Combo(vec!["Phillips", "Jonswap", "Unified"])));
     assert_eq!(find("passes.fxaa", "quality"), Some(ControlKind::Combo(vec!["Low", "Medium", "High", "Reference"])));
     assert_eq!(find("passes.water", "ssr"), Some(ControlKind::Checkbox));
 }

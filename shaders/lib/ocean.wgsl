@@ -10,7 +10,20 @@ struct OceanFrame {
     lengths: vec4<f32>,
     // x foam threshold on the Jacobian, y foam gain, z seconds since the last frame, w 1 = keep the foam history.
     foam: vec4<f32>,
+    // xyz per cascade: standard deviation of the Jacobian's first-order part that the other
+    // cascades and the sub-grid waves add (what this cascade's grid cannot see); w that of the
+    // sub-grid waves alone.
+    breaking: vec4<f32>,
 };
+
+// The standard normal distribution function (Abramowitz and Stegun 7.1.26, |error| < 1.5e-7).
+fn normal_cdf(z: f32) -> f32 {
+    let x = abs(z) * 0.70710678;
+    let t = 1.0 / (1.0 + 0.3275911 * x);
+    let poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
+    let erf = 1.0 - poly * exp(-x * x);
+    return 0.5 + 0.5 * sign(z) * erf;
+}
 
 // Complex multiply of a by b.
 fn cmul(a: vec2<f32>, b: vec2<f32>) -> vec2<f32> {

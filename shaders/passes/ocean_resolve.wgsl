@@ -1,9 +1,12 @@
 // ocean (resolve): the transformed work buffers to the textures the water samples: per
 // cascade the displacement (x, height, z) and the slopes, the Jacobian of the horizontal
-// displacement and foam, which appears where the surface folds (J below the threshold) and
-// decays exponentially over time. The (-1)^(x+z) factor moves k = 0 to the array's corner.
+// displacement and foam. The surface breaks where the whole sea's Jacobian falls below the
+// threshold: this cascade's J plus the other cascades' (read where this texel lies, first order),
+// and the sub-grid waves' Gaussian first-order part of known variance, so the chance that it
+// breaks is Phi((threshold - J) / sigma); the cover it leaves builds and fades with the decay
+// time, and it rides with the water (the grid is Lagrangian). The (-1)^(x+z) factor moves k = 0 to the array's corner.
 // Reads: ocean.work, the previous foam. Writes: ocean.displacement, ocean.derivatives.
-#import pavilion::ocean::OceanFrame
+#import pavilion::ocean::{OceanFrame, normal_cdf}
 
 @group(0) @binding(0) var<uniform> frame: OceanFrame;
 @group(0) @binding(1) var<storage, read> work_a: array<vec4<f32>>;
@@ -11,6 +14,21 @@
 @group(0) @binding(3) var previous: texture_2d_array<f32>;
 @group(0) @binding(4) var out_displacement: texture_storage_2d_array<rgba16float, write>;
 @group(0) @binding(5) var out_derivatives: texture_storage_2d_array<rgba16float, write>;
+
+// The other cascades' Jacobians less one where this texel lies, from the previous step (a
+// frame's lag): with this cascade's, the first-order Jacobian of the whole resolved sea.
+fn others_jacobian(c: u32, texel: vec2<u32>, n: u32) -> f32 {
+    let world = (vec2<f32>(texel) + 0.5) / f32(n) * frame.lengths[c];
+    var sum = 0.0;
+    for (var o = 0u; o < 3u; o++) {
+        if o == c {
+            continue;
+        }
+        let t = min(vec2<u32>(fract(world / frame.lengths[o]) * f32(n)), vec2<u32>(n - 1u));
+        sum += textureLoad(previous, vec2<i32>(t), i32(o), 0).z - 1.0;
+    }
+    return sum;
+}
 
 @compute @workgroup_size(8, 8, 1)
 fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -31,11 +49,24 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let dzdz = b.z;
     let dxdz = b.w;
     let jacobian = (1.0 + dxdx) * (1.0 + dzdz) - dxdz * dxdz;
-    let fresh = clamp((frame.foam.x - jacobian) * frame.foam.y, 0.0, 1.0);
-    var foam = fresh;
+    // The first step knows only this cascade; later ones the whole resolved sea, and only the
+    // sub-grid waves remain to be taken as Gaussian (so the foam gathers where the sea folds).
+    var sea_jacobian = jacobian;
+    var sigma = max(frame.breaking[id.z], 1e-3);
+    if frame.foam.w > 0.5 {
+        sea_jacobian = jacobian + others_jacobian(id.z, id.xy, n);
+        sigma = max(frame.breaking.w, 1e-3);
+    }
+    let breaking = normal_cdf((frame.foam.x - sea_jacobian) / sigma);
+    // Foam relaxes towards gain x the breaking probability with the decay time: where breaking
+    // persists the cover is gain x p, after it stops it fades to 1/e in the decay time. The
+    // first frame starts at that balance.
+    let balance = breaking * frame.foam.y;
+    var foam = saturate(balance);
     if frame.foam.w > 0.5 {
         let old = textureLoad(previous, vec2<i32>(id.xy), i32(id.z), 0).w;
-        foam = max(fresh, old * exp(-frame.foam.z / max(frame.params.w, 1e-3)));
+        let keep = exp(-frame.foam.z / max(frame.params.w, 1e-3));
+        foam = saturate(old * keep + balance * (1.0 - keep));
     }
     let p = vec2<i32>(id.xy);
     textureStore(out_displacement, p, i32(id.z), vec4<f32>(dx, height, dz, 1.0));

@@ -12,6 +12,8 @@
 #import pavilion::math::{PI, finite_rgb, saturate}
 #import pavilion::brdf::{d_ggx, v_smith_ggx_correlated}
 #import pavilion::shadow::{Cascades, shadow_visibility}
+#import pavilion::noise::perlin3
+#import pavilion::ocean::normal_cdf
 
 struct WaterParams {
     // x rings, y segments, z max radius (m), w 1 = screen-space reflections.
@@ -28,7 +30,7 @@ struct WaterParams {
     sss: vec4<f32>,
     // rgb SSS colour, w SSS thickness.
     sss_color: vec4<f32>,
-    // x foam intensity, y SSR steps, z SSR max distance (m), w unused.
+    // x foam intensity, y SSR steps, z SSR max distance (m), w slope variance below the grids.
     misc: vec4<f32>,
 };
 
@@ -137,6 +139,20 @@ fn screen_reflection(origin: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
     return vec4<f32>(0.0);
 }
 
+// Whitecaps from the foam's cover fraction: white where a near-uniform noise in the water's own
+// coordinates lies below the cover (two octaves of gradient noise, std 0.166, through the normal
+// CDF), so patches keep the cover's area on average; where a pixel spans the 1.5 m patches,
+// the fraction itself.
+fn foam_patches(xz: vec2<f32>, cover: f32, footprint: f32) -> f32 {
+    let q = vec3<f32>(xz / 1.5, 0.0);
+    let n = (perlin3(q, 0) + 0.5 * perlin3(q * 2.03 + vec3<f32>(17.1, 3.7, 9.2), 0)) / 1.5;
+    let u = normal_cdf(n / 0.166);
+    // A soft edge no wider than twice the cover (or what is left of it) keeps the mean exact.
+    let edge = max(min(0.25, 2.0 * min(cover, 1.0 - cover)), 1e-4);
+    let white = saturate((cover - u) / edge + 0.5);
+    return mix(cover, white, saturate(2.0 - footprint / 0.75));
+}
+
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let to_cam = view.camera_pos.xyz - in.world;
@@ -153,13 +169,16 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         let fade = saturate(2.0 - footprint / (texel * 2.0));
         let s = textureSample(derivatives, ocean_sampler, in.base_xz / water.lengths[c], c);
         slope += s.xy * fade;
-        foam += s.w * fade;
+        // Each cascade's foam is the whole sea's breaking probability as that cascade sees it.
+        foam += s.w * fade / 3.0;
         unresolved += water.slope_variance[c] * (1.0 - fade);
     }
     let n = normalize(vec3<f32>(-slope.x, 1.0, -slope.y));
     let n_dot_v = max(dot(n, v), 1e-3);
-    // Roughness from the unresolved slopes: Beckmann-like alpha^2 = 2 sigma^2 (Bruneton 2010).
-    let alpha = sqrt(water.slope_variance.w * water.slope_variance.w + 2.0 * unresolved);
+    // Roughness from the unresolved slopes, the waves below every grid and those of the cascades
+    // the pixel cannot resolve: Beckmann's alpha^2 is the total mean square slope, 2 sigma^2 per
+    // axis (Bruneton 2010), on top of the still surface's own micro-roughness.
+    let alpha = sqrt(water.slope_variance.w * water.slope_variance.w + water.misc.w + unresolved);
     let pre = view.camera_pos.w;
     let pixel = in.clip.xy;
     let uv = pixel * view.viewport.zw;
@@ -220,7 +239,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     color += water.sss_color.rgb * (e * max(l.y + 0.2, 0.0) + irradiance) * translucency * (1.0 - f);
 
     // Foam: a rough white diffuse layer.
-    let foam_amount = saturate(foam * water.misc.x);
+    let foam_amount = saturate(foam_patches(in.base_xz, saturate(foam), footprint) * water.misc.x);
     let foam_light = 0.8 * (e * max(n_dot_l, 0.0) / PI + irradiance);
     color = mix(color, foam_light, foam_amount);
     return vec4<f32>(finite_rgb(color), 1.0);

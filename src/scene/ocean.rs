@@ -30,14 +30,39 @@ pub fn loop_time(t: f32) -> f32 {
     (t as f64).rem_euclid(LOOP_S as f64) as f32
 }
 
-/// Non-commensurate patch lengths of the three cascades (m): their ratios are far from
-/// simple fractions, so the tiling of one never lines up with another's.
+/// Non-commensurate patch lengths of the three cascades at moderate winds (m): their ratios
+/// are far from simple fractions, so the tiling of one never lines up with another's.
 pub const PATCH_LENGTHS: [f32; 3] = [233.0, 37.3, 5.9];
 
+/// The patch lengths of a sea (m): [`PATCH_LENGTHS`] doubled until the longest patch holds three
+/// of the wind sea's peak wavelengths, so a gale's 500 m waves fit (a patch shorter than the peak wavelength
+/// cannot hold the waves that carry most of the height). Powers of two: dragging the wind
+/// changes the grid only at those steps.
+pub fn patch_lengths(p: &OceanParams) -> [f32; 3] {
+    let longest = TAU / peak_wavenumber(p).max(1e-6);
+    let mut scale = 1.0f32;
+    while PATCH_LENGTHS[0] * scale < 3.0 * longest && scale < 64.0 {
+        scale *= 2.0;
+    }
+    PATCH_LENGTHS.map(|l| l * scale)
+}
+
+/// The wind sea's peak wavenumber (rad/m). The swell does not size the grids: its long waves
+/// beyond the longest patch are left out rather than coarsening every cascade.
+pub fn peak_wavenumber(p: &OceanParams) -> f32 {
+    let u = p.wind_speed.max(0.1);
+    match p.spectrum {
+        // Along the wind, P(k) peaks at k = 1 / (sqrt 2 L), L = V^2 / g.
+        SpectrumKind::Phillips => GRAVITY / (u * u * 2f32.sqrt()),
+        SpectrumKind::Jonswap => jonswap_peak(u, p.fetch_km * 1000.0).powi(2) / GRAVITY,
+        SpectrumKind::Unified => Unified::new(u, p.fetch_km * 1000.0).kp,
+    }
+}
+
 /// The wavenumber band a cascade covers: from the previous cascade's cut to its own.
-fn band(cascade: usize) -> (f32, f32) {
+fn band(lengths: &[f32; 3], cascade: usize) -> (f32, f32) {
     // Each cascade hands over to the next at 4 of the next patch's fundamental wavenumbers.
-    let cut = |i: usize| if i < PATCH_LENGTHS.len() { TAU / PATCH_LENGTHS[i] * 4.0 } else { f32::INFINITY };
+    let cut = |i: usize| if i < lengths.len() { TAU / lengths[i] * 4.0 } else { f32::INFINITY };
     let lo = if cascade == 0 { 0.0 } else { cut(cascade) };
     (lo, cut(cascade + 1))
 }
@@ -54,8 +79,22 @@ fn spreading(theta: f32, s: f32) -> f32 {
     (theta * 0.5).cos().abs().powf(2.0 * s) / spreading_norm(s)
 }
 
-/// One-sided JONSWAP frequency spectrum S(ω) (m² s) for wind speed `u` (m/s) over `fetch` (m).
+/// Dimensionless fetch g F / U² at which a JONSWAP sea stops growing: its peak frequency
+/// 22 X^(-1/3) g / U has come down to Pierson–Moskowitz's 0.855 g / U, (22 / 0.855)³.
+pub const FULLY_DEVELOPED_FETCH: f32 = 17_036.0;
+
+/// The fetch a JONSWAP sea of wind `u` grows over (m): the given one, up to full development.
+fn effective_fetch(u: f32, fetch: f32) -> f32 {
+    fetch.min(FULLY_DEVELOPED_FETCH * u * u / GRAVITY).max(1.0)
+}
+
+/// One-sided JONSWAP frequency spectrum S(ω) (m² s) for wind speed `u` (m/s) over `fetch` (m);
+/// beyond full development a longer fetch changes nothing.
 pub fn jonswap(omega: f32, u: f32, fetch: f32, gamma: f32) -> f32 {
+    jonswap_at_fetch(omega, u, effective_fetch(u, fetch), gamma)
+}
+
+fn jonswap_at_fetch(omega: f32, u: f32, fetch: f32, gamma: f32) -> f32 {
     if omega <= 0.0 || u <= 0.0 {
         return 0.0;
     }
@@ -69,7 +108,107 @@ pub fn jonswap(omega: f32, u: f32, fetch: f32, gamma: f32) -> f32 {
 
 /// The JONSWAP peak angular frequency (rad/s).
 pub fn jonswap_peak(u: f32, fetch: f32) -> f32 {
-    22.0 * (GRAVITY * GRAVITY / (u.max(1e-6) * fetch)).powf(1.0 / 3.0)
+    let u = u.max(1e-6);
+    22.0 * (GRAVITY * GRAVITY / (u * effective_fetch(u, fetch))).powf(1.0 / 3.0)
+}
+
+/// The swell: JONSWAP's shape for 0.8 of the wind over 800 km, taken as it is (not capped at
+/// full development), so its peak lies well beyond the wind sea's: long, regular waves from afar.
+const SWELL_FETCH_M: f32 = 800_000.0;
+
+fn swell_wind(u: f32) -> f32 {
+    u.max(1.0) * 0.8
+}
+
+/// Friction velocity u* (m/s) of a neutral wind `u10` at 10 m over the sea: the log profile
+/// u10 = u*/κ ln(10 / z0) with Charnock's roughness plus the smooth-flow term (Smith 1988),
+/// z0 = 0.011 u*²/g + 0.11 ν/u*, solved by fixed-point iteration.
+pub fn friction_velocity(u10: f32) -> f32 {
+    if u10 <= 0.0 {
+        return 0.0;
+    }
+    let nu = 1.5e-5;
+    let mut us = 0.035 * u10;
+    for _ in 0..40 {
+        let z0 = 0.011 * us * us / GRAVITY + 0.11 * nu / us;
+        us = 0.4 * u10 / (10.0 / z0).ln();
+    }
+    us
+}
+
+/// The wind at height `z` (m) of the same log profile as [`friction_velocity`] (for laws
+/// stated at 19.5 m, as Pierson–Moskowitz's).
+pub fn wind_at_height(u10: f32, z: f32) -> f32 {
+    let us = friction_velocity(u10);
+    if us <= 0.0 {
+        return 0.0;
+    }
+    let z0 = 0.011 * us * us / GRAVITY + 0.11 * 1.5e-5 / us;
+    u10 * (z / z0).ln() / (10.0 / z0).ln()
+}
+
+/// Elfouhaily, Chapron, Katsaros and Vandemark (1997), "A unified directional spectrum for long
+/// and short wind-driven waves" (JGR 102, C7): the curvature spectrum B(k) = B_l + B_h, a
+/// JONSWAP-like peak whose growth with fetch follows the inverse wave age Ω_c, and a gravity–
+/// capillary range whose level α_m rises with the friction velocity. Its integrals give the
+/// observed significant heights and Cox–Munk's slopes from one model.
+#[derive(Clone, Copy, Debug)]
+pub struct Unified {
+    /// Peak wavenumber (rad/m).
+    pub kp: f32,
+    /// Inverse wave age U10 / c_p at the peak (0.84 fully developed).
+    pub omega_c: f32,
+    /// Friction velocity (m/s).
+    pub ustar: f32,
+    cp: f32,
+    alpha_p: f32,
+    alpha_m: f32,
+    gamma: f32,
+    sigma: f32,
+}
+
+impl Unified {
+    const KM: f32 = 370.0;
+    const CM: f32 = 0.23;
+
+    pub fn new(u10: f32, fetch_m: f32) -> Unified {
+        let u = u10.max(1e-3);
+        let k0 = GRAVITY / (u * u);
+        let x = k0 * fetch_m.max(1.0);
+        let omega_c = 0.84 * ((x / 2.2e4).powf(0.4).tanh()).powf(-0.75);
+        let kp = k0 * omega_c * omega_c;
+        let ustar = friction_velocity(u);
+        let ratio = ustar / Self::CM;
+        let alpha_m = if ratio <= 1.0 { 0.01 * (1.0 + ratio.ln()) } else { 0.01 * (1.0 + 3.0 * ratio.ln()) };
+        let gamma = if omega_c <= 1.0 { 1.7 } else { 1.7 + 6.0 * omega_c.min(5.0).log10() };
+        Unified {
+            kp,
+            omega_c,
+            ustar,
+            cp: (GRAVITY / kp).sqrt(),
+            alpha_p: 0.006 * omega_c.powf(0.55),
+            alpha_m,
+            gamma,
+            sigma: 0.08 * (1.0 + 4.0 * omega_c.powi(-3)),
+        }
+    }
+
+    /// The omnidirectional spectrum S(k) = B(k) / k³ (m³): ∫ S dk is the height variance,
+    /// ∫ k² S dk the mean square slope. B is kept non-negative where the paper's α_m, negative
+    /// below u* = c_m / e (light air), would cancel more than the long waves hold.
+    pub fn omni(&self, k: f32) -> f32 {
+        if k <= 0.0 {
+            return 0.0;
+        }
+        let c = (GRAVITY / k * (1.0 + (k / Self::KM).powi(2))).sqrt();
+        let l_pm = (-1.25 * (self.kp / k).powi(2)).exp();
+        let r = (k / self.kp).sqrt();
+        let jp = self.gamma.powf((-(r - 1.0).powi(2) / (2.0 * self.sigma * self.sigma)).exp());
+        let fp = l_pm * jp * (-self.omega_c / 10f32.sqrt() * (r - 1.0)).exp();
+        let fm = l_pm * jp * (-0.25 * (k / Self::KM - 1.0).powi(2)).exp();
+        let b = 0.5 * self.alpha_p * self.cp / c * fp + 0.5 * self.alpha_m * Self::CM / c * fm;
+        b.max(0.0) / (k * k * k)
+    }
 }
 
 /// Phillips spectrum P(k) = A exp(-1/(kL)²) / k⁴ |k̂·ŵ|², L = V²/g, with small waves
@@ -94,40 +233,74 @@ pub struct Spectrum<'a> {
     p: &'a OceanParams,
     norm_sea: f32,
     norm_swell: f32,
+    unified: Unified,
 }
 
 impl<'a> Spectrum<'a> {
     pub fn new(p: &'a OceanParams) -> Spectrum<'a> {
-        Spectrum { p, norm_sea: spreading_norm(p.spread), norm_swell: spreading_norm(16.0) }
+        Spectrum { p, norm_sea: spreading_norm(p.spread), norm_swell: spreading_norm(16.0), unified: Unified::new(p.wind_speed, p.fetch_km * 1000.0) }
     }
 
     pub fn at(&self, k: Vec2) -> f32 {
         let p = self.p;
         let spreading = |theta: f32, s: f32, norm: f32| (theta * 0.5).cos().abs().powf(2.0 * s) / norm;
         let k_len = k.length();
-    if k_len < 1e-6 {
-        return 0.0;
-    }
-    let wind = Vec2::from_angle(p.wind_direction_deg.to_radians()).rotate(Vec2::new(0.0, -1.0));
-    let suppress = (-(k_len * p.small_wave_cutoff_m).powi(2)).exp();
-    match p.spectrum {
-        SpectrumKind::Phillips => phillips(k, wind, p.wind_speed, p.phillips_amplitude, p.small_wave_cutoff_m),
-        SpectrumKind::Jonswap => {
-            let omega = (GRAVITY * k_len).sqrt();
-            let domega_dk = GRAVITY / (2.0 * omega);
-            let theta = |dir: Vec2| (k.x * dir.y - k.y * dir.x).atan2(k.dot(dir));
-            let sea = jonswap(omega, p.wind_speed, p.fetch_km * 1000.0, 3.3) * domega_dk * spreading(theta(wind), p.spread, self.norm_sea) / k_len;
+        if k_len < 1e-6 {
+            return 0.0;
+        }
+        let wind = Vec2::from_angle(p.wind_direction_deg.to_radians()).rotate(Vec2::new(0.0, -1.0));
+        let suppress = (-(k_len * p.small_wave_cutoff_m).powi(2)).exp();
+        let theta = |dir: Vec2| (k.x * dir.y - k.y * dir.x).atan2(k.dot(dir));
+        let omega = (GRAVITY * k_len).sqrt();
+        let domega_dk = GRAVITY / (2.0 * omega);
+        let fetch = p.fetch_km * 1000.0;
+        // Swell: a long-fetch, narrow-spread JONSWAP from afar, scaled by its strength.
+        let swell = || {
+            if p.swell <= 0.0 {
+                return 0.0;
+            }
             let swell_dir = Vec2::from_angle(p.swell_direction_deg.to_radians()).rotate(Vec2::new(0.0, -1.0));
-            // Swell: a long-fetch, narrow-spread JONSWAP from afar, scaled by its strength.
-            let swell = if p.swell > 0.0 {
-                p.swell * jonswap(omega, p.wind_speed.max(1.0) * 0.8, 800_000.0, 3.3) * domega_dk * spreading(theta(swell_dir), 16.0, self.norm_swell) / k_len
-            } else {
-                0.0
-            };
-            (sea + swell) * suppress
+            p.swell * jonswap_at_fetch(omega, swell_wind(p.wind_speed), SWELL_FETCH_M, 3.3) * domega_dk * spreading(theta(swell_dir), 16.0, self.norm_swell) / k_len
+        };
+        // A directional spectrum Psi(k) from an omnidirectional S(k): Psi = S D(theta) / k.
+        match p.spectrum {
+            SpectrumKind::Phillips => phillips(k, wind, p.wind_speed, p.phillips_amplitude, p.small_wave_cutoff_m),
+            SpectrumKind::Jonswap => {
+                let sea = jonswap(omega, p.wind_speed, fetch, 3.3) * domega_dk * spreading(theta(wind), p.spread, self.norm_sea) / k_len;
+                (sea + swell()) * suppress
+            }
+            SpectrumKind::Unified => {
+                let sea = if p.wind_speed > 0.0 { self.unified.omni(k_len) * spreading(theta(wind), p.spread, self.norm_sea) / k_len } else { 0.0 };
+                (sea + swell()) * suppress
+            }
         }
     }
+}
+
+/// The mean square slope of the whole spectrum, ∫∫ k² Psi(k) d²k, by quadrature on a polar
+/// grid from 10⁻⁴ to 2·10⁴ rad/m (Phillips, in the seed's units, has no physical integral: 0).
+pub fn spectrum_slope_variance(p: &OceanParams) -> f32 {
+    if p.spectrum == SpectrumKind::Phillips {
+        return 0.0;
     }
+    let spec = Spectrum::new(p);
+    let (nk, nphi) = (1200, 72);
+    let (lo, hi) = (1e-4f64.ln(), 2e4f64.ln());
+    let dl = (hi - lo) / nk as f64;
+    let dphi = std::f64::consts::TAU / nphi as f64;
+    let mut sum = 0.0f64;
+    for i in 0..nk {
+        let k = (lo + (i as f64 + 0.5) * dl).exp();
+        let mut ring = 0.0f64;
+        for j in 0..nphi {
+            let phi = (j as f64 + 0.5) * dphi;
+            let kv = Vec2::new((k * phi.cos()) as f32, (k * phi.sin()) as f32);
+            ring += spec.at(kv) as f64;
+        }
+        // d²k = k dk dphi, dk = k dl.
+        sum += ring * dphi * k * k * k * k * dl;
+    }
+    sum as f32
 }
 
 /// Standard normal pairs from a fixed integer hash (Box–Muller), so every run and both
@@ -161,9 +334,10 @@ pub struct Cascade {
 
 impl Cascade {
     pub fn new(p: &OceanParams, cascade: usize, size: usize) -> Cascade {
-        let length = PATCH_LENGTHS[cascade];
+        let lengths = patch_lengths(p);
+        let length = lengths[cascade];
         let dk = TAU / length;
-        let (lo, hi) = band(cascade);
+        let (lo, hi) = band(&lengths, cascade);
         let mut h0 = vec![Complex32::new(0.0, 0.0); size * size];
         let mut slope_variance = 0.0;
         let half = size as i32 / 2;
@@ -180,7 +354,7 @@ impl Cascade {
                 // (E|h0|² = Ψ Δk² / 2, so the height variance is Σ Ψ Δk²).
                 let amp = match p.spectrum {
                     SpectrumKind::Phillips => (psi * 0.5).sqrt(),
-                    SpectrumKind::Jonswap => (psi * 0.25).sqrt() * dk,
+                    SpectrumKind::Jonswap | SpectrumKind::Unified => (psi * 0.25).sqrt() * dk,
                 };
                 // Keyed by the integer wave vector, not the array index: a smaller FFT holds
                 // exactly the larger one's waves below its Nyquist limit, so levels converge.
@@ -217,6 +391,32 @@ impl Cascade {
             }
         }
         out
+    }
+}
+
+/// Where a sea's slopes are: what each cascade's grid carries (its expected Σ k² E|h|²) and
+/// what is left below the finest grid, which the water's shading adds as roughness.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SlopeBudget {
+    pub cascades: [f32; 3],
+    /// The spectrum's slope variance beyond what the grids hold (0 for Phillips).
+    pub unresolved: f32,
+}
+
+impl SlopeBudget {
+    pub fn new(cascades: [f32; 3], p: &OceanParams) -> SlopeBudget {
+        let whole = spectrum_slope_variance(p);
+        SlopeBudget { cascades, unresolved: (whole - cascades.iter().sum::<f32>()).max(0.0) }
+    }
+
+    pub fn total(&self) -> f32 {
+        self.cascades.iter().sum::<f32>() + self.unresolved
+    }
+
+    /// Standard deviation of the Jacobian's first-order part, λ Σ k·h, contributed by all but
+    /// cascade `c`: the folding that cascade cannot see (var(∂Dx/∂x + ∂Dz/∂z) = λ² mss).
+    pub fn jacobian_sigma_without(&self, c: usize, choppiness: f32) -> f32 {
+        choppiness * (self.total() - self.cascades[c]).max(0.0).sqrt()
     }
 }
 
@@ -344,7 +544,7 @@ pub struct OceanState {
 
 impl OceanState {
     pub fn new(p: &OceanParams, size: usize, t: f32) -> OceanState {
-        let cascades = (0..PATCH_LENGTHS.len())
+        let cascades = (0..3)
             .map(|i| {
                 let c = Cascade::new(p, i, size);
                 (c.length, reference_fields(&c, t, p.choppiness))
@@ -434,5 +634,65 @@ mod tests {
         let s = OceanState::new(&p, 64, 5.0);
         assert!(s.cascades.iter().all(|(_, f)| f.height.iter().all(|h| *h == 0.0)));
         assert_eq!(s.height_at(3.0, -4.0), 0.0);
+    }
+
+    #[test]
+    fn the_unified_spectrum_holds_the_observed_heights_and_slopes() {
+        for u in [3.0f32, 8.0, 12.0, 20.0] {
+            let sea = Unified::new(u, 1e7);
+            let (mut var, mut mss) = (0.0f64, 0.0f64);
+            let (lo, hi, n) = (1e-4f64.ln(), 2e4f64.ln(), 20000);
+            for i in 0..n {
+                let k = (lo + (i as f64 + 0.5) * (hi - lo) / n as f64).exp();
+                let dk = k * (hi - lo) / n as f64;
+                let s = sea.omni(k as f32) as f64;
+                var += s * dk;
+                mss += k * k * s * dk;
+            }
+            let hs = 4.0 * var.sqrt() as f32;
+            let u195 = wind_at_height(u, 19.5);
+            let pm = 0.0246 * u195 * u195;
+            assert!((hs / pm - 1.0).abs() < 0.15, "{u} m/s: Hs {hs} against Pierson–Moskowitz {pm}");
+            let cm = 0.003 + 5.12e-3 * wind_at_height(u, 12.5);
+            assert!((mss as f32 / cm - 1.0).abs() < 0.3, "{u} m/s: mss {mss} against Cox–Munk {cm}");
+        }
+        // Stronger wind, rougher friction: u* / U10 rises with the wind (Charnock).
+        assert!(friction_velocity(20.0) / 20.0 > friction_velocity(8.0) / 8.0);
+    }
+
+    #[test]
+    fn the_grids_hold_a_gales_waves() {
+        let p = OceanParams { enabled: true, wind_speed: 20.0, fetch_km: 10000.0, swell: 0.0, ..Default::default() };
+        let lengths = patch_lengths(&p);
+        let peak = TAU / peak_wavenumber(&p);
+        assert!(lengths[0] >= 3.0 * peak && lengths[0] < 6.0 * peak, "longest patch {} m for {peak} m waves", lengths[0]);
+        assert_eq!(patch_lengths(&OceanParams { wind_speed: 5.0, ..p.clone() }), PATCH_LENGTHS);
+        // The cascades' expected height variance is the spectrum's (the band cuts lose nothing).
+        let n = 128;
+        let held: f32 = (0..3)
+            .map(|c| {
+                let cascade = Cascade::new(&p, c, n);
+                let dk = TAU / cascade.length;
+                let (lo, hi) = band(&lengths, c);
+                let half = n as i32 / 2;
+                let spec = Spectrum::new(&p);
+                let mut v = 0.0;
+                for j in 0..n {
+                    for i in 0..n {
+                        let k = Vec2::new((i as i32 - half) as f32, (j as i32 - half) as f32) * dk;
+                        if k.length() >= lo && k.length() < hi {
+                            v += spec.at(k) * dk * dk;
+                        }
+                    }
+                }
+                v
+            })
+            .sum();
+        let whole = Unified::new(20.0, 1e7);
+        let (lo, hi, m) = (1e-4f64.ln(), 2e4f64.ln(), 20000);
+        let var: f64 = (0..m).map(|i| (lo + (i as f64 + 0.5) * (hi - lo) / m as f64).exp()).map(|k| whole.omni(k as f32) as f64 * k * (hi - lo) / m as f64).sum();
+        assert!((held as f64 / var - 1.0).abs() < 0.1, "grids hold {held} m² of {var} m²");
+        let budget = SlopeBudget::new([0.01, 0.01, 0.01], &p);
+        assert!(budget.unresolved > 0.0 && budget.total() > 0.05, "{budget:?}");
     }
 }

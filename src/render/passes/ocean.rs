@@ -14,7 +14,7 @@ use crate::render::taps::{TapKind, TapSource};
 use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind};
-use crate::scene::ocean::{Cascade, PATCH_LENGTHS};
+use crate::scene::ocean::{patch_lengths, Cascade, SlopeBudget};
 use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
@@ -72,6 +72,7 @@ crate::uniform! {
         pub params: [f32; 4],
         pub lengths: [f32; 4],
         pub foam: [f32; 4],
+        pub breaking: [f32; 4],
     }
 }
 
@@ -134,7 +135,10 @@ pub struct OceanFields {
     pub spectrum: CascadeTexture,
     pub displacement: CascadeTexture,
     pub derivatives: CascadeTexture,
-    pub slope_variance: [f32; CASCADES],
+    /// Patch length of each cascade (m).
+    pub lengths: [f32; CASCADES],
+    /// Slope variance per cascade and below the grids.
+    pub slopes: SlopeBudget,
 }
 
 /// A view's ocean history: the foam carries from frame to frame (see [`crate::render::View`]).
@@ -161,8 +165,10 @@ pub struct OceanPass {
     sized: Option<Sized>,
     /// The parameters h0 was sampled from.
     spectrum_of: Option<(OceanParams, usize)>,
-    /// Slope variance of each cascade (for the water's roughness at distance).
-    pub slope_variance: [f32; CASCADES],
+    /// Where the slopes of the sampled sea are (for the water's roughness and the breaking).
+    pub slopes: SlopeBudget,
+    /// Patch lengths of the sampled sea (m).
+    pub lengths: [f32; CASCADES],
     pub uploads: u32,
 }
 
@@ -180,7 +186,8 @@ impl OceanPass {
             }),
             sized: None,
             spectrum_of: None,
-            slope_variance: [0.0; CASCADES],
+            slopes: SlopeBudget::default(),
+            lengths: crate::scene::ocean::PATCH_LENGTHS,
             uploads: 0,
         }
     }
@@ -231,21 +238,27 @@ impl OceanPass {
         let key = (OceanParams { foam_threshold: 0.0, foam_gain: 0.0, foam_decay_s: 0.0, choppiness: 0.0, ..p.clone() }, n);
         if self.spectrum_of.as_ref() != Some(&key) {
             let mut h0 = Vec::with_capacity(CASCADES * n * n);
-            for i in 0..CASCADES {
+            let mut resolved = [0.0; CASCADES];
+            for (i, r) in resolved.iter_mut().enumerate() {
                 let c = Cascade::new(p, i, n);
-                self.slope_variance[i] = c.slope_variance;
+                *r = c.slope_variance;
                 h0.extend(c.h0.iter().map(|v| [v.re, v.im]));
             }
+            self.slopes = SlopeBudget::new(resolved, p);
+            self.lengths = patch_lengths(p);
             f.queue.write_buffer(&sized.h0, 0, bytemuck::cast_slice(&h0));
             self.spectrum_of = Some(key);
             self.uploads += 1;
         }
         let dt = history.last_time.map_or(0.0, |t| (time_s - t).abs().min(1.0));
         let keep = if history.last_time.is_some() { 1.0 } else { 0.0 };
+        let l = self.lengths;
+        let sigma = |c| self.slopes.jacobian_sigma_without(c, p.choppiness);
         let frame = OceanFrameGpu {
             params: [n as f32, crate::scene::ocean::loop_time(time_s), p.choppiness, p.foam_decay_s],
-            lengths: [PATCH_LENGTHS[0], PATCH_LENGTHS[1], PATCH_LENGTHS[2], std::f32::consts::TAU / crate::scene::ocean::LOOP_S],
+            lengths: [l[0], l[1], l[2], std::f32::consts::TAU / crate::scene::ocean::LOOP_S],
             foam: [p.foam_threshold, p.foam_gain, dt, keep],
+            breaking: [sigma(0), sigma(1), sigma(2), p.choppiness * self.slopes.unresolved.sqrt()],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&frame));
         let tex = wgpu::BindingResource::TextureView;
@@ -307,7 +320,8 @@ impl OceanPass {
             spectrum: sized.spectrum.clone(),
             displacement: sized.displacement.clone(),
             derivatives: derivatives[next].clone(),
-            slope_variance: self.slope_variance,
+            lengths: self.lengths,
+            slopes: self.slopes,
         };
         ran(fields, "passes.ocean.enabled")
     }

@@ -14,7 +14,6 @@ use super::{ran, Outcome, Pass, PassInit, Skip};
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::targets::{Target, Targets, DEPTH_FORMAT, HDR_FORMAT};
-use crate::scene::ocean::PATCH_LENGTHS;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
 pub use crate::settings::passes::water::*;
@@ -63,7 +62,7 @@ crate::uniform! {
         pub sss: [f32; 4],
         /// rgb SSS colour, SSS thickness.
         pub sss_color: [f32; 4],
-        /// Foam intensity, SSR steps, SSR max distance (m), unused.
+        /// Foam intensity, SSR steps, SSR max distance (m), slope variance below the grids.
         pub misc: [f32; 4],
     }
 }
@@ -119,17 +118,18 @@ impl WaterPass {
         let size = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
         f.enc.copy_texture_to_texture(targets.hdr.texture.as_image_copy(), color.texture.as_image_copy(), size);
         f.enc.copy_texture_to_texture(targets.depth.texture.as_image_copy(), depth.texture.as_image_copy(), size);
-        let sv = ocean.slope_variance;
+        let sv = ocean.slopes.cascades;
+        let l = ocean.lengths;
         let b = |x: bool| if x { 1.0f32 } else { 0.0 };
         let params = WaterGpu {
             grid: [p.rings as f32, p.segments as f32, p.radius_m, b(p.ssr)],
-            lengths: [PATCH_LENGTHS[0], PATCH_LENGTHS[1], PATCH_LENGTHS[2], 0.0],
+            lengths: [l[0], l[1], l[2], 0.0],
             slope_variance: [sv[0], sv[1], sv[2], p.roughness],
             absorption: [p.absorption[0], p.absorption[1], p.absorption[2], p.refraction],
             scattering: [p.scattering_color[0], p.scattering_color[1], p.scattering_color[2], p.scattering],
             sss: [p.sss_distortion, p.sss_power, p.sss_scale, p.sss_ambient],
             sss_color: [p.sss_color[0], p.sss_color[1], p.sss_color[2], p.sss_thickness],
-            misc: [p.foam, p.ssr_steps as f32, p.ssr_distance_m, 0.0],
+            misc: [p.foam, p.ssr_steps as f32, p.ssr_distance_m, ocean.slopes.unresolved],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
         let tex = wgpu::BindingResource::TextureView;

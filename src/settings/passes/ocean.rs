@@ -9,9 +9,13 @@ use crate::settings;
 pub enum SpectrumKind {
     /// Phillips (Tessendorf; the seed's), amplitude in the seed's units.
     Phillips,
-    /// JONSWAP (Hasselmann et al. 1973) for a fetch-limited sea, physical units, plus swell.
-    #[default]
+    /// JONSWAP (Hasselmann et al. 1973) for a fetch-limited sea, physical units, plus swell;
+    /// beyond full development (g F / U² = 17000) it is Pierson–Moskowitz's.
     Jonswap,
+    /// Elfouhaily et al. 1997: JONSWAP-like long waves plus the wind-dependent gravity–capillary
+    /// range, so heights follow Pierson–Moskowitz and JONSWAP and slopes Cox–Munk; plus swell.
+    #[default]
+    Unified,
 }
 
 settings! {
@@ -21,8 +25,8 @@ settings! {
         enabled: bool = false,
         /// FFT size per cascade: Low 64, Medium 128, High 256, Reference 512 (default Medium).
         quality: Quality = Quality::Medium,
-        /// Phillips or Jonswap (default Jonswap).
-        spectrum: SpectrumKind = SpectrumKind::Jonswap,
+        /// Unified (Elfouhaily), Jonswap or Phillips (default Unified).
+        spectrum: SpectrumKind = SpectrumKind::Unified,
         /// Wind speed at 10 m, m/s (default 7, range 0-50). The seed used 30.
         wind_speed: f32 = 7.0 => 0.0..=50.0,
         /// Direction the wind blows towards, degrees clockwise from north (default 30, range -360 to 360).
@@ -35,18 +39,25 @@ settings! {
         swell: f32 = 0.3 => 0.0..=4.0,
         /// Direction the swell travels towards, degrees clockwise from north (default 70, range -360 to 360).
         swell_direction_deg: f32 = 70.0 => -360.0..=360.0,
-        /// Phillips amplitude A (default 0.001, the seed's; range 0-1). Jonswap ignores it.
+        /// Phillips amplitude A (default 0.001, the seed's; range 0-1). Jonswap and Unified ignore it.
         phillips_amplitude: f32 = 0.001 => 0.0..=1.0,
         /// Horizontal displacement scale λ (default 0.8, range 0-2). Sharper crests; too high folds the surface.
         choppiness: f32 = 0.8 => 0.0..=2.0,
-        /// Waves shorter than this are suppressed by exp(-k² l²), m (default 0.02, range 0-10).
-        small_wave_cutoff_m: f32 = 0.02 => 0.0..=10.0,
-        /// Foam where the Jacobian falls below this (default 0.6, range -2 to 2); higher gives more foam.
-        foam_threshold: f32 = 0.6 => -2.0..=2.0,
-        /// Foam per unit of Jacobian below the threshold (default 2, range 0-100).
-        foam_gain: f32 = 2.0 => 0.0..=100.0,
-        /// Time for foam to fade to 1/e, seconds (default 2, range 0.01-60).
-        foam_decay_s: f32 = 2.0 => 0.01..=60.0,
+        /// Waves shorter than this are suppressed by exp(-k² l²), m (default 0: the whole
+        /// spectrum, which Unified rolls off by itself below capillary scales; range 0-10). It
+        /// also removes their share of the roughness the water adds for unresolved waves.
+        small_wave_cutoff_m: f32 = 0.0 => 0.0..=10.0,
+        /// The surface breaks where its Jacobian (resolved cascades plus the sub-grid waves'
+        /// first-order part) falls below this (default 0.53, range -2 to 2); higher gives more
+        /// foam, and whitecaps that grow less steeply with the wind.
+        foam_threshold: f32 = 0.53 => -2.0..=2.0,
+        /// Whitecap cover per unit probability of breaking, once birth and decay balance
+        /// (default 2.3, range 0-100): the foam spreads beyond the fold that makes it. With the
+        /// default threshold it puts the cover within a factor of 2 of Monahan's law at 6-20 m/s.
+        foam_gain: f32 = 2.3 => 0.0..=100.0,
+        /// Time for foam to build and, once the surface stops breaking, to fade to 1/e, seconds
+        /// (default 3.5, the order of observed whitecap decay times; range 0.01-60).
+        foam_decay_s: f32 = 3.5 => 0.01..=60.0,
         /// Seed of the random sea (default 1, range 0-1000000).
         seed: u32 = 1 => 0..=1000000,
     }

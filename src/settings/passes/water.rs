@@ -25,7 +25,8 @@ settings! {
         scattering: f32 = 0.15 => 0.0..=100.0,
         /// Screen-space offset of the refraction by the normal (default 0.03, range 0-0.5).
         refraction: f32 = 0.03 => 0.0..=0.5,
-        /// Roughness of a still surface's micro-ripples (default 0.04, range 0-1); distance adds the unresolved waves.
+        /// Roughness of a still surface's micro-ripples (default 0.04, range 0-1); the wind adds the
+        /// spectrum's waves below the finest grid, distance those the pixel cannot resolve.
         roughness: f32 = 0.04 => 0.0..=1.0,
         /// Foam brightness multiplier (default 1, range 0-10).
         foam: f32 = 1.0 => 0.0..=10.0,
