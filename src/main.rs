@@ -108,6 +108,41 @@ enum Command {
         #[arg(long, default_value_t = 5)]
         frames: u32,
     },
+    /// The simulated sea against the observed laws: significant wave height (Pierson–Moskowitz,
+    /// JONSWAP), total mean square slope (Cox–Munk) and whitecap coverage (Monahan), measured
+    /// from the GPU ocean's fields over simulated time.
+    OceanStats {
+        /// The preset whose `passes.ocean` (and water roughness) is measured.
+        #[arg(default_value = "scenes/lakeside.ron")]
+        scene: PathBuf,
+        /// Wind speed at 10 m (m/s), overriding the preset's.
+        #[arg(long)]
+        wind: Option<f32>,
+        /// Winds to sweep (m/s, comma-separated), e.g. 4,8,12,16,20; overrides --wind.
+        #[arg(long)]
+        winds: Option<String>,
+        /// Fetch (km), overriding the preset's; 10000 is a fully developed sea.
+        #[arg(long)]
+        fetch: Option<f32>,
+        /// Swell strength, overriding the preset's (0: the wind sea alone, as the laws describe).
+        #[arg(long)]
+        swell: Option<f32>,
+        /// FFT size level (low, medium, high, reference), overriding the preset's.
+        #[arg(long)]
+        quality: Option<String>,
+        /// Simulated seconds averaged over.
+        #[arg(long, default_value_t = 60.0)]
+        seconds: f32,
+        /// Simulated seconds before the average starts, for the foam to come to its balance.
+        #[arg(long, default_value_t = 20.0)]
+        settle: f32,
+        /// Also write the measurement as JSON (one object; with --winds, {"runs": [...]}).
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Also plot Hs, mss and whitecap coverage against wind beside the laws (PNG; with --winds).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
     /// The rendered sky's relative luminance (L / L_zenith in 15 directions, a 4° camera at the
     /// origin, manual exposure) against a CIE standard sky, at each sun elevation.
     SkyCompare {
@@ -329,6 +364,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Watch { scene, out, size } => watch(cli.adapter.as_deref(), &shaders, &scene, &out, parse_size(&size)?),
         Command::OceanBench { scene, frames } => ocean_bench(cli.adapter.as_deref(), &shaders, &scene, frames.max(1)),
+        Command::OceanStats { scene, wind, winds, fetch, swell, quality, seconds, settle, json, plot } => {
+            ocean_stats(cli.adapter.as_deref(), &shaders, &scene, OceanStatsArgs { wind, winds, fetch, swell, quality, seconds, settle, json, plot })
+        }
         Command::SkyCompare { scene, elevations, cie, json, plot } => {
             use pavilion::measure::cie;
             let sky = cie::CieSky::by_kind(cie).ok_or_else(|| anyhow!("--cie {cie}: the standard skies compared are 12, 13 and 0 (overcast)"))?;
@@ -609,6 +647,91 @@ fn ocean_bench(adapter: Option<&str>, shaders: &Path, scene: &Path, frames: u32)
         let c = med(&cpu_ms);
         let gs = if g.is_finite() { format!("{g:.3}") } else { "n/a".into() };
         println!("{n:>5} {gs:>16} {c:>18.3} {:>16.3} {:>17.1}x", med(&fft_ms), c / g);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+struct OceanStatsArgs {
+    wind: Option<f32>,
+    winds: Option<String>,
+    fetch: Option<f32>,
+    swell: Option<f32>,
+    quality: Option<String>,
+    seconds: f32,
+    settle: f32,
+    json: Option<PathBuf>,
+    plot: Option<PathBuf>,
+}
+
+/// `pavilion ocean-stats`: the preset's sea (or a sweep of winds) measured against the laws.
+fn ocean_stats(adapter: Option<&str>, shaders: &Path, scene: &Path, a: OceanStatsArgs) -> Result<ExitCode> {
+    use pavilion::measure::sea;
+    let lp = load_preset(scene)?;
+    let mut p = lp.preset.passes.ocean.clone();
+    let range = |name: &str, v: f32, lo: f32, hi: f32| -> Result<f32> {
+        if v.is_finite() && (lo..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            Err(anyhow!("--{name} {v}: the range is {lo} to {hi}"))
+        }
+    };
+    if let Some(f) = a.fetch {
+        p.fetch_km = range("fetch", f, 0.1, 10000.0)?;
+    }
+    if let Some(s) = a.swell {
+        p.swell = range("swell", s, 0.0, 4.0)?;
+    }
+    if let Some(q) = &a.quality {
+        p.quality = pavilion::scene::Quality::ALL
+            .into_iter()
+            .find(|l| format!("{l:?}").eq_ignore_ascii_case(q))
+            .ok_or_else(|| anyhow!("--quality {q}: one of low, medium, high, reference"))?;
+    }
+    let winds: Vec<f32> = match (&a.winds, a.wind) {
+        (Some(list), _) => list
+            .split(',')
+            .map(|w| w.trim().parse::<f32>().map_err(|_| anyhow!("--winds: '{w}' is not a speed in m/s")).and_then(|u| range("winds", u, 0.0, 50.0)))
+            .collect::<Result<_>>()?,
+        (None, Some(u)) => vec![range("wind", u, 0.0, 50.0)?],
+        (None, None) => vec![p.wind_speed],
+    };
+    if !(a.seconds.is_finite() && a.seconds >= 1.0) {
+        return Err(anyhow!("--seconds {}: at least 1 simulated second", a.seconds));
+    }
+    let gpu = Gpu::headless(adapter)?;
+    let mut renderer = Renderer::new(&gpu, shaders).map_err(|e| anyhow!("{e}"))?;
+    if !(a.settle.is_finite() && a.settle >= 0.0) {
+        return Err(anyhow!("--settle {}: seconds, 0 or more", a.settle));
+    }
+    let run = sea::Run { seconds: a.seconds, settle_s: a.settle, ..Default::default() };
+    println!(
+        "{} on {}: {} FFT, swell {}, {:.0} s simulated at {:.0} Hz after {:.0} s to settle; Hs against JONSWAP (Pierson–Moskowitz when fully developed)",
+        lp.preset.name,
+        gpu.describe(),
+        pavilion::render::passes::ocean::fft_size(p.quality),
+        p.swell,
+        run.seconds,
+        1.0 / run.dt,
+        run.settle_s
+    );
+    println!("{}", sea::SeaStats::table_header());
+    let mut runs = Vec::new();
+    for u in &winds {
+        let s = sea::measure(&mut renderer, &pavilion::render::passes::OceanParams { wind_speed: *u, ..p.clone() }, lp.preset.passes.water.roughness, run).map_err(|e| anyhow!(e))?;
+        println!("{}", s.table_row());
+        runs.push(s);
+    }
+    if let Some(path) = &a.json {
+        let text = if a.winds.is_some() { serde_json::to_string_pretty(&serde_json::json!({ "runs": runs }))? } else { serde_json::to_string_pretty(&runs[0])? };
+        capture::write_atomic(path, text.as_bytes())?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &a.plot {
+        let (w, h) = (1350, 450);
+        let title = format!("{}: simulated sea against the laws (fetch {} km, swell {}, FFT {})", lp.preset.name, p.fetch_km, p.swell, pavilion::render::passes::ocean::fft_size(p.quality));
+        let img = pavilion::measure::plot::sea_plot(&title, &runs, w, h).map_err(|e| anyhow!(e))?;
+        capture::write_png(path, w, h, &img)?;
+        println!("wrote {}", path.display());
     }
     Ok(ExitCode::SUCCESS)
 }

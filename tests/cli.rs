@@ -138,3 +138,25 @@ fn sky_compare_prints_the_rendered_sky_against_the_cie_standard() {
     let (ok, out) = common::output(common::pavilion().args(["sky-compare", "--cie", "7"]));
     assert!(!ok && out.contains("12, 13 and 0"), "{out}");
 }
+
+#[test]
+fn ocean_stats_measures_the_sea_and_writes_json() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let json = dir.path().join("sea.json");
+    let args = ["ocean-stats", "scenes/breeze.ron", "--wind", "10", "--fetch", "10000", "--swell", "0", "--quality", "low", "--seconds", "2", "--settle", "0", "--json"];
+    let (ok, out) = common::output(common::pavilion().args(args).arg(&json));
+    assert!(ok, "{out}");
+    assert!(out.contains("Cox-Munk") && out.contains("Monahan"), "{out}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("parse");
+    for key in ["hs_m", "mss", "whitecap_fraction", "mss_resolved", "mss_unresolved"] {
+        let x = v[key].as_f64().unwrap_or(f64::NAN);
+        assert!(x.is_finite() && x >= 0.0, "{key}: {x} in {v}");
+    }
+    assert!(v["hs_m"].as_f64().unwrap_or(0.0) > 0.5, "a 10 m/s sea has waves: {v}");
+    assert_eq!(v["wind_speed_m_s"].as_f64(), Some(10.0));
+    assert!(v["laws"]["cox_munk_mss"].as_f64().is_some_and(|m| m > 0.05), "{v}");
+    let (ok, out) = common::output(common::pavilion().args(["ocean-stats", "--wind", "80"]));
+    assert!(!ok && out.contains("--wind 80") && out.contains("0 to 50"), "{out}");
+    let (ok, out) = common::output(common::pavilion().args(["ocean-stats", "--quality", "ultra"]));
+    assert!(!ok && out.contains("--quality ultra"), "{out}");
+}

@@ -1,11 +1,12 @@
 //! The FFT ocean: the GPU transform against rustfft at every size, the CPU height query
-//! against the GPU's surface, flat water without wind, and finite fields at the extremes.
+//! against the GPU's surface, flat water without wind, finite fields at the extremes, and the
+//! simulated sea (heights, slopes, whitecaps) against the observed laws.
 
 mod common;
 
 use pavilion::render::passes::ocean::{fft_size, OceanParams, CASCADES};
 use pavilion::render::Renderer;
-use pavilion::scene::ocean::{self, Cascade, OceanState, PATCH_LENGTHS};
+use pavilion::scene::ocean::{self, Cascade, OceanState};
 use pavilion::scene::Quality;
 
 fn renderer() -> Renderer {
@@ -71,7 +72,8 @@ fn cpu_height_query_agrees_with_the_gpu_surface() {
     let t = t + 36_000.0; // a morning's time of day: the loop keeps the phase precise
     let n = fft_size(p.quality);
     let cpu = OceanState::new(&p, n, t);
-    let mut gpu = OceanState::new(&OceanParams { wind_speed: 0.0, swell: 0.0, ..p.clone() }, n, t);
+    // The same patches, every field then replaced by the GPU's.
+    let mut gpu = OceanState::new(&p, n, t);
     let _ = disp;
     for c in 0..CASCADES {
         let img = r.ocean_tap(&format!("ocean.cascade{c}.displacement")).expect("tap").rgba;
@@ -88,7 +90,6 @@ fn cpu_height_query_agrees_with_the_gpu_surface() {
         let (hc, hg) = (cpu.height_at(x, z), gpu.height_at(x, z));
         assert!((hc - hg).abs() < 2e-3 * amplitude + 1e-3, "({x}, {z}): CPU {hc} GPU {hg}");
     }
-    let _ = PATCH_LENGTHS;
 }
 
 #[test]
@@ -109,12 +110,50 @@ fn the_sea_is_flat_without_wind_and_finite_at_extremes() {
         ("fetch 10000 km", OceanParams { fetch_km: 10000.0, wind_speed: 50.0, ..params() }),
         ("no small-wave cut", OceanParams { small_wave_cutoff_m: 0.0, ..params() }),
         ("huge small-wave cut", OceanParams { small_wave_cutoff_m: 10.0, ..params() }),
+        ("Jonswap at 50", OceanParams { spectrum: pavilion::render::passes::ocean::SpectrumKind::Jonswap, wind_speed: 50.0, fetch_km: 10000.0, ..params() }),
+        ("foam at its extremes", OceanParams { foam_threshold: 2.0, foam_gain: 100.0, foam_decay_s: 60.0, wind_speed: 50.0, ..params() }),
+        ("no foam", OceanParams { foam_threshold: -2.0, foam_gain: 0.0, foam_decay_s: 0.01, ..params() }),
     ] {
         let p = OceanParams { quality: Quality::Low, ..p };
         r.ocean_step(&mut v, &p, 7.0).expect("ocean");
         let (a, b) = r.passes.ocean.read_work(&r.device, &r.queue).expect("read");
         assert!(a.iter().chain(b.iter()).all(|v| v.iter().all(|x| x.is_finite())), "{what}: non-finite ocean");
+        r.ocean_step(&mut v, &p, 7.1).expect("ocean");
+        for c in 0..CASCADES {
+            let d = r.ocean_tap(&format!("ocean.cascade{c}.slope")).expect("tap").rgba;
+            assert!(d.iter().all(|x| x.is_finite()), "{what}: non-finite slopes, Jacobian or foam in cascade {c}");
+            assert!(d.iter().skip(3).step_by(4).all(|f| (0.0..=1.0).contains(f)), "{what}: foam outside 0-1 in cascade {c}");
+        }
     }
+}
+
+/// The sea as simulated, measured as `ocean-stats` does, against the observed laws: fully developed heights (Pierson–Moskowitz) and fetch-limited ones (JONSWAP)
+/// within 35 %, slopes within 35 % of Cox–Munk, whitecaps within a factor of 2 of Monahan.
+#[test]
+fn the_simulated_sea_follows_the_observed_laws() {
+    use pavilion::measure::sea::{measure, Run};
+    let mut r = renderer();
+    // Shorter than the command's minute: the law is checked, not the last per cent.
+    let run = Run { seconds: 12.0, settle_s: 12.0, dt: 1.0 / 20.0 };
+    let open = OceanParams { wind_speed: 8.0, fetch_km: 10000.0, swell: 0.0, quality: Quality::Medium, ..params() };
+    let mut whitecaps = Vec::new();
+    for u in [8.0, 16.0] {
+        let s = measure(&mut r, &OceanParams { wind_speed: u, ..open.clone() }, 0.04, run).expect("measure");
+        let (rh, rm, rw) = s.ratios();
+        println!("{}\n{}", pavilion::measure::sea::SeaStats::table_header(), s.table_row());
+        assert!((s.laws.jonswap_hs_m - s.laws.pierson_moskowitz_hs_m).abs() < 1e-3 * s.laws.pierson_moskowitz_hs_m, "10000 km is fully developed");
+        assert!((0.65..=1.35).contains(&rh), "{u} m/s: Hs {} m against Pierson–Moskowitz {} m", s.hs_m, s.laws.pierson_moskowitz_hs_m);
+        assert!((0.65..=1.35).contains(&rm), "{u} m/s: mss {} against Cox–Munk {}", s.mss, s.laws.cox_munk_mss);
+        assert!((0.5..=2.0).contains(&rw), "{u} m/s: whitecaps {} against Monahan {}", s.whitecap_fraction, s.laws.monahan_whitecap_fraction);
+        assert!(s.mss_resolved > 0.3 * s.mss, "{u} m/s: most of the slope is simulated, not added ({} of {})", s.mss_resolved, s.mss);
+        whitecaps.push(s.whitecap_fraction);
+    }
+    assert!(whitecaps[1] > 4.0 * whitecaps[0], "whitecaps grow steeply with the wind: {whitecaps:?}");
+    // The lake: 8 km of fetch keeps a 12 m/s sea young and low.
+    let lake = measure(&mut r, &OceanParams { wind_speed: 12.0, fetch_km: 8.0, ..open.clone() }, 0.04, Run { seconds: 4.0, settle_s: 0.0, ..run }).expect("measure");
+    let (rh, _, _) = lake.ratios();
+    assert!(lake.hs_m < 0.5 * lake.laws.pierson_moskowitz_hs_m, "fetch-limited: {} m", lake.hs_m);
+    assert!((0.65..=1.35).contains(&rh), "fetch 8 km: Hs {} m against JONSWAP {} m", lake.hs_m, lake.laws.jonswap_hs_m);
 }
 
 /// The Frostbite translucency parameters change the water as documented: more scale, more glow

@@ -1,11 +1,13 @@
 //! Measurement: per-pass timings (`bench`), the speed–accuracy trade of quality levels
 //! (`tradeoff`), the sweep of every setting's documented extremes (`extremes`), and the sky
-//! against the CIE standard skies (`sky-compare`).
+//! against the CIE standard skies (`sky-compare`), and the
+//! simulated sea against the observed laws (`ocean-stats`).
 
 pub mod bench;
 pub mod cie;
 pub mod extremes;
 pub mod plot;
+pub mod sea;
 pub mod tradeoff;
 
 /// Median, minimum, maximum and the 10th/90th percentiles of a sample.

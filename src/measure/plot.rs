@@ -158,3 +158,82 @@ pub fn sky_plot(title: &str, comparisons: &[super::cie::Comparison], width: u32,
     }
     Ok(rgb.chunks_exact(3).flat_map(|c| [c[0], c[1], c[2], 255]).collect())
 }
+
+/// The simulated sea against the laws, one panel each: Hs (Pierson–Moskowitz and JONSWAP at the
+/// runs' fetch), mss (Cox–Munk) and whitecap coverage (Monahan, log scale, with its factor-of-2
+/// band); the laws as curves, the measurements as dots.
+pub fn sea_plot(title: &str, runs: &[super::sea::SeaStats], width: u32, height: u32) -> Result<Vec<u8>, String> {
+    use super::sea::{cox_munk_mss, jonswap_hs, monahan_whitecap, pierson_moskowitz_hs};
+    register_font()?;
+    let umax = runs.iter().map(|r| r.wind_speed_m_s).fold(4.0f32, f32::max) as f64 * 1.1;
+    let fetch_m = runs.first().map_or(1e7, |r| r.fetch_km * 1000.0);
+    let curve = |f: &dyn Fn(f32) -> f32| -> Vec<(f64, f64)> { (1..=200).map(|i| i as f64 / 200.0 * umax).map(|u| (u, f(u as f32) as f64)).collect() };
+    let mut rgb = vec![255u8; (width * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
+        let err = |e: DrawingAreaErrorKind<_>| e.to_string();
+        root.fill(&WHITE).map_err(err)?;
+        let root = root.titled(title, ("sans-serif", 18)).map_err(err)?;
+        let panels = root.split_evenly((1, 3));
+        let line = |c: RGBColor| c.stroke_width(2);
+        // Significant wave height.
+        {
+            let ymax = runs.iter().map(|r| r.hs_m as f64).chain(curve(&pierson_moskowitz_hs).into_iter().map(|p| p.1)).fold(0.1, f64::max) * 1.1;
+            let mut chart = ChartBuilder::on(&panels[0]).caption("significant wave height", ("sans-serif", 15)).margin(10).x_label_area_size(36).y_label_area_size(48).build_cartesian_2d(0f64..umax, 0f64..ymax).map_err(err)?;
+            chart.configure_mesh().light_line_style(WHITE).x_desc("wind at 10 m (m/s)").y_desc("Hs (m)").draw().map_err(err)?;
+            chart.draw_series(LineSeries::new(curve(&pierson_moskowitz_hs), line(BLACK))).map_err(err)?.label("Pierson–Moskowitz").legend(|(x, y)| PathElement::new(vec![(x - 10, y), (x + 10, y)], BLACK.stroke_width(2)));
+            let blue = RGBColor(30, 60, 200);
+            chart
+                .draw_series(LineSeries::new(curve(&|u| jonswap_hs(u, fetch_m)), line(blue)))
+                .map_err(err)?
+                .label(format!("JONSWAP, fetch {:.0} km", fetch_m / 1000.0))
+                .legend(move |(x, y)| PathElement::new(vec![(x - 10, y), (x + 10, y)], blue.stroke_width(2)));
+            chart.draw_series(runs.iter().map(|r| Circle::new((r.wind_speed_m_s as f64, r.hs_m as f64), 5, RED.filled()))).map_err(err)?.label("simulated").legend(|(x, y)| Circle::new((x, y), 5, RED.filled()));
+            chart.configure_series_labels().position(SeriesLabelPosition::UpperLeft).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).draw().map_err(err)?;
+        }
+        // Mean square slope.
+        {
+            let ymax = runs.iter().map(|r| r.mss as f64).chain(curve(&cox_munk_mss).into_iter().map(|p| p.1)).fold(0.01, f64::max) * 1.15;
+            let mut chart = ChartBuilder::on(&panels[1]).caption("total mean square slope", ("sans-serif", 15)).margin(10).x_label_area_size(36).y_label_area_size(48).build_cartesian_2d(0f64..umax, 0f64..ymax).map_err(err)?;
+            chart.configure_mesh().light_line_style(WHITE).x_desc("wind at 10 m (m/s)").y_desc("mss").draw().map_err(err)?;
+            let grey = RGBColor(150, 150, 150);
+            chart.draw_series(LineSeries::new(curve(&|u| cox_munk_mss(u) * 1.35), grey.stroke_width(1))).map_err(err)?.label("±35 %").legend(move |(x, y)| PathElement::new(vec![(x - 10, y), (x + 10, y)], grey.stroke_width(1)));
+            chart.draw_series(LineSeries::new(curve(&|u| cox_munk_mss(u) * 0.65), grey.stroke_width(1))).map_err(err)?;
+            chart.draw_series(LineSeries::new(curve(&cox_munk_mss), line(BLACK))).map_err(err)?.label("Cox–Munk, clean surface").legend(|(x, y)| PathElement::new(vec![(x - 10, y), (x + 10, y)], BLACK.stroke_width(2)));
+            let green = RGBColor(20, 140, 40);
+            chart
+                .draw_series(runs.iter().map(|r| Circle::new((r.wind_speed_m_s as f64, r.mss_resolved as f64), 4, green.filled())))
+                .map_err(err)?
+                .label("simulated: resolved part")
+                .legend(move |(x, y)| Circle::new((x, y), 4, green.filled()));
+            chart.draw_series(runs.iter().map(|r| Circle::new((r.wind_speed_m_s as f64, r.mss as f64), 5, RED.filled()))).map_err(err)?.label("simulated: total").legend(|(x, y)| Circle::new((x, y), 5, RED.filled()));
+            chart.configure_series_labels().position(SeriesLabelPosition::UpperLeft).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).draw().map_err(err)?;
+        }
+        // Whitecap coverage, on a log scale.
+        {
+            let lo = 1e-5f64;
+            let ymax = runs.iter().map(|r| r.whitecap_fraction as f64).chain(curve(&monahan_whitecap).into_iter().map(|p| p.1 * 2.0)).fold(1e-3, f64::max) * 1.5;
+            let mut chart = ChartBuilder::on(&panels[2])
+                .caption("whitecap coverage", ("sans-serif", 15))
+                .margin(10)
+                .x_label_area_size(36)
+                .y_label_area_size(56)
+                .build_cartesian_2d(0f64..umax, (lo..ymax).log_scale())
+                .map_err(err)?;
+            chart.configure_mesh().light_line_style(WHITE).y_label_formatter(&|v| format!("{:.3}%", v * 100.0)).x_desc("wind at 10 m (m/s)").y_desc("fraction of the surface").draw().map_err(err)?;
+            let grey = RGBColor(150, 150, 150);
+            let keep = |v: Vec<(f64, f64)>| v.into_iter().filter(|p| p.1 > lo).collect::<Vec<_>>();
+            chart.draw_series(LineSeries::new(keep(curve(&|u| monahan_whitecap(u) * 2.0)), grey.stroke_width(1))).map_err(err)?.label("× 2 and ÷ 2").legend(move |(x, y)| PathElement::new(vec![(x - 10, y), (x + 10, y)], grey.stroke_width(1)));
+            chart.draw_series(LineSeries::new(keep(curve(&|u| monahan_whitecap(u) * 0.5)), grey.stroke_width(1))).map_err(err)?;
+            chart.draw_series(LineSeries::new(keep(curve(&monahan_whitecap)), line(BLACK))).map_err(err)?.label("Monahan & O’Muircheartaigh 1980").legend(|(x, y)| PathElement::new(vec![(x - 10, y), (x + 10, y)], BLACK.stroke_width(2)));
+            chart
+                .draw_series(runs.iter().filter(|r| r.whitecap_fraction as f64 > lo).map(|r| Circle::new((r.wind_speed_m_s as f64, r.whitecap_fraction as f64), 5, RED.filled())))
+                .map_err(err)?
+                .label("simulated")
+                .legend(|(x, y)| Circle::new((x, y), 5, RED.filled()));
+            chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).draw().map_err(err)?;
+        }
+        root.present().map_err(err)?;
+    }
+    Ok(rgb.chunks_exact(3).flat_map(|c| [c[0], c[1], c[2], 255]).collect())
+}
