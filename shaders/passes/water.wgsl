@@ -32,6 +32,8 @@ struct WaterParams {
     sss_color: vec4<f32>,
     // x foam intensity, y SSR steps, z SSR max distance (m), w slope variance below the grids.
     misc: vec4<f32>,
+    // xyz the shortest wave each cascade holds (m), w unused.
+    shortest: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> view: View;
@@ -164,9 +166,9 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     var unresolved = 0.0;
     var foam = 0.0;
     for (var c = 0; c < 3; c++) {
-        // A cascade's shortest waves are 2 texels of its patch; fade it out once a pixel is that big.
-        let texel = water.lengths[c] / f32(textureDimensions(derivatives).x);
-        let fade = saturate(2.0 - footprint / (texel * 2.0));
+        // Fade a cascade out once a pixel is as big as its shortest waves (the same at every FFT
+        // size but for the finest cascade's, so the levels differ only in what is visible).
+        let fade = saturate(2.0 - footprint / water.shortest[c]);
         let s = textureSample(derivatives, ocean_sampler, in.base_xz / water.lengths[c], c);
         slope += s.xy * fade;
         // Each cascade's foam is the whole sea's breaking probability as that cascade sees it.

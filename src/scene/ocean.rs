@@ -59,6 +59,15 @@ pub fn peak_wavenumber(p: &OceanParams) -> f32 {
     }
 }
 
+/// The shortest wave each cascade holds at FFT size `n` (m): a finer cascade takes over at 4 of
+/// its fundamentals, so only the finest is limited by its grid (2 texels). What a pixel can
+/// resolve of a cascade depends on this, not on its texel: the same waves look the same at
+/// every size.
+pub fn shortest_wavelengths(lengths: &[f32; 3], n: usize) -> [f32; 3] {
+    let grid = |c: usize| 2.0 * lengths[c] / n as f32;
+    std::array::from_fn(|c| if c + 1 < lengths.len() { grid(c).max(lengths[c + 1] / 4.0) } else { grid(c) })
+}
+
 /// The wavenumber band a cascade covers: from the previous cascade's cut to its own.
 fn band(lengths: &[f32; 3], cascade: usize) -> (f32, f32) {
     // Each cascade hands over to the next at 4 of the next patch's fundamental wavenumbers.

@@ -64,6 +64,8 @@ crate::uniform! {
         pub sss_color: [f32; 4],
         /// Foam intensity, SSR steps, SSR max distance (m), slope variance below the grids.
         pub misc: [f32; 4],
+        /// The shortest wave each cascade holds (m), unused.
+        pub shortest: [f32; 4],
     }
 }
 
@@ -94,7 +96,7 @@ impl WaterPass {
             pipeline: cache.register(&PIPELINE, state),
             uniform: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("water::params"),
-                size: 128,
+                size: std::mem::size_of::<WaterGpu>() as u64,
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
@@ -120,6 +122,7 @@ impl WaterPass {
         f.enc.copy_texture_to_texture(targets.depth.texture.as_image_copy(), depth.texture.as_image_copy(), size);
         let sv = ocean.slopes.cascades;
         let l = ocean.lengths;
+        let shortest = crate::scene::ocean::shortest_wavelengths(&l, ocean.n as usize);
         let b = |x: bool| if x { 1.0f32 } else { 0.0 };
         let params = WaterGpu {
             grid: [p.rings as f32, p.segments as f32, p.radius_m, b(p.ssr)],
@@ -130,6 +133,7 @@ impl WaterPass {
             sss: [p.sss_distortion, p.sss_power, p.sss_scale, p.sss_ambient],
             sss_color: [p.sss_color[0], p.sss_color[1], p.sss_color[2], p.sss_thickness],
             misc: [p.foam, p.ssr_steps as f32, p.ssr_distance_m, ocean.slopes.unresolved],
+            shortest: [shortest[0], shortest[1], shortest[2], 0.0],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
         let tex = wgpu::BindingResource::TextureView;
