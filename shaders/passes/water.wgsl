@@ -18,7 +18,7 @@
 struct WaterParams {
     // x rings, y segments, z max radius (m), w 1 = screen-space reflections.
     grid: vec4<f32>,
-    // Patch length of each cascade (m); w the displacement fade distance (m).
+    // Patch length of each cascade (m); w the wind's direction on the water (rad from +x to +z).
     lengths: vec4<f32>,
     // Slope variance of each cascade; w base roughness.
     slope_variance: vec4<f32>,
@@ -32,7 +32,7 @@ struct WaterParams {
     sss_color: vec4<f32>,
     // x foam intensity, y SSR steps, z SSR max distance (m), w slope variance below the grids.
     misc: vec4<f32>,
-    // xyz the shortest wave each cascade holds (m), w unused.
+    // xyz the shortest wave each cascade holds (m), w how much longer foam streaks are along the wind.
     shortest: vec4<f32>,
 };
 
@@ -143,16 +143,19 @@ fn screen_reflection(origin: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
 
 // Whitecaps from the foam's cover fraction: white where a near-uniform noise in the water's own
 // coordinates lies below the cover (two octaves of gradient noise, std 0.166, through the normal
-// CDF), so patches keep the cover's area on average; where a pixel spans the 1.5 m patches,
-// the fraction itself.
+// CDF), so patches keep the cover's area on average, drawn out along the wind; where a pixel
+// spans the 1.5 m patches, or the cover is sparse, the fraction itself.
 fn foam_patches(xz: vec2<f32>, cover: f32, footprint: f32) -> f32 {
-    let q = vec3<f32>(xz / 1.5, 0.0);
+    let along = vec2<f32>(cos(water.lengths.w), sin(water.lengths.w));
+    let local = vec2<f32>(dot(xz, along) / max(water.shortest.w, 1.0), dot(xz, vec2<f32>(-along.y, along.x)));
+    let q = vec3<f32>(local / 1.5, 0.0);
     let n = (perlin3(q, 0) + 0.5 * perlin3(q * 2.03 + vec3<f32>(17.1, 3.7, 9.2), 0)) / 1.5;
     let u = normal_cdf(n / 0.166);
     // A soft edge no wider than twice the cover (or what is left of it) keeps the mean exact.
     let edge = max(min(0.25, 2.0 * min(cover, 1.0 - cover)), 1e-4);
     let white = saturate((cover - u) / edge + 0.5);
-    return mix(cover, white, saturate(2.0 - footprint / 0.75));
+    // Sparse cover (light winds) stays a faint film rather than lone white discs; both keep the mean.
+    return mix(cover, white, saturate(2.0 - footprint / 0.75) * saturate(cover / 0.04));
 }
 
 @fragment

@@ -232,6 +232,11 @@ pub fn phillips(k: Vec2, wind_dir: Vec2, speed: f32, amplitude: f32, suppress: f
     amplitude * (-1.0 / (k_len * l).powi(2)).exp() / k_len.powi(4) * cos * cos * (-(k_len * suppress).powi(2)).exp()
 }
 
+/// The direction the preset's wind blows towards on the water (x, z), a unit vector.
+pub fn wind_direction(p: &OceanParams) -> Vec2 {
+    Vec2::from_angle(p.wind_direction_deg.to_radians()).rotate(Vec2::new(0.0, -1.0))
+}
+
 /// Directional wavenumber spectrum Ψ(k) (m⁴) of the preset: wind sea plus swell.
 pub fn spectrum(p: &OceanParams, k: Vec2) -> f32 {
     Spectrum::new(p).at(k)
@@ -257,7 +262,7 @@ impl<'a> Spectrum<'a> {
         if k_len < 1e-6 {
             return 0.0;
         }
-        let wind = Vec2::from_angle(p.wind_direction_deg.to_radians()).rotate(Vec2::new(0.0, -1.0));
+        let wind = wind_direction(p);
         let suppress = (-(k_len * p.small_wave_cutoff_m).powi(2)).exp();
         let theta = |dir: Vec2| (k.x * dir.y - k.y * dir.x).atan2(k.dot(dir));
         let omega = (GRAVITY * k_len).sqrt();

@@ -139,6 +139,8 @@ pub struct OceanFields {
     pub lengths: [f32; CASCADES],
     /// Slope variance per cascade and below the grids.
     pub slopes: SlopeBudget,
+    /// The direction the wind blows towards on the water (x, z; unit) and its speed (m/s).
+    pub wind: ([f32; 2], f32),
 }
 
 /// A view's ocean history: the foam carries from frame to frame (see [`crate::render::View`]).
@@ -322,6 +324,7 @@ impl OceanPass {
             derivatives: derivatives[next].clone(),
             lengths: self.lengths,
             slopes: self.slopes,
+            wind: (crate::scene::ocean::wind_direction(p).to_array(), p.wind_speed),
         };
         ran(fields, "passes.ocean.enabled")
     }

@@ -50,7 +50,7 @@ crate::uniform! {
     pub struct WaterGpu {
         /// Rings, segments, max radius (m), SSR on (1/0).
         pub grid: [f32; 4],
-        /// Patch length of each cascade (m), unused.
+        /// Patch length of each cascade (m), the wind's direction on the water (rad from +x towards +z).
         pub lengths: [f32; 4],
         /// Slope variance of each cascade, base roughness.
         pub slope_variance: [f32; 4],
@@ -64,7 +64,7 @@ crate::uniform! {
         pub sss_color: [f32; 4],
         /// Foam intensity, SSR steps, SSR max distance (m), slope variance below the grids.
         pub misc: [f32; 4],
-        /// The shortest wave each cascade holds (m), unused.
+        /// The shortest wave each cascade holds (m), how much longer foam streaks are along the wind.
         pub shortest: [f32; 4],
     }
 }
@@ -126,14 +126,15 @@ impl WaterPass {
         let b = |x: bool| if x { 1.0f32 } else { 0.0 };
         let params = WaterGpu {
             grid: [p.rings as f32, p.segments as f32, p.radius_m, b(p.ssr)],
-            lengths: [l[0], l[1], l[2], 0.0],
+            lengths: [l[0], l[1], l[2], ocean.wind.0[1].atan2(ocean.wind.0[0])],
             slope_variance: [sv[0], sv[1], sv[2], p.roughness],
             absorption: [p.absorption[0], p.absorption[1], p.absorption[2], p.refraction],
             scattering: [p.scattering_color[0], p.scattering_color[1], p.scattering_color[2], p.scattering],
             sss: [p.sss_distortion, p.sss_power, p.sss_scale, p.sss_ambient],
             sss_color: [p.sss_color[0], p.sss_color[1], p.sss_color[2], p.sss_thickness],
             misc: [p.foam, p.ssr_steps as f32, p.ssr_distance_m, ocean.slopes.unresolved],
-            shortest: [shortest[0], shortest[1], shortest[2], 0.0],
+            // Foam streaks along the wind grow with it (windrows): round in a breeze, 4:1 in a gale.
+            shortest: [shortest[0], shortest[1], shortest[2], 1.0 + ocean.wind.1.max(0.0) / 8.0],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
         let tex = wgpu::BindingResource::TextureView;
