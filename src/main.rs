@@ -569,6 +569,15 @@ fn render(
         let why = if explain { format!("{}: {}", if p.ran { "ran" } else { "skipped" }, p.reason) } else if p.ran { String::new() } else { format!("skipped: {}", p.reason) };
         println!("{:<10} {:>10}  {why}", p.name, ms);
     }
+    // A frame the device rejected part of is not a good render, whatever was written.
+    let errors = gpu.uncaptured_errors();
+    if !errors.is_empty() {
+        eprintln!("error: the GPU reported {} error(s) while rendering; the images above may be wrong:", errors.len());
+        for e in errors.iter().take(5) {
+            eprintln!("  {}", e.lines().filter(|l| !l.trim().is_empty()).collect::<Vec<_>>().join(" / "));
+        }
+        return Ok(ExitCode::FAILURE);
+    }
     Ok(ExitCode::SUCCESS)
 }
 
