@@ -160,7 +160,7 @@ pub fn measure(renderer: &mut Renderer, p: &OceanParams, micro_roughness: f32, r
     let mut samples = 0usize;
     for i in 0..settle + steps {
         renderer.ocean_step(&mut view, &p, i as f32 * dt)?;
-        if i < settle || (i - settle) % every != 0 {
+        if i < settle || !(i - settle).is_multiple_of(every) {
             continue;
         }
         for c in 0..CASCADES {
