@@ -136,13 +136,17 @@ pub fn friction_velocity(u10: f32) -> f32 {
     if u10 <= 0.0 {
         return 0.0;
     }
-    let nu = 1.5e-5;
     let mut us = 0.035 * u10;
     for _ in 0..40 {
-        let z0 = 0.011 * us * us / GRAVITY + 0.11 * nu / us;
-        us = 0.4 * u10 / (10.0 / z0).ln();
+        us = 0.4 * u10 / (10.0 / roughness_length(us)).ln();
     }
     us
+}
+
+/// The sea's aerodynamic roughness length z0 (m) for friction velocity `us`: Charnock's term
+/// plus the smooth-flow term with air's kinematic viscosity 1.5·10⁻⁵ m²/s.
+fn roughness_length(us: f32) -> f32 {
+    0.011 * us * us / GRAVITY + 0.11 * 1.5e-5 / us
 }
 
 /// The wind at height `z` (m) of the same log profile as [`friction_velocity`] (for laws
@@ -152,7 +156,7 @@ pub fn wind_at_height(u10: f32, z: f32) -> f32 {
     if us <= 0.0 {
         return 0.0;
     }
-    let z0 = 0.011 * us * us / GRAVITY + 0.11 * 1.5e-5 / us;
+    let z0 = roughness_length(us);
     u10 * (z / z0).ln() / (10.0 / z0).ln()
 }
 
@@ -234,7 +238,12 @@ pub fn phillips(k: Vec2, wind_dir: Vec2, speed: f32, amplitude: f32, suppress: f
 
 /// The direction the preset's wind blows towards on the water (x, z), a unit vector.
 pub fn wind_direction(p: &OceanParams) -> Vec2 {
-    Vec2::from_angle(p.wind_direction_deg.to_radians()).rotate(Vec2::new(0.0, -1.0))
+    towards(p.wind_direction_deg)
+}
+
+/// The unit vector (x, z) of a compass direction in degrees clockwise from north (-z).
+fn towards(deg: f32) -> Vec2 {
+    Vec2::from_angle(deg.to_radians()).rotate(Vec2::new(0.0, -1.0))
 }
 
 /// Directional wavenumber spectrum Ψ(k) (m⁴) of the preset: wind sea plus swell.
@@ -273,7 +282,7 @@ impl<'a> Spectrum<'a> {
             if p.swell <= 0.0 {
                 return 0.0;
             }
-            let swell_dir = Vec2::from_angle(p.swell_direction_deg.to_radians()).rotate(Vec2::new(0.0, -1.0));
+            let swell_dir = towards(p.swell_direction_deg);
             p.swell * jonswap_at_fetch(omega, swell_wind(p.wind_speed), SWELL_FETCH_M, 3.3) * domega_dk * spreading(theta(swell_dir), 16.0, self.norm_swell) / k_len
         };
         // A directional spectrum Psi(k) from an omnidirectional S(k): Psi = S D(theta) / k.
@@ -601,7 +610,7 @@ mod tests {
         p.small_wave_cutoff_m = 0.0;
         assert_eq!(spectrum(&p, Vec2::ZERO), 0.0);
         // Phillips radial peak (of k⁴-weighted... P itself along the wind) at k = 1/(√2 L).
-        let wind = Vec2::from_angle(p.wind_direction_deg.to_radians()).rotate(Vec2::new(0.0, -1.0));
+        let wind = wind_direction(&p);
         let l = p.wind_speed * p.wind_speed / GRAVITY;
         let best = (1..20000).map(|i| i as f32 * 1e-4).max_by(|a, b| spectrum(&p, wind * *a).total_cmp(&spectrum(&p, wind * *b))).unwrap_or(0.0);
         assert!((best - 1.0 / (2f32.sqrt() * l)).abs() / best < 0.01, "peak {best} vs {}", 1.0 / (2f32.sqrt() * l));
@@ -650,19 +659,20 @@ mod tests {
         assert_eq!(s.height_at(3.0, -4.0), 0.0);
     }
 
+    /// ∫ k^power S(k) dk of a unified spectrum, midpoint rule on a log grid 10⁻⁴..2·10⁴ rad/m.
+    fn omni_moment(sea: &Unified, power: i32) -> f64 {
+        let (lo, hi, n) = (1e-4f64.ln(), 2e4f64.ln(), 20000);
+        (0..n)
+            .map(|i| (lo + (i as f64 + 0.5) * (hi - lo) / n as f64).exp())
+            .map(|k| k.powi(power) * sea.omni(k as f32) as f64 * k * (hi - lo) / n as f64)
+            .sum()
+    }
+
     #[test]
     fn the_unified_spectrum_holds_the_observed_heights_and_slopes() {
         for u in [3.0f32, 8.0, 12.0, 20.0] {
             let sea = Unified::new(u, 1e7);
-            let (mut var, mut mss) = (0.0f64, 0.0f64);
-            let (lo, hi, n) = (1e-4f64.ln(), 2e4f64.ln(), 20000);
-            for i in 0..n {
-                let k = (lo + (i as f64 + 0.5) * (hi - lo) / n as f64).exp();
-                let dk = k * (hi - lo) / n as f64;
-                let s = sea.omni(k as f32) as f64;
-                var += s * dk;
-                mss += k * k * s * dk;
-            }
+            let (var, mss) = (omni_moment(&sea, 0), omni_moment(&sea, 2));
             let hs = 4.0 * var.sqrt() as f32;
             let u195 = wind_at_height(u, 19.5);
             let pm = 0.0246 * u195 * u195;
@@ -702,9 +712,7 @@ mod tests {
                 v
             })
             .sum();
-        let whole = Unified::new(20.0, 1e7);
-        let (lo, hi, m) = (1e-4f64.ln(), 2e4f64.ln(), 20000);
-        let var: f64 = (0..m).map(|i| (lo + (i as f64 + 0.5) * (hi - lo) / m as f64).exp()).map(|k| whole.omni(k as f32) as f64 * k * (hi - lo) / m as f64).sum();
+        let var = omni_moment(&Unified::new(20.0, 1e7), 0);
         assert!((held as f64 / var - 1.0).abs() < 0.1, "grids hold {held} m² of {var} m²");
         let budget = SlopeBudget::new([0.01, 0.01, 0.01], &p);
         assert!(budget.unresolved > 0.0 && budget.total() > 0.05, "{budget:?}");
