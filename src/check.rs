@@ -65,6 +65,13 @@ pub struct PresetReport {
 
 /// Parses every `.ron` under `dir` (recursively) and loads every asset it names.
 pub fn check_presets(dir: &Path) -> PresetReport {
+    check_presets_against(dir, None)
+}
+
+/// As [`check_presets`], and with a shader folder: every preset's `shader_params` checked
+/// against the `override` constants its shaders declare.
+pub fn check_presets_against(dir: &Path, shaders: Option<&Path>) -> PresetReport {
+    let declared = shaders.and_then(|root| ShaderLibrary::load(root).ok().map(|lib| (root, crate::shader::params::library_params(&lib).0)));
     let mut report = PresetReport::default();
     let mut files = Vec::new();
     collect(dir, "ron", &mut files);
@@ -75,6 +82,9 @@ pub fn check_presets(dir: &Path) -> PresetReport {
         match Preset::load(&path) {
             Err(errs) => report.errors.extend(errs),
             Ok(lp) => {
+                if let Some((root, params)) = &declared {
+                    report.errors.extend(crate::render::pipelines::shader_param_errors(root, params, &lp));
+                }
                 for (i, a) in lp.preset.assets.iter().enumerate() {
                     let asset_path = lp.base_dir().join(&a.path);
                     let err = loaded_assets

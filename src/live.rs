@@ -27,23 +27,36 @@ pub struct Reload {
     pub pipelines_rebuilt: usize,
     /// From the file event to the new image written (or to the error being known).
     pub latency_ms: f64,
+    /// After a good shader reload: what the preset sets that the shaders no longer declare
+    /// (or no longer accept). The preset keeps the values; they are not applied.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub preset_errors: Vec<ErrorLoc>,
+}
+
+impl Reload {
+    pub fn new(file: String, ok: bool, errors: Vec<ErrorLoc>, pipelines_rebuilt: usize) -> Reload {
+        Reload { file, ok, errors, pipelines_rebuilt, latency_ms: 0.0, preset_errors: Vec::new() }
+    }
+}
+
+pub fn located(errors: Vec<crate::scene::PresetError>) -> Vec<ErrorLoc> {
+    errors
+        .into_iter()
+        .map(|e| ErrorLoc {
+            path: e.path,
+            line: e.line,
+            col: e.col,
+            message: match e.field {
+                Some(f) => format!("field `{f}`: {}", e.message),
+                None => e.message,
+            },
+        })
+        .collect()
 }
 
 /// Parses a preset file, its errors located as `watch` and the workbench report them.
 pub fn load_preset(path: &Path) -> Result<LoadedPreset, Vec<ErrorLoc>> {
-    Preset::load(path).map_err(|errs| {
-        errs.into_iter()
-            .map(|e| ErrorLoc {
-                path: e.path,
-                line: e.line,
-                col: e.col,
-                message: match e.field {
-                    Some(f) => format!("field `{f}`: {}", e.message),
-                    None => e.message,
-                },
-            })
-            .collect()
-    })
+    Preset::load(path).map_err(located)
 }
 
 pub struct Live {
@@ -59,6 +72,10 @@ impl Live {
     pub fn new(gpu: &Gpu, shaders: &Path, preset_path: &Path) -> Result<Live, String> {
         let preset = Preset::load(preset_path).map_err(|e| e.iter().map(|x| x.to_string()).collect::<Vec<_>>().join("\n"))?;
         let renderer = Renderer::new(gpu, shaders).map_err(|e| e.to_string())?;
+        let param_errors = renderer.shader_param_errors(&preset);
+        if !param_errors.is_empty() {
+            return Err(param_errors.iter().map(|x| x.to_string()).collect::<Vec<_>>().join("\n"));
+        }
         let assets = scene::load_assets(&preset).map_err(|e| e.to_string())?;
         let scene = renderer.upload_scene(&assets, &preset.preset);
         Ok(Live { renderer, preset, scene, view: View::new(), preset_path: preset_path.to_path_buf() })
@@ -79,18 +96,24 @@ impl Live {
         let file = self.renderer.cache.library().root().join(rel).display().to_string();
         let errors: Vec<ErrorLoc> =
             errors.into_iter().map(|e| ErrorLoc { path: e.path, line: e.line, col: e.col, message: e.message }).collect();
-        Reload { file, ok: errors.is_empty(), errors, pipelines_rebuilt: rebuilt, latency_ms: 0.0 }
+        let mut r = Reload::new(file, errors.is_empty(), errors, rebuilt);
+        r.preset_errors = located(self.renderer.shader_param_errors(&self.preset));
+        r
     }
 
     /// Re-reads the preset. A broken preset changes nothing; new assets are loaded only when
     /// the asset list changed, otherwise only the material overrides are rewritten.
     pub fn reload_preset(&mut self) -> Reload {
         let file = self.preset_path.display().to_string();
-        let fail = |errors: Vec<ErrorLoc>| Reload { file: file.clone(), ok: false, errors, pipelines_rebuilt: 0, latency_ms: 0.0 };
+        let fail = |errors: Vec<ErrorLoc>| Reload::new(file.clone(), false, errors, 0);
         let next = match load_preset(&self.preset_path) {
             Ok(p) => p,
             Err(errors) => return fail(errors),
         };
+        let param_errors = self.renderer.shader_param_errors(&next);
+        if !param_errors.is_empty() {
+            return fail(located(param_errors));
+        }
         if next.preset.assets != self.preset.preset.assets {
             match scene::load_assets(&next) {
                 Ok(a) => self.scene = self.renderer.upload_scene(&a, &next.preset),
@@ -100,6 +123,6 @@ impl Live {
             self.scene.apply_overrides(&self.renderer.queue, &next.preset.materials);
         }
         self.preset = next;
-        Reload { file, ok: true, errors: vec![], pipelines_rebuilt: 0, latency_ms: 0.0 }
+        Reload::new(file, true, vec![], 0)
     }
 }

@@ -494,6 +494,11 @@ fn setup(adapter: Option<&str>, shaders: &Path, lp: &scene::LoadedPreset) -> Res
             eprintln!("pipeline {label}: {e}\n");
         }
     }
+    let param_errors = renderer.shader_param_errors(lp);
+    if !param_errors.is_empty() {
+        let text: Vec<String> = param_errors.iter().map(|e| e.to_string()).collect();
+        bail!("invalid preset:\n{}", text.join("\n"));
+    }
     let assets = scene::load_assets(lp).map_err(|e| anyhow!("{e}"))?;
     let gpu_scene = renderer.upload_scene(&assets, &lp.preset);
     Ok((gpu, renderer, gpu_scene))
@@ -507,7 +512,7 @@ fn check(shaders: &Path, scenes: &Path) -> ExitCode {
     for u in &s.unused {
         eprintln!("warning: {u}: no pipeline uses this shader");
     }
-    let p = pavilion::check::check_presets(scenes);
+    let p = pavilion::check::check_presets_against(scenes, Some(shaders));
     for e in &p.errors {
         eprintln!("{e}");
     }

@@ -267,3 +267,41 @@ fn previews_shrink_to_fit_the_interactive_budget() {
     h.state_mut().set_interactive_budget(0.0);
     assert_eq!(h.state().preview_scale(), 0.5, "off: the render scale");
 }
+
+#[test]
+fn a_constant_added_to_a_shader_becomes_a_control_that_saves() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, path) = workbench_on("scenes/tests/sky_only.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    let (_, before) = h.state().shown();
+    // The developer declares a constant in the tone mapper and saves: no Rust change.
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    let src = std::fs::read_to_string(&tonemap).expect("tonemap");
+    let src = src
+        .replacen("@fragment", "/// Shows the frame in negative.\noverride negative: bool = false;\n\n@fragment", 1)
+        .replacen("return vec4<f32>(m, 1.0);", "return vec4<f32>(select(m, vec3<f32>(1.0) - m, negative), 1.0);", 1);
+    std::fs::write(&tonemap, src).expect("write");
+    assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.contains("reloaded") && l.contains("tonemap"))), "{:?}", h.state().console());
+    steps(&mut h, 2);
+    // The artist finds it under its pass and turns it on.
+    h.get_by_label("tonemap").click();
+    steps(&mut h, 2);
+    h.get_by_label("negative").click();
+    steps(&mut h, 3);
+    let set = h.state().preset().shader_params.get("passes/tonemap.wgsl").and_then(|m| m.get("negative")).copied();
+    assert_eq!(set, Some(pavilion::scene::preset::ShaderValue::Bool(true)));
+    let (_, after) = h.state().shown();
+    // The tone mapper writes linear values that the sRGB target encodes: compare in linear.
+    let linear = |v: u8| {
+        let c = v as f64 / 255.0;
+        if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    };
+    let mean = |px: &[u8]| px.chunks(4).map(|p| linear(p[0])).sum::<f64>() / (px.len() / 4).max(1) as f64;
+    assert!((mean(&after) - (1.0 - mean(&before))).abs() < 0.02, "a negative frame: {} then {}", mean(&before), mean(&after));
+    // Saved into the file, the value survives a reload of the preset.
+    h.state_mut().save_to(&path);
+    steps(&mut h, 2);
+    let saved = Preset::load(&path).expect("saved");
+    assert_eq!(saved.preset.shader_params, h.state().preset().shader_params);
+}

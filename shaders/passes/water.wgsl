@@ -141,21 +141,26 @@ fn screen_reflection(origin: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
     return vec4<f32>(0.0);
 }
 
+/// Width of a whitecap patch across the wind, metres (default 1.5). Along the wind patches are
+/// 1 + U/8 times longer. Where a pixel spans half a patch the water shows the cover as a film.
+/// @range(0.25, 8)
+override foam_patch_m: f32 = 1.5;
+
 // Whitecaps from the foam's cover fraction: white where a near-uniform noise in the water's own
 // coordinates lies below the cover (two octaves of gradient noise, std 0.166, through the normal
 // CDF), so patches keep the cover's area on average, drawn out along the wind; where a pixel
-// spans the 1.5 m patches, or the cover is sparse, the fraction itself.
+// spans the patches, or the cover is sparse, the fraction itself.
 fn foam_patches(xz: vec2<f32>, cover: f32, footprint: f32) -> f32 {
     let along = vec2<f32>(cos(water.lengths.w), sin(water.lengths.w));
     let local = vec2<f32>(dot(xz, along) / max(water.shortest.w, 1.0), dot(xz, vec2<f32>(-along.y, along.x)));
-    let q = vec3<f32>(local / 1.5, 0.0);
+    let q = vec3<f32>(local / foam_patch_m, 0.0);
     let n = (perlin3(q, 0) + 0.5 * perlin3(q * 2.03 + vec3<f32>(17.1, 3.7, 9.2), 0)) / 1.5;
     let u = normal_cdf(n / 0.166);
     // A soft edge no wider than twice the cover (or what is left of it) keeps the mean exact.
     let edge = max(min(0.25, 2.0 * min(cover, 1.0 - cover)), 1e-4);
     let white = saturate((cover - u) / edge + 0.5);
     // Sparse cover (light winds) stays a faint film rather than lone white discs; both keep the mean.
-    return mix(cover, white, saturate(2.0 - footprint / 0.75) * saturate(cover / 0.04));
+    return mix(cover, white, saturate(2.0 - footprint / (0.5 * foam_patch_m)) * saturate(cover / 0.04));
 }
 
 @fragment

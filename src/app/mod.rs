@@ -15,6 +15,7 @@ use crate::live::{Live, Reload};
 use crate::render::passes::PASSES;
 use crate::render::FrameReport;
 use crate::scene::LoadedPreset;
+use crate::shader::params::{ParamType, ShaderParam};
 use crate::settings::preset::{schema, Preset};
 use crate::settings::{ControlKind, FieldInfo, Settings, Value};
 use crate::shader::watcher::{Change, Watcher};
@@ -198,6 +199,8 @@ pub struct Workbench {
     /// When the file behind the oldest reload not yet on screen changed, and the first
     /// request that shows it.
     pending_edit: Option<(Instant, u64)>,
+    /// The `override` constants the running pipelines declare (the render thread tells).
+    shader_params: Vec<crate::shader::params::ShaderParam>,
 }
 
 /// Where unsaved edits are kept until they are saved (not `.ron`, so `check` ignores it).
@@ -217,6 +220,7 @@ impl Workbench {
         let console = pipeline_errors.iter().map(|e| format!("pipeline {e}")).collect();
         let (preset, materials) = (live.preset.clone(), render_thread::materials(&live));
         let shader_root = live.renderer.cache.library().root().to_path_buf();
+        let shader_params = live.renderer.cache.shader_params();
         let (device, queue) = (live.renderer.device.clone(), live.renderer.queue.clone());
         let viewport_pass = crate::render::viewport::ViewportPass::new(&device, live.renderer.cache.library().clone());
         let mut console: Vec<String> = console;
@@ -268,6 +272,7 @@ impl Workbench {
             woken: false,
             stats: None,
             pending_edit: None,
+            shader_params,
             saved,
         }
     }
@@ -346,11 +351,15 @@ impl Workbench {
         let ms = at.elapsed().as_secs_f64() * 1e3;
         if r.ok {
             self.console.push(format!("reloaded {} ({} pipelines) in {ms:.0} ms", r.file, r.pipelines_rebuilt));
-        } else {
-            for e in &r.errors {
-                self.console.push(format!("{}:{}:{}: {}", e.path, e.line, e.col, e.message));
-            }
         }
+        for e in r.errors.iter().chain(&r.preset_errors) {
+            self.console.push(format!("{}:{}:{}: {}", e.path, e.line, e.col, e.message));
+        }
+    }
+
+    /// A preset's `shader_params` checked against what the running shaders declare.
+    fn param_errors(&self, next: &crate::scene::LoadedPreset) -> Vec<crate::scene::PresetError> {
+        crate::render::pipelines::shader_param_errors(&self.shader_root, &self.shader_params, next)
     }
 
     fn poll_files(&mut self) {
@@ -376,6 +385,10 @@ impl Workbench {
     fn reload_preset(&mut self, at: Instant) {
         let file = self.preset_path.display().to_string();
         let result = crate::live::load_preset(&self.preset_path).and_then(|next| {
+            let param_errors = self.param_errors(&next);
+            if !param_errors.is_empty() {
+                return Err(crate::live::located(param_errors));
+            }
             if next.preset.assets != self.preset.preset.assets {
                 let assets = crate::scene::load_assets(&next).map_err(|e| vec![crate::live::ErrorLoc { path: e.path, line: 0, col: 0, message: e.message }])?;
                 self.thread.send(Command::Upload(Box::new(assets), Box::new(next.preset.clone())));
@@ -388,9 +401,9 @@ impl Workbench {
                 self.saved = self.preset.preset.clone();
                 self.pending_edit.get_or_insert((at, self.generation + 1));
                 self.dirty_frame = true;
-                Reload { file, ok: true, errors: vec![], pipelines_rebuilt: 0, latency_ms: 0.0 }
+                Reload::new(file, true, vec![], 0)
             }
-            Err(errors) => Reload { file, ok: false, errors, pipelines_rebuilt: 0, latency_ms: 0.0 },
+            Err(errors) => Reload::new(file, false, errors, 0),
         };
         self.log_reload(&r, at);
     }
@@ -428,6 +441,7 @@ impl Workbench {
                     self.dirty_frame = true;
                 }
                 Reply::Scene { materials } => self.materials = materials,
+                Reply::ShaderParams(params) => self.shader_params = params,
             }
         }
     }
@@ -533,6 +547,11 @@ impl Workbench {
                 return;
             }
         };
+        let param_errors = self.param_errors(&next);
+        if !param_errors.is_empty() {
+            self.console.extend(param_errors.iter().map(|e| e.to_string()));
+            return;
+        }
         match crate::scene::load_assets(&next) {
             Ok(assets) => {
                 self.thread.send(Command::Upload(Box::new(assets), Box::new(next.preset.clone())));
@@ -783,14 +802,31 @@ impl Workbench {
                 ui.heading("Passes");
             }
             let header = egui::CollapsingHeader::new(pass.unwrap_or(key)).id_salt(key).default_open(key == "time" || key == "exposure");
+            let declared: Vec<&ShaderParam> = self.shader_params.iter().filter(|sp| pass.is_some_and(|n| shader_pass(&sp.file) == Some(n))).collect();
             let shown = header.show(ui, |ui| {
                 let Some(section) = preset.section_mut(key) else { return };
                 for f in &fields {
                     changed |= field_control(ui, section, f);
                 }
+                for sp in &declared {
+                    changed |= shader_param_control(ui, &mut preset.shader_params, sp);
+                }
             });
             if !doc.is_empty() {
                 shown.header_response.on_hover_text(doc);
+            }
+        }
+        let library: Vec<&ShaderParam> = self.shader_params.iter().filter(|sp| shader_pass(&sp.file).is_none()).collect();
+        if !library.is_empty() {
+            ui.heading("Shader library");
+            let mut files: Vec<&str> = library.iter().map(|sp| sp.file.as_str()).collect();
+            files.dedup();
+            for file in files {
+                ui.collapsing(file, |ui| {
+                    for sp in library.iter().filter(|sp| sp.file == file) {
+                        changed |= shader_param_control(ui, &mut preset.shader_params, sp);
+                    }
+                });
             }
         }
         ui.heading("Materials");
@@ -986,6 +1022,71 @@ impl Workbench {
             }
         }
     }
+}
+
+/// The pass a pipeline shader belongs to (`passes/sky_view.wgsl` is `sky`'s); None for modules.
+fn shader_pass(file: &str) -> Option<&'static str> {
+    let stem = file.strip_prefix("passes/")?.strip_suffix(".wgsl")?;
+    PASSES
+        .iter()
+        .map(|p| p.name)
+        .filter(|n| stem == *n || stem.strip_prefix(n).is_some_and(|r| r.starts_with('_')))
+        .max_by_key(|n| n.len())
+}
+
+/// The control of one shader-declared parameter: a slider within its `@range`, a drag value
+/// without one, a checkbox for a bool. Reset goes back to the shader's own initializer.
+fn shader_param_control(ui: &mut egui::Ui, values: &mut crate::settings::preset::ShaderParams, p: &ShaderParam) -> bool {
+    use crate::settings::preset::ShaderValue;
+    let set = values.get(&p.file).and_then(|m| m.get(&p.name)).copied();
+    let mut v = set.map(ShaderValue::as_f64).or(p.default).or(p.range.map(|r| r.0)).unwrap_or(0.0);
+    let default = p.default.map_or("none: the preset must set it".to_owned(), |d| format!("{d}"));
+    let range = p.range.map_or(String::new(), |(lo, hi)| format!(", range {lo} to {hi}"));
+    let tip = format!("{}\n\n`override {}: {}` in {}:{} (default {default}{range})", p.doc, p.name, p.ty.name(), p.file, p.line);
+    let before = v;
+    let response = ui.horizontal(|ui| {
+        let r = match (p.ty, p.range) {
+            (ParamType::Bool, _) => {
+                let mut b = v != 0.0;
+                let r = ui.checkbox(&mut b, &p.name);
+                v = b as u8 as f64;
+                r
+            }
+            (ParamType::F32, Some((lo, hi))) => ui.add(egui::Slider::new(&mut v, lo..=hi).text(&p.name)),
+            (_, Some((lo, hi))) => ui.add(egui::Slider::new(&mut v, lo..=hi).integer().text(&p.name)),
+            (ty, None) => {
+                let speed = if ty == ParamType::F32 { 0.01 * v.abs().max(1.0) } else { 1.0 };
+                let mut drag = egui::DragValue::new(&mut v).speed(speed);
+                if ty == ParamType::U32 {
+                    drag = drag.range(0.0..=u32::MAX as f64);
+                }
+                let r = ui.add(drag);
+                ui.label(&p.name);
+                r
+            }
+        };
+        if set.is_some() && ui.small_button("reset").on_hover_text("Back to the shader's own value").clicked() {
+            if let Some(m) = values.get_mut(&p.file) {
+                m.remove(&p.name);
+                if m.is_empty() {
+                    values.remove(&p.file);
+                }
+            }
+            return (r, true);
+        }
+        (r, false)
+    });
+    let (r, reset) = response.inner;
+    r.on_hover_text(tip);
+    if reset {
+        return true;
+    }
+    if v != before {
+        let value = if p.ty == ParamType::Bool { ShaderValue::Bool(v != 0.0) } else { ShaderValue::Number(v) };
+        values.entry(p.file.clone()).or_default().insert(p.name.clone(), value);
+        return true;
+    }
+    false
 }
 
 fn report_ran(report: &Option<crate::render::FrameReport>, pass: &str) -> bool {

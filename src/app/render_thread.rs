@@ -75,6 +75,8 @@ pub enum Reply {
     /// A shader reload (or a return to the previous version) and every pipeline's errors after it.
     Reloaded { reload: Reload, at: Instant, errors: Vec<String>, previous: Option<String> },
     Scene { materials: Vec<MaterialInfo> },
+    /// The `override` constants the pipelines declare changed (after a reload or a rebuild).
+    ShaderParams(Vec<crate::shader::params::ShaderParam>),
 }
 
 /// The UI's end of the render thread.
@@ -138,13 +140,16 @@ struct Worker {
     before: HashMap<String, String>,
     outbox: Sender<Reply>,
     repaint: Option<egui::Context>,
+    /// The parameter list the UI was last told about.
+    params_version: u64,
 }
 
 impl Worker {
     fn new(mut live: Live, outbox: Sender<Reply>) -> Worker {
         live.renderer.slice_submissions = true;
         let applied = live.preset.preset.materials.clone();
-        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None }
+        let params_version = live.renderer.cache.params_version();
+        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version }
     }
 
     fn run(mut self, inbox: Receiver<Command>) {
@@ -173,7 +178,12 @@ impl Worker {
                         None
                     }
                 };
-                if let Some(r) = reply {
+                let version = self.live.renderer.cache.params_version();
+                let params = (version != self.params_version).then(|| {
+                    self.params_version = version;
+                    Reply::ShaderParams(self.live.renderer.cache.shader_params())
+                });
+                for r in params.into_iter().chain(reply) {
                     if self.outbox.send(r).is_err() {
                         return;
                     }
@@ -250,7 +260,7 @@ impl Worker {
         }
         let errors_loc = errors.into_iter().map(|e| crate::live::ErrorLoc { path: e.path, line: e.line, col: e.col, message: e.message }).collect();
         let file = format!("{rel} (the version before the last reload; the file on disk is unchanged)");
-        let reload = Reload { file, ok, errors: errors_loc, pipelines_rebuilt: rebuilt, latency_ms: 0.0 };
+        let reload = Reload::new(file, ok, errors_loc, rebuilt);
         Some(Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous: None })
     }
 }

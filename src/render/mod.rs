@@ -155,6 +155,9 @@ impl Renderer {
     /// every pass in order, each with the condition it runs on and the typed outputs it reads.
     pub fn render_frame(&mut self, view: &mut View, scene: &GpuScene, preset: &Preset, width: u32, height: u32) -> FrameReport {
         let t0 = std::time::Instant::now();
+        // The shaders' own parameters are pipeline constants: a changed value rebuilds only
+        // the pipelines that declare it (a failed rebuild keeps the last good one).
+        self.cache.set_param_values(&pipelines::param_values(preset));
         let (p, frame) = (&preset.passes, view.begin(preset, width, height));
         let targets: &Targets = match &mut self.targets {
             Some(t) if t.width == frame.width && t.height == frame.height => t,
@@ -350,6 +353,11 @@ impl Renderer {
             return None;
         }
         f.finish_timings().into_iter().find(|t| t.name == "floor").and_then(|t| t.gpu_ms)
+    }
+
+    /// The preset's `shader_params` checked against the parameters the pipelines declare.
+    pub fn shader_param_errors(&self, loaded: &crate::scene::LoadedPreset) -> Vec<crate::scene::PresetError> {
+        pipelines::shader_param_errors(self.cache.library().root(), &self.cache.shader_params(), loaded)
     }
 
     /// Evaluates the shader BRDF for each probe on the GPU (returns rgb per probe).

@@ -3,7 +3,13 @@
 //! creates it inside a wgpu error scope, and swaps it in only on success. A pipeline that
 //! fails keeps its last good version.
 
+use std::collections::BTreeMap;
+
+use crate::shader::params::{self, ShaderParam};
 use crate::shader::{compose, PipelineDecl, ShaderError, ShaderLibrary};
+
+/// Values of shader parameters: shader file to `override` name to value.
+pub type ParamValues = BTreeMap<String, BTreeMap<String, f64>>;
 
 /// Stable handle of a cached pipeline; what passes hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -39,12 +45,19 @@ struct Entry {
     layouts: Vec<wgpu::BindGroupLayout>,
     pipeline: Option<Pipeline>,
     error: Option<Vec<ShaderError>>,
+    /// The `override` constants of the last module that composed, and the values the running
+    /// pipeline was built with.
+    params: Vec<ShaderParam>,
+    constants: Vec<(String, f64)>,
 }
 
 pub struct PipelineCache {
     device: wgpu::Device,
     library: ShaderLibrary,
     entries: Vec<Entry>,
+    values: ParamValues,
+    /// Changes whenever the set of declared parameters may have changed.
+    params_version: u64,
 }
 
 /// The stride and attributes of [`crate::scene::mesh::Vertex`].
@@ -54,7 +67,7 @@ pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_arra
 
 impl PipelineCache {
     pub fn new(device: wgpu::Device, library: ShaderLibrary) -> Self {
-        PipelineCache { device, library, entries: Vec::new() }
+        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0 }
     }
 
     pub fn library(&self) -> &ShaderLibrary {
@@ -64,7 +77,7 @@ impl PipelineCache {
     /// Registers a pipeline and tries to build it. The ID is valid even if the build failed.
     pub fn register(&mut self, decl: &'static PipelineDecl, kind: PipelineKind) -> PipelineId {
         let layouts = decl.bind_group_layouts(&self.device);
-        self.entries.push(Entry { decl, kind, layouts, pipeline: None, error: None });
+        self.entries.push(Entry { decl, kind, layouts, pipeline: None, error: None, params: Vec::new(), constants: Vec::new() });
         let id = PipelineId(self.entries.len() - 1);
         // A failed build is recorded on the entry; the ID stays valid.
         let _ = self.build(id);
@@ -137,14 +150,54 @@ impl PipelineCache {
         (ids.len(), errors)
     }
 
+    /// Every parameter the registered pipelines' shaders declare, once per (file, name).
+    pub fn shader_params(&self) -> Vec<ShaderParam> {
+        let mut seen: BTreeMap<(&str, &str), &ShaderParam> = BTreeMap::new();
+        for p in self.entries.iter().flat_map(|e| &e.params) {
+            seen.entry((&p.file, &p.name)).or_insert(p);
+        }
+        seen.into_values().cloned().collect()
+    }
+
+    /// Changes whenever a build may have changed [`Self::shader_params`].
+    pub fn params_version(&self) -> u64 {
+        self.params_version
+    }
+
+    /// Sets the shader parameters' values and rebuilds the pipelines whose constants change.
+    /// Returns (rebuilt, errors of those that failed; they keep their last good pipeline).
+    pub fn set_param_values(&mut self, values: &ParamValues) -> (usize, Vec<ShaderError>) {
+        if *values == self.values {
+            return (0, Vec::new());
+        }
+        self.values = values.clone();
+        let stale: Vec<PipelineId> = (0..self.entries.len())
+            .filter(|&i| {
+                let e = &self.entries[i];
+                params::constants(&e.params, &self.values, &self.library).map_or(true, |c| c != e.constants)
+            })
+            .map(PipelineId)
+            .collect();
+        let mut errors = Vec::new();
+        for &id in &stale {
+            if let Err(e) = self.build(id) {
+                errors.extend(e);
+            }
+        }
+        (stale.len(), errors)
+    }
+
     /// Builds (or rebuilds) one pipeline; on failure the previous pipeline stays in place.
     pub fn build(&mut self, id: PipelineId) -> Result<(), Vec<ShaderError>> {
         let result = self.try_build(id);
         let entry = &mut self.entries[id.0];
+        self.params_version += 1;
         match result {
-            Ok(p) => {
+            Ok((p, reflected, constants)) => {
                 entry.pipeline = Some(p);
                 entry.error = None;
+                entry.params = reflected;
+                entry.constants = constants;
                 Ok(())
             }
             Err(e) => {
@@ -154,7 +207,7 @@ impl PipelineCache {
         }
     }
 
-    fn try_build(&self, id: PipelineId) -> Result<Pipeline, Vec<ShaderError>> {
+    fn try_build(&self, id: PipelineId) -> Result<(Pipeline, Vec<ShaderParam>, Vec<(String, f64)>), Vec<ShaderError>> {
         let entry = &self.entries[id.0];
         let decl = entry.decl;
         let module = compose(&self.library, decl.shader).map_err(|e| vec![e])?;
@@ -162,6 +215,10 @@ impl PipelineCache {
         if !layout_errors.is_empty() {
             return Err(layout_errors);
         }
+        let reflected = params::reflect(&module, &self.library, decl.shader);
+        let constants = params::constants(&reflected, &self.values, &self.library)?;
+        let constant_refs: Vec<(&str, f64)> = constants.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        let options = || wgpu::PipelineCompilationOptions { constants: &constant_refs, ..Default::default() };
         let device = &self.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -186,7 +243,7 @@ impl PipelineCache {
                 let fragment = entry_of(crate::shader::Stage::Fragment).map(|name| wgpu::FragmentState {
                     module: &shader,
                     entry_point: Some(name),
-                    compilation_options: Default::default(),
+                    compilation_options: options(),
                     targets: &state.targets,
                 });
                 Pipeline::Render(device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -195,7 +252,7 @@ impl PipelineCache {
                     vertex: wgpu::VertexState {
                         module: &shader,
                         entry_point: entry_of(crate::shader::Stage::Vertex),
-                        compilation_options: Default::default(),
+                        compilation_options: options(),
                         buffers: if state.scene_vertices { &buffers } else { &[] },
                     },
                     primitive: wgpu::PrimitiveState { cull_mode: state.cull, ..Default::default() },
@@ -211,7 +268,7 @@ impl PipelineCache {
                 layout: Some(&layout),
                 module: &shader,
                 entry_point: entry_of(crate::shader::Stage::Compute),
-                compilation_options: Default::default(),
+                compilation_options: options(),
                 cache: None,
             })),
         };
@@ -219,6 +276,41 @@ impl PipelineCache {
             let path = self.library.file(decl.shader).map_or_else(|| decl.shader.to_owned(), |f| f.display.clone());
             return Err(vec![ShaderError::unlocated(path, format!("wgpu rejected pipeline '{}': {err}", decl.label))]);
         }
-        Ok(pipeline)
+        Ok((pipeline, reflected, constants))
     }
+}
+
+/// A preset's shader parameter values as the pipeline cache takes them.
+pub fn param_values(preset: &crate::settings::preset::Preset) -> ParamValues {
+    preset.shader_params.iter().map(|(f, m)| (f.clone(), m.iter().map(|(n, v)| (n.clone(), v.as_f64())).collect())).collect()
+}
+
+/// Each value a preset's `shader_params` sets that the shaders do not declare, or of the wrong
+/// type, or outside the declared range: an error located at its key in the preset file.
+pub fn shader_param_errors(
+    root: &std::path::Path,
+    known: &[ShaderParam],
+    loaded: &crate::settings::preset::LoadedPreset,
+) -> Vec<crate::settings::preset::PresetError> {
+    use crate::settings::preset::ShaderValue;
+    let given = loaded
+        .preset
+        .shader_params
+        .iter()
+        .map(|(f, m)| {
+            let m = m.iter().map(|(n, v)| (n.clone(), params::GivenValue { value: v.as_f64(), is_bool: matches!(v, ShaderValue::Bool(_)) }));
+            (f.clone(), m.collect())
+        })
+        .collect();
+    params::check_values(root, known, &given)
+        .into_iter()
+        .map(|p| {
+            let file = crate::settings::ron_locate::key_segment(&p.file);
+            let field = match &p.name {
+                Some(n) => format!("shader_params.{file}.{n}"),
+                None => format!("shader_params.{file}"),
+            };
+            loaded.error_at(&field, p.message)
+        })
+        .collect()
 }

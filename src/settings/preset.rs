@@ -139,6 +139,32 @@ pub struct Preset {
     /// Overrides by material name (names as in the glTF files).
     pub materials: BTreeMap<String, MaterialOverride>,
     pub passes: Passes,
+    /// Values of the shaders' own `override` constants: shader file (relative to the shader
+    /// folder, the file that declares the constant) to constant name to value. Checked against
+    /// the shaders when the preset is loaded; `check` validates them too.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub shader_params: ShaderParams,
+}
+
+/// Shader file to `override` constant name to value.
+pub type ShaderParams = BTreeMap<String, BTreeMap<String, ShaderValue>>;
+
+/// A value for a shader's `override` constant: a number, or true/false for a `bool` one.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ShaderValue {
+    Bool(bool),
+    Number(f64),
+}
+
+impl ShaderValue {
+    /// The value as wgpu's pipeline constants take it (booleans as 0 or 1).
+    pub fn as_f64(self) -> f64 {
+        match self {
+            ShaderValue::Bool(b) => b as u8 as f64,
+            ShaderValue::Number(v) => v,
+        }
+    }
 }
 
 /// A preset error, located in its file.
@@ -173,6 +199,15 @@ pub struct LoadedPreset {
 }
 
 impl LoadedPreset {
+    /// An error on the key at dotted `field` (located at the key when the text has it).
+    pub fn error_at(&self, field: &str, message: String) -> PresetError {
+        let (line, col) = ron_locate::find_key(&self.source, field).map_or((1, 1), |o| {
+            let (l, c, _) = crate::util::line_col(&self.source, o);
+            (l, c)
+        });
+        PresetError { path: self.path.display().to_string(), line, col, field: Some(field.to_owned()), message }
+    }
+
     /// The folder asset paths are relative to.
     pub fn base_dir(&self) -> &Path {
         self.path.parent().unwrap_or(Path::new("."))
@@ -240,7 +275,7 @@ impl Preset {
             }
         }
         for (name, m) in &self.materials {
-            m.check_ranges(&format!("materials.{name}"), &mut out);
+            m.check_ranges(&format!("materials.{}", super::ron_locate::key_segment(name)), &mut out);
         }
         let p = &self.passes;
         p.check_ranges(&mut out);

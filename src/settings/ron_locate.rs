@@ -74,7 +74,7 @@ pub fn key_spans(src: &str) -> Vec<KeySpan> {
                 i += 1;
                 let text = src.get(start + 1..i.saturating_sub(1).max(start + 1)).unwrap_or("").to_owned();
                 if followed_by_colon(b, i) {
-                    start_key(&mut stack, &mut open, &mut out, text, start);
+                    start_key(&mut stack, &mut open, &mut out, key_segment(&text), start);
                 }
                 continue;
             }
@@ -121,6 +121,30 @@ pub fn key_spans(src: &str) -> Vec<KeySpan> {
     for k in open {
         out[k].end_offset = end;
     }
+    out
+}
+
+/// A map key as a segment of a dotted path: quoted when it holds a dot itself
+/// (`shader_params."passes/water.wgsl".foam_gain`).
+pub fn key_segment(key: &str) -> String {
+    if key.contains('.') { format!("\"{key}\"") } else { key.to_owned() }
+}
+
+/// The segments of a dotted path, a quoted segment kept whole (with its quotes).
+pub fn split_path(path: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let (mut start, mut quoted) = (0, false);
+    for (i, c) in path.char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            '.' if !quoted => {
+                out.push(&path[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    out.push(&path[start..]);
     out
 }
 
@@ -184,6 +208,9 @@ mod tests {
         assert_eq!(at("passes.shadows.cascades"), Some("casc"));
         assert_eq!(at("materials.roof.roughness_factor"), Some("roug"));
         assert_eq!(at("assets[1].path"), Some("path"));
+        let dotted = "(shader_params: {\"passes/water.wgsl\": {\"foam\": 1.0}})";
+        assert_eq!(find_key(dotted, "shader_params.\"passes/water.wgsl\".foam").map(|o| &dotted[o..o + 5]), Some("\"foam"));
+        assert_eq!(split_path("a.\"b.c\".d"), ["a", "\"b.c\"", "d"]);
         let o = src.find("9,").unwrap_or(0);
         assert_eq!(key_at(src, o).as_deref(), Some("passes.shadows.cascades"));
     }

@@ -3,7 +3,7 @@
 //! Fields the file did not have are inserted into their parent. The result must parse back to
 //! exactly the preset being saved; otherwise the caller falls back to a full rewrite.
 
-use super::ron_locate::{key_spans, KeySpan};
+use super::ron_locate::{key_spans, split_path, KeySpan};
 
 /// The value text after `key:` up to the end of the key's span, without a trailing comment.
 fn value_range(src: &str, k: &KeySpan) -> Option<(usize, usize)> {
@@ -85,12 +85,12 @@ pub fn patch(old: &str, old_canonical: &str, new: &str) -> Option<String> {
         if nk.path.contains('[') {
             return None;
         }
-        let segs: Vec<&str> = nk.path.split('.').collect();
+        let segs: Vec<&str> = split_path(&nk.path);
         let anchor_len = (0..segs.len()).rev().find(|&n| n == 0 || old_keys.iter().any(|o| o.path == segs[..n].join(".")))?;
         let mut node = missing.entry(segs[..anchor_len].join(".")).or_default();
         for (n, seg) in segs.iter().enumerate().skip(anchor_len) {
             // Map keys (material names) were quoted in the canonical text; keep them quoted.
-            let key = if new.contains(&format!("\"{seg}\":")) { format!("\"{seg}\"") } else { (*seg).to_owned() };
+            let key = if seg.starts_with('"') || !new.contains(&format!("\"{seg}\":")) { (*seg).to_owned() } else { format!("\"{seg}\"") };
             let prefix = segs[..=n].join(".");
             let brace = new_keys.iter().find(|k| k.path == prefix).and_then(|k| value_range(new, k)).is_some_and(|(a, _)| new.as_bytes().get(a) == Some(&b'{'));
             node = node.children.entry(key).or_default();

@@ -5,6 +5,7 @@ pub mod compose;
 pub mod diagnostics;
 pub mod layout;
 pub mod library;
+pub mod params;
 pub mod watcher;
 
 pub use compose::compose;
