@@ -31,11 +31,14 @@ pub struct Reload {
     /// (or no longer accept). The preset keeps the values; they are not applied.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub preset_errors: Vec<ErrorLoc>,
+    /// After a good reload: the new frame against the last good one, both rendered alike.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diff: Option<crate::capture::diff::FrameDiff>,
 }
 
 impl Reload {
     pub fn new(file: String, ok: bool, errors: Vec<ErrorLoc>, pipelines_rebuilt: usize) -> Reload {
-        Reload { file, ok, errors, pipelines_rebuilt, latency_ms: 0.0, preset_errors: Vec::new() }
+        Reload { file, ok, errors, pipelines_rebuilt, latency_ms: 0.0, preset_errors: Vec::new(), diff: None }
     }
 }
 
@@ -88,6 +91,15 @@ impl Live {
 
     pub fn render(&mut self, width: u32, height: u32) -> FrameReport {
         self.renderer.render_frame(&mut self.view, &self.scene, &self.preset.preset, width, height)
+    }
+
+    /// Renders the frame from a restarted view (frame 0: the same jitter, particle time and
+    /// history whatever came before) and keeps it to compare the next one with.
+    pub fn render_snapshot(&mut self, width: u32, height: u32) -> Result<(FrameReport, crate::capture::diff::Snapshot), String> {
+        self.view.restart();
+        let report = self.render(width, height);
+        let snap = crate::capture::diff::Snapshot::of(&self.renderer, &report)?;
+        Ok((report, snap))
     }
 
     /// Re-reads one shader file and rebuilds the pipelines that depend on it.

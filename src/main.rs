@@ -439,12 +439,14 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
             eprintln!("pipeline {label}: {e}\n");
         }
     }
-    let write = |live: &mut pavilion::live::Live| -> Result<()> {
-        live.render(w, h);
-        let img = live.renderer.final_image().map_err(|e| anyhow!(e))?;
-        capture::write_png(out, img.width, img.height, &img.to_rgba8())
+    // Every frame starts a fresh sequence, so each one is what `render` writes and the one
+    // before an edit differs from the one after only by the edit.
+    let write = |live: &mut pavilion::live::Live| -> Result<pavilion::capture::diff::Snapshot> {
+        let (_, snap) = live.render_snapshot(w, h).map_err(|e| anyhow!(e))?;
+        capture::write_png(out, snap.width, snap.height, &snap.rgba)?;
+        Ok(snap)
     };
-    write(&mut live)?;
+    let mut last_good = write(&mut live)?;
     let watcher = Watcher::new(shaders, Some(scene)).map_err(|e| anyhow!(e))?;
     eprintln!("watching {} and {}; writing {} (Ctrl-C or end of input stops)", shaders.display(), scene.display(), out.display());
 
@@ -469,9 +471,15 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 Change::Preset => live.reload_preset(),
             };
             if report.ok {
-                if let Err(e) = write(&mut live) {
-                    report.ok = false;
-                    report.errors.push(pavilion::live::ErrorLoc { path: out.display().to_string(), line: 0, col: 0, message: e.to_string() });
+                match write(&mut live) {
+                    Ok(snap) => {
+                        report.diff = pavilion::capture::diff::diff(&last_good, &snap);
+                        last_good = snap;
+                    }
+                    Err(e) => {
+                        report.ok = false;
+                        report.errors.push(pavilion::live::ErrorLoc { path: out.display().to_string(), line: 0, col: 0, message: e.to_string() });
+                    }
                 }
             }
             report.latency_ms = c.at.elapsed().as_secs_f64() * 1e3;

@@ -91,6 +91,23 @@ fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
     assert_eq!(r["ok"], true, "{r}");
     assert!(modified(&out) > t0 || std::fs::read(&out).expect("image") != first, "the image was rewritten");
     assert_eq!(std::fs::read(&out).expect("image"), first);
+    // Against the last good frame (the one before the break) nothing changed.
+    let d = &r["diff"];
+    assert_eq!((d["flip_mean"].as_f64(), d["flip_max"].as_f64(), d["changed_fraction"].as_f64()), (Some(0.0), Some(0.0), Some(0.0)), "{r}");
+    assert!(d["gpu_ms_delta"].as_object().is_some_and(|m| m.contains_key("tonemap")), "{r}");
+
+    // 2b. A visible edit: the diff says how much and where the time went.
+    let brighter = good.replacen("return vec4<f32>(m, 1.0);", "return vec4<f32>(m * 1.5, 1.0);", 1);
+    assert_ne!(brighter, good);
+    save_by_rename(&tonemap, &brighter);
+    let r = next_line(&rx);
+    let d = &r["diff"];
+    assert!(d["flip_mean"].as_f64().is_some_and(|f| f > 0.01) && d["changed_fraction"].as_f64().is_some_and(|c| c > 0.5), "{r}");
+    assert!(d["flip_max"].as_f64() >= d["flip_mean"].as_f64(), "{r}");
+    save_by_rename(&tonemap, &good);
+    let r = next_line(&rx);
+    assert!(r["diff"]["changed_fraction"].as_f64().is_some_and(|c| c > 0.5), "back again changes it back: {r}");
+    assert_eq!(std::fs::read(&out).expect("image"), first);
 
     // 3. A shared module, saved in place: exactly the pipelines that import it.
     let view = shaders.path().join("lib/view.wgsl");

@@ -305,3 +305,30 @@ fn a_constant_added_to_a_shader_becomes_a_control_that_saves() {
     let saved = Preset::load(&path).expect("saved");
     assert_eq!(saved.preset.shader_params, h.state().preset().shader_params);
 }
+
+#[test]
+fn each_good_reload_is_compared_with_the_frame_before_it() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/sky_only.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    let good = std::fs::read_to_string(&tonemap).expect("tonemap");
+    // An edit that changes nothing reports nothing changed.
+    std::fs::write(&tonemap, format!("{good}\n// a comment\n")).expect("write");
+    assert!(step_until(&mut h, |w| w.edit_diff().is_some()), "{:?}", h.state().console());
+    let d = h.state().edit_diff().cloned().expect("diff");
+    assert_eq!((d.flip_mean, d.flip_max, d.changed_fraction), (0.0, 0.0, 0.0), "{d:?}");
+    assert!(d.gpu_ms_delta.contains_key("tonemap") || d.gpu_ms_delta.is_empty(), "{d:?}");
+    // A visible one says how much.
+    settle(&mut h);
+    std::fs::write(&tonemap, good.replacen("return vec4<f32>(m, 1.0);", "return vec4<f32>(m * 0.5, 1.0);", 1)).expect("write");
+    assert!(step_until(&mut h, |w| w.edit_diff().is_some_and(|d| d.changed_fraction > 0.0)), "{:?}", h.state().console());
+    let d = h.state().edit_diff().cloned().expect("diff");
+    assert!(d.flip_mean > 0.01 && d.changed_fraction > 0.5, "{d:?}");
+    assert!(h.state().console().iter().any(|l| l.starts_with("edit: FLIP mean")), "{:?}", h.state().console());
+    // Before | after is one click.
+    settle(&mut h);
+    h.get_by_label("before | after").click();
+    steps(&mut h, 3);
+}

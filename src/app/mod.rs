@@ -201,6 +201,12 @@ pub struct Workbench {
     pending_edit: Option<(Instant, u64)>,
     /// The `override` constants the running pipelines declare (the render thread tells).
     shader_params: Vec<crate::shader::params::ShaderParam>,
+    /// The last good shader reload: what it changed, and the frames before and after it.
+    edit_diff: Option<crate::capture::diff::FrameDiff>,
+    view_before: ViewState,
+    view_after: ViewState,
+    /// Before | after of the last edit in the viewport, split at this fraction.
+    edit_split: Option<f32>,
 }
 
 /// Where unsaved edits are kept until they are saved (not `.ron`, so `check` ignores it).
@@ -273,6 +279,10 @@ impl Workbench {
             stats: None,
             pending_edit: None,
             shader_params,
+            edit_diff: None,
+            view_before: ViewState::new(2),
+            view_after: ViewState::new(3),
+            edit_split: None,
             saved,
         }
     }
@@ -321,6 +331,11 @@ impl Workbench {
     }
 
     /// Lines of the shader console, oldest first.
+    /// What the last good shader reload changed in the frame.
+    pub fn edit_diff(&self) -> Option<&crate::capture::diff::FrameDiff> {
+        self.edit_diff.as_ref()
+    }
+
     pub fn console(&self) -> &[String] {
         &self.console
     }
@@ -430,9 +445,15 @@ impl Workbench {
                         self.in_flight = None;
                     }
                 }
-                Reply::Reloaded { reload, at, errors, previous } => {
+                Reply::Reloaded { reload, at, errors, previous, compare } => {
                     let sent = self.reloads.pop_front().map_or(self.generation + 1, |(_, g)| g);
                     self.log_reload(&reload, at);
+                    if let (Some(d), Some(c)) = (&reload.diff, compare) {
+                        self.console.push(describe_diff(d));
+                        self.edit_diff = Some(d.clone());
+                        self.view_before.set(c.before);
+                        self.view_after.set(c.after);
+                    }
                     if reload.ok {
                         self.pending_edit.get_or_insert((at, sent));
                     }
@@ -712,6 +733,16 @@ impl Workbench {
             if let Some(split) = &mut self.ab_split {
                 ui.add(egui::Slider::new(split, 0.0..=1.0).show_value(false));
             }
+            if let Some(d) = &self.edit_diff {
+                let mut on = self.edit_split.is_some();
+                let tip = format!("{}\nLeft: the frame before the last shader reload; right: after. Both are rendered alike (frame 0, the same jitter and particle time) at the preview's size.", describe_diff(d));
+                if ui.checkbox(&mut on, "before | after").on_hover_text(tip).changed() {
+                    self.edit_split = on.then_some(0.5);
+                }
+                if let Some(split) = &mut self.edit_split {
+                    ui.add(egui::Slider::new(split, 0.0..=1.0).show_value(false)).on_hover_text("Slide between the frame before the edit (left) and after it; 0 or 1 flips.");
+                }
+            }
             ui.separator();
             match self.in_flight {
                 Some((_, since, _)) if since.elapsed() > Duration::from_millis(250) => {
@@ -965,6 +996,10 @@ impl Workbench {
         if self.ab_split.is_some() {
             self.view_b.refresh_if_needed(&self.viewer, &self.settings);
         }
+        if self.edit_split.is_some() {
+            self.view_before.refresh_if_needed(&self.viewer, &self.settings);
+            self.view_after.refresh_if_needed(&self.viewer, &self.settings);
+        }
         let painter = ui.painter_at(rect);
         let rs = self.render_state.clone();
         if let Some(tex) = rs.as_ref().and_then(|rs| self.view.texture_id(rs)) {
@@ -978,6 +1013,21 @@ impl Workbench {
             painter.line_segment([egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())], egui::Stroke::new(2.0, egui::Color32::WHITE));
             painter.text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, "A: current", egui::FontId::proportional(14.0), egui::Color32::WHITE);
             painter.text(egui::pos2(rect.right() - 8.0, rect.top() + 8.0), egui::Align2::RIGHT_TOP, "B: saved", egui::FontId::proportional(14.0), egui::Color32::WHITE);
+        }
+        // Before | after the last edit, over everything else.
+        if let (Some(split), Some(rs)) = (self.edit_split, rs.as_ref()) {
+            let full = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+            if let Some(tex) = self.view_after.texture_id(rs) {
+                painter.image(tex, rect, full, egui::Color32::WHITE);
+            }
+            let x = rect.left() + rect.width() * split;
+            if let Some(tex) = self.view_before.texture_id(rs) {
+                let left = egui::Rect::from_min_max(rect.min, egui::pos2(x, rect.bottom()));
+                painter.image(tex, left, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(split, 1.0)), egui::Color32::WHITE);
+            }
+            painter.line_segment([egui::pos2(x, rect.top()), egui::pos2(x, rect.bottom())], egui::Stroke::new(2.0, egui::Color32::YELLOW));
+            painter.text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, "before the edit", egui::FontId::proportional(14.0), egui::Color32::YELLOW);
+            painter.text(egui::pos2(rect.right() - 8.0, rect.top() + 8.0), egui::Align2::RIGHT_TOP, "after", egui::FontId::proportional(14.0), egui::Color32::YELLOW);
         }
         if let Some(pos) = response.hover_pos() {
             let uv = (pos - rect.min) / rect.size();
@@ -1009,10 +1059,14 @@ impl Workbench {
         for done in self.viewer.finished() {
             let failed = match &done {
                 view::Done::Drawn { side: 1, .. } | view::Done::Texel { side: 1, .. } => self.view_b.finish(done),
+                view::Done::Drawn { side: 2, .. } | view::Done::Texel { side: 2, .. } => self.view_before.finish(done),
+                view::Done::Drawn { side: 3, .. } | view::Done::Texel { side: 3, .. } => self.view_after.finish(done),
                 view::Done::Reloaded { errors, .. } => {
                     self.console.extend(errors.iter().cloned());
                     self.view.redraw();
                     self.view_b.redraw();
+                    self.view_before.redraw();
+                    self.view_after.redraw();
                     None
                 }
                 _ => self.view.finish(done),
@@ -1022,6 +1076,15 @@ impl Workbench {
             }
         }
     }
+}
+
+/// One line on what a reload changed: FLIP, changed pixels and the largest GPU time changes.
+fn describe_diff(d: &crate::capture::diff::FrameDiff) -> String {
+    let mut deltas: Vec<(&String, &f64)> = d.gpu_ms_delta.iter().filter(|(_, ms)| ms.abs() >= 0.05).collect();
+    deltas.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+    let gpu: Vec<String> = deltas.iter().take(3).map(|(n, ms)| format!("{n} {ms:+.1} ms")).collect();
+    let gpu = if gpu.is_empty() { "no GPU time change over 0.05 ms".to_owned() } else { gpu.join(", ") };
+    format!("edit: FLIP mean {:.4} (max {:.3}), {:.1}% of pixels changed; {gpu}", d.flip_mean, d.flip_max, d.changed_fraction * 100.0)
 }
 
 /// The pass a pipeline shader belongs to (`passes/sky_view.wgsl` is `sky`'s); None for modules.

@@ -54,6 +54,16 @@ pub struct MaterialInfo {
     pub metalness: f32,
 }
 
+/// The frame before and after a good reload, rendered alike (a restarted view at the last
+/// preview's size), and what changed.
+pub struct EditCompare {
+    pub before: TapTexture,
+    pub after: TapTexture,
+}
+
+/// The largest side of the frames a reload is compared on (ms of the CPU rasteriser count).
+const COMPARE_MAX_SIDE: u32 = 640;
+
 pub enum Command {
     Render(Box<Request>),
     /// Re-read a shader file (relative to the shader root) that changed at `at`.
@@ -73,7 +83,7 @@ pub enum Reply {
     /// The frame was cancelled part way (see [`RenderThread::cancel`]); nothing to show.
     Cancelled { generation: u64 },
     /// A shader reload (or a return to the previous version) and every pipeline's errors after it.
-    Reloaded { reload: Reload, at: Instant, errors: Vec<String>, previous: Option<String> },
+    Reloaded { reload: Reload, at: Instant, errors: Vec<String>, previous: Option<String>, compare: Option<Box<EditCompare>> },
     Scene { materials: Vec<MaterialInfo> },
     /// The `override` constants the pipelines declare changed (after a reload or a rebuild).
     ShaderParams(Vec<crate::shader::params::ShaderParam>),
@@ -142,14 +152,23 @@ struct Worker {
     repaint: Option<egui::Context>,
     /// The parameter list the UI was last told about.
     params_version: u64,
+    /// What the last frame asked for: the preset, a size for comparisons and the tap shown.
+    last: Option<(Preset, u32, u32, &'static str)>,
+    /// The view comparisons render in, restarted for each frame (the UI's views go on).
+    compare_view: View,
+    /// The last comparison's after frame, the next one's before while nothing changed since.
+    compared: Option<(CompareKey, TapTexture, crate::capture::diff::Snapshot)>,
 }
+
+/// What a comparison frame was rendered from: the request and the pipelines' build count.
+type CompareKey = (Preset, u32, u32, &'static str, u64);
 
 impl Worker {
     fn new(mut live: Live, outbox: Sender<Reply>) -> Worker {
         live.renderer.slice_submissions = true;
         let applied = live.preset.preset.materials.clone();
         let params_version = live.renderer.cache.params_version();
-        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version }
+        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None }
     }
 
     fn run(mut self, inbox: Receiver<Command>) {
@@ -218,6 +237,13 @@ impl Worker {
         let taps = Renderer::tap_names().into_iter().filter(|t| renderer.tap_exists(t)).collect();
         let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
         let name = r.tap.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" });
+        let shrink = (COMPARE_MAX_SIDE as f32 / r.width.max(r.height) as f32).min(1.0);
+        let small = ((r.width as f32 * shrink).round().max(1.0) as u32, (r.height as f32 * shrink).round().max(1.0) as u32);
+        if !r.full || self.last.is_none() {
+            self.last = Some((self.live.preset.preset.clone(), small.0, small.1, r.tap.unwrap_or("")));
+        } else if let Some(last) = &mut self.last {
+            last.0 = self.live.preset.preset.clone();
+        }
         let a = renderer.tap_texture(name);
         let b = r.b.and_then(|b| {
             let a_materials = self.live.preset.preset.materials.clone();
@@ -235,11 +261,42 @@ impl Worker {
         self.live.renderer.cache.library().file(rel).map(|f| f.source.clone())
     }
 
+    /// The last frame asked for, rendered from a restarted view: its shown tap and its final image.
+    fn compare_frame(&mut self) -> Option<(TapTexture, crate::capture::diff::Snapshot)> {
+        let (preset, w, h, tap) = self.last.clone()?;
+        let key = (preset.clone(), w, h, tap, self.live.renderer.cache.builds());
+        if let Some((k, texture, snap)) = &self.compared {
+            if *k == key {
+                return Some((texture.clone(), snap.clone()));
+            }
+        }
+        self.compare_view.restart();
+        let report = self.live.renderer.render_frame(&mut self.compare_view, &self.live.scene, &preset, w, h);
+        if report.cancelled {
+            return None;
+        }
+        let snap = crate::capture::diff::Snapshot::of(&self.live.renderer, &report).ok()?;
+        let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
+        let name = if tap.is_empty() { if fxaa { "fxaa.ldr" } else { "tonemap.ldr" } } else { tap };
+        let texture = self.live.renderer.tap_texture(name).ok()?;
+        self.compared = Some((key, texture.clone(), snap.clone()));
+        Some((texture, snap))
+    }
+
     fn reload(&mut self, rel: &str, at: Instant) -> Reply {
         if let Some(running) = self.source(rel) {
             self.good.entry(rel.to_owned()).or_insert(running);
         }
-        let reload = self.live.reload_shader(rel);
+        // A broken edit is reported at once; only one that composes is worth a frame before it.
+        let before = if self.live.renderer.cache.would_compose(rel) { self.compare_frame() } else { None };
+        let mut reload = self.live.reload_shader(rel);
+        let mut compare = None;
+        if reload.ok {
+            if let (Some((before, a)), Some((after, b))) = (before, self.compare_frame()) {
+                reload.diff = crate::capture::diff::diff(&a, &b);
+                compare = Some(Box::new(EditCompare { before, after }));
+            }
+        }
         if let (true, Some(old), Some(new)) = (reload.ok, self.good.get(rel).cloned(), self.source(rel)) {
             if old != new {
                 self.before.insert(rel.to_owned(), old);
@@ -247,7 +304,7 @@ impl Worker {
             self.good.insert(rel.to_owned(), new);
         }
         let previous = self.before.contains_key(rel).then(|| rel.to_owned());
-        Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous }
+        Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous, compare }
     }
 
     fn previous(&mut self, rel: &str) -> Option<Reply> {
@@ -261,6 +318,6 @@ impl Worker {
         let errors_loc = errors.into_iter().map(|e| crate::live::ErrorLoc { path: e.path, line: e.line, col: e.col, message: e.message }).collect();
         let file = format!("{rel} (the version before the last reload; the file on disk is unchanged)");
         let reload = Reload::new(file, ok, errors_loc, rebuilt);
-        Some(Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous: None })
+        Some(Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous: None, compare: None })
     }
 }

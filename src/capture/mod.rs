@@ -1,5 +1,6 @@
 //! Writing captures (PNG for display, EXR for HDR data) and comparing them with goldens.
 
+pub mod diff;
 pub mod golden;
 
 use std::path::Path;

@@ -180,7 +180,9 @@ impl Renderer {
         let sky_luts = || luts.clone().map_err(|_| Skip("the sky LUTs are missing".into()));
         // 2. the sky (and clouds) captured for image-based light, when what it sees changed.
         let env_on = enabled(p.environment.enabled, "environment").and_then(|()| sky_luts());
-        let (cover, env_key) = (passes::clouds::environment_cover(&p.clouds, &clouds_gpu, &atmosphere), passes::environment::key(&view_gpu, &clouds_gpu, p));
+        let (cover, mut env_key) = (passes::clouds::environment_cover(&p.clouds, &clouds_gpu, &atmosphere), passes::environment::key(&view_gpu, &clouds_gpu, p));
+        // A reloaded shader (the sky's, the capture's or a module of theirs) captures anew.
+        env_key.extend([self.cache.builds() as u32, (self.cache.builds() >> 32) as u32]);
         let captured = f.pass("environment", env_on, |f, l| ps.environment.record(f, &mut view.environment, &p.environment, &l, cover, env_key));
         // 3. the FFT ocean at this time of day.
         let ocean = f.pass("ocean", enabled(p.ocean.enabled, "ocean"), |f, ()| ps.ocean.record(f, &mut view.ocean, &p.ocean, frame.time_s));

@@ -58,6 +58,8 @@ pub struct PipelineCache {
     values: ParamValues,
     /// Changes whenever the set of declared parameters may have changed.
     params_version: u64,
+    /// Successful builds so far: what was rendered with older pipelines may be stale.
+    builds: u64,
 }
 
 /// The stride and attributes of [`crate::scene::mesh::Vertex`].
@@ -67,7 +69,7 @@ pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_arra
 
 impl PipelineCache {
     pub fn new(device: wgpu::Device, library: ShaderLibrary) -> Self {
-        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0 }
+        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0 }
     }
 
     pub fn library(&self) -> &ShaderLibrary {
@@ -127,6 +129,13 @@ impl PipelineCache {
         self.rebuild_dependents(rel)
     }
 
+    /// Whether every pipeline shader that depends on `rel` would compose from the file as it is
+    /// on disk now (the running pipelines and the library are left alone).
+    pub fn would_compose(&self, rel: &str) -> bool {
+        let mut lib = self.library.clone();
+        lib.reload(rel).is_ok() && lib.dependents(rel).iter().all(|e| compose(&lib, e).is_ok())
+    }
+
     /// Puts `source` in place of `rel` in memory (the file on disk is left as it is) and
     /// rebuilds the pipelines that depend on it: going back to an earlier version of a shader.
     pub fn set_source(&mut self, rel: &str, source: String) -> (usize, Vec<ShaderError>) {
@@ -157,6 +166,11 @@ impl PipelineCache {
             seen.entry((&p.file, &p.name)).or_insert(p);
         }
         seen.into_values().cloned().collect()
+    }
+
+    /// Successful builds so far; a cache of GPU results keyed on it is redone after a reload.
+    pub fn builds(&self) -> u64 {
+        self.builds
     }
 
     /// Changes whenever a build may have changed [`Self::shader_params`].
@@ -194,6 +208,7 @@ impl PipelineCache {
         self.params_version += 1;
         match result {
             Ok((p, reflected, constants)) => {
+                self.builds += 1;
                 entry.pipeline = Some(p);
                 entry.error = None;
                 entry.params = reflected;
