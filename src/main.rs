@@ -67,6 +67,11 @@ enum Command {
         /// plus a contact sheet SCENE.timelapse.png, instead of one frame.
         #[arg(long)]
         timelapse: Option<u32>,
+        /// Show a named `let` or `var` of a pass shader over the whole screen, written as
+        /// SCENE.probe.exr and .png: SHADER:NAME, SHADER:FUNCTION/NAME or SHADER:LINE, e.g.
+        /// passes/lighting.wgsl:n_dot_l. The probed frame ends after the shader's pass.
+        #[arg(long)]
+        probe: Option<String>,
     },
     /// Per-pass GPU time (median and spread over N frames after warm-up), CPU frame time and
     /// render-target memory.
@@ -272,7 +277,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenes } => Ok(check(&shaders, &scenes)),
-        Command::Render { scene, size, time, taps, out, explain, frames, timelapse } => {
+        Command::Render { scene, size, time, taps, out, explain, frames, timelapse, probe } => {
+            let probe = probe.map(|p| p.parse::<pavilion::shader::probe::ProbeSpec>()).transpose().map_err(|e| anyhow!("--probe: {e}"))?;
             let (w, h) = parse_size(&size)?;
             let mut lp = load_preset(&scene)?;
             if let Some(n) = timelapse {
@@ -281,7 +287,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             if let Some(t) = time {
                 lp.preset.time.hour = preset::parse_hhmm(&t).ok_or_else(|| anyhow!("--time must be HH:MM (00:00-24:00), got '{t}'"))?;
             }
-            render(cli.adapter.as_deref(), &shaders, &lp, (w, h), &taps, &out, explain, frames.max(1))
+            render(cli.adapter.as_deref(), &shaders, &lp, (w, h), &taps, &out, explain, frames.max(1), probe)
         }
         Command::Golden { scenes, golden, update } => {
             if update {
@@ -544,6 +550,7 @@ fn render(
     out: &Path,
     explain: bool,
     frames: u32,
+    probe: Option<pavilion::shader::probe::ProbeSpec>,
 ) -> Result<ExitCode> {
     let t = std::time::Instant::now();
     let (gpu, mut renderer, gpu_scene) = setup(adapter, shaders, lp)?;
@@ -573,6 +580,20 @@ fn render(
         capture::write_png(&p, tap.width, tap.height, &tap.to_rgba8())?;
         capture::write_exr(&e, tap.width, tap.height, &tap.rgba).with_context(|| format!("tap {name}"))?;
         println!("wrote {} and {}", p.display(), e.display());
+    }
+    if let Some(spec) = probe {
+        // The probed frame is rendered like the first one, from a view of its own.
+        renderer.set_probe(Some(spec.clone())).map_err(|e| anyhow!("--probe {spec}: {e}"))?;
+        renderer.render_frame(&mut pavilion::render::View::new(), &gpu_scene, &lp.preset, w, h);
+        let tap = renderer.read_tap("probe").map_err(|e| anyhow!("--probe {spec}: {e}"))?;
+        let p = out.join(format!("{stem}.probe.png"));
+        let e = out.join(format!("{stem}.probe.exr"));
+        capture::write_png(&p, tap.width, tap.height, &tap.to_rgba8())?;
+        capture::write_exr(&e, tap.width, tap.height, &tap.rgba).context("probe")?;
+        let finite: Vec<f32> = tap.rgba.chunks(4).map(|c| c[0]).filter(|v| v.is_finite()).collect();
+        let (lo, hi) = finite.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        let bad = tap.rgba.len() / 4 - finite.len();
+        println!("wrote {} and {} (probe {spec} in {}: r from {lo} to {hi}, {bad} NaN/Inf pixels)", p.display(), e.display(), tap.name);
     }
     println!("sun elevation {:.1} deg; frame {}x{}, CPU {:.1} ms", report.sun_elevation_deg, report.width, report.height, report.cpu_ms);
     let label = if frames > 1 { format!("GPU ms (median of {frames})") } else { "GPU ms".to_owned() };

@@ -332,3 +332,27 @@ fn each_good_reload_is_compared_with_the_frame_before_it() {
     h.get_by_label("before | after").click();
     steps(&mut h, 3);
 }
+
+#[test]
+fn an_expression_picked_from_the_outline_is_shown_over_the_screen() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/spheres_noon.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    h.get_by_label("expression probe").click();
+    steps(&mut h, 2);
+    h.get_by_label("shader").click();
+    steps(&mut h, 2);
+    h.get_by_label("passes/lighting.wgsl").click();
+    steps(&mut h, 2);
+    h.get_by_label("fs_main").click();
+    steps(&mut h, 2);
+    h.get_by_label("n_dot_l").click();
+    assert!(step_until(&mut h, |w| w.probe().is_some()), "{:?}", h.state().console());
+    steps(&mut h, 3);
+    let (tap, px) = h.state().shown();
+    assert_eq!(tap, Some("probe"));
+    assert!(px.chunks(4).any(|p| p[0] > 100) && px.chunks(4).any(|p| p[0] < 20), "N·L shows light and dark");
+    h.get_by_label("stop").click();
+    assert!(step_until(&mut h, |w| w.probe().is_none()));
+}

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 use crate::gpu::Gpu;
 use crate::live::{Live, Reload};
-use crate::render::passes::PASSES;
+use crate::render::passes::{shader_pass, PASSES};
 use crate::render::FrameReport;
 use crate::scene::LoadedPreset;
 use crate::shader::params::{ParamType, ShaderParam};
@@ -207,6 +207,10 @@ pub struct Workbench {
     view_after: ViewState,
     /// Before | after of the last edit in the viewport, split at this fraction.
     edit_split: Option<f32>,
+    /// The expression probe: the shader picked, its outline, and the probe shown.
+    probe_shader: String,
+    probe_outline: Result<Vec<crate::shader::probe::FunctionOutline>, String>,
+    probe: Option<crate::shader::probe::ProbeSpec>,
 }
 
 /// Where unsaved edits are kept until they are saved (not `.ron`, so `check` ignores it).
@@ -283,6 +287,9 @@ impl Workbench {
             view_before: ViewState::new(2),
             view_after: ViewState::new(3),
             edit_split: None,
+            probe_shader: String::new(),
+            probe_outline: Ok(Vec::new()),
+            probe: None,
             saved,
         }
     }
@@ -463,6 +470,17 @@ impl Workbench {
                 }
                 Reply::Scene { materials } => self.materials = materials,
                 Reply::ShaderParams(params) => self.shader_params = params,
+                Reply::Probed(Ok(spec)) => {
+                    if let Some(s) = &spec {
+                        self.console.push(format!("probing {s}: shown as the tap `probe` (the frame ends after its pass)"));
+                        self.selected = Some("probe");
+                    } else if self.selected == Some("probe") {
+                        self.selected = None;
+                    }
+                    self.probe = spec;
+                    self.dirty_frame = true;
+                }
+                Reply::Probed(Err(e)) => self.console.push(format!("probe: {e}")),
             }
         }
     }
@@ -800,6 +818,9 @@ impl Workbench {
                 self.selected = None;
                 self.dirty_frame = true;
             }
+            egui::CollapsingHeader::new("expression probe").id_salt("probe_panel").show(ui, |ui| self.probe_panel(ui))
+                .header_response
+                .on_hover_text("Any `let` or `var` of a pass shader over the whole screen, as the tap `probe` (render --probe SHADER:NAME).");
             for pass in PASSES {
                 let run = self.last_report.as_ref().and_then(|r| r.passes.iter().find(|p| p.name == pass.name));
                 let timing = match run {
@@ -816,6 +837,88 @@ impl Workbench {
                 }
             }
         });
+    }
+
+    /// Asks for a probe of `spec` (None: stop).
+    pub fn set_probe(&mut self, spec: Option<crate::shader::probe::ProbeSpec>) {
+        self.thread.send(Command::Probe(spec));
+    }
+
+    /// The probe on screen, once the renderer has taken it.
+    pub fn probe(&self) -> Option<&crate::shader::probe::ProbeSpec> {
+        self.probe.as_ref()
+    }
+
+    /// The pass shaders' outline (functions the entry runs and their names) to pick a probe from.
+    fn probe_panel(&mut self, ui: &mut egui::Ui) {
+        let shaders: Vec<String> = {
+            let mut v: Vec<String> = self.pipeline_shaders();
+            v.retain(|s| crate::render::passes::probe_tap(s).is_some());
+            v
+        };
+        let before = self.probe_shader.clone();
+        egui::ComboBox::from_label("shader")
+            .selected_text(if self.probe_shader.is_empty() { "pick a pass shader" } else { self.probe_shader.as_str() })
+            .show_ui(ui, |ui| {
+                for s in &shaders {
+                    ui.selectable_value(&mut self.probe_shader, s.clone(), s.as_str());
+                }
+            });
+        if self.probe_shader != before {
+            self.probe_outline = crate::shader::ShaderLibrary::load(&self.shader_root)
+                .map_err(|e| e.to_string())
+                .and_then(|lib| crate::shader::compose(&lib, &self.probe_shader).map_err(|e| e.to_string()))
+                .and_then(|m| crate::shader::probe::outline(&m));
+        }
+        if let Some(p) = self.probe.clone() {
+            ui.horizontal(|ui| {
+                if ui.selectable_label(self.selected == Some("probe"), format!("probe: {p}")).on_hover_text("Show the probe in the viewport").clicked() {
+                    self.selected = Some("probe");
+                    self.dirty_frame = true;
+                }
+                if ui.button("stop").clicked() {
+                    self.set_probe(None);
+                }
+            });
+        }
+        let mut pick = None;
+        match &self.probe_outline {
+            Err(e) => {
+                ui.colored_label(egui::Color32::LIGHT_RED, e);
+            }
+            Ok(outline) => {
+                for f in outline {
+                    egui::CollapsingHeader::new(&f.function).id_salt(("probe_fn", &f.function)).default_open(outline.len() == 1).show(ui, |ui| {
+                        for n in &f.names {
+                            let spec = crate::shader::probe::ProbeSpec {
+                                shader: self.probe_shader.clone(),
+                                target: crate::shader::probe::ProbeTarget::Name { function: Some(f.function.clone()), name: n.clone() },
+                            };
+                            if ui.selectable_label(self.probe.as_ref() == Some(&spec), n).on_hover_text(format!("Show {spec} over the whole screen")).clicked() {
+                                pick = Some(spec);
+                            }
+                        }
+                    });
+                }
+            }
+        }
+        if let Some(spec) = pick {
+            self.set_probe(Some(spec));
+        }
+    }
+
+    /// The pass shader files the shader folder has.
+    fn pipeline_shaders(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if let Ok(rd) = std::fs::read_dir(self.shader_root.join("passes")) {
+            for e in rd.flatten() {
+                if let Some(n) = e.file_name().to_str().filter(|n| n.ends_with(".wgsl")) {
+                    out.push(format!("passes/{n}"));
+                }
+            }
+        }
+        out.sort();
+        out
     }
 
     fn settings_panel(&mut self, ui: &mut egui::Ui) {
@@ -1085,16 +1188,6 @@ fn describe_diff(d: &crate::capture::diff::FrameDiff) -> String {
     let gpu: Vec<String> = deltas.iter().take(3).map(|(n, ms)| format!("{n} {ms:+.1} ms")).collect();
     let gpu = if gpu.is_empty() { "no GPU time change over 0.05 ms".to_owned() } else { gpu.join(", ") };
     format!("edit: FLIP mean {:.4} (max {:.3}), {:.1}% of pixels changed; {gpu}", d.flip_mean, d.flip_max, d.changed_fraction * 100.0)
-}
-
-/// The pass a pipeline shader belongs to (`passes/sky_view.wgsl` is `sky`'s); None for modules.
-fn shader_pass(file: &str) -> Option<&'static str> {
-    let stem = file.strip_prefix("passes/")?.strip_suffix(".wgsl")?;
-    PASSES
-        .iter()
-        .map(|p| p.name)
-        .filter(|n| stem == *n || stem.strip_prefix(n).is_some_and(|r| r.starts_with('_')))
-        .max_by_key(|n| n.len())
 }
 
 /// The control of one shader-declared parameter: a slider within its `@range`, a drag value

@@ -76,6 +76,8 @@ pub enum Command {
     RestartViews,
     /// Wake this UI when an answer is ready.
     Repaint(egui::Context),
+    /// Show this expression of a pass shader as the tap `probe` (None: stop probing).
+    Probe(Option<crate::shader::probe::ProbeSpec>),
 }
 
 pub enum Reply {
@@ -87,6 +89,8 @@ pub enum Reply {
     Scene { materials: Vec<MaterialInfo> },
     /// The `override` constants the pipelines declare changed (after a reload or a rebuild).
     ShaderParams(Vec<crate::shader::params::ShaderParam>),
+    /// The probe asked for is shown (Ok) or why it cannot be.
+    Probed(Result<Option<crate::shader::probe::ProbeSpec>, String>),
 }
 
 /// The UI's end of the render thread.
@@ -195,6 +199,10 @@ impl Worker {
                     Command::Repaint(ctx) => {
                         self.repaint = Some(ctx);
                         None
+                    }
+                    Command::Probe(spec) => {
+                        let result = self.live.renderer.set_probe(spec.clone()).map(|()| spec);
+                        Some(Reply::Probed(result))
                     }
                 };
                 let version = self.live.renderer.cache.params_version();

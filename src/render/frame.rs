@@ -227,6 +227,9 @@ pub struct Frame<'a> {
     cancel: Option<&'a std::sync::atomic::AtomicBool>,
     /// Whether a pass was skipped because the frame was cancelled.
     pub cancelled: bool,
+    /// A probe's frame ends after this pass, so its output holds what the probed shader wrote.
+    stop_after: Option<&'static str>,
+    stopped: bool,
 }
 
 impl<'a> Frame<'a> {
@@ -234,7 +237,7 @@ impl<'a> Frame<'a> {
     pub fn begin(device: &'a wgpu::Device, queue: &'a wgpu::Queue, cache: &'a PipelineCache, view: &'a wgpu::Buffer, timer: &'a mut GpuTimer) -> Frame<'a> {
         timer.begin_frame();
         let enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        Frame { device, queue, cache, view, enc, timer, log: Vec::new(), slice: false, cancel: None, cancelled: false }
+        Frame { device, queue, cache, view, enc, timer, log: Vec::new(), slice: false, cancel: None, cancelled: false, stop_after: None, stopped: false }
     }
 
     /// Submits each pass on its own and waits for it before the next is recorded. On a
@@ -249,6 +252,12 @@ impl<'a> Frame<'a> {
     /// ends at the next pass boundary); the frame says so in [`Frame::cancelled`].
     pub fn cancelled_by(mut self, flag: Option<&'a std::sync::atomic::AtomicBool>) -> Self {
         self.cancel = flag;
+        self
+    }
+
+    /// Ends the frame after pass `name` has recorded (the passes after it skip).
+    pub fn stop_after(mut self, name: Option<&'static str>) -> Self {
+        self.stop_after = name;
         self
     }
 
@@ -269,11 +278,15 @@ impl<'a> Frame<'a> {
                 self.cancelled = true;
                 Err(Skip("cancelled: a newer frame was asked for".into()))
             }
+            false if self.stopped => Err(Skip(format!("the probe ends the frame after `{}`", self.stop_after.unwrap_or_default()).into())),
             false => gate,
         };
         match gate.and_then(|g| record(self, g)) {
             Ok(done) => {
                 self.log.push(PassRun { name, ran: done.recorded, reason: done.why.to_owned(), gpu_ms: None });
+                if done.recorded && self.stop_after == Some(name) {
+                    self.stopped = true;
+                }
                 if self.slice && done.recorded {
                     self.flush();
                 }

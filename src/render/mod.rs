@@ -91,6 +91,8 @@ pub struct Renderer {
     taps: TapPass,
     probe: Option<PipelineId>,
     phase_probe: Option<PipelineId>,
+    /// The expression probe's pass (the frame ends after it) and the tap that shows it.
+    expression_probe: Option<(&'static str, &'static str)>,
     floor: floor::FloorPass,
     targets: Option<Targets>,
     /// What the taps read: the last frame rendered, in whichever view.
@@ -130,6 +132,7 @@ impl Renderer {
             timer: GpuTimer::new(&device, gpu.timestamps),
             probe: None,
             phase_probe: None,
+            expression_probe: None,
             floor: floor::FloorPass::new(&mut cache),
             targets: None,
             last: None,
@@ -165,7 +168,11 @@ impl Renderer {
         };
         let view_gpu = frame.view_gpu(preset);
         self.queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&view_gpu));
-        let mut f = Frame::begin(&self.device, &self.queue, &self.cache, &self.view_buffer, &mut self.timer).sliced(self.slice_submissions).cancelled_by(self.cancel.as_deref());
+        let stop = self.expression_probe.filter(|_| self.cache.probe_error().is_none()).map(|(pass, _)| pass);
+        let mut f = Frame::begin(&self.device, &self.queue, &self.cache, &self.view_buffer, &mut self.timer)
+            .sliced(self.slice_submissions)
+            .cancelled_by(self.cancel.as_deref())
+            .stop_after(stop);
         let (ps, t) = (&mut self.passes, view.anim_time_s);
         let atmosphere = crate::scene::atmosphere::Atmosphere::from_params(&p.sky);
         let clouds_gpu = passes::clouds::CloudsGpu::new(&p.clouds, &frame, &atmosphere, p.clouds.enabled);
@@ -269,6 +276,7 @@ impl Renderer {
 
     /// Whether the last frame has tap `name` (shadow cascades exist only as many as were used).
     pub fn tap_exists(&self, name: &str) -> bool {
+        let Ok(name) = self.tap_alias(name) else { return false };
         self.last_frame().is_some_and(|last| self.passes.tap(name, &last).is_ok())
     }
 
@@ -293,7 +301,35 @@ impl Renderer {
     }
 
     /// Reads a tap of the last frame; the pass its name starts with says where it lives.
+    /// Shows `spec` (None: no probe) as the tap `probe` of the frames that follow: the pipelines
+    /// of its shader write the probed value in place of their colour and the frame ends after
+    /// their pass. An error names what could not be probed; the pipelines then stay as they were.
+    pub fn set_probe(&mut self, spec: Option<crate::shader::probe::ProbeSpec>) -> Result<(), String> {
+        let Some(spec) = spec else {
+            self.expression_probe = None;
+            return self.cache.set_probe(None);
+        };
+        let pass = passes::shader_pass(&spec.shader).ok_or_else(|| format!("'{}' is not a pass shader (passes/<pass>.wgsl)", spec.shader))?;
+        let tap = passes::probe_tap(&spec.shader).ok_or_else(|| format!("'{}' writes no tap a probe can be shown in", spec.shader))?;
+        let result = self.cache.set_probe(Some(spec));
+        self.expression_probe = result.is_ok().then_some((pass, tap));
+        if result.is_err() {
+            let _ = self.cache.set_probe(None);
+        }
+        result
+    }
+
+    /// The tap a name reads: `probe` is the probed shader's output.
+    fn tap_alias<'n>(&self, name: &'n str) -> Result<&'n str, String> {
+        match (name, self.expression_probe) {
+            ("probe", Some((_, tap))) => Ok(tap),
+            ("probe", None) => Err("no expression is probed (render --probe SHADER:NAME)".into()),
+            _ => Ok(name),
+        }
+    }
+
     pub fn read_tap(&self, name: &str) -> Result<TapImage, String> {
+        let name = self.tap_alias(name)?;
         let last = self.last_frame().ok_or("no frame has been rendered yet")?;
         let spec = self.passes.tap(name, &last)?;
         self.read_spec(name, spec)
@@ -302,8 +338,11 @@ impl Renderer {
     /// A tap of the last frame copied to a texture of its own, nothing read back (the workbench's
     /// viewport shows it on the GPU).
     pub fn tap_texture(&self, name: &str) -> Result<viewport::TapTexture, String> {
+        let shown = name;
+        let name = self.tap_alias(name)?;
         let last = self.last_frame().ok_or("no frame has been rendered yet")?;
         let spec = self.passes.tap(name, &last)?;
+        let name = shown;
         let (w, h) = spec.size;
         let out = self.taps.copy(&self.device, &self.queue, &self.cache, spec.source, w, h)?;
         Ok(viewport::TapTexture { name: name.to_owned(), kind: spec.kind, texture: out.texture })

@@ -6,6 +6,7 @@
 use std::collections::BTreeMap;
 
 use crate::shader::params::{self, ShaderParam};
+use crate::shader::probe::ProbeSpec;
 use crate::shader::{compose, PipelineDecl, ShaderError, ShaderLibrary};
 
 /// Values of shader parameters: shader file to `override` name to value.
@@ -60,6 +61,9 @@ pub struct PipelineCache {
     params_version: u64,
     /// Successful builds so far: what was rendered with older pipelines may be stale.
     builds: u64,
+    /// The expression probe, applied to the pipelines of its shader, and why it last failed.
+    probe: Option<ProbeSpec>,
+    probe_error: Option<String>,
 }
 
 /// The stride and attributes of [`crate::scene::mesh::Vertex`].
@@ -69,7 +73,7 @@ pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 4] = wgpu::vertex_attr_arra
 
 impl PipelineCache {
     pub fn new(device: wgpu::Device, library: ShaderLibrary) -> Self {
-        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0 }
+        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_error: None }
     }
 
     pub fn library(&self) -> &ShaderLibrary {
@@ -127,6 +131,40 @@ impl PipelineCache {
             return (0, vec![e]);
         }
         self.rebuild_dependents(rel)
+    }
+
+    /// Probes `spec` (None: no probe): the pipelines of its shader are rebuilt to write the
+    /// probed value in place of their colour. A probe that cannot be applied leaves the
+    /// pipelines as they are and is the error returned (and [`Self::probe_error`]).
+    pub fn set_probe(&mut self, spec: Option<ProbeSpec>) -> Result<(), String> {
+        if spec == self.probe {
+            return self.probe_error.clone().map_or(Ok(()), Err);
+        }
+        let shaders: Vec<String> = self.probe.iter().chain(spec.iter()).map(|p| p.shader.clone()).collect();
+        if let Some(p) = &spec {
+            if !self.entries.iter().any(|e| e.decl.shader == p.shader) {
+                let known: Vec<&str> = self.entries.iter().map(|e| e.decl.shader).filter(|s| s.starts_with("passes/")).collect();
+                return Err(format!("no pipeline runs '{}' (pass shaders: {})", p.shader, known.join(", ")));
+            }
+        }
+        self.probe = spec;
+        self.probe_error = None;
+        for i in 0..self.entries.len() {
+            if shaders.iter().any(|s| s == self.entries[i].decl.shader) {
+                let _ = self.build(PipelineId(i));
+            }
+        }
+        self.probe_error.clone().map_or(Ok(()), Err)
+    }
+
+    /// The probe being shown, if any.
+    pub fn probe(&self) -> Option<&ProbeSpec> {
+        self.probe.as_ref()
+    }
+
+    /// Why the probe could not be applied at its pipelines' last build.
+    pub fn probe_error(&self) -> Option<&str> {
+        self.probe_error.as_deref()
     }
 
     /// Whether every pipeline shader that depends on `rel` would compose from the file as it is
@@ -203,7 +241,10 @@ impl PipelineCache {
 
     /// Builds (or rebuilds) one pipeline; on failure the previous pipeline stays in place.
     pub fn build(&mut self, id: PipelineId) -> Result<(), Vec<ShaderError>> {
-        let result = self.try_build(id);
+        let (result, probe_error) = self.try_build(id);
+        if self.probe.as_ref().is_some_and(|p| p.shader == self.entries[id.0].decl.shader) {
+            self.probe_error = probe_error;
+        }
         let entry = &mut self.entries[id.0];
         self.params_version += 1;
         match result {
@@ -222,16 +263,36 @@ impl PipelineCache {
         }
     }
 
-    fn try_build(&self, id: PipelineId) -> Result<(Pipeline, Vec<ShaderParam>, Vec<(String, f64)>), Vec<ShaderError>> {
+    /// The pipeline (or its errors), and why the probe could not be applied to it.
+    #[allow(clippy::type_complexity)]
+    fn try_build(&self, id: PipelineId) -> (Result<(Pipeline, Vec<ShaderParam>, Vec<(String, f64)>), Vec<ShaderError>>, Option<String>) {
+        let mut probe_error = None;
+        let result = self.try_build_probed(id, &mut probe_error);
+        (result, probe_error)
+    }
+
+    fn try_build_probed(&self, id: PipelineId, probe_error: &mut Option<String>) -> Result<(Pipeline, Vec<ShaderParam>, Vec<(String, f64)>), Vec<ShaderError>> {
         let entry = &self.entries[id.0];
         let decl = entry.decl;
-        let module = compose(&self.library, decl.shader).map_err(|e| vec![e])?;
+        let mut module = compose(&self.library, decl.shader).map_err(|e| vec![e])?;
         let layout_errors = decl.check(&module, &self.library);
         if !layout_errors.is_empty() {
             return Err(layout_errors);
         }
         let reflected = params::reflect(&module, &self.library, decl.shader);
         let constants = params::constants(&reflected, &self.values, &self.library)?;
+        if let Some(spec) = self.probe.as_ref().filter(|p| p.shader == decl.shader) {
+            let mut probed = module.clone();
+            match crate::shader::probe::apply(&mut probed, &self.library, spec).and_then(|()| {
+                naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+                    .validate(&probed)
+                    .map(|_| ())
+                    .map_err(|e| format!("the probed shader did not validate: {}", e.into_inner()))
+            }) {
+                Ok(()) => module = probed,
+                Err(e) => *probe_error = Some(format!("probe {spec}: {e}")),
+            }
+        }
         let constant_refs: Vec<(&str, f64)> = constants.iter().map(|(k, v)| (k.as_str(), *v)).collect();
         let options = || wgpu::PipelineCompilationOptions { constants: &constant_refs, ..Default::default() };
         let device = &self.device;

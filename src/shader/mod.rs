@@ -6,6 +6,7 @@ pub mod diagnostics;
 pub mod layout;
 pub mod library;
 pub mod params;
+pub mod probe;
 pub mod watcher;
 
 pub use compose::compose;

@@ -234,6 +234,35 @@ macro_rules! pass_set {
 
 crate::for_each_pass!(pass_set);
 
+/// The pass a pipeline shader belongs to (`passes/sky_view.wgsl` is `sky`'s); None for modules.
+pub fn shader_pass(file: &str) -> Option<&'static str> {
+    let stem = file.strip_prefix("passes/")?.strip_suffix(".wgsl")?;
+    PASSES
+        .iter()
+        .map(|p| p.name)
+        .filter(|n| stem == *n || stem.strip_prefix(n).is_some_and(|r| r.starts_with('_')))
+        .max_by_key(|n| n.len())
+}
+
+/// The tap that holds what a pass shader writes (its pass's output as it leaves the pass):
+/// where the expression probe of that shader is seen.
+pub fn probe_tap(shader: &str) -> Option<&'static str> {
+    Some(match shader {
+        "passes/lighting.wgsl" | "passes/water.wgsl" | "passes/sky.wgsl" | "passes/particles.wgsl" | "passes/clouds_composite.wgsl"
+        | "passes/volumetrics_composite.wgsl" | "passes/lanterns_light.wgsl" | "passes/dof.wgsl" => "lighting.hdr",
+        "passes/ssao.wgsl" => "ssao.raw",
+        "passes/ssao_blur.wgsl" => "ssao.blurred",
+        "passes/tonemap.wgsl" => "tonemap.ldr",
+        "passes/fxaa.wgsl" => "fxaa.ldr",
+        "passes/dof_coc.wgsl" => "dof.coc",
+        "passes/sky_transmittance.wgsl" => "sky.transmittance",
+        "passes/sky_multiscatter.wgsl" => "sky.multiscatter",
+        "passes/sky_view.wgsl" => "sky.view",
+        "passes/volumetrics.wgsl" => "volumetrics.inscatter",
+        _ => return None,
+    })
+}
+
 /// Names of every tap, in frame order.
 pub fn tap_names() -> Vec<&'static str> {
     PASSES.iter().flat_map(|p| p.taps.iter().copied()).collect()

@@ -188,8 +188,9 @@ pub struct SkyPass {
     pub aerial: Lut,
     pub clamp_sampler: wgpu::Sampler,
     pub wrap_sampler: wgpu::Sampler,
-    /// The atmosphere the transmittance and multiple-scattering LUTs hold.
-    baked: Option<AtmosphereGpu>,
+    /// What the transmittance and multiscattering LUTs were baked from: the atmosphere and
+    /// the pipelines' build count (a reloaded shader bakes them again).
+    baked: Option<(AtmosphereGpu, u64)>,
     /// How many times those two LUTs have been computed (for tests and `--explain`).
     pub bakes: u32,
 }
@@ -231,7 +232,7 @@ impl SkyPass {
     /// atmosphere changed, then the sky view and aerial perspective.
     pub fn prepare(&mut self, f: &mut Frame, p: &SkyParams) -> Result<SkyLuts, Skip> {
         let atmosphere = Atmosphere::from_params(p).gpu();
-        let rebake = self.baked != Some(atmosphere);
+        let rebake = self.baked != Some((atmosphere, f.cache.builds()));
         let ids = [self.transmittance_pipeline, self.multiscatter_pipeline, self.view_pipeline, self.aerial_pipeline];
         let Some(pipes) = ids.iter().map(|&id| f.cache.get_compute(id)).collect::<Option<Vec<_>>>() else { return Err(Skip::NOT_COMPILED) };
         f.queue.write_buffer(&self.atmosphere_buffer, 0, bytemuck::bytes_of(&atmosphere));
@@ -282,7 +283,7 @@ impl SkyPass {
         pass.dispatch_workgroups(AERIAL_SIZE.div_ceil(8), AERIAL_SIZE.div_ceil(8), 1);
         drop(pass);
         if rebake {
-            self.baked = Some(atmosphere);
+            self.baked = Some((atmosphere, f.cache.builds()));
             self.bakes += 1;
         }
         Ok(SkyLuts {
