@@ -603,6 +603,9 @@ fn render(
         let why = if explain { format!("{}: {}", if p.ran { "ran" } else { "skipped" }, p.reason) } else if p.ran { String::new() } else { format!("skipped: {}", p.reason) };
         println!("{:<10} {:>10}  {why}", p.name, ms);
     }
+    if let Some(h) = &report.health {
+        println!("image health: {}", h.summary());
+    }
     // A frame the device rejected part of is not a good render, whatever was written.
     let errors = gpu.uncaptured_errors();
     if !errors.is_empty() {

@@ -771,6 +771,9 @@ impl Workbench {
                     ui.label(format!("frame {:.0} ms", self.last_frame_ms));
                 }
             }
+            if let Some(h) = self.last_report.as_ref().and_then(|r| r.health.as_ref()) {
+                health_ui(ui, h);
+            }
             ui.add(egui::Slider::new(&mut self.render_scale, 0.1..=1.0).text("render scale"))
                 .on_hover_text("Largest fraction of the viewport's resolution rendered while you interact; the full resolution follows when you stop.");
             ui.add(egui::Slider::new(&mut self.interactive_budget_ms, 0.0..=5000.0).logarithmic(true).suffix(" ms").text("budget"))
@@ -1179,6 +1182,29 @@ impl Workbench {
             }
         }
     }
+}
+
+/// The frame's image health in the status bar: NaN/Inf (red when any), clipped and crushed
+/// pixels, and the luminance histogram drawn small (its doc and numbers on hover).
+fn health_ui(ui: &mut egui::Ui, h: &crate::render::health::ImageHealth) {
+    use crate::render::health::{ImageHealth, BINS, EV_MAX, EV_MIN};
+    let bad = h.nan + h.inf;
+    let text = format!("NaN/Inf {bad} · clipped {:.1}% · crushed {:.1}%", 100.0 * h.clipped as f64 / h.pixels.max(1) as f64, 100.0 * h.crushed as f64 / h.pixels.max(1) as f64);
+    let colour = if bad > 0 { egui::Color32::LIGHT_RED } else { ui.visuals().text_color() };
+    let tip = format!("{}\nHistogram: HDR luminance from EV {EV_MIN} to {EV_MAX} (0 is the display's white before the tone curve; the ends hold what lies beyond).", h.summary());
+    ui.colored_label(colour, text).on_hover_text(tip.clone());
+    let (rect, response) = ui.allocate_exact_size(egui::vec2(96.0, 16.0), egui::Sense::hover());
+    let peak = h.histogram.iter().copied().max().unwrap_or(0).max(1) as f32;
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 0.0, egui::Color32::from_gray(24));
+    let w = rect.width() / BINS as f32;
+    for (i, &c) in h.histogram.iter().enumerate() {
+        let height = rect.height() * (c as f32 / peak).sqrt();
+        let x = rect.left() + i as f32 * w;
+        let tint = if ImageHealth::bin_ev(i) > 0.0 { egui::Color32::from_rgb(230, 200, 120) } else { egui::Color32::from_gray(190) };
+        painter.rect_filled(egui::Rect::from_min_max(egui::pos2(x, rect.bottom() - height), egui::pos2(x + w, rect.bottom())), 0.0, tint);
+    }
+    response.on_hover_text(tip);
 }
 
 /// One line on what a reload changed: FLIP, changed pixels and the largest GPU time changes.

@@ -6,6 +6,7 @@ pub mod brdf;
 pub mod floor;
 pub mod frame;
 pub mod passes;
+pub mod health;
 pub mod pipelines;
 pub mod scene_gpu;
 pub mod taps;
@@ -59,6 +60,9 @@ pub struct FrameReport {
     /// The frame was cancelled part way (the workbench asked for a newer one): not to be shown.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub cancelled: bool,
+    /// NaN/Inf, clipped and crushed pixels and the luminance histogram of the finished frame.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub health: Option<health::ImageHealth>,
 }
 
 impl FrameReport {
@@ -72,6 +76,7 @@ impl FrameReport {
             light: frame.light,
             cpu_ms: started.elapsed().as_secs_f64() * 1e3,
             cancelled: false,
+            health: None,
         }
     }
 
@@ -93,6 +98,9 @@ pub struct Renderer {
     phase_probe: Option<PipelineId>,
     /// The expression probe's pass (the frame ends after it) and the tap that shows it.
     expression_probe: Option<(&'static str, &'static str)>,
+    health: health::HealthPass,
+    /// Measure every finished frame's image health (default true).
+    pub measure_health: bool,
     floor: floor::FloorPass,
     targets: Option<Targets>,
     /// What the taps read: the last frame rendered, in whichever view.
@@ -133,6 +141,8 @@ impl Renderer {
             probe: None,
             phase_probe: None,
             expression_probe: None,
+            health: health::HealthPass::new(&device, &mut cache),
+            measure_health: true,
             floor: floor::FloorPass::new(&mut cache),
             targets: None,
             last: None,
@@ -251,7 +261,21 @@ impl Renderer {
         let particles = view.particles.buffer.clone().map(|b| (b, view.particles.count));
         self.last = Some(LastRendered { frame: Some(frame.clone()), ran: report.ran(), environment: captured, ocean, particles });
         view.end(frame);
+        if self.measure_health && !cancelled {
+            report.health = self.measure_health_of_last().ok();
+        }
         report
+    }
+
+    /// The image health of the last frame (its HDR image and the image it displays).
+    pub fn measure_health_of_last(&self) -> Result<health::ImageHealth, String> {
+        let last = self.last_frame().ok_or("no frame has been rendered yet")?;
+        let shown = if self.last_ran("fxaa") { "fxaa.ldr" } else { "tonemap.ldr" };
+        last.ran("tonemap")?;
+        let spec = self.passes.tap(shown, &last)?;
+        let taps::TapSource::Color(ldr, _) = &spec.source else { return Err("the displayed image is not a colour target".into()) };
+        let t = last.targets;
+        self.health.measure(&self.device, &self.queue, &self.cache, &t.hdr.view, ldr, (t.width, t.height))
     }
 
     /// Runs only the ocean pass (evolve, FFT, resolve) at time `t` in `view` and waits;

@@ -226,7 +226,7 @@ macro_rules! pass_set {
         pub fn pipelines() -> Vec<&'static PipelineDecl> {
             let mut all: Vec<&'static PipelineDecl> = Vec::new();
             $( all.extend_from_slice(<$name::$pass as Pass>::PIPELINES); )*
-            all.extend([&crate::render::taps::COLOR_PIPELINE, &crate::render::taps::DEPTH_PIPELINE, &crate::render::brdf::PROBE_PIPELINE, &crate::render::brdf::PHASE_PROBE_PIPELINE, &crate::render::floor::PIPELINE, &crate::render::viewport::PIPELINE, &crate::render::viewport::RANGE_PIPELINE]);
+            all.extend([&crate::render::taps::COLOR_PIPELINE, &crate::render::taps::DEPTH_PIPELINE, &crate::render::brdf::PROBE_PIPELINE, &crate::render::brdf::PHASE_PROBE_PIPELINE, &crate::render::floor::PIPELINE, &crate::render::viewport::PIPELINE, &crate::render::viewport::RANGE_PIPELINE, &crate::render::health::PIPELINE]);
             all
         }
     };
