@@ -42,8 +42,9 @@ enum Command {
     },
     /// Render a preset headless: the final PNG, the HDR EXR, and any taps.
     Render {
-        /// Preset file (RON), e.g. scenes/lakeside.ron.
-        scene: PathBuf,
+        /// Preset file (RON), e.g. scenes/lakeside.ron (not with --from-pack).
+        #[arg(required_unless_present = "from_pack", conflicts_with = "from_pack")]
+        scene: Option<PathBuf>,
         /// Output size WIDTHxHEIGHT.
         #[arg(long, default_value = "1280x720")]
         size: String,
@@ -72,6 +73,15 @@ enum Command {
         /// passes/lighting.wgsl:n_dot_l. The probed frame ends after the shader's pass.
         #[arg(long)]
         probe: Option<String>,
+        /// Also write a repro pack of the frame into DIR: every tap as EXR, the final PNG, the
+        /// preset and its assets, the shader sources and each pipeline's composed WGSL with
+        /// hashes, per-pass timings, the adapter and driver, and the command.
+        #[arg(long, value_name = "DIR")]
+        pack: Option<PathBuf>,
+        /// Render a repro pack again (its preset, shaders, size and frames) and say whether
+        /// the image is bit for bit the pack's; exits 1 when it is not.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["time", "timelapse", "probe", "pack", "size", "frames"])]
+        from_pack: Option<PathBuf>,
     },
     /// Per-pass GPU time (median and spread over N frames after warm-up), CPU frame time and
     /// render-target memory.
@@ -277,7 +287,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenes } => Ok(check(&shaders, &scenes)),
-        Command::Render { scene, size, time, taps, out, explain, frames, timelapse, probe } => {
+        Command::Render { scene, size, time, taps, out, explain, frames, timelapse, probe, pack, from_pack } => {
+            if let Some(dir) = from_pack {
+                return render_from_pack(cli.adapter.as_deref(), &dir, &out);
+            }
+            let scene = scene.ok_or_else(|| anyhow!("render needs a SCENE (or --from-pack DIR)"))?;
             let probe = probe.map(|p| p.parse::<pavilion::shader::probe::ProbeSpec>()).transpose().map_err(|e| anyhow!("--probe: {e}"))?;
             let (w, h) = parse_size(&size)?;
             let mut lp = load_preset(&scene)?;
@@ -287,7 +301,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             if let Some(t) = time {
                 lp.preset.time.hour = preset::parse_hhmm(&t).ok_or_else(|| anyhow!("--time must be HH:MM (00:00-24:00), got '{t}'"))?;
             }
-            render(cli.adapter.as_deref(), &shaders, &lp, (w, h), &taps, &out, explain, frames.max(1), probe)
+            render(cli.adapter.as_deref(), &shaders, &lp, (w, h), &taps, &out, explain, frames.max(1), probe, pack.as_deref())
         }
         Command::Golden { scenes, golden, update } => {
             if update {
@@ -551,6 +565,7 @@ fn render(
     explain: bool,
     frames: u32,
     probe: Option<pavilion::shader::probe::ProbeSpec>,
+    pack: Option<&Path>,
 ) -> Result<ExitCode> {
     let t = std::time::Instant::now();
     let (gpu, mut renderer, gpu_scene) = setup(adapter, shaders, lp)?;
@@ -580,6 +595,11 @@ fn render(
         capture::write_png(&p, tap.width, tap.height, &tap.to_rgba8())?;
         capture::write_exr(&e, tap.width, tap.height, &tap.rgba).with_context(|| format!("tap {name}"))?;
         println!("wrote {} and {}", p.display(), e.display());
+    }
+    if let Some(dir) = pack {
+        let input = capture::pack::PackInput { renderer: &renderer, loaded: lp, preset: &lp.preset, report: &report, frames, command: command_line() };
+        let m = capture::pack::write(dir, input)?;
+        println!("wrote the repro pack {} ({} taps, {} pipelines); again with: {}", dir.display(), m.taps.len(), m.pipelines.len(), m.reproduce);
     }
     if let Some(spec) = probe {
         // The probed frame is rendered like the first one, from a view of its own.
@@ -616,6 +636,53 @@ fn render(
         return Ok(ExitCode::FAILURE);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The command line this process was started with, quoted where a word needs it.
+fn command_line() -> String {
+    std::env::args()
+        .map(|a| if a.is_empty() || a.contains(|c: char| c.is_whitespace() || "'\"$`\\".contains(c)) { format!("'{}'", a.replace('\'', "'\\''")) } else { a })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `render --from-pack DIR`: the pack's preset, shaders, size and frames rendered again and
+/// compared with its image.
+fn render_from_pack(adapter: Option<&str>, dir: &Path, out: &Path) -> Result<ExitCode> {
+    let pack = capture::pack::Pack::open(dir)?;
+    let m = &pack.manifest;
+    let changed = pack.changed_shaders();
+    if !changed.is_empty() {
+        eprintln!("warning: shader files changed since the pack was written: {}", changed.join(", "));
+    }
+    let lp = load_preset(&pack.preset())?;
+    let (_gpu, mut renderer, gpu_scene) = setup(adapter, &pack.shaders(), &lp)?;
+    let here = capture::pack::AdapterRecord::of(&renderer.adapter);
+    if here != m.adapter {
+        eprintln!("warning: the pack was rendered on {} ({}), this is {} ({}): only the same adapter and driver reproduce it bit for bit", m.adapter.name, m.adapter.driver_info, here.name, here.driver_info);
+    }
+    let mut view = pavilion::render::View::new();
+    for _ in 0..m.frames.max(1) {
+        renderer.render_frame(&mut view, &gpu_scene, &lp.preset, m.width, m.height);
+    }
+    let fin = renderer.final_image().map_err(|e| anyhow!(e))?;
+    let rgba = fin.to_rgba8();
+    let stem = m.preset_name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect::<String>();
+    let png = out.join(format!("{}.from-pack.png", if stem.is_empty() { "pack" } else { &stem }));
+    capture::write_png(&png, fin.width, fin.height, &rgba)?;
+    let (w, h, packed) = pack.final_rgba()?;
+    if (w, h) == (fin.width, fin.height) && packed == rgba {
+        println!("wrote {}: bit for bit the pack's image ({}x{}, hash {})", png.display(), w, h, capture::pack::fnv1a64(&rgba));
+        return Ok(ExitCode::SUCCESS);
+    }
+    if (w, h) != (fin.width, fin.height) {
+        println!("wrote {}: {}x{}, the pack's image is {w}x{h}", png.display(), fin.width, fin.height);
+    } else {
+        let (c, _) = capture::golden::flip_compare(w, h, &packed, &rgba, Default::default());
+        let differ = packed.chunks(4).zip(rgba.chunks(4)).filter(|(a, b)| a != b).count();
+        println!("wrote {}: differs from the pack's image in {differ} of {} pixels (FLIP mean {:.4}, max {:.3})", png.display(), w * h, c.mean, c.max);
+    }
+    Ok(ExitCode::FAILURE)
 }
 
 /// `render --timelapse N`: the preset at N evenly spaced hours of its day, one PNG each and a

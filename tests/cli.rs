@@ -160,3 +160,43 @@ fn ocean_stats_measures_the_sea_and_writes_json() {
     let (ok, out) = common::output(common::pavilion().args(["ocean-stats", "--quality", "ultra"]));
     assert!(!ok && out.contains("--quality ultra"), "{out}");
 }
+
+#[test]
+fn a_repro_pack_renders_again_bit_for_bit() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let pack = dir.path().join("pack");
+    let (ok, text) = common::output(
+        common::pavilion()
+            .args(["render", "scenes/tests/pavilion_afternoon.ron", "--size", "96x54", "--time", "15:00", "--frames", "2", "--out"])
+            .arg(dir.path())
+            .arg("--pack")
+            .arg(&pack),
+    );
+    assert!(ok, "{text}");
+    let manifest: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(pack.join("pack.json")).expect("manifest")).expect("json");
+    assert_eq!((manifest["width"].as_u64(), manifest["height"].as_u64(), manifest["frames"].as_u64()), (Some(96), Some(54), Some(2)));
+    assert!(manifest["command"].as_str().is_some_and(|c| c.contains("--time 15:00")), "{manifest}");
+    assert!(manifest["adapter"]["name"].as_str().is_some_and(|n| !n.is_empty()));
+    assert!(manifest["shader_hashes"]["passes/lighting.wgsl"].as_str().is_some_and(|h| h.len() == 16));
+    for tap in ["lighting.hdr", "gbuffer.normal", "tonemap.ldr"] {
+        assert!(pack.join("taps").join(format!("{tap}.exr")).is_file(), "{tap}");
+    }
+    let lighting = manifest["pipelines"].as_array().and_then(|p| p.iter().find(|x| x["shader"] == "passes/lighting.wgsl")).expect("lighting pipeline");
+    let composed = std::fs::read_to_string(pack.join(lighting["composed"]["Ok"].as_str().expect("composed"))).expect("composed wgsl");
+    assert!(composed.contains("fn fs_main") && !composed.contains("#import"), "imports resolved");
+    for f in ["final.png", "preset.ron", "preset.source.ron", "report.json", "shaders/passes/lighting.wgsl"] {
+        assert!(pack.join(f).is_file(), "{f}");
+    }
+    assert!(std::fs::read_to_string(pack.join("preset.ron")).expect("preset").contains("hour: 15.0"), "the override is in the pack's preset");
+    // Again from the pack alone, elsewhere: the same pixels.
+    let again = dir.path().join("again");
+    let (ok, text) = common::output(common::pavilion().arg("render").arg("--from-pack").arg(&pack).arg("--out").arg(&again));
+    assert!(ok && text.contains("bit for bit"), "{text}");
+    // A pack whose preset was edited does not reproduce, and says so.
+    let preset = std::fs::read_to_string(pack.join("preset.ron")).expect("preset");
+    std::fs::write(pack.join("preset.ron"), preset.replace("hour: 15.0", "hour: 15.5")).expect("write");
+    let (ok, text) = common::output(common::pavilion().arg("render").arg("--from-pack").arg(&pack).arg("--out").arg(&again));
+    assert!(!ok && text.contains("differs from the pack's image"), "{text}");
+    let (ok, text) = common::output(common::pavilion().args(["render", "--from-pack"]).arg(&pack).args(["--size", "8x8"]));
+    assert!(!ok && text.contains("cannot be used with"), "{text}");
+}

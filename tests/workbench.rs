@@ -356,3 +356,17 @@ fn an_expression_picked_from_the_outline_is_shown_over_the_screen() {
     h.get_by_label("stop").click();
     assert!(step_until(&mut h, |w| w.probe().is_none()));
 }
+
+#[test]
+fn the_workbench_writes_a_repro_pack_that_renders_again() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/sky_only.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    settle(&mut h);
+    let pack = dir.path().join("pack");
+    h.state_mut().write_pack_to(&pack);
+    assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.contains("render it again with"))), "{:?}", h.state().console());
+    let (ok, text) = common::output(common::pavilion().arg("render").arg("--from-pack").arg(&pack).arg("--out").arg(dir.path()));
+    assert!(ok && text.contains("bit for bit"), "{text}");
+}

@@ -481,6 +481,8 @@ impl Workbench {
                     self.dirty_frame = true;
                 }
                 Reply::Probed(Err(e)) => self.console.push(format!("probe: {e}")),
+                Reply::Packed(Ok(again)) => self.console.push(format!("wrote a repro pack; render it again with: {again}")),
+                Reply::Packed(Err(e)) => self.console.push(format!("repro pack: {e}")),
             }
         }
     }
@@ -744,6 +746,9 @@ impl Workbench {
                 self.preset.preset = self.saved.clone();
                 self.dirty_frame = true;
             }
+            if ui.button("Repro pack").on_hover_text("Write every tap, the image, the preset, the shaders and their composed WGSL, timings, the adapter and the command into captures/packs/ (render --from-pack renders it again).").clicked() {
+                self.write_pack();
+            }
             let mut ab = self.ab_split.is_some();
             if ui.checkbox(&mut ab, "A/B vs saved").on_hover_text("Left: the current state. Right: the preset as saved on disk.").changed() {
                 self.set_ab(ab.then_some(0.5));
@@ -840,6 +845,19 @@ impl Workbench {
                 }
             }
         });
+    }
+
+    /// Asks the renderer for a repro pack of the current state in captures/packs/.
+    pub fn write_pack(&mut self) {
+        let stem = self.preset_path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "preset".into());
+        let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+        self.write_pack_to(&PathBuf::from("captures/packs").join(format!("{stem}-{secs}")));
+    }
+
+    /// Asks the renderer for a repro pack of the current state in `dir`.
+    pub fn write_pack_to(&mut self, dir: &Path) {
+        self.console.push(format!("writing a repro pack to {}", dir.display()));
+        self.thread.send(Command::Pack(dir.to_path_buf()));
     }
 
     /// Asks for a probe of `spec` (None: stop).

@@ -78,6 +78,8 @@ pub enum Command {
     Repaint(egui::Context),
     /// Show this expression of a pass shader as the tap `probe` (None: stop probing).
     Probe(Option<crate::shader::probe::ProbeSpec>),
+    /// Write a repro pack of the current state at the last frame's size into this folder.
+    Pack(std::path::PathBuf),
 }
 
 pub enum Reply {
@@ -91,6 +93,8 @@ pub enum Reply {
     ShaderParams(Vec<crate::shader::params::ShaderParam>),
     /// The probe asked for is shown (Ok) or why it cannot be.
     Probed(Result<Option<crate::shader::probe::ProbeSpec>, String>),
+    /// A repro pack was written (the command that renders it again) or why not.
+    Packed(Result<String, String>),
 }
 
 /// The UI's end of the render thread.
@@ -160,6 +164,8 @@ struct Worker {
     last: Option<(Preset, u32, u32, &'static str)>,
     /// The view comparisons render in, restarted for each frame (the UI's views go on).
     compare_view: View,
+    /// The size of the last full-resolution frame (a pack is rendered at it).
+    full_size: Option<(u32, u32)>,
     /// The last comparison's after frame, the next one's before while nothing changed since.
     compared: Option<(CompareKey, TapTexture, crate::capture::diff::Snapshot)>,
 }
@@ -172,7 +178,7 @@ impl Worker {
         live.renderer.slice_submissions = true;
         let applied = live.preset.preset.materials.clone();
         let params_version = live.renderer.cache.params_version();
-        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None }
+        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None, full_size: None }
     }
 
     fn run(mut self, inbox: Receiver<Command>) {
@@ -200,6 +206,7 @@ impl Worker {
                         self.repaint = Some(ctx);
                         None
                     }
+                    Command::Pack(dir) => Some(Reply::Packed(self.pack(&dir))),
                     Command::Probe(spec) => {
                         let result = self.live.renderer.set_probe(spec.clone()).map(|()| spec);
                         Some(Reply::Probed(result))
@@ -247,6 +254,9 @@ impl Worker {
         let name = r.tap.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" });
         let shrink = (COMPARE_MAX_SIDE as f32 / r.width.max(r.height) as f32).min(1.0);
         let small = ((r.width as f32 * shrink).round().max(1.0) as u32, (r.height as f32 * shrink).round().max(1.0) as u32);
+        if r.full || self.full_size.is_none() {
+            self.full_size = Some((r.width, r.height));
+        }
         if !r.full || self.last.is_none() {
             self.last = Some((self.live.preset.preset.clone(), small.0, small.1, r.tap.unwrap_or("")));
         } else if let Some(last) = &mut self.last {
@@ -263,6 +273,18 @@ impl Worker {
             tap
         });
         Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, taps, ms: t.elapsed().as_secs_f64() * 1e3 }))
+    }
+
+    /// The last frame asked for, rendered from a fresh view at its full size, as a repro pack.
+    fn pack(&mut self, dir: &std::path::Path) -> Result<String, String> {
+        let (w, h) = self.full_size.ok_or("no frame has been rendered yet")?;
+        let preset = self.live.preset.preset.clone();
+        let mut view = View::new();
+        let report = self.live.renderer.render_frame(&mut view, &self.live.scene, &preset, w, h);
+        let command = format!("pavilion render {} --size {w}x{h}", self.live.preset.path.display());
+        let input = crate::capture::pack::PackInput { renderer: &self.live.renderer, loaded: &self.live.preset, preset: &preset, report: &report, frames: 1, command };
+        let m = crate::capture::pack::write(dir, input).map_err(|e| format!("{e:#}"))?;
+        Ok(m.reproduce)
     }
 
     fn source(&self, rel: &str) -> Option<String> {

@@ -1,6 +1,7 @@
 //! Writing captures (PNG for display, EXR for HDR data) and comparing them with goldens.
 
 pub mod diff;
+pub mod pack;
 pub mod golden;
 
 use std::path::Path;

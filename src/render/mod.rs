@@ -88,6 +88,8 @@ impl FrameReport {
 pub struct Renderer {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
+    /// The adapter it renders on (name, driver, backend), for reports and repro packs.
+    pub adapter: wgpu::AdapterInfo,
     pub cache: PipelineCache,
     timer: GpuTimer,
     view_buffer: wgpu::Buffer,
@@ -135,6 +137,7 @@ impl Renderer {
         let blue_noise = blue_noise::texture(&device, &queue);
         let passes = passes::PassSet::new(&mut passes::PassInit { device: &device, queue: &queue, cache: &mut cache, blue_noise: &blue_noise });
         Ok(Renderer {
+            adapter: gpu.adapter.get_info(),
             passes,
             taps: TapPass::new(&device, &mut cache),
             timer: GpuTimer::new(&device, gpu.timestamps),

@@ -167,6 +167,23 @@ impl PipelineCache {
         self.probe_error.as_deref()
     }
 
+    /// Each pipeline's label, shader and composed WGSL as naga writes it back (what the
+    /// device was given, with imports resolved), or why it does not compose.
+    pub fn composed_wgsl(&self) -> Vec<(&'static str, &'static str, Result<String, String>)> {
+        self.entries
+            .iter()
+            .map(|e| {
+                let text = compose(&self.library, e.decl.shader).map_err(|err| err.to_string()).and_then(|m| {
+                    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+                        .validate(&m)
+                        .map_err(|err| err.into_inner().to_string())?;
+                    naga::back::wgsl::write_string(&m, &info, naga::back::wgsl::WriterFlags::EXPLICIT_TYPES).map_err(|err| err.to_string())
+                });
+                (e.decl.label, e.decl.shader, text)
+            })
+            .collect()
+    }
+
     /// Whether every pipeline shader that depends on `rel` would compose from the file as it is
     /// on disk now (the running pipelines and the library are left alone).
     pub fn would_compose(&self, rel: &str) -> bool {
