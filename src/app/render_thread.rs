@@ -295,10 +295,10 @@ impl Worker {
     fn compare_frame(&mut self) -> Option<(TapTexture, crate::capture::diff::Snapshot)> {
         let (preset, w, h, tap) = self.last.clone()?;
         let key = (preset.clone(), w, h, tap, self.live.renderer.cache.builds());
-        if let Some((k, texture, snap)) = &self.compared {
-            if *k == key {
-                return Some((texture.clone(), snap.clone()));
-            }
+        if let Some((k, texture, snap)) = &self.compared
+            && *k == key
+        {
+            return Some((texture.clone(), snap.clone()));
         }
         self.compare_view.restart();
         let report = self.live.renderer.render_frame(&mut self.compare_view, &self.live.scene, &preset, w, h);
@@ -321,11 +321,11 @@ impl Worker {
         let before = if self.live.renderer.cache.would_compose(rel) { self.compare_frame() } else { None };
         let mut reload = self.live.reload_shader(rel);
         let mut compare = None;
-        if reload.ok {
-            if let (Some((before, a)), Some((after, b))) = (before, self.compare_frame()) {
-                reload.diff = crate::capture::diff::diff(&a, &b);
-                compare = Some(Box::new(EditCompare { before, after }));
-            }
+        if reload.ok
+            && let (Some((before, a)), Some((after, b))) = (before, self.compare_frame())
+        {
+            reload.diff = crate::capture::diff::diff(&a, &b);
+            compare = Some(Box::new(EditCompare { before, after }));
         }
         if let (true, Some(old), Some(new)) = (reload.ok, self.good.get(rel).cloned(), self.source(rel)) {
             if old != new {

@@ -9,6 +9,9 @@ use crate::shader::params::{self, ShaderParam};
 use crate::shader::probe::ProbeSpec;
 use crate::shader::{compose, PipelineDecl, ShaderError, ShaderLibrary};
 
+/// A built pipeline with the parameters its module declares and the constants it was given.
+type Built = (Pipeline, Vec<ShaderParam>, Vec<(String, f64)>);
+
 /// Values of shader parameters: shader file to `override` name to value.
 pub type ParamValues = BTreeMap<String, BTreeMap<String, f64>>;
 
@@ -141,11 +144,11 @@ impl PipelineCache {
             return self.probe_error.clone().map_or(Ok(()), Err);
         }
         let shaders: Vec<String> = self.probe.iter().chain(spec.iter()).map(|p| p.shader.clone()).collect();
-        if let Some(p) = &spec {
-            if !self.entries.iter().any(|e| e.decl.shader == p.shader) {
-                let known: Vec<&str> = self.entries.iter().map(|e| e.decl.shader).filter(|s| s.starts_with("passes/")).collect();
-                return Err(format!("no pipeline runs '{}' (pass shaders: {})", p.shader, known.join(", ")));
-            }
+        if let Some(p) = &spec
+            && !self.entries.iter().any(|e| e.decl.shader == p.shader)
+        {
+            let known: Vec<&str> = self.entries.iter().map(|e| e.decl.shader).filter(|s| s.starts_with("passes/")).collect();
+            return Err(format!("no pipeline runs '{}' (pass shaders: {})", p.shader, known.join(", ")));
         }
         self.probe = spec;
         self.probe_error = None;
@@ -281,14 +284,13 @@ impl PipelineCache {
     }
 
     /// The pipeline (or its errors), and why the probe could not be applied to it.
-    #[allow(clippy::type_complexity)]
-    fn try_build(&self, id: PipelineId) -> (Result<(Pipeline, Vec<ShaderParam>, Vec<(String, f64)>), Vec<ShaderError>>, Option<String>) {
+    fn try_build(&self, id: PipelineId) -> (Result<Built, Vec<ShaderError>>, Option<String>) {
         let mut probe_error = None;
         let result = self.try_build_probed(id, &mut probe_error);
         (result, probe_error)
     }
 
-    fn try_build_probed(&self, id: PipelineId, probe_error: &mut Option<String>) -> Result<(Pipeline, Vec<ShaderParam>, Vec<(String, f64)>), Vec<ShaderError>> {
+    fn try_build_probed(&self, id: PipelineId, probe_error: &mut Option<String>) -> Result<Built, Vec<ShaderError>> {
         let entry = &self.entries[id.0];
         let decl = entry.decl;
         let mut module = compose(&self.library, decl.shader).map_err(|e| vec![e])?;

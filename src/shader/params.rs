@@ -191,10 +191,10 @@ pub fn check_values(root: &std::path::Path, known: &[ShaderParam], values: &BTre
             };
             if let Some(m) = type_problem(p, *v) {
                 out.push(problem(m));
-            } else if let Some((lo, hi)) = p.range.filter(|_| p.ty != ParamType::Bool) {
-                if v.value < lo || v.value > hi {
-                    out.push(problem(format!("value {} is outside the range {lo} to {hi} that '{file}' gives `{name}`", v.value)));
-                }
+            } else if let Some((lo, hi)) = p.range.filter(|_| p.ty != ParamType::Bool)
+                && (v.value < lo || v.value > hi)
+            {
+                out.push(problem(format!("value {} is outside the range {lo} to {hi} that '{file}' gives `{name}`", v.value)));
             }
         }
     }

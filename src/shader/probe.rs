@@ -196,11 +196,11 @@ pub fn apply(module: &mut Module, lib: &ShaderLibrary, spec: &ProbeSpec) -> Resu
     let target = match holders.as_slice() {
         [one] => *one,
         [] => {
-            if let Some(want) = &function_filter {
-                if !runs.iter().any(|&f| matches_fn(f)) {
-                    let names: Vec<String> = runs.iter().map(|&f| function_name(module, f)).collect();
-                    return Err(format!("no function `{want}` among those `{}` runs ({})", module.entry_points[entry].name, names.join(", ")));
-                }
+            if let Some(want) = &function_filter
+                && !runs.iter().any(|&f| matches_fn(f))
+            {
+                let names: Vec<String> = runs.iter().map(|&f| function_name(module, f)).collect();
+                return Err(format!("no function `{want}` among those `{}` runs ({})", module.entry_points[entry].name, names.join(", ")));
             }
             let anywhere = module.functions.iter().any(|(_, f)| names_in(f).contains(&name))
                 || module.entry_points.iter().any(|e| names_in(&e.function).contains(&name));
