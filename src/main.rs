@@ -47,10 +47,10 @@ enum Command {
         scene: Option<PathBuf>,
         /// Output size WIDTHxHEIGHT.
         #[arg(long, default_value = "1280x720")]
-        size: String,
+        size: Size,
         /// Time of day HH:MM, overriding the preset's time.hour.
         #[arg(long)]
-        time: Option<String>,
+        time: Option<Hour>,
         /// A tap to write as well (repeatable), e.g. gbuffer.normal, shadows.cascade0.
         #[arg(long = "tap")]
         taps: Vec<String>,
@@ -66,7 +66,7 @@ enum Command {
         frames: u32,
         /// Write N frames across 24 hours (00:00, 24/N h, ...) as SCENE.timelapse.NNN.png
         /// plus a contact sheet SCENE.timelapse.png, instead of one frame.
-        #[arg(long)]
+        #[arg(long, conflicts_with_all = ["time", "taps", "frames", "explain", "probe", "pack"])]
         timelapse: Option<u32>,
         /// Show a named `let` or `var` of a pass shader over the whole screen, written as
         /// SCENE.probe.exr and .png: SHADER:NAME, SHADER:FUNCTION/NAME or SHADER:LINE, e.g.
@@ -88,7 +88,7 @@ enum Command {
     Bench {
         scene: PathBuf,
         #[arg(long, default_value = "1280x720")]
-        size: String,
+        size: Size,
         /// Measured frames.
         #[arg(long, default_value_t = 20)]
         frames: u32,
@@ -106,7 +106,7 @@ enum Command {
         #[arg(long = "pass")]
         passes: Vec<String>,
         #[arg(long, default_value = "640x360")]
-        size: String,
+        size: Size,
         /// Measured frames per variant.
         #[arg(long, default_value_t = 5)]
         frames: u32,
@@ -181,7 +181,7 @@ enum Command {
     Extremes {
         scene: PathBuf,
         #[arg(long, default_value = "64x36")]
-        size: String,
+        size: Size,
     },
     /// Hot reload headless: re-render on every shader or preset change, write the image, and
     /// print one JSON line per reload. Stops on Ctrl-C or at the end of standard input.
@@ -191,13 +191,16 @@ enum Command {
         #[arg(long, default_value = "captures/out/watch.png")]
         out: PathBuf,
         #[arg(long, default_value = "640x360")]
-        size: String,
+        size: Size,
     },
     /// Validate every shader and every preset; exit non-zero on any error.
     Check {
         /// Preset folder to check.
         #[arg(long, default_value = "scenes")]
         scenes: PathBuf,
+        /// Print one JSON document of every error (path, line, col, message) instead of text.
+        #[arg(long)]
+        json: bool,
     },
     /// Render the test presets and compare them with the golden images (FLIP).
     Golden {
@@ -210,6 +213,9 @@ enum Command {
         /// Accept the current renders as the new goldens (same as PAVILION_UPDATE_GOLDEN=1).
         #[arg(long)]
         update: bool,
+        /// Also write the results as a JUnit XML report (one test case per preset).
+        #[arg(long, value_name = "FILE")]
+        junit: Option<PathBuf>,
     },
     /// Bake assets and textures.
     Bake {
@@ -251,22 +257,69 @@ enum Bake {
     },
 }
 
+/// Exit codes: 0 success, 1 a validation or render failure, 2 a usage error (clap), 3 no
+/// adapter to render on.
 fn main() -> ExitCode {
+    // RUST_LOG=wgpu_core=info,naga=debug and the like shows the libraries' own messages.
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("off")).init();
     let cli = Cli::parse();
     match run(cli) {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            let no_adapter = e.chain().any(|c| matches!(c.downcast_ref::<pavilion::gpu::GpuError>(), Some(pavilion::gpu::GpuError::NoAdapter { .. })));
+            if no_adapter { ExitCode::from(3) } else { ExitCode::FAILURE }
         }
     }
 }
 
+/// `--shaders`, else ./shaders, else the shaders built into this binary (written to the user's
+/// cache folder), so an installed `pavilion` runs anywhere.
 fn shader_root(flag: Option<PathBuf>) -> PathBuf {
-    flag.unwrap_or_else(|| {
-        let local = PathBuf::from("shaders");
-        if local.is_dir() { local } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders") }
-    })
+    if let Some(f) = flag {
+        return f;
+    }
+    let local = PathBuf::from("shaders");
+    if local.is_dir() {
+        return local;
+    }
+    let cache = std::env::var_os("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+        .unwrap_or_else(std::env::temp_dir)
+        .join("pavilion");
+    match pavilion::shader::embedded::extract(&cache) {
+        Ok(dir) => {
+            eprintln!("no ./shaders here: using the shaders built into pavilion ({}); --shaders DIR for your own", dir.display());
+            dir
+        }
+        Err(e) => {
+            eprintln!("no ./shaders here, and the built-in shaders could not be written to {}: {e}", cache.display());
+            local
+        }
+    }
+}
+
+/// An output size WIDTHxHEIGHT, each side 1-16384 (a malformed one is a usage error).
+#[derive(Clone, Copy, Debug)]
+struct Size(u32, u32);
+
+impl std::str::FromStr for Size {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Size, String> {
+        parse_size(s).map(|(w, h)| Size(w, h)).map_err(|e| format!("{e} (expected WIDTHxHEIGHT, e.g. 1280x720)"))
+    }
+}
+
+/// A time of day HH:MM, 00:00-24:00 (a malformed one is a usage error).
+#[derive(Clone, Copy, Debug)]
+struct Hour(f32);
+
+impl std::str::FromStr for Hour {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Hour, String> {
+        preset::parse_hhmm(s).map(Hour).ok_or_else(|| format!("'{s}' is not a time of day (expected HH:MM from 00:00 to 24:00, e.g. 16:30)"))
+    }
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32)> {
@@ -286,30 +339,34 @@ fn run(cli: Cli) -> Result<ExitCode> {
             pavilion::app::open(pavilion::app::OpenOptions { adapter: cli.adapter, shaders, preset: scene, screenshot, stats })?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Check { scenes } => Ok(check(&shaders, &scenes)),
+        Command::Check { scenes, json } => Ok(check(&shaders, &scenes, json)),
         Command::Render { scene, size, time, taps, out, explain, frames, timelapse, probe, pack, from_pack } => {
             if let Some(dir) = from_pack {
                 return render_from_pack(cli.adapter.as_deref(), &dir, &out);
             }
             let scene = scene.ok_or_else(|| anyhow!("render needs a SCENE (or --from-pack DIR)"))?;
             let probe = probe.map(|p| p.parse::<pavilion::shader::probe::ProbeSpec>()).transpose().map_err(|e| anyhow!("--probe: {e}"))?;
-            let (w, h) = parse_size(&size)?;
+            let Size(w, h) = size;
             let mut lp = load_preset(&scene)?;
             if let Some(n) = timelapse {
                 return render_timelapse(cli.adapter.as_deref(), &shaders, &lp, (w, h), &out, n);
             }
-            if let Some(t) = time {
-                lp.preset.time.hour = preset::parse_hhmm(&t).ok_or_else(|| anyhow!("--time must be HH:MM (00:00-24:00), got '{t}'"))?;
+            if let Some(Hour(t)) = time {
+                lp.preset.time.hour = t;
             }
             render(cli.adapter.as_deref(), &shaders, &lp, (w, h), &taps, &out, explain, frames.max(1), probe, pack.as_deref())
         }
-        Command::Golden { scenes, golden, update } => {
+        Command::Golden { scenes, golden, update, junit } => {
             if update {
                 // SAFETY: single-threaded at this point; the variable is read by the golden module.
                 unsafe { std::env::set_var(capture::golden::UPDATE_ENV, "1") };
             }
             let gpu = Gpu::headless(cli.adapter.as_deref())?;
+            let started = std::time::Instant::now();
             let results = pavilion::capture::golden::run_all(&gpu, &shaders, &scenes, &golden, Path::new("captures/out"))?;
+            if let Some(path) = junit {
+                capture::write_atomic(&path, junit_report(&results, started.elapsed().as_secs_f64()).as_bytes())?;
+            }
             let mut failed = 0;
             for (name, r) in &results {
                 match r {
@@ -328,7 +385,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let lp = load_preset(&scene)?;
             let (gpu, mut renderer, gpu_scene) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
             let name = scene.display().to_string();
-            let report = pavilion::measure::bench::run(&mut renderer, &gpu_scene, &lp.preset, &name, gpu.describe(), parse_size(&size)?, warmup, frames);
+            let report = pavilion::measure::bench::run(&mut renderer, &gpu_scene, &lp.preset, &name, gpu.describe(), (size.0, size.1), warmup, frames);
             print!("{}", report.table());
             if let Some(path) = json {
                 capture::write_atomic(&path, serde_json::to_string_pretty(&report)?.as_bytes())?;
@@ -339,7 +396,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Tradeoff { scene, passes, size, frames, out } => {
             use pavilion::measure::{plot, tradeoff};
             let lp = load_preset(&scene)?;
-            let size = parse_size(&size)?;
+            let size = (size.0, size.1);
             let passes = if passes.is_empty() { tradeoff::passes_with_levels().iter().map(|s| s.to_string()).collect() } else { passes };
             let knobs: Vec<_> = passes
                 .iter()
@@ -382,7 +439,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             bar.finish_and_clear();
             Ok(ExitCode::SUCCESS)
         }
-        Command::Watch { scene, out, size } => watch(cli.adapter.as_deref(), &shaders, &scene, &out, parse_size(&size)?),
+        Command::Watch { scene, out, size } => watch(cli.adapter.as_deref(), &shaders, &scene, &out, (size.0, size.1)),
         Command::OceanBench { scene, frames } => ocean_bench(cli.adapter.as_deref(), &shaders, &scene, frames.max(1)),
         Command::OceanStats { scene, wind, winds, fetch, swell, quality, seconds, settle, json, plot } => {
             ocean_stats(cli.adapter.as_deref(), &shaders, &scene, OceanStatsArgs { wind, winds, fetch, swell, quality, seconds, settle, json, plot })
@@ -419,7 +476,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Extremes { scene, size } => {
             let lp = load_preset(&scene)?;
-            let size = parse_size(&size)?;
+            let size = (size.0, size.1);
             let (_gpu, mut renderer, _) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
             let assets = scene::load_assets(&lp).map_err(|e| anyhow!("{e}"))?;
             let cases = pavilion::measure::extremes::cases(&lp.preset);
@@ -532,15 +589,33 @@ fn setup(adapter: Option<&str>, shaders: &Path, lp: &scene::LoadedPreset) -> Res
     Ok((gpu, renderer, gpu_scene))
 }
 
-fn check(shaders: &Path, scenes: &Path) -> ExitCode {
+fn check(shaders: &Path, scenes: &Path, json: bool) -> ExitCode {
     let s = pavilion::check::check_shaders(shaders);
+    let p = pavilion::check::check_presets_against(scenes, Some(shaders));
+    let ok = s.errors.is_empty() && p.errors.is_empty();
+    if json {
+        let error = |kind: &str, path: &str, line: usize, col: usize, message: &str| serde_json::json!({"kind": kind, "path": path, "line": line, "col": col, "message": message});
+        let mut errors: Vec<serde_json::Value> = s.errors.iter().map(|e| error("shader", &e.path, e.line, e.col, &e.message)).collect();
+        errors.extend(p.errors.iter().map(|e| {
+            let message = e.field.as_ref().map_or(e.message.clone(), |f| format!("field `{f}`: {}", e.message));
+            error("preset", &e.path, e.line, e.col, &message)
+        }));
+        let doc = serde_json::json!({
+            "ok": ok,
+            "shader_files": s.files,
+            "preset_files": p.files,
+            "errors": errors,
+            "unused_shaders": s.unused,
+        });
+        println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+        return if ok { ExitCode::SUCCESS } else { ExitCode::FAILURE };
+    }
     for e in &s.errors {
         eprintln!("{e}\n");
     }
     for u in &s.unused {
         eprintln!("warning: {u}: no pipeline uses this shader");
     }
-    let p = pavilion::check::check_presets_against(scenes, Some(shaders));
     for e in &p.errors {
         eprintln!("{e}");
     }
@@ -551,7 +626,28 @@ fn check(shaders: &Path, scenes: &Path) -> ExitCode {
         p.files,
         p.errors.len()
     );
-    if s.errors.is_empty() && p.errors.is_empty() { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+    if ok { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+}
+
+/// A JUnit XML report of the golden comparisons, for CI dashboards.
+fn junit_report(results: &[(String, std::result::Result<capture::golden::Comparison, String>)], seconds: f64) -> String {
+    let esc = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;");
+    let failures = results.iter().filter(|(_, r)| r.is_err()).count();
+    let mut out = format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"golden\" tests=\"{}\" failures=\"{failures}\" errors=\"0\" time=\"{seconds:.3}\">\n", results.len());
+    for (name, r) in results {
+        match r {
+            Ok(c) => out.push_str(&format!(
+                "  <testcase classname=\"golden\" name=\"{}\"><system-out>FLIP mean {:.4}, max {:.4}, failing {:.3}%</system-out></testcase>\n",
+                esc(name),
+                c.mean,
+                c.max,
+                c.failing_fraction * 100.0
+            )),
+            Err(e) => out.push_str(&format!("  <testcase classname=\"golden\" name=\"{}\"><failure message=\"{}\"/></testcase>\n", esc(name), esc(e))),
+        }
+    }
+    out.push_str("</testsuite>\n");
+    out
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -625,6 +721,9 @@ fn render(
     }
     if let Some(h) = &report.health {
         println!("image health: {}", h.summary());
+        if let Some(m) = h.metered_ev100(report.ev100) {
+            println!("exposure: EV100 {:.2} used; {m:.2} metered from this frame's histogram", report.ev100);
+        }
     }
     // A frame the device rejected part of is not a good render, whatever was written.
     let errors = gpu.uncaptured_errors();

@@ -200,3 +200,50 @@ fn a_repro_pack_renders_again_bit_for_bit() {
     let (ok, text) = common::output(common::pavilion().args(["render", "--from-pack"]).arg(&pack).args(["--size", "8x8"]));
     assert!(!ok && text.contains("cannot be used with"), "{text}");
 }
+
+/// Runs a command; (exit code, stdout + stderr).
+fn code(c: &mut std::process::Command) -> (i32, String) {
+    let out = c.output().expect("run pavilion");
+    (out.status.code().unwrap_or(-1), format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr)))
+}
+
+#[test]
+fn the_command_line_keeps_its_conventions() {
+    let scene = "scenes/tests/sky_only.ron";
+    // Malformed values and flags that cannot go together are usage errors (2), with the form.
+    let (c, text) = code(pavilion().args(["render", scene, "--size", "12x"]));
+    assert!(c == 2 && text.contains("expected WIDTHxHEIGHT"), "{c}: {text}");
+    let (c, text) = code(pavilion().args(["render", scene, "--time", "7h30"]));
+    assert!(c == 2 && text.contains("expected HH:MM"), "{c}: {text}");
+    for extra in [&["--time", "10:00"][..], &["--tap", "sky.view"], &["--frames", "3"], &["--explain"]] {
+        let (c, text) = code(pavilion().args(["render", scene, "--timelapse", "4"]).args(extra));
+        assert!(c == 2 && text.contains("cannot be used with"), "{extra:?}: {c}: {text}");
+    }
+    // A render failure is 1; no adapter is 3.
+    let (c, _) = code(pavilion().args(["render", "scenes/nowhere.ron"]));
+    assert_eq!(c, 1);
+    if cfg!(target_os = "linux") {
+        let (c, text) = code(pavilion().args(["render", scene, "--size", "8x8"]).env("WGPU_BACKEND", "dx12"));
+        assert!(c == 3 && text.contains("Adapters seen"), "{c}: {text}");
+    }
+    // check --json: one document with every error located.
+    let dir = tempfile::tempdir().expect("tmp");
+    std::fs::write(dir.path().join("bad.ron"), "(\n    time: (hour: 30.0),\n)\n").expect("write");
+    let (c, text) = code(pavilion().args(["check", "--json", "--scenes"]).arg(dir.path()));
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+    assert_eq!(c, 1);
+    let e = &doc["errors"][0];
+    assert!(e["path"].as_str().is_some_and(|p| p.ends_with("bad.ron")) && e["line"] == 2 && e["col"].as_u64() > Some(0) && e["message"].as_str().is_some_and(|m| m.contains("time.hour")), "{doc}");
+    // golden --junit: one test case per preset.
+    let scenes = tempfile::tempdir().expect("tmp");
+    std::fs::copy(common::repo().join(scene), scenes.path().join("sky_only.ron")).expect("copy");
+    let junit = dir.path().join("golden.xml");
+    let (c, text) = code(pavilion().args(["golden", "--scenes"]).arg(scenes.path()).arg("--junit").arg(&junit));
+    assert_eq!(c, 0, "{text}");
+    let xml = std::fs::read_to_string(&junit).expect("junit");
+    assert!(xml.contains("<testsuite name=\"golden\" tests=\"1\" failures=\"0\"") && xml.contains("name=\"sky_only\""), "{xml}");
+    // Away from the sources, the built-in shaders serve.
+    let away = tempfile::tempdir().expect("tmp");
+    let (c, text) = code(pavilion().current_dir(away.path()).env("XDG_CACHE_HOME", away.path()).args(["check", "--scenes"]).arg(common::repo().join("scenes/tests")));
+    assert!(c == 0 && text.contains("built into pavilion"), "{c}: {text}");
+}

@@ -163,3 +163,20 @@ fn enum_settings_are_combos_of_their_variants() {
     assert_eq!(find("passes.fxaa", "quality"), Some(ControlKind::Combo(vec!["Low", "Medium", "High", "Reference"])));
     assert_eq!(find("passes.water", "ssr"), Some(ControlKind::Checkbox));
 }
+
+#[test]
+fn a_preset_from_a_windows_editor_loads_and_saves_as_it_was() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let path = dir.path().join("bom.ron");
+    let text = std::fs::read_to_string(common::repo().join("scenes/tests/sky_only.ron")).expect("preset");
+    // A byte-order mark and CRLF line ends, as Notepad writes UTF-8.
+    let windows = format!("\u{feff}{}", text.replace('\n', "\r\n"));
+    std::fs::write(&path, &windows).expect("write");
+    let lp = pavilion::scene::Preset::load(&path).unwrap_or_else(|e| panic!("{e:?}"));
+    let mut next = lp.preset.clone();
+    next.time.hour = 9.5;
+    pavilion::scene::preset::save(&path, &lp.source, &next).expect("save");
+    let saved = std::fs::read_to_string(&path).expect("read");
+    assert!(saved.starts_with('\u{feff}') && saved.contains("\r\n") && !saved.replace("\r\n", "").contains('\n'), "{saved:?}");
+    assert_eq!(pavilion::scene::Preset::load(&path).expect("reload").preset, next);
+}

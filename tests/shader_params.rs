@@ -181,3 +181,16 @@ fn a_saved_preset_keeps_its_shader_params() {
     let plain = Preset::load(common::repo().join("scenes/tests/spheres_noon.ron")).expect("preset");
     assert!(!plain.preset.to_ron().expect("ron").contains("shader_params"));
 }
+
+#[test]
+fn importing_a_modules_override_by_name_says_how_to_reach_it() {
+    let dir = lab_shaders();
+    let bloom = dir.path().join("passes/bloom.wgsl");
+    let src = std::fs::read_to_string(&bloom).expect("bloom");
+    let src = src.replacen("#import pavilion::color::{luminance, luminance_scaled}", "#import pavilion::color::{luminance, luminance_scaled, luminance_scale}", 1);
+    let src = src.replacen("luminance_scaled(", "luminance_scale * luminance(", 1);
+    std::fs::write(&bloom, src).expect("write");
+    let lib = ShaderLibrary::load(dir.path()).expect("library");
+    let e = pavilion::shader::compose(&lib, "passes/bloom.wgsl").expect_err("an override cannot be imported by name");
+    assert!(e.message.contains("is an `override` of pavilion::color") && e.message.contains("through a function"), "{e}");
+}

@@ -44,13 +44,13 @@ impl Gpu {
     /// A device without a window, on the adapter chosen by `selector` (see [`ADAPTER_ENV`]);
     /// `None` reads the environment variable.
     pub fn headless(selector: Option<&str>) -> Result<Gpu, GpuError> {
-        let env_sel = std::env::var(ADAPTER_ENV).ok();
+        // wgpu's own variables are honoured too: WGPU_ADAPTER_NAME (part of the adapter's name)
+        // after ours, WGPU_BACKEND (a comma list: vulkan, gl, metal, dx12) for the backends.
+        let env_sel = std::env::var(ADAPTER_ENV).ok().or_else(|| std::env::var("WGPU_ADAPTER_NAME").ok());
         let selector = selector.map(str::to_owned).or(env_sel).filter(|s| !s.trim().is_empty());
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-            backends: wgpu::Backends::VULKAN | wgpu::Backends::GL,
-            ..wgpu::InstanceDescriptor::new_without_display_handle()
-        });
-        let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL | wgpu::Backends::METAL | wgpu::Backends::DX12);
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor { backends, ..wgpu::InstanceDescriptor::new_without_display_handle() });
+        let adapters = pollster::block_on(instance.enumerate_adapters(backends));
         let seen = if adapters.is_empty() {
             "none".to_owned()
         } else {

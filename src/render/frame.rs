@@ -205,8 +205,12 @@ pub fn auto_ev100(light_dir: Vec3, light_lux: Vec3, sky_luminance: f32, local_lu
     let e_direct = lum(light_lux) * light_dir.y.max(0.0).sqrt() * 0.6;
     let e_total = e_direct + std::f32::consts::PI * sky_luminance + local_lux;
     let l_avg = 0.18 * e_total / std::f32::consts::PI + 0.3 * sky_luminance;
-    let ev = (l_avg.max(1e-7) * 100.0 / 12.5).log2();
-    // -0.5 EV: photographers meter sunlit scenes slightly under mid-grey to keep the sky.
+    dim_scene_bias((l_avg.max(1e-7) * 100.0 / 12.5).log2())
+}
+
+/// A metered EV100 as exposed: half a stop under (photographers keep the sky in sunlit
+/// scenes) and up to three stops darker as the scene dims, so night still reads as night.
+pub fn dim_scene_bias(ev: f32) -> f32 {
     (ev - 0.5 + 0.2 * (10.0 - ev).clamp(0.0, 15.0)).clamp(-10.0, 20.0)
 }
 

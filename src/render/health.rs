@@ -60,6 +60,23 @@ impl ImageHealth {
         Some(Self::bin_ev(BINS - 1))
     }
 
+    /// The frame's mean luminance in cd/m² from the histogram (bin resolution), given the
+    /// EV100 it was exposed at: the pre-exposed values times 1.2 · 2^EV100.
+    pub fn mean_luminance(&self, ev100: f32) -> Option<f64> {
+        let total: u64 = self.histogram.iter().map(|&c| c as u64).sum();
+        (total > 0).then(|| {
+            let sum: f64 = self.histogram.iter().enumerate().map(|(i, &c)| c as f64 * 2f64.powf(Self::bin_ev(i) as f64)).sum();
+            sum / total as f64 * 1.2 * 2f64.powf(ev100 as f64)
+        })
+    }
+
+    /// The EV100 a reflected-light meter (K = 12.5) reading this histogram would choose, with
+    /// the same bias for dim scenes as the automatic exposure (see `frame::auto_ev100`).
+    pub fn metered_ev100(&self, ev100: f32) -> Option<f32> {
+        let l = self.mean_luminance(ev100)?;
+        Some(crate::render::frame::dim_scene_bias((l.max(1e-7) * 100.0 / 12.5).log2() as f32))
+    }
+
     fn percent(&self, n: u32) -> f64 {
         100.0 * n as f64 / self.pixels.max(1) as f64
     }

@@ -227,6 +227,8 @@ impl Preset {
 
     /// Parses and validates RON text; `display` names the file in errors.
     pub fn parse(source: &str, display: &str) -> Result<Preset, Vec<PresetError>> {
+        // Windows editors may start UTF-8 with a byte-order mark; it is not part of the RON.
+        let source = source.strip_prefix('\u{feff}').unwrap_or(source);
         let preset: Preset = ron::Options::default().from_str(source).map_err(|e| {
             // ron may point at the whitespace before a value; point at the value itself.
             let mut off = ron_locate::offset_of(source, e.span.start.line, e.span.start.col);

@@ -90,11 +90,28 @@ fn locate(composer: &Composer, err: &ComposerError) -> ShaderError {
         }
         other => (None, other.to_string()),
     };
-    let message = undecorate(&message);
+    let mut message = undecorate(&message);
+    if let Some(hint) = override_import_hint(composer, &message) {
+        message.push_str(&hint);
+    }
     match offset {
         Some(o) => ShaderError::at_offset(path, &source, o, message),
         None => ShaderError::unlocated(path, message),
     }
+}
+
+/// naga_oil does not carry a module's `override` constants into the files that import it; an
+/// unknown `module::name` that is one gets said so, with the way that works.
+fn override_import_hint(composer: &Composer, message: &str) -> Option<String> {
+    let rest = message.split("no definition in scope for identifier: `").nth(1)?;
+    let path = &rest[..rest.find('`')?];
+    let (module, name) = path.rsplit_once("::")?;
+    let source = &composer.module_sets.get(module)?.sanitized_source;
+    let declares = source.lines().any(|l| {
+        let t = l.trim_start();
+        t.strip_prefix("override").is_some_and(|r| r.trim_start().strip_prefix(name).is_some_and(|a| a.trim_start().starts_with([':', '=', ';'])))
+    });
+    declares.then(|| format!(" (`{name}` is an `override` of {module}: naga_oil does not import those by name; read it through a function of {module}, or declare the override in this file)"))
 }
 
 const DECORATION_PRE: &str = "X_naga_oil_mod_X";

@@ -2,6 +2,7 @@
 //! diagnostics, and the layouts the Rust side declares for each pipeline.
 
 pub mod compose;
+pub mod embedded;
 pub mod diagnostics;
 pub mod layout;
 pub mod library;
