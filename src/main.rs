@@ -18,7 +18,7 @@ struct Cli {
     /// first GPU, else the first software adapter. Same as PAVILION_ADAPTER.
     #[arg(long, global = true)]
     adapter: Option<String>,
-    /// Shader folder (default ./shaders, else the one next to the sources).
+    /// Shader folder (default ./shaders, else the shaders built into pavilion).
     #[arg(long, global = true)]
     shaders: Option<PathBuf>,
     #[command(subcommand)]
@@ -86,7 +86,9 @@ enum Command {
     /// Per-pass GPU time (median and spread over N frames after warm-up), CPU frame time and
     /// render-target memory.
     Bench {
+        /// Preset file (RON), e.g. scenes/lakeside.ron.
         scene: PathBuf,
+        /// Output size WIDTHxHEIGHT.
         #[arg(long, default_value = "1280x720")]
         size: Size,
         /// Measured frames.
@@ -101,15 +103,18 @@ enum Command {
     },
     /// Time against error for every quality level of every pass that has levels.
     Tradeoff {
+        /// Preset file (RON), e.g. scenes/lakeside.ron.
         scene: PathBuf,
         /// Only these passes (repeatable); default: every pass with quality levels.
         #[arg(long = "pass")]
         passes: Vec<String>,
+        /// Output size WIDTHxHEIGHT.
         #[arg(long, default_value = "640x360")]
         size: Size,
         /// Measured frames per variant.
         #[arg(long, default_value_t = 5)]
         frames: u32,
+        /// Output folder: the CSV, the plot and each variant's numbers.
         #[arg(long, default_value = "captures/out/tradeoff")]
         out: PathBuf,
     },
@@ -179,17 +184,21 @@ enum Command {
     },
     /// Render every numeric setting at both ends of its documented range; fail on any NaN/Inf.
     Extremes {
+        /// Preset file (RON), e.g. scenes/lakeside.ron.
         scene: PathBuf,
+        /// Output size WIDTHxHEIGHT.
         #[arg(long, default_value = "64x36")]
         size: Size,
     },
     /// Hot reload headless: re-render on every shader or preset change, write the image, and
     /// print one JSON line per reload. Stops on Ctrl-C or at the end of standard input.
     Watch {
+        /// Preset file (RON), e.g. scenes/lakeside.ron.
         scene: PathBuf,
         /// The image rewritten after every successful reload.
         #[arg(long, default_value = "captures/out/watch.png")]
         out: PathBuf,
+        /// Output size WIDTHxHEIGHT.
         #[arg(long, default_value = "640x360")]
         size: Size,
     },
@@ -228,12 +237,15 @@ enum Command {
 enum Bake {
     /// Generate the procedural pavilion, island, rocks and sea as glTF 2.0 (.glb).
     Assets {
+        /// Folder the .glb files are written to.
         #[arg(long, default_value = "scenes/assets")]
         out: PathBuf,
     },
     /// A tangent-space normal map (glTF convention, +Y up) from a height map.
     Normals {
+        /// The height map (a greyscale PNG or JPEG).
         height: PathBuf,
+        /// The PNG written.
         #[arg(short, long)]
         out: PathBuf,
         /// Height range of the map in texels: larger is bumpier.
@@ -242,7 +254,9 @@ enum Bake {
     },
     /// A packed occlusion/roughness/metalness map (glTF ORM) from a height map.
     Roughness {
+        /// The height map (a greyscale PNG or JPEG).
         height: PathBuf,
+        /// The PNG written.
         #[arg(short, long)]
         out: PathBuf,
         /// Roughness of flat, mid-height areas (0-1).
