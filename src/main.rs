@@ -73,6 +73,11 @@ enum Command {
         /// passes/lighting.wgsl:n_dot_l. The probed frame ends after the shader's pass.
         #[arg(long)]
         probe: Option<String>,
+        /// Also write DIR/SCENE.layers.exr: the HDR image (R, G, B, A), Z as linear view depth
+        /// in metres, and each --tap as a layer of its name (gbuffer.normal.R ...); half floats
+        /// where the values fit, ZIP, the EV100, the camera and the preset in the header.
+        #[arg(long)]
+        layers: bool,
         /// Also write a repro pack of the frame into DIR: every tap as EXR, the final PNG, the
         /// preset and its assets, the shader sources and each pipeline's composed WGSL with
         /// hashes, per-pass timings, the adapter and driver, and the command.
@@ -354,7 +359,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenes, json } => Ok(check(&shaders, &scenes, json)),
-        Command::Render { scene, size, time, taps, out, explain, frames, timelapse, probe, pack, from_pack } => {
+        Command::Render { scene, size, time, taps, out, explain, frames, timelapse, probe, layers, pack, from_pack } => {
             if let Some(dir) = from_pack {
                 return render_from_pack(cli.adapter.as_deref(), &dir, &out);
             }
@@ -368,7 +373,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             if let Some(Hour(t)) = time {
                 lp.preset.time.hour = t;
             }
-            render(cli.adapter.as_deref(), &shaders, &lp, (w, h), &taps, &out, explain, frames.max(1), probe, pack.as_deref())
+            render(cli.adapter.as_deref(), &shaders, &lp, (w, h), &taps, &out, explain, frames.max(1), probe, layers, pack.as_deref())
         }
         Command::Golden { scenes, golden, update, junit } => {
             if update {
@@ -675,6 +680,7 @@ fn render(
     explain: bool,
     frames: u32,
     probe: Option<pavilion::shader::probe::ProbeSpec>,
+    layers: bool,
     pack: Option<&Path>,
 ) -> Result<ExitCode> {
     let t = std::time::Instant::now();
@@ -705,6 +711,29 @@ fn render(
         capture::write_png(&p, tap.width, tap.height, &tap.to_rgba8())?;
         capture::write_exr(&e, tap.width, tap.height, &tap.rgba).with_context(|| format!("tap {name}"))?;
         println!("wrote {} and {}", p.display(), e.display());
+    }
+    if layers {
+        let mut tap_images = Vec::new();
+        for name in taps {
+            tap_images.push(renderer.read_tap(name).map_err(|e| anyhow!(e))?);
+        }
+        let depth = renderer.read_tap("gbuffer.depth").ok();
+        let c = &lp.preset.camera;
+        let info = capture::layers::FrameInfo {
+            preset: &lp.preset.name,
+            ev100: report.ev100,
+            camera_position: c.position,
+            camera_target: c.target,
+            fov_deg: c.fov_deg,
+            near_m: c.near_m,
+            far_m: c.far_m,
+        };
+        let path = out.join(format!("{stem}.layers.exr"));
+        let left_out = capture::layers::write(&path, &hdr, depth.as_ref(), &tap_images, &info)?;
+        println!("wrote {} (R G B A{}{})", path.display(), if depth.is_some() { " Z" } else { "" }, taps.iter().map(|t| format!(" {t}.*")).collect::<String>());
+        if !left_out.is_empty() {
+            eprintln!("warning: not in the layered EXR (a size other than the frame's; written on their own): {}", left_out.join(", "));
+        }
     }
     if let Some(dir) = pack {
         let input = capture::pack::PackInput { renderer: &renderer, loaded: lp, preset: &lp.preset, report: &report, frames, command: command_line() };

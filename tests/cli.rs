@@ -247,3 +247,47 @@ fn the_command_line_keeps_its_conventions() {
     let (c, text) = code(pavilion().current_dir(away.path()).env("XDG_CACHE_HOME", away.path()).args(["check", "--scenes"]).arg(common::repo().join("scenes/tests")));
     assert!(c == 0 && text.contains("built into pavilion"), "{c}: {text}");
 }
+
+#[test]
+fn render_layers_writes_one_exr_with_named_layers_depth_and_header() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let (ok, text) = run(pavilion()
+        .args(["render", "scenes/tests/pavilion_afternoon.ron", "--size", "96x54", "--layers", "--tap", "gbuffer.normal", "--tap", "gbuffer.depth", "--out"])
+        .arg(dir.path()));
+    assert!(ok, "{text}");
+    let path = dir.path().join("pavilion_afternoon.layers.exr");
+    let image = exr::prelude::read_all_flat_layers_from_file(&path).expect("a readable EXR");
+    let layer = &image.layer_data[0];
+    let names: Vec<String> = layer.channel_data.list.iter().map(|c| c.name.to_string()).collect();
+    for n in ["R", "G", "B", "A", "Z", "gbuffer.normal.R", "gbuffer.normal.G", "gbuffer.normal.B", "gbuffer.depth.R"] {
+        assert!(names.iter().any(|x| x == n), "{n} in {names:?}");
+    }
+    let channel = |n: &str| layer.channel_data.list.iter().find(|c| c.name.to_string() == n).expect("channel");
+    assert!(matches!(channel("R").sample_data, exr::prelude::FlatSamples::F16(_)), "HDR colour fits half floats");
+    assert!(matches!(channel("Z").sample_data, exr::prelude::FlatSamples::F32(_)), "depth keeps full floats");
+    assert_eq!(layer.encoding.compression, exr::prelude::Compression::ZIP16);
+    // Z is metres along the view axis: within the camera's range on the pavilion, "nothing" on the sky.
+    let z: Vec<f32> = (0..96 * 54).map(|i| channel("Z").sample_data.value_by_flat_index(i).to_f32()).collect();
+    let d: Vec<f32> = (0..96 * 54).map(|i| channel("gbuffer.depth.R").sample_data.value_by_flat_index(i).to_f32()).collect();
+    let surface: Vec<f32> = z.iter().zip(&d).filter(|(_, d)| **d > 0.0).map(|(z, _)| *z).collect();
+    assert!(surface.len() > 500 && surface.iter().all(|z| (0.1..=4000.0).contains(z)), "{} surface pixels", surface.len());
+    assert!(z.iter().zip(&d).filter(|(_, d)| **d <= 0.0).all(|(z, _)| *z == pavilion::capture::layers::Z_NOTHING));
+    // The camera looks at the pavilion about 22 m away: the median surface is near that.
+    let mut sorted = surface.clone();
+    sorted.sort_by(f32::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    assert!((5.0..80.0).contains(&median), "median Z {median} m");
+    // The header carries the exposure, the camera and the preset.
+    // (A reader may file a single part's attributes under the image or under its layer.)
+    let get = |k: &str| {
+        let key = exr::prelude::Text::from(k);
+        image.attributes.other.get(&key).or_else(|| layer.attributes.other.get(&key)).unwrap_or_else(|| panic!("{k} in the header"))
+    };
+    assert!(matches!(get("ev100"), exr::meta::attribute::AttributeValue::F32(v) if *v > 10.0));
+    assert!(matches!(get("preset"), exr::meta::attribute::AttributeValue::Text(t) if t.to_string() == "Pavilion afternoon"));
+    assert!(matches!(get("cameraPosition"), exr::meta::attribute::AttributeValue::FloatVec3(_)));
+    // OpenEXR's own tool reads it (installed by .ci/run).
+    let header = std::process::Command::new("exrheader").arg(&path).output().expect("exrheader (Debian's openexr)");
+    let header = String::from_utf8_lossy(&header.stdout);
+    assert!(header.contains("gbuffer.normal.R, 16-bit floating-point") && header.contains("Z, 32-bit floating-point") && header.contains("compression (type compression): zip"), "{header}");
+}

@@ -3,6 +3,7 @@
 pub mod diff;
 pub mod pack;
 pub mod golden;
+pub mod layers;
 
 use std::path::Path;
 
