@@ -122,9 +122,9 @@ fn workbench_on(rel: &str, dir: &std::path::Path, shaders: &std::path::Path) -> 
     (h, preset_path)
 }
 
-/// Steps until `done` holds (file events arrive asynchronously), at most three seconds.
+/// Steps until `done` holds (file events arrive asynchronously), at most six seconds.
 fn step_until(h: &mut Harness<'_, Workbench>, done: impl Fn(&Workbench) -> bool) -> bool {
-    for _ in 0..100 {
+    for _ in 0..200 {
         std::thread::sleep(Duration::from_millis(30));
         h.step();
         if done(h.state()) {
@@ -366,7 +366,50 @@ fn the_workbench_writes_a_repro_pack_that_renders_again() {
     settle(&mut h);
     let pack = dir.path().join("pack");
     h.state_mut().write_pack_to(&pack);
-    assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.contains("render it again with"))), "{:?}", h.state().console());
+    // Rendering and writing every tap takes a while on a CPU rasteriser.
+    let started = std::time::Instant::now();
+    while !h.state().console().iter().any(|l| l.contains("render it again with") || l.starts_with("repro pack:")) {
+        assert!(started.elapsed() < Duration::from_secs(120), "no pack after 120 s: {:?}", h.state().console());
+        std::thread::sleep(Duration::from_millis(30));
+        h.step();
+    }
+    assert!(h.state().console().iter().any(|l| l.contains("render it again with")), "{:?}", h.state().console());
     let (ok, text) = common::output(common::pavilion().arg("render").arg("--from-pack").arg(&pack).arg("--out").arg(dir.path()));
     assert!(ok && text.contains("bit for bit"), "{text}");
+}
+
+#[test]
+fn edits_undo_and_redo_with_the_keyboard_and_files_drop_in() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, path) = workbench_on("scenes/tests/pavilion_afternoon.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    let cmd = egui::Modifiers::COMMAND;
+    h.get_by_label("tonemap").click();
+    steps(&mut h, 2);
+    h.get_by_label("dither").click();
+    steps(&mut h, 2);
+    assert!(!h.state().preset().passes.tonemap.dither);
+    // Ctrl+Z undoes, Ctrl+Shift+Z redoes.
+    h.key_press_modifiers(cmd, egui::Key::Z);
+    steps(&mut h, 2);
+    assert!(h.state().preset().passes.tonemap.dither, "undone");
+    h.key_press_modifiers(cmd | egui::Modifiers::SHIFT, egui::Key::Z);
+    steps(&mut h, 2);
+    assert!(!h.state().preset().passes.tonemap.dither, "redone");
+    // Ctrl+S saves where the preset came from.
+    h.key_press_modifiers(cmd, egui::Key::S);
+    steps(&mut h, 2);
+    assert!(!h.state().dirty());
+    assert!(!Preset::load(&path).expect("saved").preset.passes.tonemap.dither);
+    // A glTF dropped on the window joins the scene (and undoes like any edit).
+    let n = h.state().preset().assets.len();
+    h.state_mut().drop_file(&common::repo().join("scenes/assets/spheres.glb"));
+    steps(&mut h, 3);
+    assert_eq!(h.state().preset().assets.len(), n + 1, "{:?}", h.state().console());
+    assert!(h.state_mut().undo());
+    assert_eq!(h.state().preset().assets.len(), n);
+    // Something else is refused with a word.
+    h.state_mut().drop_file(std::path::Path::new("/tmp/notes.txt"));
+    assert!(h.state().console().iter().any(|l| l.contains("drop a preset")));
 }

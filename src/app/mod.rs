@@ -207,6 +207,12 @@ pub struct Workbench {
     view_after: ViewState,
     /// Before | after of the last edit in the viewport, split at this fraction.
     edit_split: Option<f32>,
+    /// Undo and redo of every setting, material and camera edit: the presets before them.
+    /// Edits within [`UNDO_COALESCE`] of each other (a slider dragged, an orbit) are one step.
+    undo: Vec<Preset>,
+    redo: Vec<Preset>,
+    undo_base: Preset,
+    last_change: Instant,
     /// The expression probe: the shader picked, its outline, and the probe shown.
     probe_shader: String,
     probe_outline: Result<Vec<crate::shader::probe::FunctionOutline>, String>,
@@ -218,6 +224,12 @@ pub fn autosave_path(preset: &Path) -> PathBuf {
     let name = preset.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     preset.with_file_name(format!("{name}.autosave"))
 }
+
+/// Edits closer together than this are one undo step.
+const UNDO_COALESCE: Duration = Duration::from_millis(700);
+
+/// How many undo steps are kept.
+const UNDO_DEPTH: usize = 200;
 
 /// How often unsaved edits are written to the autosave file.
 const AUTOSAVE_EVERY: Duration = Duration::from_secs(2);
@@ -287,6 +299,10 @@ impl Workbench {
             view_before: ViewState::new(2),
             view_after: ViewState::new(3),
             edit_split: None,
+            undo: Vec::new(),
+            redo: Vec::new(),
+            undo_base: saved.clone(),
+            last_change: Instant::now(),
             probe_shader: String::new(),
             probe_outline: Ok(Vec::new()),
             probe: None,
@@ -691,6 +707,9 @@ impl Workbench {
         });
         egui::Panel::bottom("console").default_size(120.0).show(ui, |ui| self.console_panel(ui));
         egui::CentralPanel::default_margins().show(ui, |ui| self.viewport(ui));
+        self.track_undo();
+        self.shortcuts(&ctx);
+        self.dropped_files(&ctx);
 
         if let Some(path) = self.screenshot.clone() {
             if self.frames >= 2 && self.shown_full && self.idle() && !self.screenshot_requested {
@@ -725,6 +744,121 @@ impl Workbench {
 }
 
 impl Workbench {
+    /// Records an undo step when the preset changed after a pause.
+    fn track_undo(&mut self) {
+        if self.preset.preset == self.undo_base {
+            return;
+        }
+        if self.last_change.elapsed() >= UNDO_COALESCE || self.undo.is_empty() {
+            self.undo.push(self.undo_base.clone());
+            if self.undo.len() > UNDO_DEPTH {
+                self.undo.remove(0);
+            }
+            self.redo.clear();
+        }
+        self.undo_base = self.preset.preset.clone();
+        self.last_change = Instant::now();
+    }
+
+    /// Back to the preset before the last edit (false when there is none).
+    pub fn undo(&mut self) -> bool {
+        self.track_undo();
+        let Some(prev) = self.undo.pop() else { return false };
+        let before = std::mem::replace(&mut self.preset.preset, prev);
+        self.sync_assets(&before);
+        self.redo.push(before);
+        self.undo_base = self.preset.preset.clone();
+        self.dirty_frame = true;
+        true
+    }
+
+    /// Uploads the scene again when an undo or redo changed its asset list.
+    fn sync_assets(&mut self, before: &Preset) {
+        if before.assets == self.preset.preset.assets {
+            return;
+        }
+        match crate::scene::load_assets(&self.preset) {
+            Ok(assets) => {
+                self.thread.send(Command::Upload(Box::new(assets), Box::new(self.preset.preset.clone())));
+            }
+            Err(e) => self.console.push(e.to_string()),
+        }
+    }
+
+    /// The edit last undone, again (false when there is none).
+    pub fn redo(&mut self) -> bool {
+        let Some(next) = self.redo.pop() else { return false };
+        let before = std::mem::replace(&mut self.preset.preset, next);
+        self.sync_assets(&before);
+        self.undo.push(before);
+        self.undo_base = self.preset.preset.clone();
+        self.dirty_frame = true;
+        true
+    }
+
+    /// Ctrl+S save, Ctrl+Shift+S save as (the path field), Ctrl+O open (the path field),
+    /// Ctrl+Z / Ctrl+Shift+Z (or Ctrl+Y) undo and redo; Cmd on macOS.
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        let shift = Modifiers::COMMAND | Modifiers::SHIFT;
+        let take = |m: Modifiers, k: Key| ctx.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(m, k)));
+        // The shifted ones first: a plain Ctrl+S would also match Ctrl+Shift+S.
+        if take(shift, Key::S) {
+            let p = PathBuf::from(self.save_as.trim());
+            self.save_to(&p);
+        } else if take(Modifiers::COMMAND, Key::S) {
+            let p = self.preset_path.clone();
+            self.save_to(&p);
+        }
+        if take(Modifiers::COMMAND, Key::O) {
+            let p = PathBuf::from(self.save_as.trim());
+            self.open_preset(&p);
+        }
+        // A text field being typed in keeps its own undo.
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        if take(shift, Key::Z) || take(Modifiers::COMMAND, Key::Y) {
+            self.redo();
+        } else if take(Modifiers::COMMAND, Key::Z) {
+            self.undo();
+        }
+    }
+
+    /// Files dropped on the window: a preset opens, a glTF joins the scene.
+    fn dropped_files(&mut self, ctx: &egui::Context) {
+        let paths: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect());
+        for path in paths {
+            self.drop_file(&path);
+        }
+    }
+
+    /// What a file dropped on the window does: a `.ron` preset opens, a `.glb`/`.gltf` is added
+    /// to the scene's assets (an undoable edit); anything else is reported.
+    pub fn drop_file(&mut self, path: &Path) {
+        let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
+        match ext.as_str() {
+            "ron" => self.open_preset(path),
+            "glb" | "gltf" => {
+                let before = self.preset.preset.assets.clone();
+                let rel = path.strip_prefix(self.preset.base_dir()).map(Path::to_path_buf).unwrap_or_else(|_| path.to_path_buf());
+                self.preset.preset.assets.push(crate::settings::preset::AssetRef { path: rel.to_string_lossy().replace('\\', "/"), ..Default::default() });
+                match crate::scene::load_assets(&self.preset) {
+                    Ok(assets) => {
+                        self.thread.send(Command::Upload(Box::new(assets), Box::new(self.preset.preset.clone())));
+                        self.console.push(format!("added {} to the scene (save to keep it)", path.display()));
+                        self.dirty_frame = true;
+                    }
+                    Err(e) => {
+                        self.preset.preset.assets = before;
+                        self.console.push(format!("{}: {e}", path.display()));
+                    }
+                }
+            }
+            _ => self.console.push(format!("{}: drop a preset (.ron) or a glTF (.glb, .gltf)", path.display())),
+        }
+    }
+
     fn menu(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             let dirty = if self.dirty() { " *" } else { "" };
@@ -742,8 +876,9 @@ impl Workbench {
                 let p = PathBuf::from(self.save_as.trim());
                 self.open_preset(&p);
             }
-            if ui.button("Revert").on_hover_text("Back to the preset as saved.").clicked() {
-                self.preset.preset = self.saved.clone();
+            if ui.button("Revert").on_hover_text("Back to the preset as saved (Ctrl+Z goes back to the edits).").clicked() {
+                let before = std::mem::replace(&mut self.preset.preset, self.saved.clone());
+                self.sync_assets(&before);
                 self.dirty_frame = true;
             }
             if ui.button("Repro pack").on_hover_text("Write every tap, the image, the preset, the shaders and their composed WGSL, timings, the adapter and the command into captures/packs/ (render --from-pack renders it again).").clicked() {
@@ -1020,6 +1155,9 @@ impl Workbench {
             ui.strong("Shader console");
             if ui.button("clear").clicked() {
                 self.console.clear();
+            }
+            if ui.button("copy").on_hover_text("Copy the console to the clipboard.").clicked() {
+                ui.ctx().copy_text(self.console.join("\n"));
             }
             if let Some(rel) = self.previous_shader.clone() {
                 let tip = "Rebuild its pipelines from the version before the last reload (a slow or wrong edit); the file on disk is not touched.";
