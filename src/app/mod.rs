@@ -763,10 +763,21 @@ impl Workbench {
     /// Back to the preset before the last edit (false when there is none).
     pub fn undo(&mut self) -> bool {
         self.track_undo();
-        let Some(prev) = self.undo.pop() else { return false };
-        let before = std::mem::replace(&mut self.preset.preset, prev);
+        self.step_history(true)
+    }
+
+    /// The edit last undone, again (false when there is none).
+    pub fn redo(&mut self) -> bool {
+        self.step_history(false)
+    }
+
+    /// One step back (undo) or forward (redo): the state left goes on the other stack.
+    fn step_history(&mut self, back: bool) -> bool {
+        let (from, to) = if back { (&mut self.undo, &mut self.redo) } else { (&mut self.redo, &mut self.undo) };
+        let Some(state) = from.pop() else { return false };
+        let before = std::mem::replace(&mut self.preset.preset, state);
+        to.push(before.clone());
         self.sync_assets(&before);
-        self.redo.push(before);
         self.undo_base = self.preset.preset.clone();
         self.dirty_frame = true;
         true
@@ -783,17 +794,6 @@ impl Workbench {
             }
             Err(e) => self.console.push(e.to_string()),
         }
-    }
-
-    /// The edit last undone, again (false when there is none).
-    pub fn redo(&mut self) -> bool {
-        let Some(next) = self.redo.pop() else { return false };
-        let before = std::mem::replace(&mut self.preset.preset, next);
-        self.sync_assets(&before);
-        self.undo.push(before);
-        self.undo_base = self.preset.preset.clone();
-        self.dirty_frame = true;
-        true
     }
 
     /// Ctrl+S save, Ctrl+Shift+S save as (the path field), Ctrl+O open (the path field),

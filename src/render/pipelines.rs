@@ -208,13 +208,18 @@ impl PipelineCache {
             .filter(|&i| affected.iter().any(|a| a == self.entries[i].decl.shader))
             .map(PipelineId)
             .collect();
+        (ids.len(), self.build_all(&ids))
+    }
+
+    /// Builds each of `ids`; the errors of those that failed (they keep their last good one).
+    fn build_all(&mut self, ids: &[PipelineId]) -> Vec<ShaderError> {
         let mut errors = Vec::new();
-        for &id in &ids {
+        for &id in ids {
             if let Err(e) = self.build(id) {
                 errors.extend(e);
             }
         }
-        (ids.len(), errors)
+        errors
     }
 
     /// Every parameter the registered pipelines' shaders declare, once per (file, name).
@@ -250,13 +255,7 @@ impl PipelineCache {
             })
             .map(PipelineId)
             .collect();
-        let mut errors = Vec::new();
-        for &id in &stale {
-            if let Err(e) = self.build(id) {
-                errors.extend(e);
-            }
-        }
-        (stale.len(), errors)
+        (stale.len(), self.build_all(&stale))
     }
 
     /// Builds (or rebuilds) one pipeline; on failure the previous pipeline stays in place.
