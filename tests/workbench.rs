@@ -413,3 +413,42 @@ fn edits_undo_and_redo_with_the_keyboard_and_files_drop_in() {
     h.state_mut().drop_file(std::path::Path::new("/tmp/notes.txt"));
     assert!(h.state().console().iter().any(|l| l.contains("drop a preset")));
 }
+
+/// eframe's storage, in memory.
+#[derive(Default)]
+struct MemoryStorage(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for MemoryStorage {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn the_next_session_remembers_the_view_and_the_last_preset() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, path) = workbench_on("scenes/tests/sky_only.ron", dir.path(), shaders.path());
+    steps(&mut h, 2);
+    h.get_by_label("false colour").click();
+    steps(&mut h, 2);
+    let mut storage = MemoryStorage::default();
+    eframe::App::save(h.state_mut(), &mut storage);
+    let remembered = h.state().remembered();
+    assert!(remembered.view.false_colour && remembered.last_preset.as_deref() == Some(path.as_path()));
+    drop(h);
+    // Another preset opened next time: the view comes back and the last preset is one key away.
+    let other = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/sky_only.ron", other.path(), shaders.path());
+    h.state_mut().restore(&storage);
+    steps(&mut h, 2);
+    assert!(h.state().remembered().view.false_colour);
+    assert!(h.state().console().iter().any(|l| l.contains(&path.display().to_string()) && l.contains("Ctrl+O")), "{:?}", h.state().console());
+}

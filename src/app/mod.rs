@@ -123,8 +123,32 @@ pub fn open(opts: OpenOptions) -> anyhow::Result<()> {
         .map_err(|e| anyhow::anyhow!("cannot handle Ctrl-C and SIGTERM for --stats: {e}"))?;
         app.stats = Some(sink);
     }
-    eframe::run_native("Pavilion", options, Box::new(|_cc| Ok(Box::new(app)))).map_err(|e| anyhow::anyhow!("the window failed: {e}"))
+    eframe::run_native(
+        "Pavilion",
+        options,
+        Box::new(|cc| {
+            if let Some(storage) = cc.storage {
+                app.restore(storage);
+            }
+            Ok(Box::new(app))
+        }),
+    )
+    .map_err(|e| anyhow::anyhow!("the window failed: {e}"))
 }
+
+/// What the workbench remembers between sessions (eframe's storage; the window's place and
+/// size and the panels' sizes are kept by eframe itself).
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct Remembered {
+    pub view: ViewSettings,
+    pub render_scale: f32,
+    pub interactive_budget_ms: f32,
+    /// The preset edited last.
+    pub last_preset: Option<PathBuf>,
+}
+
+const REMEMBERED_KEY: &str = "pavilion";
 
 /// The workbench's state; public so UI tests can drive it in a headless harness.
 pub struct Workbench {
@@ -675,6 +699,10 @@ impl eframe::App for Workbench {
         });
     }
 
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, REMEMBERED_KEY, &self.remembered());
+    }
+
     fn on_exit(&mut self) {
         if let Some(sink) = &self.stats {
             write_stats(sink);
@@ -744,6 +772,33 @@ impl Workbench {
 }
 
 impl Workbench {
+    /// What the next session starts from.
+    pub fn remembered(&self) -> Remembered {
+        Remembered {
+            view: self.settings.clone(),
+            render_scale: self.render_scale,
+            interactive_budget_ms: self.interactive_budget_ms,
+            last_preset: Some(self.preset_path.clone()),
+        }
+    }
+
+    /// Takes up the view settings, render scale and budget of the last session; the preset
+    /// edited then is put in the path field (Ctrl+O opens it) when it is another one.
+    pub fn restore(&mut self, storage: &dyn eframe::Storage) {
+        let Some(r) = eframe::get_value::<Remembered>(storage, REMEMBERED_KEY) else { return };
+        self.settings = r.view;
+        if r.render_scale.is_finite() && r.render_scale > 0.0 {
+            self.render_scale = r.render_scale.clamp(0.1, 1.0);
+        }
+        if r.interactive_budget_ms.is_finite() {
+            self.interactive_budget_ms = r.interactive_budget_ms.clamp(0.0, 5000.0);
+        }
+        if let Some(p) = r.last_preset.filter(|p| *p != self.preset_path && p.is_file()) {
+            self.save_as = p.display().to_string();
+            self.console.push(format!("last session edited {} (Ctrl+O opens it)", p.display()));
+        }
+    }
+
     /// Records an undo step when the preset changed after a pause.
     fn track_undo(&mut self) {
         if self.preset.preset == self.undo_base {

@@ -51,7 +51,8 @@ crate::uniform! {
 }
 
 /// How a tap is displayed.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct ViewSettings {
     /// 0 = RGB, 1..4 = R, G, B, A alone.
     pub channel: usize,

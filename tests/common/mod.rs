@@ -55,6 +55,8 @@ fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
 pub fn pavilion() -> std::process::Command {
     let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_pavilion"));
     c.current_dir(repo());
+    // The workbench remembers its view between sessions: tests start from none of the user's.
+    c.env("XDG_DATA_HOME", std::env::temp_dir().join("pavilion-test-data"));
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         let dir = std::env::temp_dir().join("pavilion-xdg");
         let _ = std::fs::create_dir_all(&dir);
