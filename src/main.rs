@@ -498,7 +498,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let size = (size.0, size.1);
             let (_gpu, mut renderer, _) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
             let assets = scene::load_assets(&lp).map_err(|e| anyhow!("{e}"))?;
-            let cases = pavilion::measure::extremes::cases(&lp.preset);
+            let mut cases = pavilion::measure::extremes::cases(&lp.preset);
+            cases.extend(pavilion::measure::extremes::shader_param_cases(&lp.preset, &renderer.cache.shader_params()));
             let mut failed = 0;
             for (what, p) in &cases {
                 match pavilion::measure::extremes::check(&mut renderer, &assets, p, size) {

@@ -262,8 +262,10 @@ fn every_setting_at_its_extremes_stays_finite() {
     let mut base = preset("scenes/tests/pavilion_afternoon.ron");
     base.preset.materials.insert("gold".into(), Default::default());
     let assets = scene::load_assets(&base).expect("assets");
-    let cases = pavilion::measure::extremes::cases(&base.preset);
+    let mut cases = pavilion::measure::extremes::cases(&base.preset);
+    cases.extend(pavilion::measure::extremes::shader_param_cases(&base.preset, &r.cache.shader_params()));
     assert!(cases.len() > 40, "the sweep covers the schema ({} cases)", cases.len());
+    assert!(cases.iter().any(|(what, _)| what.starts_with("shader_params.passes/water.wgsl.foam_patch_m")), "shader parameters are swept");
     for key in ["camera.fov_deg", "time.latitude_deg", "passes.shadows.resolution", "passes.shadows.pcf_radius_texels", "materials.*.roughness_factor", "exposure.ev100"] {
         assert!(cases.iter().any(|(what, _)| what.starts_with(key)), "{key} is swept");
     }

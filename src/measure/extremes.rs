@@ -1,5 +1,6 @@
 //! The extremes sweep: every numeric setting of the schema at both ends of its documented
-//! range, plus the special points of the sun's path, rendered small; every tap must be finite.
+//! range, plus the special points of the sun's path, and every shader parameter at both ends
+//! of its `@range`, rendered small; every tap must be finite.
 
 use crate::render::Renderer;
 use crate::settings::preset::schema;
@@ -8,25 +9,7 @@ use crate::scene::{Preset, SceneAssets};
 /// The cases for a base preset: (what changed, the preset).
 pub fn cases(base: &Preset) -> Vec<(String, Preset)> {
     let mut out = Vec::new();
-    let mut base = base.clone();
-    // Material overrides are swept on every material the preset overrides; make sure there is one.
-    if base.materials.is_empty() {
-        base.materials.insert("roof_tiles".into(), Default::default());
-    }
-    // Every pass on, so each pass's settings are exercised.
-    base.passes.clouds.enabled = true;
-    base.passes.volumetrics.enabled = true;
-    base.passes.ocean.enabled = true;
-    base.passes.bloom.enabled = true;
-    base.passes.fxaa.enabled = true;
-    base.passes.ocean.quality = crate::settings::Quality::Low;
-    base.passes.ssao.enabled = true;
-    base.passes.dof.enabled = true;
-    base.passes.flare.enabled = true;
-    // Lanterns always lit, with snow and flames, at small counts (their own extremes sweep the counts).
-    (base.passes.lanterns.enabled, base.passes.lanterns.lit_below_deg, base.passes.lanterns.shadow_resolution) = (true, 90.0, 128);
-    (base.passes.particles.enabled, base.passes.particles.snow, base.passes.particles.fire) = (true, true, true);
-    (base.passes.particles.snow_count, base.passes.particles.fire_count, base.passes.particles.warmup_s) = (500, 32, 1.0);
+    let base = every_pass_on(base);
     for (key, fields) in schema() {
         for f in fields {
             let Some((lo, hi)) = f.range else { continue };
@@ -95,6 +78,52 @@ fn horizon_hour(p: &Preset) -> f32 {
         if elev(m) > 0.0 { a = m } else { b = m }
     }
     0.5 * (a + b)
+}
+
+/// The base of the sweep: every pass on (so each pass's settings are exercised), lanterns lit
+/// with snow and flames at small counts, and a material override to sweep.
+fn every_pass_on(base: &Preset) -> Preset {
+    let mut base = base.clone();
+    // Material overrides are swept on every material the preset overrides; make sure there is one.
+    if base.materials.is_empty() {
+        base.materials.insert("roof_tiles".into(), Default::default());
+    }
+    base.passes.clouds.enabled = true;
+    base.passes.volumetrics.enabled = true;
+    base.passes.ocean.enabled = true;
+    base.passes.bloom.enabled = true;
+    base.passes.fxaa.enabled = true;
+    base.passes.ocean.quality = crate::settings::Quality::Low;
+    base.passes.ssao.enabled = true;
+    base.passes.dof.enabled = true;
+    base.passes.flare.enabled = true;
+    // Lanterns always lit, with snow and flames, at small counts (their own extremes sweep the counts).
+    (base.passes.lanterns.enabled, base.passes.lanterns.lit_below_deg, base.passes.lanterns.shadow_resolution) = (true, 90.0, 128);
+    (base.passes.particles.enabled, base.passes.particles.snow, base.passes.particles.fire) = (true, true, true);
+    (base.passes.particles.snow_count, base.passes.particles.fire_count, base.passes.particles.warmup_s) = (500, 32, 1.0);
+    base
+}
+
+/// The shaders' own parameters at both ends of their `@range` (both values of a `bool`), on
+/// the same every-pass-on base as [`cases`].
+pub fn shader_param_cases(base: &Preset, params: &[crate::shader::params::ShaderParam]) -> Vec<(String, Preset)> {
+    use crate::settings::preset::ShaderValue;
+    use crate::shader::params::ParamType;
+    let base = every_pass_on(base);
+    let mut out = Vec::new();
+    for p in params {
+        let values: Vec<ShaderValue> = match (p.ty, p.range) {
+            (ParamType::Bool, _) => vec![ShaderValue::Bool(false), ShaderValue::Bool(true)],
+            (_, Some((lo, hi))) => vec![ShaderValue::Number(lo), ShaderValue::Number(hi)],
+            (_, None) => continue,
+        };
+        for v in values {
+            let mut case = base.clone();
+            case.shader_params.entry(p.file.clone()).or_default().insert(p.name.clone(), v);
+            out.push((format!("shader_params.{}.{} = {v:?}", p.file, p.name), case));
+        }
+    }
+    out
 }
 
 /// Renders one case and returns the first non-finite value found, as text.
