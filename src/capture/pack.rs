@@ -80,14 +80,9 @@ pub struct Manifest {
     pub taps: Vec<String>,
 }
 
-/// FNV-1a, 64 bits, as 16 hex digits: a stable content hash with no dependency.
+/// FNV-1a 64 of `bytes` as 16 hex digits.
 pub fn fnv1a64(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
+    format!("{:016x}", crate::util::fnv1a64([bytes]))
 }
 
 /// A file name made of what is safe everywhere.

@@ -9,13 +9,7 @@ include!(concat!(env!("OUT_DIR"), "/embedded_shaders.rs"));
 /// Writes the embedded shaders under `parent` (in a folder named by their content, so a
 /// newer binary never reads an older copy) and returns that folder.
 pub fn extract(parent: &Path) -> std::io::Result<PathBuf> {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for (rel, text) in FILES {
-        for b in rel.bytes().chain(text.bytes()) {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
+    let h = crate::util::fnv1a64(FILES.iter().flat_map(|(rel, text)| [rel.as_bytes(), text.as_bytes()]));
     let dir = parent.join(format!("shaders-{h:016x}"));
     for (rel, text) in FILES {
         let path = dir.join(rel);

@@ -50,3 +50,15 @@ pub fn line_col(source: &str, offset: usize) -> (usize, usize, &str) {
     let line_end = source[line_start..].find('\n').map_or(source.len(), |i| line_start + i);
     (line, col, source[line_start..line_end].trim_end_matches('\r'))
 }
+
+/// FNV-1a, 64 bits, over byte slices in order: a stable content hash with no dependency.
+pub fn fnv1a64<'a>(parts: impl IntoIterator<Item = &'a [u8]>) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for part in parts {
+        for &b in part {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    h
+}
