@@ -85,14 +85,20 @@ pub fn check_presets_against(dir: &Path, shaders: Option<&Path>) -> PresetReport
                 if let Some((root, params)) = &declared {
                     report.errors.extend(crate::render::pipelines::shader_param_errors(root, params, &lp));
                 }
-                for (i, a) in lp.preset.assets.iter().enumerate() {
-                    let asset_path = lp.base_dir().join(&a.path);
+                // Every file the preset names: its glTF assets and its HDRI.
+                let mut named: Vec<(String, PathBuf, bool)> = lp.preset.assets.iter().enumerate().map(|(i, a)| (format!("assets[{i}].path"), lp.base_dir().join(&a.path), true)).collect();
+                if let Some(h) = &lp.preset.passes.sky.hdri {
+                    named.push(("passes.sky.hdri.path".into(), lp.base_dir().join(&h.path), false));
+                }
+                for (field, asset_path, gltf) in named {
                     let err = loaded_assets
                         .entry(asset_path.clone())
-                        .or_insert_with(|| gltf_load::load_gltf(&asset_path).err().map(|e| e.message))
+                        .or_insert_with(|| match gltf {
+                            true => gltf_load::load_gltf(&asset_path).err().map(|e| e.message),
+                            false => crate::scene::hdri::HdriMap::load(&asset_path).err().map(|e| e.message),
+                        })
                         .clone();
                     if let Some(message) = err {
-                        let field = format!("assets[{i}].path");
                         let off = crate::settings::ron_locate::find_key(&lp.source, &field).unwrap_or(0);
                         let (line, col, _) = crate::shader::diagnostics::line_col(&lp.source, off);
                         report.errors.push(PresetError {

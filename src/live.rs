@@ -126,7 +126,7 @@ impl Live {
         if !param_errors.is_empty() {
             return fail(located(param_errors));
         }
-        if next.preset.assets != self.preset.preset.assets {
+        if self.preset.preset.files_differ(&next.preset) {
             match scene::load_assets(&next) {
                 Ok(a) => self.scene = self.renderer.upload_scene(&a, &next.preset),
                 Err(e) => return fail(vec![ErrorLoc { path: e.path, line: 0, col: 0, message: e.message }]),

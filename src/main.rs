@@ -257,6 +257,22 @@ enum Bake {
         #[arg(long, default_value_t = 8.0)]
         strength: f32,
     },
+    /// The preset's physical sky (atmosphere, sun, moon, stars and clouds, at its time and
+    /// place, seen from its camera's position) as a lat-long OpenEXR map in cd/m^2, for
+    /// Blender, Unreal or `passes.sky.hdri`.
+    Sky {
+        /// The preset (.ron) whose sky is baked.
+        scene: PathBuf,
+        /// The OpenEXR file written (full float RGB, ZIP).
+        #[arg(short, long)]
+        out: PathBuf,
+        /// The map's size, WIDTHxHEIGHT (2:1 for a lat-long map).
+        #[arg(long, default_value = "2048x1024")]
+        size: Size,
+        /// Frames rendered per view, so the clouds' temporal accumulation converges.
+        #[arg(long, default_value_t = 4)]
+        frames: u32,
+    },
     /// A packed occlusion/roughness/metalness map (glTF ORM) from a height map.
     Roughness {
         /// The height map (a greyscale PNG or JPEG).
@@ -399,7 +415,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             println!("{} passed, {failed} failed", results.len() - failed);
             Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
         }
-        Command::Bake { what } => bake(what),
+        Command::Bake { what } => bake(what, cli.adapter.as_deref(), &shaders),
         Command::Bench { scene, size, frames, warmup, json } => {
             let lp = load_preset(&scene)?;
             let (gpu, mut renderer, gpu_scene) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
@@ -688,6 +704,9 @@ fn render(
     let (gpu, mut renderer, gpu_scene) = setup(adapter, shaders, lp)?;
     println!("adapter: {}", gpu.describe());
     println!("scene: {} draws, {} triangles, ready in {:.0} ms", gpu_scene.draws.len(), gpu_scene.triangles, t.elapsed().as_secs_f64() * 1e3);
+    if let (Some(g), Some(h)) = (&gpu_scene.hdri, &lp.preset.passes.sky.hdri) {
+        println!("{}", g.map.describe(h));
+    }
     let mut view = pavilion::render::View::new();
     let mut reports: Vec<_> = (0..frames).map(|_| renderer.render_frame(&mut view, &gpu_scene, &lp.preset, w, h)).collect();
     let mut report = reports.pop().ok_or_else(|| anyhow!("no frame rendered"))?;
@@ -992,7 +1011,32 @@ fn ocean_stats(adapter: Option<&str>, shaders: &Path, scene: &Path, a: OceanStat
     Ok(ExitCode::SUCCESS)
 }
 
-fn bake(what: Bake) -> Result<ExitCode> {
+fn bake_sky(adapter: Option<&str>, shaders: &Path, scene_path: &Path, out: &Path, size: Size, frames: u32) -> Result<ExitCode> {
+    let lp = load_preset(scene_path)?;
+    let (_gpu, mut renderer, _) = setup(adapter, shaders, &lp)?;
+    let sky = capture::sky_bake::bake(&mut renderer, &lp.preset, size.0, size.1, frames).map_err(|e| anyhow!(e))?;
+    let d = sky.dir_to_sun;
+    let attrs = [
+        ("preset", lp.preset.name.clone()),
+        ("software", format!("pavilion {} bake sky", env!("CARGO_PKG_VERSION"))),
+        ("units", "cd/m^2; map centre towards -Z, +X at u = 0.75, zenith on top".to_owned()),
+        ("dirToSun", format!("{:.6} {:.6} {:.6}", d.x, d.y, d.z)),
+    ];
+    pavilion::scene::hdri::write_exr(out, sky.width, sky.height, &sky.pixels, &attrs).map_err(|e| anyhow!(e))?;
+    let lum = sky.sun_lux.dot(glam::Vec3::new(0.2126, 0.7152, 0.0722));
+    println!(
+        "wrote {} ({}x{}, cd/m^2): sun at elevation {:.1} deg giving {:.0} lux at the scene, views rendered at EV100 {:.2}",
+        out.display(),
+        sky.width,
+        sky.height,
+        d.y.clamp(-1.0, 1.0).asin().to_degrees(),
+        lum,
+        sky.ev100
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bake(what: Bake, adapter: Option<&str>, shaders: &Path) -> Result<ExitCode> {
     use pavilion::scene::bake::{height_to_normal, height_to_orm, HeightMap, OrmParams};
     match what {
         Bake::Assets { out } => {
@@ -1008,6 +1052,7 @@ fn bake(what: Bake) -> Result<ExitCode> {
             capture::write_png(&out, h.width, h.height, &height_to_normal(&h, strength))?;
             println!("wrote {}", out.display());
         }
+        Bake::Sky { scene, out, size, frames } => return bake_sky(adapter, shaders, &scene, &out, size, frames),
         Bake::Roughness { height, out, base, crevice, metalness } => {
             let img = image::open(&height).with_context(|| format!("reading height map {}", height.display()))?;
             let h = HeightMap::from_image(&img);

@@ -119,6 +119,10 @@ fn every_setting_has_a_working_control() {
         }
         for f in fields {
             let mut p = Preset::default();
+            // The HDRI's section is there once an HDRI is set.
+            if key == pavilion::settings::preset::HDRI_KEY {
+                p.passes.sky.hdri = Some(Default::default());
+            }
             let before = p.clone();
             let section = p.section_mut(key).unwrap_or_else(|| panic!("no section {key}"));
             let value = section.value(f.name).unwrap_or_else(|| panic!("{key}.{} has no value", f.name));

@@ -409,6 +409,14 @@ fn edits_undo_and_redo_with_the_keyboard_and_files_drop_in() {
     assert_eq!(h.state().preset().assets.len(), n + 1, "{:?}", h.state().console());
     assert!(h.state_mut().undo());
     assert_eq!(h.state().preset().assets.len(), n);
+    // An HDRI dropped on the window lights the scene (and undoes like any edit).
+    h.state_mut().drop_file(&common::repo().join("scenes/hdri/forest.exr"));
+    steps(&mut h, 3);
+    let hdri = h.state().preset().passes.sky.hdri.clone();
+    assert!(hdri.is_some_and(|x| x.path.ends_with("forest.exr")), "{:?}", h.state().console());
+    assert!(h.state().console().iter().any(|l| l.contains("hdri: ") && l.contains("forest.exr")), "{:?}", h.state().console());
+    assert!(h.state_mut().undo());
+    assert!(h.state().preset().passes.sky.hdri.is_none());
     // Something else is refused with a word.
     h.state_mut().drop_file(std::path::Path::new("/tmp/notes.txt"));
     assert!(h.state().console().iter().any(|l| l.contains("drop a preset")));

@@ -451,7 +451,7 @@ impl Workbench {
             if !param_errors.is_empty() {
                 return Err(crate::live::located(param_errors));
             }
-            if next.preset.assets != self.preset.preset.assets {
+            if self.preset.preset.files_differ(&next.preset) {
                 let assets = crate::scene::load_assets(&next).map_err(|e| vec![crate::live::ErrorLoc { path: e.path, line: 0, col: 0, message: e.message }])?;
                 self.thread.send(Command::Upload(Box::new(assets), Box::new(next.preset.clone())));
             }
@@ -840,14 +840,8 @@ impl Workbench {
 
     /// Uploads the scene again when an undo or redo changed its asset list.
     fn sync_assets(&mut self, before: &Preset) {
-        if before.assets == self.preset.preset.assets {
-            return;
-        }
-        match crate::scene::load_assets(&self.preset) {
-            Ok(assets) => {
-                self.thread.send(Command::Upload(Box::new(assets), Box::new(self.preset.preset.clone())));
-            }
-            Err(e) => self.console.push(e.to_string()),
+        if before.files_differ(&self.preset.preset) {
+            self.load_scene_files();
         }
     }
 
@@ -889,7 +883,8 @@ impl Workbench {
     }
 
     /// What a file dropped on the window does: a `.ron` preset opens, a `.glb`/`.gltf` is added
-    /// to the scene's assets (an undoable edit); anything else is reported.
+    /// to the scene's assets, an `.hdr`/`.exr` becomes the HDRI environment (both undoable
+    /// edits); anything else is reported.
     pub fn drop_file(&mut self, path: &Path) {
         let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
         match ext.as_str() {
@@ -910,7 +905,32 @@ impl Workbench {
                     }
                 }
             }
-            _ => self.console.push(format!("{}: drop a preset (.ron) or a glTF (.glb, .gltf)", path.display())),
+            "hdr" | "exr" => {
+                let before = self.preset.preset.clone();
+                let rel = path.strip_prefix(self.preset.base_dir()).map(Path::to_path_buf).unwrap_or_else(|_| path.to_path_buf());
+                let rel = rel.to_string_lossy().replace('\\', "/");
+                let sky = &mut self.preset.preset.passes.sky;
+                match sky.hdri.as_mut() {
+                    Some(h) => h.path = rel,
+                    None => sky.hdri = Some(crate::settings::passes::HdriParams { path: rel, ..Default::default() }),
+                }
+                match crate::scene::load_assets(&self.preset) {
+                    Ok(assets) => {
+                        if let Some(map) = &assets.hdri {
+                            let hp = self.preset.preset.passes.sky.hdri.clone().unwrap_or_default();
+                            self.console.push(map.describe(&hp));
+                        }
+                        self.thread.send(Command::Upload(Box::new(assets), Box::new(self.preset.preset.clone())));
+                        self.console.push(format!("{} lights the scene now (passes.sky.hdri; save to keep it)", path.display()));
+                        self.dirty_frame = true;
+                    }
+                    Err(e) => {
+                        self.preset.preset = before;
+                        self.console.push(e.to_string());
+                    }
+                }
+            }
+            _ => self.console.push(format!("{}: drop a preset (.ron), a glTF (.glb, .gltf) or an HDRI (.hdr, .exr)", path.display())),
         }
     }
 
@@ -1134,6 +1154,9 @@ impl Workbench {
 
     fn settings_panel(&mut self, ui: &mut egui::Ui) {
         let mut changed = false;
+        let hdri_path = |p: &Preset| p.passes.sky.hdri.as_ref().map(|h| h.path.clone());
+        let hdri_before = hdri_path(&self.preset.preset);
+        let base_dir = self.preset.base_dir().to_path_buf();
         let preset = &mut self.preset.preset;
         ui.heading("Scene");
         // Every documented setting, its control chosen by its type: the schema is the list.
@@ -1159,6 +1182,12 @@ impl Workbench {
             });
             if !doc.is_empty() {
                 shown.header_response.on_hover_text(doc);
+            }
+            // A typed HDRI path that names no file yet says so here (the scene keeps its map).
+            if key == "passes.sky" {
+                if let Some(h) = preset.passes.sky.hdri.as_ref().filter(|h| !base_dir.join(&h.path).is_file()) {
+                    ui.colored_label(egui::Color32::from_rgb(230, 90, 80), format!("HDRI: no file {}", base_dir.join(&h.path).display()));
+                }
             }
         }
         let library: Vec<&ShaderParam> = self.shader_params.iter().filter(|sp| shader_pass(&sp.file).is_none()).collect();
@@ -1202,6 +1231,21 @@ impl Workbench {
         preset.materials.retain(|_, o| *o != Default::default());
         if changed || overrides_changed {
             self.dirty_frame = true;
+        }
+        let hdri_now = hdri_path(&self.preset.preset);
+        if hdri_now != hdri_before && hdri_now.as_ref().is_none_or(|p| base_dir.join(p).is_file()) {
+            self.load_scene_files();
+        }
+    }
+
+    /// Loads the preset's files (glTF assets, HDRI) again for the render thread; a file that
+    /// cannot be read is reported and the scene keeps what it had.
+    fn load_scene_files(&mut self) {
+        match crate::scene::load_assets(&self.preset) {
+            Ok(assets) => {
+                self.thread.send(Command::Upload(Box::new(assets), Box::new(self.preset.preset.clone())));
+            }
+            Err(e) => self.console.push(e.to_string()),
         }
     }
 

@@ -4,6 +4,7 @@ pub mod diff;
 pub mod pack;
 pub mod golden;
 pub mod layers;
+pub mod sky_bake;
 
 use std::path::Path;
 

@@ -76,6 +76,56 @@ pub struct FrameSetup {
 
 impl FrameSetup {
     pub fn new(p: &Preset, width: u32, height: u32) -> FrameSetup {
+        FrameSetup::lit_by(p, width, height, None)
+    }
+
+    /// The frame's setup with `hdri` the map `passes.sky.hdri` names (None: the physical sky,
+    /// whatever the preset says). The map's light, extracted or set by hand, becomes the sun:
+    /// the directional light, its shadows and what the clouds are lit by; the rest of the map
+    /// is the sky the exposure meters.
+    pub fn lit_by(p: &Preset, width: u32, height: u32, hdri: Option<&crate::scene::hdri::HdriMap>) -> FrameSetup {
+        let mut setup = FrameSetup::physical(p, width, height);
+        let (Some(h), Some(map)) = (&p.passes.sky.hdri, hdri) else { return setup };
+        use crate::settings::passes::HdriLight;
+        let light = match h.light {
+            HdriLight::Extract => map.light.map(|l| (crate::scene::hdri::to_world(l.dir, h.rotation_deg), l.rgb_sr * h.intensity)),
+            HdriLight::Manual => {
+                let (az, el) = (h.light_azimuth_deg.to_radians(), h.light_elevation_deg.to_radians());
+                let in_map = Vec3::new(el.cos() * az.sin(), el.sin(), -el.cos() * az.cos());
+                Some((crate::scene::hdri::to_world(in_map, h.rotation_deg), Vec3::from(h.light_color) * h.light_illuminance_lux))
+            }
+            HdriLight::Sky => Some((setup.light_dir, setup.light_lux)).filter(|_| setup.light != LightSource::None),
+            HdriLight::None => None,
+        };
+        let sky_e = match (h.light, &map.light) {
+            (HdriLight::Extract, Some(_)) => map.horizontal_irradiance_without_light,
+            _ => map.horizontal_irradiance,
+        } * h.intensity;
+        if h.light != HdriLight::Sky {
+            // The map's light is the sun (the lanterns and clouds follow it); no moon.
+            let (dir, lux) = light.unwrap_or((Vec3::Y, Vec3::ZERO));
+            let up = lux.max_element() > 0.0 && dir.y > -0.05;
+            setup.dir_to_sun = dir;
+            setup.sun_top = lux;
+            setup.sun_lux = if up { lux } else { Vec3::ZERO };
+            setup.sun_visible = if up { 1.0 } else { 0.0 };
+            setup.moon_top = Vec3::ZERO;
+            setup.moon_lux = Vec3::ZERO;
+            (setup.light, setup.light_dir, setup.light_lux) = if up { (LightSource::Sun, dir, lux) } else { (LightSource::None, Vec3::Y, Vec3::ZERO) };
+        }
+        setup.sky_luminance = sky_e / std::f32::consts::PI;
+        if p.exposure.mode == ExposureMode::Auto {
+            let elevation = setup.dir_to_sun.y.clamp(-1.0, 1.0).asin().to_degrees();
+            let local = crate::render::passes::lanterns::meter_lux(&p.passes.lanterns, elevation, setup.camera.position);
+            setup.ev100 = auto_ev100(setup.light_dir, setup.light_lux, setup.sky_luminance, local) - p.exposure.compensation_ev;
+            setup.pre_exposure = pre_exposure(setup.ev100);
+        }
+        setup
+    }
+
+    /// The setup under the physical sky: the sun and moon from the ephemerides, through the
+    /// atmosphere and the clouds.
+    fn physical(p: &Preset, width: u32, height: u32) -> FrameSetup {
         let camera = Camera::from_params(&p.camera, width, height);
         let atmosphere = Atmosphere::from_params(&p.passes.sky);
         let cam_km = (camera.position.y * 1e-3).max(0.0005);

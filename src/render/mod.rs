@@ -7,6 +7,7 @@ pub mod floor;
 pub mod frame;
 pub mod passes;
 pub mod health;
+pub mod hdri;
 pub mod pipelines;
 pub mod scene_gpu;
 pub mod taps;
@@ -174,7 +175,14 @@ impl Renderer {
         // The shaders' own parameters are pipeline constants: a changed value rebuilds only
         // the pipelines that declare it (a failed rebuild keeps the last good one).
         self.cache.set_param_values(&pipelines::param_values(preset));
-        let (p, frame) = (&preset.passes, view.begin(preset, width, height));
+        // An HDRI the preset names and the scene has loaded replaces the physical sky.
+        let hdri = preset.passes.sky.hdri.as_ref().zip(scene.hdri.as_ref());
+        let (p, frame) = (&preset.passes, view.begin(preset, width, height, hdri.map(|(_, g)| &*g.map)));
+        if let Some((hp, g)) = hdri {
+            g.update(&self.queue, hp);
+        }
+        let hdri_background = hdri.filter(|(hp, _)| hp.background).map(|(_, g)| g);
+        let clouds_wanted = p.clouds.enabled && hdri.is_none_or(|(hp, _)| hp.clouds);
         let targets: &Targets = match &mut self.targets {
             Some(t) if t.width == frame.width && t.height == frame.height => t,
             slot => slot.insert(Targets::new(&self.device, frame.width, frame.height)),
@@ -188,22 +196,26 @@ impl Renderer {
             .stop_after(stop);
         let (ps, t) = (&mut self.passes, view.anim_time_s);
         let atmosphere = crate::scene::atmosphere::Atmosphere::from_params(&p.sky);
-        let clouds_gpu = passes::clouds::CloudsGpu::new(&p.clouds, &frame, &atmosphere, p.clouds.enabled);
+        let clouds_gpu = passes::clouds::CloudsGpu::new(&p.clouds, &frame, &atmosphere, clouds_wanted);
         // Lighting reads the clouds' parameters (their shadow) before the clouds are marched.
-        let cloud_shadow = ps.clouds.shadow(&mut f, &clouds_gpu, p.clouds.enabled);
+        let cloud_shadow = ps.clouds.shadow(&mut f, &clouds_gpu, clouds_wanted);
         // 1. the atmosphere's LUTs, for everything that sees the sky (logged as `sky` below).
-        let sky_needed = p.sky.enabled || p.sky.aerial_perspective || p.environment.enabled || p.clouds.enabled;
+        let physical_background = hdri_background.is_none() && (p.sky.enabled || p.sky.aerial_perspective);
+        let sky_needed = physical_background || (p.environment.enabled && hdri.is_none()) || clouds_wanted;
         let luts = match sky_needed {
             true => ps.sky.prepare(&mut f, &p.sky),
             false => Err(Skip("passes.sky.enabled and aerial_perspective are false and nothing else needs the atmosphere".into())),
         };
         let sky_luts = || luts.clone().map_err(|_| Skip("the sky LUTs are missing".into()));
         // 2. the sky (and clouds) captured for image-based light, when what it sees changed.
-        let env_on = enabled(p.environment.enabled, "environment").and_then(|()| sky_luts());
         let (cover, mut env_key) = (passes::clouds::environment_cover(&p.clouds, &clouds_gpu, &atmosphere), passes::environment::key(&view_gpu, &clouds_gpu, p));
+        let env_on = enabled(p.environment.enabled, "environment").and_then(|()| match hdri {
+            Some((hp, g)) => Ok(passes::environment::EnvSource::Hdri(g, hp)),
+            None => luts.as_ref().map(|l| passes::environment::EnvSource::Sky(l, cover)).map_err(|_| Skip("the sky LUTs are missing".into())),
+        });
         // A reloaded shader (the sky's, the capture's or a module of theirs) captures anew.
         env_key.extend([self.cache.builds() as u32, (self.cache.builds() >> 32) as u32]);
-        let captured = f.pass("environment", env_on, |f, l| ps.environment.record(f, &mut view.environment, &p.environment, &l, cover, env_key));
+        let captured = f.pass("environment", env_on, |f, src| ps.environment.record(f, &mut view.environment, &p.environment, src, env_key));
         // 3. the FFT ocean at this time of day.
         let ocean = f.pass("ocean", enabled(p.ocean.enabled, "ocean"), |f, ()| ps.ocean.record(f, &mut view.ocean, &p.ocean, frame.time_s));
         // 4. cascaded shadows of the sun, or the moon at night.
@@ -234,13 +246,19 @@ impl Renderer {
         let water_on = ocean.clone().ok_or(Skip(if p.ocean.enabled { "the ocean did not run" } else { "passes.ocean.enabled is false" }.into()));
         f.pass("water", water_on, |f, o| ps.water.record(f, targets, &o, &shadows, &environment, &p.water));
         // 9. the sky behind the geometry and aerial perspective over it (or only its LUTs).
-        let draw_sky = p.sky.enabled || p.sky.aerial_perspective;
-        f.pass("sky", luts.clone(), |f, _| match draw_sky {
-            true => ps.sky.record(f, targets, &p.sky),
-            false => passes::ran((), "LUTs only, for the environment and clouds (background and aerial perspective off)"),
+        let sky_on = match hdri_background {
+            Some(g) => Ok(Some(g)),
+            None => luts.clone().map(|_| None),
+        };
+        f.pass("sky", sky_on, |f, hdri| match (hdri, physical_background) {
+            (Some(g), _) => ps.sky.record_hdri(f, targets, g),
+            (None, true) => ps.sky.record(f, targets, &p.sky),
+            (None, false) => passes::ran((), "LUTs only, for the environment and clouds (background and aerial perspective off)"),
         });
         // 10. volumetric clouds, marched and blended over the scene and sky.
-        let clouds_on = enabled(p.clouds.enabled, "clouds").and_then(|()| sky_luts());
+        let clouds_on = enabled(p.clouds.enabled, "clouds")
+            .and(gate(clouds_wanted, "an HDRI is the sky and passes.sky.hdri.clouds is false"))
+            .and_then(|()| sky_luts());
         let clouds = f.pass("clouds", clouds_on, |f, l| ps.clouds.record(f, &mut view.clouds, targets, &l, &p.clouds, &clouds_gpu));
         if clouds.is_none() {
             view.clouds.reset();

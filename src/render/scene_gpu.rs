@@ -51,6 +51,8 @@ pub struct GpuScene {
     /// World bounds of the shadow casters.
     pub caster_bounds: (Vec3, Vec3),
     pub triangles: usize,
+    /// The HDRI environment, when the preset names one.
+    pub hdri: Option<crate::render::hdri::GpuHdri>,
 }
 
 impl GpuScene {
@@ -181,6 +183,7 @@ impl GpuScene {
             materials,
             caster_bounds: (lo, hi),
             triangles,
+            hdri: scene.hdri.clone().map(|m| crate::render::hdri::GpuHdri::upload(device, queue, m)),
         }
     }
 

@@ -54,8 +54,8 @@ impl View {
     }
 
     /// This frame's setup, numbered after the last one.
-    pub(crate) fn begin(&self, preset: &Preset, width: u32, height: u32) -> FrameSetup {
-        let mut frame = FrameSetup::new(preset, width, height);
+    pub(crate) fn begin(&self, preset: &Preset, width: u32, height: u32, hdri: Option<&crate::scene::hdri::HdriMap>) -> FrameSetup {
+        let mut frame = FrameSetup::lit_by(preset, width, height, hdri);
         if let Some(last) = &self.last {
             frame.frame_index = last.frame_index.wrapping_add(1);
             frame.prev_clip_from_world = last.clip_from_world();

@@ -10,7 +10,7 @@ use super::mesh::{compute_normals, compute_tangents, AssetData, MaterialData, Me
 
 #[derive(Debug, Error)]
 #[error("{path}: {message}")]
-pub struct GltfError {
+pub struct AssetError {
     pub path: String,
     pub message: String,
 }
@@ -21,16 +21,16 @@ const SUPPORTED_REQUIRED: &[&str] = &[];
 /// Limit on node nesting, so a file whose node hierarchy loops is refused instead of recursing.
 const MAX_DEPTH: usize = 64;
 
-pub fn load_gltf(path: impl AsRef<Path>) -> Result<AssetData, GltfError> {
+pub fn load_gltf(path: impl AsRef<Path>) -> Result<AssetData, AssetError> {
     let path = path.as_ref();
     // A reader panic on a malformed file becomes an error naming the file.
     std::panic::catch_unwind(|| load_inner(path)).unwrap_or_else(|_| {
-        Err(GltfError { path: path.display().to_string(), message: "the glTF reader failed on this file (malformed data)".into() })
+        Err(AssetError { path: path.display().to_string(), message: "the glTF reader failed on this file (malformed data)".into() })
     })
 }
 
-fn load_inner(path: &Path) -> Result<AssetData, GltfError> {
-    let err = |m: String| GltfError { path: path.display().to_string(), message: m };
+fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
+    let err = |m: String| AssetError { path: path.display().to_string(), message: m };
     let bytes = std::fs::read(path).map_err(|e| err(format!("cannot read file: {e}")))?;
     // Unsupported required extensions first: their files often fail plain validation too
     // (Draco accessors have no buffer views), and the extension is the real reason.

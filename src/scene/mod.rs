@@ -5,6 +5,7 @@ pub mod bake;
 pub mod camera;
 pub mod glb_write;
 pub mod gltf_load;
+pub mod hdri;
 pub mod mesh;
 pub mod moon;
 pub mod noise;
@@ -22,10 +23,14 @@ use std::path::PathBuf;
 /// The assets of a preset, loaded, with their placement.
 pub struct SceneAssets {
     pub assets: Vec<(mesh::AssetData, glam::Mat4, preset::AssetRef)>,
+    /// The HDRI environment `passes.sky.hdri` names, read and analysed.
+    pub hdri: Option<std::sync::Arc<hdri::HdriMap>>,
 }
 
+pub use gltf_load::AssetError;
+
 /// Loads every glTF file a preset names (paths relative to the preset's folder).
-pub fn load_assets(p: &LoadedPreset) -> Result<SceneAssets, gltf_load::GltfError> {
+pub fn load_assets(p: &LoadedPreset) -> Result<SceneAssets, gltf_load::AssetError> {
     let mut assets = Vec::new();
     for a in &p.preset.assets {
         let path: PathBuf = p.base_dir().join(&a.path);
@@ -37,5 +42,9 @@ pub fn load_assets(p: &LoadedPreset) -> Result<SceneAssets, gltf_load::GltfError
         );
         assets.push((data, m, a.clone()));
     }
-    Ok(SceneAssets { assets })
+    let hdri = match &p.preset.passes.sky.hdri {
+        Some(h) => Some(std::sync::Arc::new(hdri::HdriMap::load(&p.base_dir().join(&h.path))?)),
+        None => None,
+    };
+    Ok(SceneAssets { assets, hdri })
 }

@@ -145,6 +145,26 @@ impl Control for Vec<[f32; 3]> {
     }
 }
 
+/// An HDRI is chosen by its path (empty: none); its other settings are a section of their own
+/// (`passes.sky.hdri` in the schema).
+impl Control for Option<super::passes::HdriParams> {
+    fn kind() -> ControlKind {
+        ControlKind::Text
+    }
+    fn value(&self) -> Value {
+        Value::Text(self.as_ref().map(|h| h.path.clone()).unwrap_or_default())
+    }
+    fn set_value(&mut self, v: &Value) -> bool {
+        let Value::Text(t) = v else { return false };
+        match (t.trim().is_empty(), self.as_mut()) {
+            (true, _) => *self = None,
+            (false, Some(h)) => h.path = t.clone(),
+            (false, None) => *self = Some(super::passes::HdriParams { path: t.clone(), ..Default::default() }),
+        }
+        true
+    }
+}
+
 impl Control for String {
     fn kind() -> ControlKind {
         ControlKind::Text

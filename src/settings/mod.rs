@@ -243,4 +243,4 @@ macro_rules! settings {
     };
 }
 
-crate::choice_controls!(Quality, preset::ExposureMode, passes::BloomMethod, passes::SpectrumKind, passes::AerosolModel, passes::ShadowFilter, passes::ToneMapper);
+crate::choice_controls!(Quality, preset::ExposureMode, passes::BloomMethod, passes::SpectrumKind, passes::AerosolModel, passes::HdriLight, passes::ShadowFilter, passes::ToneMapper);

@@ -281,6 +281,12 @@ impl Preset {
         }
         let p = &self.passes;
         p.check_ranges(&mut out);
+        if let Some(h) = &p.sky.hdri {
+            h.check_ranges("passes.sky.hdri", &mut out);
+            if h.path.trim().is_empty() {
+                out.push(RangeError { path: "passes.sky.hdri.path".into(), message: "the HDRI's path is empty".into() });
+            }
+        }
         if p.lanterns.positions.len() > MAX_LANTERNS {
             out.push(RangeError { path: "passes.lanterns.positions".into(), message: format!("at most {} lanterns", MAX_LANTERNS) });
         }
@@ -306,6 +312,9 @@ impl Preset {
 impl Preset {
     /// The settings struct at `key` (a prefix from [`schema`], not `materials.*`).
     pub fn section_mut(&mut self, key: &str) -> Option<&mut dyn Settings> {
+        if key == HDRI_KEY {
+            return self.passes.sky.hdri.as_mut().map(|h| h as &mut dyn Settings);
+        }
         if let Some(pass) = key.strip_prefix("passes.") {
             return self.passes.section_mut(pass);
         }
@@ -344,8 +353,27 @@ pub fn schema() -> Vec<(&'static str, Vec<FieldInfo>)> {
         ("exposure", ExposureParams::fields()),
         ("materials.*", MaterialOverride::fields()),
     ];
-    out.extend(Passes::schema());
+    for (key, fields) in Passes::schema() {
+        let sky = key == "passes.sky";
+        out.push((key, fields));
+        // The HDRI's settings right after the sky's, as a section of their own.
+        if sky {
+            out.push((HDRI_KEY, HdriParams::fields()));
+        }
+    }
     out
+}
+
+/// The schema key of the HDRI's settings (present when `passes.sky.hdri` is set).
+pub const HDRI_KEY: &str = "passes.sky.hdri";
+
+impl Preset {
+    /// Whether going from `self` to `next` needs the scene's files loaded again: the asset
+    /// list or the HDRI's file changed (everything else is uniforms and overrides).
+    pub fn files_differ(&self, next: &Preset) -> bool {
+        let hdri = |p: &Preset| p.passes.sky.hdri.as_ref().map(|h| h.path.clone());
+        self.assets != next.assets || hdri(self) != hdri(next)
+    }
 }
 
 /// Saves a preset atomically without dropping anything the file had. The changed values are

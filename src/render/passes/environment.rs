@@ -36,6 +36,16 @@ pub const CAPTURE_PIPELINE: PipelineDecl = PipelineDecl {
     ],
 };
 
+pub const HDRI_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "environment::hdri",
+    shader: "passes/environment_hdri.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[
+        &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::render::hdri::HdriGpu::LAYOUT, F), BindingDecl::uniform(2, &crate::render::passes::environment::EnvCaptureGpu::LAYOUT, F)],
+        &[BindingDecl::new(0, BindingKind::Texture { dim: TexDim::D2 }, F), BindingDecl::new(1, BindingKind::Sampler, F)],
+    ],
+};
+
 pub const FILTER_PIPELINE: PipelineDecl = PipelineDecl {
     label: "environment::filter",
     shader: "passes/environment_filter.wgsl",
@@ -139,8 +149,16 @@ crate::uniform! {
     }
 }
 
+/// What the environment is captured from: the physical sky (its LUTs and the clouds' cover)
+/// or an HDRI.
+pub enum EnvSource<'a> {
+    Sky(&'a SkyLuts, super::clouds::CloudCover),
+    Hdri(&'a crate::render::hdri::GpuHdri, &'a crate::render::passes::HdriParams),
+}
+
 pub struct EnvironmentPass {
     capture: PipelineId,
+    hdri_capture: PipelineId,
     filter: PipelineId,
     face_uniforms: Vec<wgpu::Buffer>,
     filter_uniforms: Vec<wgpu::Buffer>,
@@ -182,6 +200,7 @@ impl EnvironmentPass {
         };
         EnvironmentPass {
             capture: cache.register(&CAPTURE_PIPELINE, super::fullscreen(FORMAT)),
+            hdri_capture: cache.register(&HDRI_PIPELINE, super::fullscreen(FORMAT)),
             filter: cache.register(&FILTER_PIPELINE, PipelineKind::Compute),
             face_uniforms: (0..6)
                 .map(|_| {
@@ -213,7 +232,7 @@ impl EnvironmentPass {
 
     /// Captures and filters the view's environment if what it sees changed since its last
     /// capture. `key` identifies that (the view uniform's sky fields, atmosphere and clouds).
-    pub fn record(&mut self, f: &mut Frame, cache: &mut EnvironmentCache, p: &EnvironmentParams, sky: &SkyLuts, cloud_cover: super::clouds::CloudCover, key: Vec<u32>) -> Outcome<Environment> {
+    pub fn record(&mut self, f: &mut Frame, cache: &mut EnvironmentCache, p: &EnvironmentParams, source: EnvSource, key: Vec<u32>) -> Outcome<Environment> {
         let size = p.resolution.clamp(8, 256).next_power_of_two().min(256);
         if cache.maps.as_ref().is_none_or(|m| m.cube.size != size) {
             cache.maps = Some(EnvMaps {
@@ -227,32 +246,43 @@ impl EnvironmentPass {
         let out = Environment { maps, sampler: self.sampler.clone() };
         let mut key = key;
         key.extend([size]);
-        key.extend(cloud_cover.zenith_rgba.iter().chain([&cloud_cover.stratiform]).map(|x| x.to_bits()));
+        match &source {
+            EnvSource::Sky(_, cover) => key.extend(cover.zenith_rgba.iter().chain([&cover.stratiform]).map(|x| x.to_bits())),
+            EnvSource::Hdri(h, hp) => key.extend([u32::MAX, h.id, hp.rotation_deg.to_bits(), hp.intensity.to_bits(), h.lighting(hp).width]),
+        }
         if cache.key.as_ref() == Some(&key) {
             return reused(out, "the sky it captured is unchanged; the maps are reused");
         }
-        let cloud_cover = if p.clouds { cloud_cover } else { Default::default() };
-        let (Some(capture), Some(filter)) = (f.cache.get_render(self.capture), f.cache.get_compute(self.filter)) else { return Err(Skip::NOT_COMPILED) };
+        let capture_id = match source {
+            EnvSource::Sky(..) => self.capture,
+            EnvSource::Hdri(..) => self.hdri_capture,
+        };
+        let (Some(capture), Some(filter)) = (f.cache.get_render(capture_id), f.cache.get_compute(self.filter)) else { return Err(Skip::NOT_COMPILED) };
         let maps = &out.maps;
         let tex = wgpu::BindingResource::TextureView;
+        let (cover, frame_uniform, g1) = match source {
+            EnvSource::Sky(sky, cover) => {
+                let g1 = super::bind_group(f.device, "environment::inputs", f.cache.layout(capture_id, 1), &[tex(&sky.sky_view), wgpu::BindingResource::Sampler(&sky.wrap_sampler)]);
+                (if p.clouds { cover } else { Default::default() }, &sky.atmosphere, g1)
+            }
+            EnvSource::Hdri(h, hp) => {
+                let map = h.lighting(hp);
+                let g1 = super::bind_group(f.device, "environment::hdri_inputs", f.cache.layout(capture_id, 1), &[tex(&map.view), wgpu::BindingResource::Sampler(&h.sampler)]);
+                (Default::default(), &map.uniform, g1)
+            }
+        };
         let face_binds: Vec<wgpu::BindGroup> = (0..6)
             .map(|face| {
-                let params = EnvCaptureGpu { params: [size as f32, cloud_cover.stratiform, 0.0, face as f32], cloud: cloud_cover.zenith_rgba };
+                let params = EnvCaptureGpu { params: [size as f32, cover.stratiform, 0.0, face as f32], cloud: cover.zenith_rgba };
                 f.queue.write_buffer(&self.face_uniforms[face], 0, bytemuck::bytes_of(&params));
                 super::bind_group(
                     f.device,
                     "environment::frame",
-                    f.cache.layout(self.capture, 0),
-                    &[f.view.as_entire_binding(), sky.atmosphere.as_entire_binding(), self.face_uniforms[face].as_entire_binding()],
+                    f.cache.layout(capture_id, 0),
+                    &[f.view.as_entire_binding(), frame_uniform.as_entire_binding(), self.face_uniforms[face].as_entire_binding()],
                 )
             })
             .collect();
-        let g1 = super::bind_group(
-            f.device,
-            "environment::inputs",
-            f.cache.layout(self.capture, 1),
-            &[tex(&sky.sky_view), wgpu::BindingResource::Sampler(&sky.wrap_sampler)],
-        );
         // One filter dispatch per specular mip plus one for the irradiance.
         let spec_mips = maps.specular.mips;
         let jobs: Vec<(f32, f32, u32, u32, bool)> = (0..spec_mips)
@@ -299,12 +329,12 @@ impl EnvironmentPass {
         drop(pass);
         cache.key = Some(key);
         self.captures += 1;
-        ran(out, "the sky it captures changed")
+        ran(out, if capture_id == self.hdri_capture { "the HDRI or its rotation, intensity or exposure changed" } else { "the sky it captures changed" })
     }
 }
 
 impl Pass for EnvironmentPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&CAPTURE_PIPELINE, &FILTER_PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&CAPTURE_PIPELINE, &HDRI_PIPELINE, &FILTER_PIPELINE];
     const TAPS: &'static [&'static str] =
         &["environment.face0", "environment.face1", "environment.face2", "environment.face3", "environment.face4", "environment.face5"];
 

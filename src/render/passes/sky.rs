@@ -97,6 +97,16 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     ],
 };
 
+pub const HDRI_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "sky::hdri",
+    shader: "passes/sky_hdri.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[
+        &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::render::hdri::HdriGpu::LAYOUT, F)],
+        &[BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F), BindingDecl::new(1, TEX_2D, F), BindingDecl::new(2, BindingKind::Sampler, F)],
+    ],
+};
+
 /// A lookup table: its texture, the view passes sample, and (for arrays) the storage view.
 pub struct Lut {
     pub texture: wgpu::Texture,
@@ -178,6 +188,7 @@ pub struct SkyPass {
     view_pipeline: PipelineId,
     aerial_pipeline: PipelineId,
     pipeline: PipelineId,
+    hdri_pipeline: PipelineId,
     pub atmosphere_buffer: wgpu::Buffer,
     lut_uniform: wgpu::Buffer,
     aerial_uniform: wgpu::Buffer,
@@ -211,7 +222,8 @@ impl SkyPass {
             multiscatter_pipeline: cache.register(&MULTISCATTER_PIPELINE, PipelineKind::Compute),
             view_pipeline: cache.register(&VIEW_PIPELINE, PipelineKind::Compute),
             aerial_pipeline: cache.register(&AERIAL_PIPELINE, PipelineKind::Compute),
-            pipeline: cache.register(&PIPELINE, state),
+            pipeline: cache.register(&PIPELINE, state.clone()),
+            hdri_pipeline: cache.register(&HDRI_PIPELINE, state),
             atmosphere_buffer: uniform("sky::atmosphere", std::mem::size_of::<AtmosphereGpu>()),
             lut_uniform: uniform("sky::view_params", 16),
             aerial_uniform: uniform("sky::aerial_params", 16),
@@ -332,8 +344,30 @@ impl SkyPass {
     }
 }
 
+impl SkyPass {
+    /// Draws an HDRI behind the scene in place of the physical sky.
+    pub fn record_hdri(&self, f: &mut Frame, targets: &Targets, hdri: &crate::render::hdri::GpuHdri) -> Outcome<()> {
+        let map = &hdri.background;
+        let g0 = super::bind_group(f.device, "sky::hdri_frame", f.cache.layout(self.hdri_pipeline, 0), &[f.view.as_entire_binding(), map.uniform.as_entire_binding()]);
+        let tex = wgpu::BindingResource::TextureView;
+        let g1 = super::bind_group(
+            f.device,
+            "sky::hdri_inputs",
+            f.cache.layout(self.hdri_pipeline, 1),
+            &[tex(&targets.depth.view), tex(&map.view), wgpu::BindingResource::Sampler(&hdri.sampler)],
+        );
+        let Some(pipeline) = f.cache.get_render(self.hdri_pipeline) else { return Err(Skip::NOT_COMPILED) };
+        let mut pass = f.fullscreen_pass("sky", &targets.hdr.view, wgpu::LoadOp::Load);
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &g0, &[]);
+        pass.set_bind_group(1, &g1, &[]);
+        pass.draw(0..3, 0..1);
+        ran((), "the HDRI behind the scene (passes.sky.hdri)")
+    }
+}
+
 impl Pass for SkyPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&TRANSMITTANCE_PIPELINE, &MULTISCATTER_PIPELINE, &VIEW_PIPELINE, &AERIAL_PIPELINE, &PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&TRANSMITTANCE_PIPELINE, &MULTISCATTER_PIPELINE, &VIEW_PIPELINE, &AERIAL_PIPELINE, &PIPELINE, &HDRI_PIPELINE];
     const TAPS: &'static [&'static str] = &["sky.transmittance", "sky.multiscatter", "sky.view", "sky.aerial"];
 
     fn new(init: &mut PassInit) -> Self {

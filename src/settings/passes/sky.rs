@@ -17,10 +17,58 @@ pub enum AerosolModel {
     Coefficients,
 }
 
+/// Where the directional light comes from when an HDRI lights the scene.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum HdriLight {
+    /// From the map's brightest region (its sun): the region's light becomes the directional
+    /// light, shadowed, and is taken out of the image-based light so it is not counted twice.
+    /// A map with no distinct bright region gets no directional light.
+    #[default]
+    Extract,
+    /// Set by hand: `light_azimuth_deg`, `light_elevation_deg`, `light_illuminance_lux` and
+    /// `light_color` (the map is left whole).
+    Manual,
+    /// The preset's sun and moon as without a map (`time`, `sun`, `moon`, through the
+    /// atmosphere).
+    Sky,
+    /// No directional light: the map alone lights the scene.
+    None,
+}
+
+settings! {
+    /// An HDRI environment: a lat-long (equirectangular) map, Radiance `.hdr` or OpenEXR, as
+    /// the background and the image-based light. The map's centre (u = 0.5) lies towards -Z
+    /// (where the default camera looks), +X at u = 0.75, the zenith on the top row.
+    pub struct HdriParams {
+        /// The map's file (`.hdr` or `.exr`), relative to the preset file.
+        path: String = String::new(),
+        /// Rotation of the map about +Y in degrees, counter-clockwise seen from above (default 0, range -360 to 360).
+        rotation_deg: f32 = 0.0 => -360.0..=360.0,
+        /// Luminance of a map value of 1, cd/m^2 (default 1, range 0-1000000): the map's values times this are the radiance the scene is lit and seen by.
+        intensity: f32 = 1.0 => 0.0..=1000000.0,
+        /// Draw the map behind the scene (default true). Off shows the physical sky of `passes.sky` there, with its aerial perspective over the scene.
+        background: bool = true,
+        /// The directional light: Extract (the map's brightest region, default), Manual (the `light_*` settings), Sky (the preset's sun and moon) or None.
+        light: HdriLight = HdriLight::Extract,
+        /// With `light: Manual`: azimuth of the light in the map's frame, degrees from the map's centre towards u = 0.75 (default 0, range -360 to 360); it turns with `rotation_deg`.
+        light_azimuth_deg: f32 = 0.0 => -360.0..=360.0,
+        /// With `light: Manual`: elevation of the light above the horizon, degrees (default 45, range -90 to 90).
+        light_elevation_deg: f32 = 45.0 => -90.0..=90.0,
+        /// With `light: Manual`: illuminance of the light on a surface facing it, lux (default 50000, range 0-200000).
+        light_illuminance_lux: f32 = 50000.0 => 0.0..=200000.0,
+        /// With `light: Manual`: colour of the light, linear RGB (default white, range 0-4 per channel).
+        light_color: [f32; 3] = [1.0, 1.0, 1.0] => 0.0..=4.0,
+        /// Draw the volumetric clouds of `passes.clouds` over the map (default false).
+        clouds: bool = false,
+    }
+}
+
 settings! {
     /// Tunables under `passes.sky`: the atmosphere model (defaults from Hillaire 2020) and
     /// what is drawn.
     pub struct SkyParams {
+        /// An HDRI environment instead of the physical sky (default none): `Some((path: "hdri/forest.exr", rotation_deg: 0.0, intensity: 1.0))`. It is the background and the image-based light; the physical sky, sun and clouds are off unless asked for (`background`, `light`, `clouds`).
+        hdri: Option<HdriParams> = None,
         /// Draw the sky behind the scene (default true). Off leaves the background black; the atmosphere still lights the scene and the environment.
         enabled: bool = true,
         /// Low/Medium/High: sky-view LUT with 16/24/32 march steps; Reference: a per-pixel march of 256 steps with the light's transmittance integrated directly (slow; the ground truth).
