@@ -51,6 +51,10 @@ enum Command {
         /// Time of day HH:MM, overriding the preset's time.hour.
         #[arg(long)]
         time: Option<Hour>,
+        /// Look through a camera of the scene's glTF files (its name, else its node's),
+        /// overriding the preset's camera; an unknown name lists the cameras there are.
+        #[arg(long)]
+        camera: Option<String>,
         /// A tap to write as well (repeatable), e.g. gbuffer.normal, shadows.cascade0.
         #[arg(long = "tap")]
         taps: Vec<String>,
@@ -85,7 +89,7 @@ enum Command {
         pack: Option<PathBuf>,
         /// Render a repro pack again (its preset, shaders, size and frames) and say whether
         /// the image is bit for bit the pack's; exits 1 when it is not.
-        #[arg(long, value_name = "DIR", conflicts_with_all = ["time", "timelapse", "probe", "pack", "size", "frames"])]
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["time", "camera", "timelapse", "probe", "pack", "size", "frames"])]
         from_pack: Option<PathBuf>,
     },
     /// Per-pass GPU time (median and spread over N frames after warm-up), CPU frame time and
@@ -375,7 +379,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenes, json } => Ok(check(&shaders, &scenes, json)),
-        Command::Render { scene, size, time, taps, out, explain, frames, timelapse, probe, layers, pack, from_pack } => {
+        Command::Render { scene, size, time, camera, taps, out, explain, frames, timelapse, probe, layers, pack, from_pack } => {
             if let Some(dir) = from_pack {
                 return render_from_pack(cli.adapter.as_deref(), &dir, &out);
             }
@@ -383,6 +387,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let probe = probe.map(|p| p.parse::<pavilion::shader::probe::ProbeSpec>()).transpose().map_err(|e| anyhow!("--probe: {e}"))?;
             let Size(w, h) = size;
             let mut lp = load_preset(&scene)?;
+            if let Some(name) = &camera {
+                let assets = scene::load_assets(&lp).map_err(|e| anyhow!("{e}"))?;
+                assets.look_through(name, &mut lp.preset.camera).map_err(|e| anyhow!("--camera: {e}"))?;
+            }
             if let Some(n) = timelapse {
                 return render_timelapse(cli.adapter.as_deref(), &shaders, &lp, (w, h), &out, n);
             }

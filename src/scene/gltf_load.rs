@@ -16,7 +16,7 @@ pub struct AssetError {
 }
 
 /// Required extensions the loader implements. Any other required extension is refused.
-const SUPPORTED_REQUIRED: &[&str] = &[];
+const SUPPORTED_REQUIRED: &[&str] = &["KHR_mesh_quantization", "KHR_texture_transform", "KHR_materials_emissive_strength"];
 
 /// Limit on node nesting, so a file whose node hierarchy loops is refused instead of recursing.
 const MAX_DEPTH: usize = 64;
@@ -48,7 +48,21 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
             return Err(err(format!("requires glTF extension '{ext}', which Pavilion does not support{hint}")));
         }
     }
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| err(describe_gltf_error(&e)))?;
+    // The crate's validation refuses every required extension; those implemented here pass.
+    let mut invalid = Vec::new();
+    {
+        use gltf::json::validation::Validate;
+        let root = raw.document.as_json();
+        root.validate(root, gltf::json::Path::new, &mut |path, error| invalid.push((path(), error)));
+    }
+    invalid.retain(|(path, e)| {
+        let implemented = path.as_str().starts_with("extensionsRequired") && matches!(e, gltf::json::validation::Error::Unsupported);
+        !implemented
+    });
+    if !invalid.is_empty() {
+        return Err(err(describe_gltf_error(&gltf::Error::Validation(invalid))));
+    }
+    let gltf = raw;
     let doc = &gltf.document;
     let base = path.parent();
     let buffers = gltf::import_buffers(doc, base, gltf.blob.clone()).map_err(|e| err(format!("buffer: {}", describe_gltf_error(&e))))?;
@@ -70,7 +84,8 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
             base_color: pbr.base_color_factor(),
             roughness: pbr.roughness_factor(),
             metalness: pbr.metallic_factor(),
-            emissive: m.emissive_factor(),
+            // KHR_materials_emissive_strength scales the factor past 1.
+            emissive: m.emissive_factor().map(|e| e * m.emissive_strength().unwrap_or(1.0)),
             normal_scale: m.normal_texture().map_or(1.0, |n| n.scale()),
             base_color_tex: pbr.base_color_texture().map(|t| tex_image(t.texture())),
             metallic_roughness_tex: pbr.metallic_roughness_texture().map(|t| tex_image(t.texture())),
@@ -78,6 +93,21 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
             occlusion_tex: m.occlusion_texture().map(|t| tex_image(t.texture())),
         });
     }
+    // The UV set and KHR_texture_transform each material's textures are read with: the base
+    // colour's (else the metallic-roughness texture's); one set per material is drawn.
+    let material_uv: Vec<(u32, Option<[[f32; 3]; 2]>)> = doc
+        .materials()
+        .map(|m| {
+            let pbr = m.pbr_metallic_roughness();
+            let Some(info) = pbr.base_color_texture().or_else(|| pbr.metallic_roughness_texture()) else { return (0, None) };
+            let others = [m.normal_texture().map(|t| t.tex_coord()), m.occlusion_texture().map(|t| t.tex_coord()), m.emissive_texture().map(|t| t.tex_coord())];
+            let set = info.texture_transform().and_then(|t| t.tex_coord()).unwrap_or(info.tex_coord());
+            if others.iter().flatten().any(|&o| o != set) {
+                log::warn!("{}: material '{}' reads its textures from different UV sets; all are drawn with TEXCOORD_{set}", path.display(), m.name().unwrap_or(""));
+            }
+            (set, info.texture_transform().map(|t| uv_matrix(t.offset(), t.rotation(), t.scale())))
+        })
+        .collect();
     let default_material = asset.materials.len();
     let mut needs_default = false;
 
@@ -88,11 +118,12 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
         for (pi, prim) in mesh.primitives().enumerate() {
             let where_ = format!("mesh {} '{}' primitive {pi}", mesh.index(), mesh.name().unwrap_or(""));
             let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-            let Some(positions) = reader.read_positions() else {
+            let attribute = |sem: gltf::Semantic| prim.get(&sem).map(|a| read_floats(&a, &buffers).map_err(|e| err(format!("{where_}: {sem:?}: {e}"))));
+            let Some(positions) = attribute(gltf::Semantic::Positions) else {
                 return Err(err(format!("{where_}: has no POSITION attribute")));
             };
             let mut vertices: Vec<Vertex> =
-                positions.map(|p| Vertex { position: p, ..Default::default() }).collect();
+                positions?.into_iter().map(|p| Vertex { position: [p[0], p[1], p[2]], ..Default::default() }).collect();
             if let Some(bad) = vertices.iter().position(|v| !v.position.iter().all(|c| c.is_finite())) {
                 return Err(err(format!("{where_}: vertex {bad} has a non-finite position")));
             }
@@ -118,24 +149,31 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
                 }
             };
             let mut has_normals = false;
-            if let Some(ns) = reader.read_normals() {
-                for (v, nrm) in vertices.iter_mut().zip(ns) {
-                    v.normal = nrm;
+            if let Some(ns) = attribute(gltf::Semantic::Normals) {
+                for (v, nrm) in vertices.iter_mut().zip(ns?) {
+                    // Quantised normals are not unit length.
+                    v.normal = Vec3::new(nrm[0], nrm[1], nrm[2]).normalize_or_zero().into();
                 }
                 has_normals = vertices.iter().all(|v| Vec3::from(v.normal).length_squared() > 1e-12 && v.normal.iter().all(|c| c.is_finite()));
             }
             if !has_normals {
                 compute_normals(&mut vertices, &indices);
             }
-            if let Some(uvs) = reader.read_tex_coords(0) {
-                for (v, uv) in vertices.iter_mut().zip(uvs.into_f32()) {
-                    v.uv = uv;
+            let (uv_set, uv_transform) = prim.material().index().and_then(|i| material_uv.get(i).copied()).unwrap_or((0, None));
+            let uvs = attribute(gltf::Semantic::TexCoords(uv_set)).or_else(|| (uv_set != 0).then(|| attribute(gltf::Semantic::TexCoords(0))).flatten());
+            if let Some(uvs) = uvs {
+                for (v, uv) in vertices.iter_mut().zip(uvs?) {
+                    v.uv = match uv_transform {
+                        Some(m) => [m[0][0] * uv[0] + m[0][1] * uv[1] + m[0][2], m[1][0] * uv[0] + m[1][1] * uv[1] + m[1][2]],
+                        None => [uv[0], uv[1]],
+                    };
                 }
             }
-            match reader.read_tangents() {
+            match attribute(gltf::Semantic::Tangents) {
                 Some(ts) => {
-                    for (v, t) in vertices.iter_mut().zip(ts) {
-                        v.tangent = t;
+                    for (v, t) in vertices.iter_mut().zip(ts?) {
+                        let xyz = Vec3::new(t[0], t[1], t[2]).normalize_or_zero();
+                        v.tangent = [xyz.x, xyz.y, xyz.z, if t.get(3).copied().unwrap_or(1.0) < 0.0 { -1.0 } else { 1.0 }];
                     }
                 }
                 None => compute_tangents(&mut vertices, &indices),
@@ -163,7 +201,7 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
         }
     };
     for root in roots {
-        visit(&root, Mat4::IDENTITY, 0, &mesh_prims, &mut asset.nodes).map_err(err)?;
+        visit(&root, Mat4::IDENTITY, 0, &mesh_prims, &mut asset.nodes, &mut asset.cameras).map_err(err)?;
     }
     if asset.nodes.is_empty() {
         return Err(err("the file has no mesh to draw".into()));
@@ -171,7 +209,7 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
     Ok(asset)
 }
 
-fn visit(node: &gltf::Node, parent: Mat4, depth: usize, prims: &[Vec<usize>], out: &mut Vec<NodeInstance>) -> Result<(), String> {
+fn visit(node: &gltf::Node, parent: Mat4, depth: usize, prims: &[Vec<usize>], out: &mut Vec<NodeInstance>, cameras: &mut Vec<super::mesh::CameraData>) -> Result<(), String> {
     if depth > MAX_DEPTH {
         return Err(format!("node {} is nested more than {MAX_DEPTH} deep (does the hierarchy loop?)", node.index()));
     }
@@ -185,10 +223,78 @@ fn visit(node: &gltf::Node, parent: Mat4, depth: usize, prims: &[Vec<usize>], ou
             out.push(NodeInstance { mesh: m, world_from_local: world });
         }
     }
+    if let Some(cam) = node.camera() {
+        let name = cam.name().or(node.name()).map(str::to_owned).unwrap_or_else(|| format!("camera{}", cam.index()));
+        let (yfov_rad, znear, zfar) = match cam.projection() {
+            gltf::camera::Projection::Perspective(p) => (Some(p.yfov()), p.znear(), p.zfar()),
+            gltf::camera::Projection::Orthographic(o) => (None, o.znear(), Some(o.zfar())),
+        };
+        cameras.push(super::mesh::CameraData { name, world_from_camera: world, yfov_rad, znear, zfar });
+    }
     for child in node.children() {
-        visit(&child, world, depth + 1, prims, out)?;
+        visit(&child, world, depth + 1, prims, out, cameras)?;
     }
     Ok(())
+}
+
+/// KHR_texture_transform's offset · rotation · scale as the two rows of a 2×3 matrix.
+fn uv_matrix(offset: [f32; 2], rotation: f32, scale: [f32; 2]) -> [[f32; 3]; 2] {
+    let (s, c) = rotation.sin_cos();
+    [[c * scale[0], s * scale[1], offset[0]], [-s * scale[0], c * scale[1], offset[1]]]
+}
+
+/// An accessor's elements as floats, whatever its component type: floats as they are,
+/// integers as integers or, when `normalized`, mapped to [0, 1] or [-1, 1] (KHR_mesh_quantization
+/// writes both). Sparse accessors are read through the glTF crate's own reader.
+fn read_floats(a: &gltf::Accessor, buffers: &[gltf::buffer::Data]) -> Result<Vec<Vec<f32>>, String> {
+    use gltf::accessor::DataType as D;
+    let dims = a.dimensions().multiplicity();
+    let size = a.data_type().size();
+    let count = a.count();
+    let mut out = vec![vec![0.0f32; dims]; count];
+    if a.sparse().is_some() {
+        return read_sparse(a, buffers, dims);
+    }
+    let Some(view) = a.view() else { return Ok(out) };
+    let data = buffers.get(view.buffer().index()).ok_or("the accessor's buffer is missing")?;
+    // Matrix columns are padded to 4 bytes; the attributes drawn here are vectors.
+    let stride = view.stride().unwrap_or(dims * size);
+    let start = view.offset() + a.offset();
+    let end = start + stride * count.saturating_sub(1) + dims * size;
+    if count > 0 && (end > view.offset() + view.length() || end > data.0.len()) {
+        return Err(format!("the accessor reads past its buffer view ({end} > {})", (view.offset() + view.length()).min(data.0.len())));
+    }
+    let norm = a.normalized();
+    for (i, v) in out.iter_mut().enumerate() {
+        for (k, x) in v.iter_mut().enumerate() {
+            let o = start + i * stride + k * size;
+            let b = &data.0[o..o + size];
+            *x = match a.data_type() {
+                D::F32 => f32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+                D::I8 if norm => (b[0] as i8 as f32 / 127.0).max(-1.0),
+                D::I8 => b[0] as i8 as f32,
+                D::U8 if norm => b[0] as f32 / 255.0,
+                D::U8 => b[0] as f32,
+                D::I16 if norm => (i16::from_le_bytes([b[0], b[1]]) as f32 / 32767.0).max(-1.0),
+                D::I16 => i16::from_le_bytes([b[0], b[1]]) as f32,
+                D::U16 if norm => u16::from_le_bytes([b[0], b[1]]) as f32 / 65535.0,
+                D::U16 => u16::from_le_bytes([b[0], b[1]]) as f32,
+                D::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f32,
+            };
+        }
+    }
+    Ok(out)
+}
+
+fn read_sparse(a: &gltf::Accessor, buffers: &[gltf::buffer::Data], dims: usize) -> Result<Vec<Vec<f32>>, String> {
+    let get = |b: gltf::Buffer| buffers.get(b.index()).map(|d| &d.0[..]);
+    let bad = || "a sparse accessor that is not of floats".to_string();
+    match dims {
+        2 => gltf::accessor::Iter::<[f32; 2]>::new(a.clone(), get).map(|it| it.map(|v| v.to_vec()).collect()).ok_or_else(bad),
+        3 => gltf::accessor::Iter::<[f32; 3]>::new(a.clone(), get).map(|it| it.map(|v| v.to_vec()).collect()).ok_or_else(bad),
+        4 => gltf::accessor::Iter::<[f32; 4]>::new(a.clone(), get).map(|it| it.map(|v| v.to_vec()).collect()).ok_or_else(bad),
+        _ => Err(bad()),
+    }
 }
 
 fn strip_to_list(ix: &[u32]) -> Vec<u32> {

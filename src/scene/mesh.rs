@@ -66,6 +66,17 @@ impl Default for MaterialData {
     }
 }
 
+/// A glTF camera: its name (the camera's, else its node's), where its node puts it, and its
+/// projection (None for an orthographic one, which the renderer cannot take).
+#[derive(Clone, Debug)]
+pub struct CameraData {
+    pub name: String,
+    pub world_from_camera: glam::Mat4,
+    pub yfov_rad: Option<f32>,
+    pub znear: f32,
+    pub zfar: Option<f32>,
+}
+
 /// A mesh placed in the asset's space.
 #[derive(Clone, Debug)]
 pub struct NodeInstance {
@@ -77,6 +88,8 @@ pub struct NodeInstance {
 #[derive(Clone, Debug, Default)]
 pub struct AssetData {
     pub name: String,
+    /// The file's cameras, placed by their nodes (in the file's frame).
+    pub cameras: Vec<CameraData>,
     pub meshes: Vec<MeshData>,
     pub materials: Vec<MaterialData>,
     pub textures: Vec<TextureData>,

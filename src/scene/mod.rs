@@ -29,6 +29,46 @@ pub struct SceneAssets {
 
 pub use gltf_load::AssetError;
 
+impl SceneAssets {
+    /// Every camera of the scene's glTF files, placed where the preset puts its asset.
+    pub fn cameras(&self) -> Vec<mesh::CameraData> {
+        let mut out = Vec::new();
+        for (data, placement, _) in &self.assets {
+            for c in &data.cameras {
+                out.push(mesh::CameraData { world_from_camera: *placement * c.world_from_camera, ..c.clone() });
+            }
+        }
+        out
+    }
+
+    /// The preset's camera looking through the file camera `name`: its position, its view
+    /// (-Z of its node), its vertical field of view and its clip distances (within the
+    /// preset's ranges). An unknown name lists the cameras there are.
+    pub fn look_through(&self, name: &str, camera: &mut preset::CameraParams) -> Result<(), String> {
+        let cams = self.cameras();
+        let Some(c) = cams.iter().find(|c| c.name == name) else {
+            let names: Vec<&str> = cams.iter().map(|c| c.name.as_str()).collect();
+            return Err(match names.is_empty() {
+                true => format!("no camera '{name}': the scene's glTF files have no cameras"),
+                false => format!("no camera '{name}'; the scene's cameras: {}", names.join(", ")),
+            });
+        };
+        let Some(yfov) = c.yfov_rad else { return Err(format!("camera '{name}' is orthographic; only perspective cameras can be looked through")) };
+        let m = c.world_from_camera;
+        let pos = m.transform_point3(glam::Vec3::ZERO);
+        let forward = m.transform_vector3(glam::Vec3::NEG_Z).normalize_or(glam::Vec3::NEG_Z);
+        if !pos.is_finite() {
+            return Err(format!("camera '{name}' has a non-finite placement"));
+        }
+        camera.position = pos.into();
+        camera.target = (pos + forward).into();
+        camera.fov_deg = yfov.to_degrees().clamp(1.0, 120.0);
+        camera.near_m = c.znear.clamp(0.01, 10.0);
+        camera.far_m = c.zfar.unwrap_or(camera.far_m).clamp(10.0, 100000.0).max(camera.near_m * 2.0);
+        Ok(())
+    }
+}
+
 /// Loads every glTF file a preset names (paths relative to the preset's folder).
 pub fn load_assets(p: &LoadedPreset) -> Result<SceneAssets, gltf_load::AssetError> {
     let mut assets = Vec::new();
