@@ -2,6 +2,16 @@
 // texel (u, v) in [-1, 1] with u to the right and v down.
 #define_import_path pavilion::cubemap
 
+// Mirrors EnvCaptureGpu: the parameters of one face of an environment capture (the sky's,
+// environment_capture.wgsl, and an HDRI's, environment_hdri.wgsl).
+struct EnvParams {
+    // x face size (texels), y the layer's limb-darkening weight (1 stratus, 0 cumulus), z unused,
+    // w the face (0-5).
+    params: vec4<f32>,
+    // rgb the clouds' radiance straight up (pre-exposed), a their opacity (0 without clouds).
+    cloud: vec4<f32>,
+};
+
 fn cube_dir(face: u32, uv: vec2<f32>) -> vec3<f32> {
     // Branch-free: the face's axis, and the u and v axes on it.
     let f = min(face, 5u);

@@ -7,16 +7,8 @@
 // Reads: sky.view. Writes: environment.cube.
 #import pavilion::view::View
 #import pavilion::math::{finite_rgb, fullscreen_position}
-#import pavilion::cubemap::cube_dir
+#import pavilion::cubemap::{EnvParams, cube_dir}
 #import pavilion::atmosphere::{Atmosphere, sky_view_uv, atmosphere_origin}
-
-struct EnvParams {
-    // x face size (texels), y the layer's limb-darkening weight (1 stratus, 0 cumulus), z unused,
-    // w the face (0-5).
-    params: vec4<f32>,
-    // rgb the clouds' radiance straight up (pre-exposed), a their opacity (0 without clouds).
-    cloud: vec4<f32>,
-};
 
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<uniform> atmosphere: Atmosphere;

@@ -5,14 +5,8 @@
 // Writes: environment.cube.
 #import pavilion::view::View
 #import pavilion::math::{PI, finite_rgb, fullscreen_position}
-#import pavilion::cubemap::cube_dir
+#import pavilion::cubemap::{EnvParams, cube_dir}
 #import pavilion::hdri::{Hdri, hdri_radiance}
-
-struct EnvParams {
-    // x face size (texels), y z unused, w the face (0-5).
-    params: vec4<f32>,
-    cloud: vec4<f32>,
-};
 
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<uniform> hdri: Hdri;

@@ -133,7 +133,7 @@ pub struct EnvironmentCache {
 }
 
 crate::uniform! {
-    /// Mirrors `EnvParams` in shaders/passes/environment_capture.wgsl.
+    /// Mirrors `EnvParams` in shaders/lib/cubemap.wgsl.
     pub struct EnvCaptureGpu {
         /// Face size (texels), unused ×2, face index.
         pub params: [f32; 4],
