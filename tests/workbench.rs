@@ -460,3 +460,37 @@ fn the_next_session_remembers_the_view_and_the_last_preset() {
     assert!(h.state().remembered().view.false_colour);
     assert!(h.state().console().iter().any(|l| l.contains(&path.display().to_string()) && l.contains("Ctrl+O")), "{:?}", h.state().console());
 }
+
+/// The cameras of the scene's glTF files are offered in the camera section: picking one
+/// looks through it (and undoes like any edit).
+#[test]
+fn a_files_camera_is_picked_from_the_camera_section() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/pavilion_afternoon.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    h.state_mut().drop_file(std::path::Path::new("/usr/share/assimp/models/glTF2/cameras/Cameras.gltf"));
+    steps(&mut h, 3);
+    let before = h.state().preset().camera.clone();
+    h.get_by_label("camera").click();
+    // The scene with the file's cameras arrives from the render thread.
+    let mut offered = false;
+    for _ in 0..200 {
+        std::thread::sleep(Duration::from_millis(30));
+        h.step();
+        if h.query_by_label("look through").is_some() {
+            offered = true;
+            break;
+        }
+    }
+    assert!(offered, "no camera picker: {:?}", h.state().console());
+    h.get_by_label("look through").click();
+    steps(&mut h, 2);
+    h.get_by_label("camera0").click();
+    steps(&mut h, 2);
+    let cam = h.state().preset().camera.clone();
+    assert_ne!(cam, before, "{:?}", h.state().console());
+    assert!((cam.fov_deg - 0.7f32.to_degrees()).abs() < 1e-3, "the file camera's field of view: {}", cam.fov_deg);
+    assert!(h.state_mut().undo());
+    assert_eq!(h.state().preset().camera, before, "undone");
+}

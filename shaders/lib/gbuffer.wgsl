@@ -12,3 +12,10 @@ struct GBufferOut {
     @location(2) material: vec4<f32>,
     @location(3) emissive: vec4<f32>,
 };
+
+// The G-buffer pass's switches, read by every pass that evaluates materials (gbuffer,
+// transparent). Rust side: GBufferOptionsGpu in src/render/passes/gbuffer.rs.
+struct GBufferOptions {
+    // x 1 = use normal maps, y 1 = use roughness/metalness maps, z 1 = use occlusion maps, w unused.
+    flags: vec4<f32>,
+};

@@ -1,6 +1,6 @@
-// Point lights (the lanterns): positions, intensities and the cube shadow map of each, as
-// six perspective faces in a depth array (layer = light * 6 + face). Rust side:
-// src/render/passes/lanterns.rs (LanternsGpu).
+// Point and spot lights (the lanterns, then the glTF files' KHR_lights_punctual lights):
+// positions, intensities, cones and the cube shadow map of each, as six perspective faces in a
+// depth array (layer = light * 6 + face). Rust side: src/render/passes/lanterns.rs (LanternsGpu).
 #define_import_path pavilion::lanterns
 
 const MAX_LANTERNS: u32 = 8u;
@@ -14,7 +14,19 @@ struct Lanterns {
     colors: array<vec4<f32>, 8>,
     // clip_from_world of each cube face: +X, -X, +Y, -Y, +Z, -Z.
     faces: array<mat4x4<f32>, 48>,
+    // x cos of the outer cone (-2 for a point light), y 1 / (cos inner - cos outer), z shadowed (1/0).
+    cones: array<vec4<f32>, 8>,
+    // xyz the spot's axis (where it points).
+    spots: array<vec4<f32>, 8>,
 };
+
+// A spot light's cone at direction `from_light` (unit, from the light towards the point): 1
+// inside the inner cone, 0 outside the outer one, smooth between (KHR_lights_punctual's
+// recommended falloff). Exactly 1 for a point light.
+fn spot_cone(cone: vec4<f32>, axis: vec3<f32>, from_light: vec3<f32>) -> f32 {
+    let t = clamp((dot(axis, from_light) - cone.x) * cone.y, 0.0, 1.0);
+    return t * t;
+}
 
 // The face of a cube map around the light that the direction d falls on.
 fn cube_face(d: vec3<f32>) -> u32 {

@@ -7,7 +7,7 @@
 // Reads: gbuffer.depth, clouds' march, lanterns. Writes: lighting.hdr (added).
 #import pavilion::view::View
 #import pavilion::math::{saturate, fullscreen_position, finite_rgb}
-#import pavilion::lanterns::Lanterns
+#import pavilion::lanterns::{Lanterns, spot_cone}
 
 struct FlareParams {
     // x intensity, y ghost count, z halo strength, w occlusion samples.
@@ -151,8 +151,11 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     }
     for (var i = 0u; i < u32(lanterns.params.x); i++) {
         if vis[i + 1u] > 0.0 {
-            let d = distance(view.camera_pos.xyz, lanterns.lights[i].xyz);
-            color += ghosts(q, lantern_source(i).q) * lanterns.colors[i].rgb / max(d * d, 1e-2) * vis[i + 1u];
+            let to_camera = view.camera_pos.xyz - lanterns.lights[i].xyz;
+            let d = length(to_camera);
+            // A spot light flares only for a camera inside its cone.
+            let cone = spot_cone(lanterns.cones[i], lanterns.spots[i].xyz, to_camera / max(d, 1e-4));
+            color += ghosts(q, lantern_source(i).q) * lanterns.colors[i].rgb / max(d * d, 1e-2) * vis[i + 1u] * cone;
         }
     }
     return vec4<f32>(finite_rgb(color * flare.params.x * view.camera_pos.w), 1.0);

@@ -1,11 +1,12 @@
-// lanterns light: the point lights added to the lit G-buffer — the windowed inverse-square
-// falloff through each lantern's cube shadow, with the same BRDF (and settled snow) as the
-// lighting pass. Drawn only while the lanterns are lit, so by day they cost nothing.
+// lanterns light: the point and spot lights added to the lit G-buffer — the windowed
+// inverse-square falloff (and a spot's cone) through each light's cube shadow, with the same
+// BRDF (and settled snow) as the lighting pass. Drawn only while a light burns (the lanterns at
+// dusk and night, a glTF file's lights always), so by day in a scene without them it costs nothing.
 // Reads: gbuffer.*, lanterns.shadow. Writes: lighting.hdr (added).
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{finite_rgb, fullscreen_position}
 #import pavilion::brdf::{Surface, brdf_cos, with_snow}
-#import pavilion::lanterns::{Lanterns, lantern_shadow, lantern_shadow_layer, point_falloff}
+#import pavilion::lanterns::{Lanterns, lantern_shadow, lantern_shadow_layer, point_falloff, spot_cone}
 #import pavilion::lighting::LightingParams
 
 @group(0) @binding(0) var<uniform> view: View;
@@ -40,10 +41,10 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         let to_light = lanterns.lights[i].xyz - pos;
         let dist = length(to_light);
         let l = to_light / max(dist, 1e-4);
-        let falloff = point_falloff(dist, lanterns.lights[i].w, lanterns.colors[i].w);
+        let falloff = point_falloff(dist, lanterns.lights[i].w, lanterns.colors[i].w) * spot_cone(lanterns.cones[i], lanterns.spots[i].xyz, -l);
         if dot(n, l) > 0.0 && falloff > 0.0 {
             var vis = 1.0;
-            if lanterns.params.y > 0.5 {
+            if lanterns.cones[i].z > 0.5 {
                 let at = lantern_shadow_layer(lanterns.lights[i].xyz, i, lanterns.params.w, pos, n);
                 vis = lantern_shadow(lanterns.faces[u32(at.w)], lantern_map, shadow_sampler, at, lanterns.params.z, lanterns.params.w);
             }

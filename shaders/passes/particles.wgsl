@@ -10,7 +10,7 @@
 #import pavilion::view::{View, world_from_pixel, lens_focus}
 #import pavilion::math::{PI, saturate, finite_rgb}
 #import pavilion::particles::{Particle, ParticleSim, particle_random}
-#import pavilion::lanterns::{Lanterns, point_falloff}
+#import pavilion::lanterns::{Lanterns, point_falloff, spot_cone}
 #import pavilion::shadow::{Cascades, shadow_visibility}
 
 @group(0) @binding(0) var<uniform> view: View;
@@ -55,8 +55,10 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
         let sun = shadow_visibility(cascades, shadow_map, shadow_sampler, p.pos.xyz, view.light_dir.xyz, 1.0, view_dist);
         var e = view.light_illuminance.rgb * sun + vec3<f32>(PI * sim.wind.w);
         for (var i = 0u; i < u32(lanterns.params.x); i++) {
-            let d = distance(lanterns.lights[i].xyz, p.pos.xyz);
-            e += lanterns.colors[i].rgb * point_falloff(d, lanterns.lights[i].w, lanterns.colors[i].w);
+            let to_flake = p.pos.xyz - lanterns.lights[i].xyz;
+            let d = length(to_flake);
+            let cone = spot_cone(lanterns.cones[i], lanterns.spots[i].xyz, to_flake / max(d, 1e-4));
+            e += lanterns.colors[i].rgb * point_falloff(d, lanterns.lights[i].w, lanterns.colors[i].w) * cone;
         }
         // A flake: albedo 0.9, lit from all sides about equally.
         color = vec4<f32>(0.9 / PI * e * view.camera_pos.w, 0.85);

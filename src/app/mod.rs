@@ -159,6 +159,8 @@ pub struct Workbench {
     thread_alive: bool,
     shader_root: PathBuf,
     materials: Vec<MaterialInfo>,
+    /// The scene's glTF cameras, to look through from the camera section.
+    cameras: Vec<crate::scene::mesh::CameraData>,
     /// Every pipeline's errors, as of the last reload.
     pipeline_errors: Vec<String>,
     /// The viewport's thread, which draws taps for display on the renderer's device.
@@ -264,7 +266,7 @@ impl Workbench {
         let saved = live.preset.preset.clone();
         let pipeline_errors = render_thread::pipeline_errors(&live.renderer);
         let console = pipeline_errors.iter().map(|e| format!("pipeline {e}")).collect();
-        let (preset, materials) = (live.preset.clone(), render_thread::materials(&live));
+        let (preset, materials, cameras) = (live.preset.clone(), render_thread::materials(&live), live.scene.cameras.clone());
         let shader_root = live.renderer.cache.library().root().to_path_buf();
         let shader_params = live.renderer.cache.shader_params();
         let (device, queue) = (live.renderer.device.clone(), live.renderer.queue.clone());
@@ -280,6 +282,7 @@ impl Workbench {
             thread_alive: true,
             shader_root,
             materials,
+            cameras,
             pipeline_errors,
             watcher,
             view: ViewState::new(0),
@@ -508,7 +511,10 @@ impl Workbench {
                     self.previous_shader = previous;
                     self.dirty_frame = true;
                 }
-                Reply::Scene { materials } => self.materials = materials,
+                Reply::Scene { materials, cameras } => {
+                    self.materials = materials;
+                    self.cameras = cameras;
+                }
                 Reply::ShaderParams(params) => self.shader_params = params,
                 Reply::Probed(Ok(spec)) => {
                     if let Some(s) = &spec {
@@ -1171,7 +1177,12 @@ impl Workbench {
             }
             let header = egui::CollapsingHeader::new(pass.unwrap_or(key)).id_salt(key).default_open(key == "time" || key == "exposure");
             let declared: Vec<&ShaderParam> = self.shader_params.iter().filter(|sp| pass.is_some_and(|n| shader_pass(&sp.file) == Some(n))).collect();
+            let cameras = &self.cameras;
+            let console = &mut self.console;
             let shown = header.show(ui, |ui| {
+                if key == "camera" && !cameras.is_empty() {
+                    changed |= camera_picker(ui, cameras, &mut preset.camera, console);
+                }
                 let Some(section) = preset.section_mut(key) else { return };
                 for f in &fields {
                     changed |= field_control(ui, section, f);
@@ -1526,6 +1537,26 @@ fn shader_param_control(ui: &mut egui::Ui, values: &mut crate::settings::preset:
     false
 }
 
+/// "Look through" a glTF camera of the scene: sets the preset's camera from it (an undoable
+/// edit like any other). True when it changed the camera.
+fn camera_picker(ui: &mut egui::Ui, cameras: &[crate::scene::mesh::CameraData], camera: &mut crate::settings::preset::CameraParams, console: &mut Vec<String>) -> bool {
+    let mut chosen = None;
+    egui::ComboBox::from_label("look through").selected_text("a file's camera…").show_ui(ui, |ui| {
+        for c in cameras {
+            let label = if c.yfov_rad.is_some() { c.name.clone() } else { format!("{} (orthographic)", c.name) };
+            if ui.selectable_label(false, label).clicked() {
+                chosen = Some(c.name.clone());
+            }
+        }
+    });
+    let Some(name) = chosen else { return false };
+    let before = camera.clone();
+    if let Err(e) = crate::scene::look_through(cameras, &name, camera) {
+        console.push(e);
+    }
+    *camera != before
+}
+
 fn report_ran(report: &Option<crate::render::FrameReport>, pass: &str) -> bool {
     report.as_ref().is_some_and(|r| r.passes.iter().any(|p| p.ran && p.name == pass))
 }
@@ -1607,6 +1638,8 @@ fn field_control(ui: &mut egui::Ui, section: &mut dyn Settings, f: &FieldInfo) -
         }
         _ => {}
     }
-    next != value && section.set_value(f.name, &next)
+    // A slider clamps in f64: a value at the end of its range that f32 cannot hold exactly
+    // (0.01) comes back the same after the round trip, and is no edit.
+    next != value && section.set_value(f.name, &next) && section.value(f.name).as_ref() != Some(&value)
 }
 

@@ -88,7 +88,8 @@ pub enum Reply {
     Cancelled { generation: u64 },
     /// A shader reload (or a return to the previous version) and every pipeline's errors after it.
     Reloaded { reload: Reload, at: Instant, errors: Vec<String>, previous: Option<String>, compare: Option<Box<EditCompare>> },
-    Scene { materials: Vec<MaterialInfo> },
+    /// A new scene is on the GPU: its materials and its files' cameras.
+    Scene { materials: Vec<MaterialInfo>, cameras: Vec<crate::scene::mesh::CameraData> },
     /// The `override` constants the pipelines declare changed (after a reload or a rebuild).
     ShaderParams(Vec<crate::shader::params::ShaderParam>),
     /// The probe asked for is shown (Ok) or why it cannot be.
@@ -195,7 +196,7 @@ impl Worker {
                     Command::Upload(assets, preset) => {
                         self.live.scene = self.live.renderer.upload_scene(&assets, &preset);
                         self.applied = preset.materials.clone();
-                        Some(Reply::Scene { materials: materials(&self.live) })
+                        Some(Reply::Scene { materials: materials(&self.live), cameras: self.live.scene.cameras.clone() })
                     }
                     Command::RestartViews => {
                         self.live.view.restart();

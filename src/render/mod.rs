@@ -222,10 +222,11 @@ impl Renderer {
         let light_up = gate(frame.light != frame::LightSource::None, "neither the sun nor the moon is above the horizon");
         let shadows_on = enabled(p.shadows.enabled, "shadows").and(light_up);
         let shadows = f.pass("shadows", shadows_on, |f, ()| ps.shadows.record(f, scene, &frame, &p.shadows)).unwrap_or_else(|| ps.shadows.off(f.queue));
-        // 5. the lanterns at dusk and night, their cube shadows when stale.
+        // 5. the lanterns at dusk and night and the glTF files' lights, their cube shadows when stale.
         let caster = ps.shadows.caster();
-        let lanterns_on = passes::lanterns::when(&p.lanterns, frame.sun_elevation_deg());
-        let lanterns = f.pass("lanterns", lanterns_on, |f, ()| ps.lanterns.record(f, scene, caster, &p.lanterns, t));
+        let lanterns_lit = passes::lanterns::lit(&p.lanterns, frame.sun_elevation_deg());
+        let lanterns_on = passes::lanterns::when(&p.lanterns, frame.sun_elevation_deg(), scene.lights.len());
+        let lanterns = f.pass("lanterns", lanterns_on, |f, ()| ps.lanterns.record(f, scene, caster, &p.lanterns, t, lanterns_lit));
         let lanterns = lanterns.unwrap_or_else(|| ps.lanterns.off(f.queue, &p.lanterns, t));
         // 6. materials into the G-buffer, then the occlusion of the sky light.
         let gbuffer = f.pass("gbuffer", Ok(()), |f, ()| ps.gbuffer.record(f, scene, targets, &p.gbuffer));
@@ -245,6 +246,13 @@ impl Renderer {
         // 8. the water surface over the lit scene (before the sky's aerial perspective).
         let water_on = ocean.clone().ok_or(Skip(if p.ocean.enabled { "the ocean did not run" } else { "passes.ocean.enabled is false" }.into()));
         f.pass("water", water_on, |f, o| ps.water.record(f, targets, &o, &shadows, &environment, &p.water));
+        // 8b. the glTF files' blended surfaces over the lit scene and the water, farthest first.
+        let transparent_on = passes::transparent::when(&p.transparent, scene).and(lit.clone().ok_or(Skip("the scene was not lit".into())));
+        let lantern_map = ps.lanterns.map_view().clone();
+        f.pass("transparent", transparent_on, |f, lit| {
+            let inputs = passes::transparent::TransparentInputs { lit: &lit, shadows: &shadows, lanterns: &lanterns, lantern_map: &lantern_map, environment: &environment, options: &ps.gbuffer.options };
+            ps.transparent.record(f, scene, targets, frame.camera.position, inputs)
+        });
         // 9. the sky behind the geometry and aerial perspective over it (or only its LUTs).
         let sky_on = match hdri_background {
             Some(g) => Ok(Some(g)),

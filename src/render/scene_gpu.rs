@@ -4,7 +4,7 @@
 use glam::{Mat4, Vec3};
 use wgpu::util::DeviceExt;
 
-use crate::scene::mesh::{MaterialData, TextureData};
+use crate::scene::mesh::{AlphaMode, LightData, MaterialData, SamplerData, TextureData, Wrap};
 use crate::settings::preset::MaterialOverride;
 use crate::scene::SceneAssets;
 
@@ -13,6 +13,8 @@ use crate::scene::SceneAssets;
 pub struct ObjectGpu {
     pub world_from_local: [[f32; 4]; 4],
     pub normal_from_local: [[f32; 4]; 4],
+    /// x 1 when the mesh has vertex colours, yzw unused.
+    pub flags: [f32; 4],
 }
 
 crate::uniform! {
@@ -33,6 +35,10 @@ pub struct Draw {
     pub object: u32,
     pub material: usize,
     pub casts_shadow: bool,
+    pub alpha: AlphaMode,
+    pub double_sided: bool,
+    /// World-space centre of its bounds, for sorting blended draws back to front.
+    pub center: Vec3,
 }
 
 pub struct GpuMaterial {
@@ -53,6 +59,10 @@ pub struct GpuScene {
     pub triangles: usize,
     /// The HDRI environment, when the preset names one.
     pub hdri: Option<crate::render::hdri::GpuHdri>,
+    /// The glTF files' point and spot lights, in world space.
+    pub lights: Vec<LightData>,
+    /// The glTF files' cameras, in world space.
+    pub cameras: Vec<crate::scene::mesh::CameraData>,
 }
 
 impl GpuScene {
@@ -71,15 +81,8 @@ impl GpuScene {
         let mut materials = Vec::new();
         let mut lo = Vec3::splat(f32::INFINITY);
         let mut hi = Vec3::splat(f32::NEG_INFINITY);
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("gbuffer::material_sampler"),
-            address_mode_u: wgpu::AddressMode::Repeat,
-            address_mode_v: wgpu::AddressMode::Repeat,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
-            ..Default::default()
-        });
+        let mut samplers: std::collections::HashMap<SamplerData, wgpu::Sampler> = Default::default();
+        let mut lights = Vec::new();
         let defaults = DefaultTextures::new(device, queue);
         for (asset, placement, aref) in &scene.assets {
             let mat_base = materials.len();
@@ -99,7 +102,9 @@ impl GpuScene {
                     view(m.normal_tex, false, TexKind::Normal),
                     view(m.metallic_roughness_tex, false, TexKind::Data),
                     view(m.occlusion_tex, false, TexKind::Data),
+                    view(m.emissive_tex, true, TexKind::Color),
                 ];
+                let samp: Vec<wgpu::Sampler> = m.samplers.iter().map(|d| samplers.entry(*d).or_insert_with(|| create_sampler(device, d)).clone()).collect();
                 let gpu = material_gpu(m, overrides.get(&m.name));
                 let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("gbuffer::material"),
@@ -109,14 +114,11 @@ impl GpuScene {
                 let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("gbuffer::material"),
                     layout: material_layout,
-                    entries: &[
-                        wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
-                        wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&views[0]) },
-                        wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&views[1]) },
-                        wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&views[2]) },
-                        wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::TextureView(&views[3]) },
-                        wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(&sampler) },
-                    ],
+                    // The uniform, the five textures, then their five samplers.
+                    entries: &std::iter::once(wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() })
+                        .chain(views.iter().enumerate().map(|(i, v)| wgpu::BindGroupEntry { binding: 1 + i as u32, resource: wgpu::BindingResource::TextureView(v) }))
+                        .chain(samp.iter().enumerate().map(|(i, s)| wgpu::BindGroupEntry { binding: 6 + i as u32, resource: wgpu::BindingResource::Sampler(s) }))
+                        .collect::<Vec<_>>(),
                 });
                 materials.push(GpuMaterial { name: m.name.clone(), source: m.clone(), uniform, bind_group });
             }
@@ -133,26 +135,38 @@ impl GpuScene {
                 let normal = Mat4::from_mat3(glam::Mat3::from_mat4(world).inverse().transpose());
                 let mesh = &asset.meshes[node.mesh];
                 let (first_index, index_count, base_vertex) = mesh_ranges[node.mesh];
-                if aref.cast_shadows {
-                    for v in &mesh.vertices {
-                        let p = world.transform_point3(Vec3::from(v.position));
-                        lo = lo.min(p);
-                        hi = hi.max(p);
-                    }
+                let (mut dlo, mut dhi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+                for v in &mesh.vertices {
+                    let p = world.transform_point3(Vec3::from(v.position));
+                    dlo = dlo.min(p);
+                    dhi = dhi.max(p);
                 }
+                if aref.cast_shadows && !mesh.vertices.is_empty() {
+                    lo = lo.min(dlo);
+                    hi = hi.max(dhi);
+                }
+                let material = mat_base + mesh.material.min(asset.materials.len().saturating_sub(1));
+                let m = &materials[material].source;
                 draws.push(Draw {
                     first_index,
                     index_count,
                     base_vertex,
                     object: objects.len() as u32,
-                    material: mat_base + mesh.material.min(asset.materials.len().saturating_sub(1)),
+                    material,
                     casts_shadow: aref.cast_shadows,
+                    alpha: m.alpha_mode,
+                    double_sided: m.double_sided,
+                    center: (dlo + dhi) * 0.5,
                 });
-                objects.push(ObjectGpu { world_from_local: world.to_cols_array_2d(), normal_from_local: normal.to_cols_array_2d() });
+                let flags = [if mesh.has_colors { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0];
+                objects.push(ObjectGpu { world_from_local: world.to_cols_array_2d(), normal_from_local: normal.to_cols_array_2d(), flags });
+            }
+            for l in &asset.lights {
+                lights.push(LightData { position: placement.transform_point3(l.position), direction: placement.transform_vector3(l.direction).normalize_or(l.direction), ..l.clone() });
             }
         }
         if objects.is_empty() {
-            objects.push(ObjectGpu { world_from_local: Mat4::IDENTITY.to_cols_array_2d(), normal_from_local: Mat4::IDENTITY.to_cols_array_2d() });
+            objects.push(ObjectGpu { world_from_local: Mat4::IDENTITY.to_cols_array_2d(), normal_from_local: Mat4::IDENTITY.to_cols_array_2d(), flags: [0.0; 4] });
         }
         if lo.x > hi.x {
             (lo, hi) = (Vec3::splat(-1.0), Vec3::splat(1.0));
@@ -184,6 +198,8 @@ impl GpuScene {
             caster_bounds: (lo, hi),
             triangles,
             hdri: scene.hdri.clone().map(|m| crate::render::hdri::GpuHdri::upload(device, queue, m)),
+            lights,
+            cameras: scene.cameras(),
         }
     }
 
@@ -195,19 +211,34 @@ impl GpuScene {
         }
     }
 
-    /// Records the draws (vertex/index buffers bound here); `set_material` binds per-draw state.
-    pub fn draw<'a>(&'a self, pass: &mut wgpu::RenderPass<'a>, shadow_casters_only: bool, material_group: Option<u32>) {
+    /// Records the draws `keep` selects, in order (vertex/index buffers bound here); with
+    /// `material_group`, each draw's material is bound there.
+    pub fn draw<'a>(&'a self, pass: &mut wgpu::RenderPass<'a>, material_group: Option<u32>, keep: impl Fn(&Draw) -> bool) {
+        self.draw_list(pass, material_group, self.draws.iter().filter(|d| keep(d)));
+    }
+
+    /// Records `draws` in the order given.
+    pub fn draw_list<'a, 'd>(&'a self, pass: &mut wgpu::RenderPass<'a>, material_group: Option<u32>, draws: impl Iterator<Item = &'d Draw>) {
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-        for d in &self.draws {
-            if shadow_casters_only && !d.casts_shadow {
-                continue;
-            }
+        for d in draws {
             if let Some(g) = material_group {
                 pass.set_bind_group(g, &self.materials[d.material].bind_group, &[]);
             }
             pass.draw_indexed(d.first_index..d.first_index + d.index_count, d.base_vertex, d.object..d.object + 1);
         }
+    }
+
+    /// Whether any draw is blended (alphaMode BLEND): the transparent pass runs only then.
+    pub fn has_blended(&self) -> bool {
+        self.draws.iter().any(|d| d.alpha == AlphaMode::Blend)
+    }
+
+    /// The blended draws, farthest from `eye` first.
+    pub fn blended_back_to_front(&self, eye: Vec3) -> Vec<&Draw> {
+        let mut v: Vec<&Draw> = self.draws.iter().filter(|d| d.alpha == AlphaMode::Blend).collect();
+        v.sort_by(|a, b| b.center.distance_squared(eye).total_cmp(&a.center.distance_squared(eye)));
+        v
     }
 }
 
@@ -219,8 +250,28 @@ fn material_gpu(m: &MaterialData, o: Option<&MaterialOverride>) -> MaterialGpu {
     MaterialGpu {
         base_color: [b[0] * tint[0], b[1] * tint[1], b[2] * tint[2], b[3]],
         emissive_roughness: [m.emissive[0], m.emissive[1], m.emissive[2], rough.clamp(0.0, 1.0)],
-        params: [metal.clamp(0.0, 1.0), m.normal_scale, 0.0, 0.0],
+        params: [metal.clamp(0.0, 1.0), m.normal_scale, m.alpha_mode as u32 as f32, m.alpha_cutoff],
     }
+}
+
+fn create_sampler(device: &wgpu::Device, d: &SamplerData) -> wgpu::Sampler {
+    let address = |w: Wrap| match w {
+        Wrap::Repeat => wgpu::AddressMode::Repeat,
+        Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
+        Wrap::Mirror => wgpu::AddressMode::MirrorRepeat,
+    };
+    let filter = |linear: bool| if linear { wgpu::FilterMode::Linear } else { wgpu::FilterMode::Nearest };
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("gbuffer::material_sampler"),
+        address_mode_u: address(d.wrap[0]),
+        address_mode_v: address(d.wrap[1]),
+        mag_filter: filter(d.mag_linear),
+        min_filter: filter(d.min_linear),
+        mipmap_filter: if d.mip_linear { wgpu::MipmapFilterMode::Linear } else { wgpu::MipmapFilterMode::Nearest },
+        // Without a mipmap mode only the top level is read.
+        lod_max_clamp: if d.mipmaps { 32.0 } else { 0.0 },
+        ..Default::default()
+    })
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]

@@ -96,6 +96,20 @@ pub fn to_glb(asset: &AssetData) -> Result<Vec<u8>, String> {
             if let Some(t) = m.occlusion_tex {
                 v["occlusionTexture"] = json!({ "index": t });
             }
+            if let Some(t) = m.emissive_tex {
+                v["emissiveTexture"] = json!({ "index": t });
+            }
+            if m.double_sided {
+                v["doubleSided"] = json!(true);
+            }
+            match m.alpha_mode {
+                super::mesh::AlphaMode::Opaque => {}
+                super::mesh::AlphaMode::Mask => {
+                    v["alphaMode"] = json!("MASK");
+                    v["alphaCutoff"] = json!(m.alpha_cutoff);
+                }
+                super::mesh::AlphaMode::Blend => v["alphaMode"] = json!("BLEND"),
+            }
             v
         })
         .collect();

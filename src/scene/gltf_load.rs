@@ -6,7 +6,7 @@ use std::path::Path;
 use glam::{Mat4, Vec3};
 use thiserror::Error;
 
-use super::mesh::{compute_normals, compute_tangents, AssetData, MaterialData, MeshData, NodeInstance, TextureData, Vertex};
+use super::mesh::{compute_normals, compute_tangents, AlphaMode, AssetData, LightData, LightKind, MaterialData, MeshData, NodeInstance, SamplerData, TextureData, Vertex, Wrap};
 
 #[derive(Debug, Error)]
 #[error("{path}: {message}")]
@@ -16,7 +16,7 @@ pub struct AssetError {
 }
 
 /// Required extensions the loader implements. Any other required extension is refused.
-const SUPPORTED_REQUIRED: &[&str] = &["KHR_mesh_quantization", "KHR_texture_transform", "KHR_materials_emissive_strength"];
+const SUPPORTED_REQUIRED: &[&str] = &["KHR_mesh_quantization", "KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_lights_punctual"];
 
 /// Limit on node nesting, so a file whose node hierarchy loops is refused instead of recursing.
 const MAX_DEPTH: usize = 64;
@@ -79,6 +79,7 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
     let tex_image = |t: gltf::texture::Texture| t.source().index();
     for m in doc.materials() {
         let pbr = m.pbr_metallic_roughness();
+        let sampler = |t: Option<gltf::texture::Texture>| t.map_or_else(SamplerData::default, |t| sampler_of(&t.sampler()));
         asset.materials.push(MaterialData {
             name: m.name().map(str::to_owned).unwrap_or_else(|| format!("material{}", m.index().unwrap_or(0))),
             base_color: pbr.base_color_factor(),
@@ -91,6 +92,21 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
             metallic_roughness_tex: pbr.metallic_roughness_texture().map(|t| tex_image(t.texture())),
             normal_tex: m.normal_texture().map(|t| tex_image(t.texture())),
             occlusion_tex: m.occlusion_texture().map(|t| tex_image(t.texture())),
+            emissive_tex: m.emissive_texture().map(|t| tex_image(t.texture())),
+            samplers: [
+                sampler(pbr.base_color_texture().map(|t| t.texture())),
+                sampler(m.normal_texture().map(|t| t.texture())),
+                sampler(pbr.metallic_roughness_texture().map(|t| t.texture())),
+                sampler(m.occlusion_texture().map(|t| t.texture())),
+                sampler(m.emissive_texture().map(|t| t.texture())),
+            ],
+            alpha_mode: match m.alpha_mode() {
+                gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+                gltf::material::AlphaMode::Mask => AlphaMode::Mask,
+                gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+            },
+            alpha_cutoff: m.alpha_cutoff().unwrap_or(0.5).clamp(0.0, 1.0),
+            double_sided: m.double_sided(),
         });
     }
     // The UV set and KHR_texture_transform each material's textures are read with: the base
@@ -169,6 +185,15 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
                     };
                 }
             }
+            let mut has_colors = false;
+            if let Some(cs) = attribute(gltf::Semantic::Colors(0)) {
+                // RGB or RGBA, float or normalised integers: linear, alpha 1 when absent.
+                for (v, c) in vertices.iter_mut().zip(cs?) {
+                    let ch = |k: usize| c.get(k).copied().filter(|x| x.is_finite()).unwrap_or(1.0).clamp(0.0, 1.0);
+                    v.color = [ch(0), ch(1), ch(2), if c.len() > 3 { ch(3) } else { 1.0 }];
+                }
+                has_colors = true;
+            }
             match attribute(gltf::Semantic::Tangents) {
                 Some(ts) => {
                     for (v, t) in vertices.iter_mut().zip(ts?) {
@@ -183,12 +208,13 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
                 default_material
             });
             prims.push(asset.meshes.len());
-            asset.meshes.push(MeshData { name: where_, vertices, indices, material });
+            asset.meshes.push(MeshData { name: where_, vertices, indices, material, has_colors });
         }
         mesh_prims.push(prims);
     }
     if needs_default {
-        asset.materials.push(MaterialData { roughness: 0.6, metalness: 0.0, ..Default::default() });
+        // glTF's default material: single-sided, opaque.
+        asset.materials.push(MaterialData { roughness: 0.6, metalness: 0.0, double_sided: false, ..Default::default() });
     }
 
     let roots: Vec<gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
@@ -201,7 +227,11 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
         }
     };
     for root in roots {
-        visit(&root, Mat4::IDENTITY, 0, &mesh_prims, &mut asset.nodes, &mut asset.cameras).map_err(err)?;
+        let mut out = Placed { nodes: &mut asset.nodes, cameras: &mut asset.cameras, lights: &mut asset.lights, ignored_directional: 0 };
+        visit(&root, Mat4::IDENTITY, 0, &mesh_prims, &mut out).map_err(err)?;
+        if out.ignored_directional > 0 {
+            log::warn!("{}: {} directional light(s) not drawn: the sun (or the HDRI's light) is the scene's directional light", path.display(), out.ignored_directional);
+        }
     }
     if asset.nodes.is_empty() {
         return Err(err("the file has no mesh to draw".into()));
@@ -209,7 +239,15 @@ fn load_inner(path: &Path) -> Result<AssetData, AssetError> {
     Ok(asset)
 }
 
-fn visit(node: &gltf::Node, parent: Mat4, depth: usize, prims: &[Vec<usize>], out: &mut Vec<NodeInstance>, cameras: &mut Vec<super::mesh::CameraData>) -> Result<(), String> {
+/// What the node walk places: mesh instances, cameras and lights.
+struct Placed<'a> {
+    nodes: &'a mut Vec<NodeInstance>,
+    cameras: &'a mut Vec<super::mesh::CameraData>,
+    lights: &'a mut Vec<LightData>,
+    ignored_directional: usize,
+}
+
+fn visit(node: &gltf::Node, parent: Mat4, depth: usize, prims: &[Vec<usize>], out: &mut Placed) -> Result<(), String> {
     if depth > MAX_DEPTH {
         return Err(format!("node {} is nested more than {MAX_DEPTH} deep (does the hierarchy loop?)", node.index()));
     }
@@ -220,7 +258,7 @@ fn visit(node: &gltf::Node, parent: Mat4, depth: usize, prims: &[Vec<usize>], ou
     }
     if let Some(mesh) = node.mesh() {
         for &m in prims.get(mesh.index()).map(Vec::as_slice).unwrap_or(&[]) {
-            out.push(NodeInstance { mesh: m, world_from_local: world });
+            out.nodes.push(NodeInstance { mesh: m, world_from_local: world });
         }
     }
     if let Some(cam) = node.camera() {
@@ -229,12 +267,58 @@ fn visit(node: &gltf::Node, parent: Mat4, depth: usize, prims: &[Vec<usize>], ou
             gltf::camera::Projection::Perspective(p) => (Some(p.yfov()), p.znear(), p.zfar()),
             gltf::camera::Projection::Orthographic(o) => (None, o.znear(), Some(o.zfar())),
         };
-        cameras.push(super::mesh::CameraData { name, world_from_camera: world, yfov_rad, znear, zfar });
+        out.cameras.push(super::mesh::CameraData { name, world_from_camera: world, yfov_rad, znear, zfar });
+    }
+    if let Some(light) = node.light() {
+        use gltf::khr_lights_punctual::Kind;
+        let kind = match light.kind() {
+            Kind::Directional => None,
+            Kind::Point => Some(LightKind::Point),
+            Kind::Spot { inner_cone_angle, outer_cone_angle } => {
+                let outer = outer_cone_angle.clamp(1e-3, std::f32::consts::FRAC_PI_2);
+                Some(LightKind::Spot { inner: inner_cone_angle.clamp(0.0, outer * 0.999), outer })
+            }
+        };
+        match kind {
+            None => out.ignored_directional += 1,
+            Some(kind) => {
+                let name = light.name().or(node.name()).map(str::to_owned).unwrap_or_else(|| format!("light{}", light.index()));
+                let finite = |x: f32| x.is_finite().then_some(x);
+                out.lights.push(LightData {
+                    name,
+                    kind,
+                    color: light.color().map(|c| finite(c).unwrap_or(1.0).max(0.0)),
+                    intensity_cd: finite(light.intensity()).unwrap_or(1.0).max(0.0),
+                    range_m: light.range().and_then(finite).filter(|r| *r > 0.0),
+                    position: world.transform_point3(Vec3::ZERO),
+                    direction: world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z),
+                });
+            }
+        }
     }
     for child in node.children() {
-        visit(&child, world, depth + 1, prims, out, cameras)?;
+        visit(&child, world, depth + 1, prims, out)?;
     }
     Ok(())
+}
+
+/// A glTF sampler as the renderer samples it (defaults: repeat, trilinear).
+fn sampler_of(s: &gltf::texture::Sampler) -> SamplerData {
+    use gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::ClampToEdge => Wrap::Clamp,
+        WrappingMode::MirroredRepeat => Wrap::Mirror,
+        WrappingMode::Repeat => Wrap::Repeat,
+    };
+    let (min_linear, mip_linear, mipmaps) = match s.min_filter() {
+        Some(MinFilter::Nearest) => (false, false, false),
+        Some(MinFilter::Linear) => (true, false, false),
+        Some(MinFilter::NearestMipmapNearest) => (false, false, true),
+        Some(MinFilter::LinearMipmapNearest) => (true, false, true),
+        Some(MinFilter::NearestMipmapLinear) => (false, true, true),
+        Some(MinFilter::LinearMipmapLinear) | None => (true, true, true),
+    };
+    SamplerData { wrap: [wrap(s.wrap_s()), wrap(s.wrap_t())], mag_linear: s.mag_filter() != Some(MagFilter::Nearest), min_linear, mip_linear, mipmaps }
 }
 
 /// KHR_texture_transform's offset · rotation · scale as the two rows of a 2×3 matrix.

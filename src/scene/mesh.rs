@@ -2,15 +2,24 @@
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-/// Interleaved vertex as the G-buffer and shadow pipelines read it (48 bytes).
+/// Interleaved vertex as the G-buffer and shadow pipelines read it (64 bytes).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Vertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
     /// xyz tangent, w the bitangent sign (glTF convention).
     pub tangent: [f32; 4],
     pub uv: [f32; 2],
+    /// Linear RGBA vertex colour (glTF `COLOR_0`), white where the file has none; it
+    /// multiplies the base colour and its alpha.
+    pub color: [f32; 4],
+}
+
+impl Default for Vertex {
+    fn default() -> Self {
+        Vertex { position: [0.0; 3], normal: [0.0; 3], tangent: [0.0; 4], uv: [0.0; 2], color: [1.0; 4] }
+    }
 }
 
 /// Triangles with one material.
@@ -20,6 +29,8 @@ pub struct MeshData {
     pub vertices: Vec<Vertex>,
     pub indices: Vec<u32>,
     pub material: usize,
+    /// Whether the vertices carry their own colours (`COLOR_0`): only then are they applied.
+    pub has_colors: bool,
 }
 
 /// An RGBA8 image as stored in the file (colour space decided by how a material uses it).
@@ -30,6 +41,50 @@ pub struct TextureData {
     pub height: u32,
     pub rgba: Vec<u8>,
 }
+
+/// How a material's alpha is used (glTF `alphaMode`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum AlphaMode {
+    /// Alpha ignored.
+    #[default]
+    Opaque,
+    /// Drawn where alpha ≥ the cutoff, nothing elsewhere, in the G-buffer and the shadow maps.
+    Mask,
+    /// Blended over what is behind it, drawn forward after the opaque scene, back to front.
+    Blend,
+}
+
+/// A texture's wrap mode on one axis (glTF sampler `wrapS` / `wrapT`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Wrap {
+    Repeat,
+    Clamp,
+    Mirror,
+}
+
+/// How a material texture is sampled (a glTF sampler); the default is glTF's: repeat,
+/// trilinear.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SamplerData {
+    /// U then V.
+    pub wrap: [Wrap; 2],
+    pub mag_linear: bool,
+    pub min_linear: bool,
+    /// Between mip levels: linear, or nearest.
+    pub mip_linear: bool,
+    /// Whether the minified texture reads its mip chain at all (glTF's NEAREST / LINEAR
+    /// minification without a mipmap mode reads the top level only).
+    pub mipmaps: bool,
+}
+
+impl Default for SamplerData {
+    fn default() -> Self {
+        SamplerData { wrap: [Wrap::Repeat; 2], mag_linear: true, min_linear: true, mip_linear: true, mipmaps: true }
+    }
+}
+
+/// The texture slots of a material, in bind-group order.
+pub const TEXTURE_SLOTS: [&str; 5] = ["base colour", "normal", "metallic-roughness", "occlusion", "emissive"];
 
 /// A glTF metallic-roughness material.
 #[derive(Clone, Debug)]
@@ -47,6 +102,16 @@ pub struct MaterialData {
     pub metallic_roughness_tex: Option<usize>,
     /// R channel ambient occlusion.
     pub occlusion_tex: Option<usize>,
+    /// sRGB emissive colour, multiplying `emissive`.
+    pub emissive_tex: Option<usize>,
+    /// The samplers of the five textures, in [`TEXTURE_SLOTS`] order.
+    pub samplers: [SamplerData; 5],
+    pub alpha_mode: AlphaMode,
+    /// MASK's threshold (glTF `alphaCutoff`, default 0.5).
+    pub alpha_cutoff: f32,
+    /// Both faces drawn (true), or back faces culled. glTF's default is false; the procedural
+    /// scene's materials are double-sided.
+    pub double_sided: bool,
 }
 
 impl Default for MaterialData {
@@ -62,6 +127,11 @@ impl Default for MaterialData {
             normal_tex: None,
             metallic_roughness_tex: None,
             occlusion_tex: None,
+            emissive_tex: None,
+            samplers: [SamplerData::default(); 5],
+            alpha_mode: AlphaMode::Opaque,
+            alpha_cutoff: 0.5,
+            double_sided: true,
         }
     }
 }
@@ -77,6 +147,30 @@ pub struct CameraData {
     pub zfar: Option<f32>,
 }
 
+/// What a punctual light is (KHR_lights_punctual).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    Point,
+    /// Cone half-angles in radians: full intensity inside `inner`, none outside `outer`.
+    Spot { inner: f32, outer: f32 },
+}
+
+/// A point or spot light from a glTF file (KHR_lights_punctual), placed by its node.
+#[derive(Clone, Debug)]
+pub struct LightData {
+    pub name: String,
+    pub kind: LightKind,
+    /// Linear RGB colour.
+    pub color: [f32; 3],
+    /// Luminous intensity, candela.
+    pub intensity_cd: f32,
+    /// Where the light reaches zero, metres; None: the file gives no range.
+    pub range_m: Option<f32>,
+    pub position: Vec3,
+    /// Where a spot light points (unit; −Z of its node).
+    pub direction: Vec3,
+}
+
 /// A mesh placed in the asset's space.
 #[derive(Clone, Debug)]
 pub struct NodeInstance {
@@ -90,6 +184,8 @@ pub struct AssetData {
     pub name: String,
     /// The file's cameras, placed by their nodes (in the file's frame).
     pub cameras: Vec<CameraData>,
+    /// The file's point and spot lights, placed by their nodes (in the file's frame).
+    pub lights: Vec<LightData>,
     pub meshes: Vec<MeshData>,
     pub materials: Vec<MaterialData>,
     pub textures: Vec<TextureData>,

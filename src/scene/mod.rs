@@ -45,7 +45,13 @@ impl SceneAssets {
     /// (-Z of its node), its vertical field of view and its clip distances (within the
     /// preset's ranges). An unknown name lists the cameras there are.
     pub fn look_through(&self, name: &str, camera: &mut preset::CameraParams) -> Result<(), String> {
-        let cams = self.cameras();
+        look_through(&self.cameras(), name, camera)
+    }
+}
+
+/// `camera` looking through the camera `name` of `cams` (see [`SceneAssets::look_through`]).
+pub fn look_through(cams: &[mesh::CameraData], name: &str, camera: &mut preset::CameraParams) -> Result<(), String> {
+    {
         let Some(c) = cams.iter().find(|c| c.name == name) else {
             let names: Vec<&str> = cams.iter().map(|c| c.name.as_str()).collect();
             return Err(match names.is_empty() {

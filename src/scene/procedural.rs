@@ -25,7 +25,7 @@ struct Builder {
 
 impl Builder {
     fn vert(&mut self, p: Vec3, n: Vec3, uv: Vec2) -> u32 {
-        self.v.push(Vertex { position: p.to_array(), normal: n.to_array(), tangent: [1.0, 0.0, 0.0, 1.0], uv: uv.to_array() });
+        self.v.push(Vertex { position: p.to_array(), normal: n.to_array(), tangent: [1.0, 0.0, 0.0, 1.0], uv: uv.to_array(), ..Default::default() });
         self.v.len() as u32 - 1
     }
 
@@ -159,7 +159,7 @@ impl Builder {
 
     fn finish(mut self, name: &str, material: usize) -> MeshData {
         compute_tangents(&mut self.v, &self.i);
-        MeshData { name: name.to_owned(), vertices: self.v, indices: self.i, material }
+        MeshData { name: name.to_owned(), vertices: self.v, indices: self.i, material, has_colors: false }
     }
 }
 

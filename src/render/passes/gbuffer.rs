@@ -28,16 +28,25 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
             BindingDecl::new(1, BindingKind::Storage { read_only: true }, VF),
             BindingDecl::uniform(2, &crate::render::passes::gbuffer::GBufferOptionsGpu::LAYOUT, VF),
         ],
-        &[
-            BindingDecl::uniform(0, &crate::render::scene_gpu::MaterialGpu::LAYOUT, F),
-            BindingDecl::new(1, BindingKind::Texture { dim: TexDim::D2 }, F),
-            BindingDecl::new(2, BindingKind::Texture { dim: TexDim::D2 }, F),
-            BindingDecl::new(3, BindingKind::Texture { dim: TexDim::D2 }, F),
-            BindingDecl::new(4, BindingKind::Texture { dim: TexDim::D2 }, F),
-            BindingDecl::new(5, BindingKind::Sampler, F),
-        ],
+        MATERIAL_GROUP,
     ],
 };
+
+/// A material's bind group (shaders/lib/material.wgsl): its factors, its five textures and a
+/// sampler for each. The shadow maps' masked casters and the transparent pass bind the same.
+pub const MATERIAL_GROUP: &[BindingDecl] = &[
+    BindingDecl::uniform(0, &crate::render::scene_gpu::MaterialGpu::LAYOUT, F),
+    BindingDecl::new(1, BindingKind::Texture { dim: TexDim::D2 }, F),
+    BindingDecl::new(2, BindingKind::Texture { dim: TexDim::D2 }, F),
+    BindingDecl::new(3, BindingKind::Texture { dim: TexDim::D2 }, F),
+    BindingDecl::new(4, BindingKind::Texture { dim: TexDim::D2 }, F),
+    BindingDecl::new(5, BindingKind::Texture { dim: TexDim::D2 }, F),
+    BindingDecl::new(6, BindingKind::Sampler, F),
+    BindingDecl::new(7, BindingKind::Sampler, F),
+    BindingDecl::new(8, BindingKind::Sampler, F),
+    BindingDecl::new(9, BindingKind::Sampler, F),
+    BindingDecl::new(10, BindingKind::Sampler, F),
+];
 
 crate::uniform! {
     /// Mirrors `GBufferOptions` in shaders/passes/gbuffer.wgsl.
@@ -64,15 +73,18 @@ pub struct GBuffer {
 }
 
 pub struct GBufferPass {
+    /// Double-sided materials (both faces drawn, the back with its normal flipped).
     pub pipeline: PipelineId,
-    options: wgpu::Buffer,
+    /// Single-sided materials: back faces culled.
+    single_sided: PipelineId,
+    /// The material switches (normal, roughness and occlusion maps), read by the transparent pass too.
+    pub options: wgpu::Buffer,
 }
 
 impl GBufferPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
         let target = |format| Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL });
-        let pipeline = cache.register(
-            &PIPELINE,
+        let state = |cull| {
             PipelineKind::Render(RenderState {
                 scene_vertices: true,
                 position_only: false,
@@ -84,11 +96,13 @@ impl GBufferPass {
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
-                cull: None,
-            }),
-        );
+                cull,
+            })
+        };
+        let pipeline = cache.register(&PIPELINE, state(None));
+        let single_sided = cache.register(&PIPELINE, state(Some(wgpu::Face::Back)));
         let options = super::uniform_buffer::<GBufferOptionsGpu>(device, "gbuffer::options");
-        GBufferPass { pipeline, options }
+        GBufferPass { pipeline, single_sided, options }
     }
 
     pub fn record(&self, f: &mut Frame, scene: &GpuScene, targets: &Targets, p: &GBufferParams) -> Outcome<GBuffer> {
@@ -117,10 +131,16 @@ impl GBufferPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return Err(Skip::NOT_COMPILED) };
-        pass.set_pipeline(pipeline);
+        let (Some(both), Some(front)) = (f.cache.get_render(self.pipeline), f.cache.get_render(self.single_sided)) else { return Err(Skip::NOT_COMPILED) };
         pass.set_bind_group(0, &bind, &[]);
-        scene.draw(&mut pass, false, Some(1));
+        // Blended materials are drawn forward by the transparent pass, not here.
+        let opaque = |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend;
+        pass.set_pipeline(both);
+        scene.draw(&mut pass, Some(1), |d| opaque(d) && d.double_sided);
+        if scene.draws.iter().any(|d| opaque(d) && !d.double_sided) {
+            pass.set_pipeline(front);
+            scene.draw(&mut pass, Some(1), |d| opaque(d) && !d.double_sided);
+        }
         let t = targets;
         let out = GBuffer { albedo: t.albedo.view.clone(), normal: t.normal.view.clone(), material: t.material.view.clone(), emissive: t.emissive.view.clone(), depth: t.depth.view.clone(), width: t.width, height: t.height };
         ran(out, "always")

@@ -12,6 +12,8 @@
 
 use glam::{Mat4, Vec3};
 
+use crate::scene::mesh::{LightData, LightKind};
+
 use super::lighting::Lit;
 use super::shadows::{CascadeViewGpu, DepthCaster, ShadowMaps};
 use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
@@ -33,6 +35,10 @@ crate::uniform! {
         pub lights: [[f32; 4]; MAX_LANTERNS],
         pub colors: [[f32; 4]; MAX_LANTERNS],
         pub faces: [[[f32; 4]; 4]; MAX_LANTERNS * 6],
+        /// Per light: cos of the outer cone (-2 for a point light), 1 / (cos inner - cos outer), shadowed (1/0), unused.
+        pub cones: [[f32; 4]; MAX_LANTERNS],
+        /// Per light: xyz the spot's axis (where it points), w unused.
+        pub spots: [[f32; 4]; MAX_LANTERNS],
     }
 }
 
@@ -106,26 +112,60 @@ pub fn face_matrices(pos: Vec3, range: f32) -> [Mat4; 6] {
     faces.map(|(dir, up)| proj * glam::camera::rh::view::look_to_mat4(pos, dir, up))
 }
 
-/// The uniform for this frame: lights lit or not, flicker at particle time `t`.
-pub fn gpu(p: &LanternParams, lit: bool, t: f32) -> LanternsGpu {
+/// Lowest illuminance a glTF light without a range is drawn to, lux: its range is where its
+/// inverse-square falls to this (then windowed to zero there, as the lanterns are).
+const UNRANGED_FLOOR_LUX: f32 = 0.01;
+
+/// Where a glTF light fades to zero, metres: its own range, else where it falls below
+/// [`UNRANGED_FLOOR_LUX`] (0.5 to 200 m).
+pub fn light_range(l: &LightData) -> f32 {
+    l.range_m.unwrap_or_else(|| (l.intensity_cd / UNRANGED_FLOOR_LUX).sqrt()).clamp(0.5, 200.0)
+}
+
+/// The uniform for this frame: the preset's lanterns when `lit` (flickering at particle
+/// time `t`), then the scene's glTF point and spot lights (steady, always on, shadowed), up
+/// to [`MAX_LANTERNS`] in all.
+pub fn gpu(p: &LanternParams, lit: bool, t: f32, scene_lights: &[LightData]) -> LanternsGpu {
     let mut g: LanternsGpu = bytemuck::Zeroable::zeroed();
-    if !lit {
-        return g;
-    }
-    let n = p.positions.len().min(MAX_LANTERNS);
+    let lanterns = if lit { p.positions.len().min(MAX_LANTERNS) } else { 0 };
     let color = blackbody_rgb(p.color_temperature_k);
     let intensity = p.luminous_power_lm / (4.0 * std::f32::consts::PI);
-    for (i, pos) in p.positions.iter().take(n).enumerate() {
+    let point = [-2.0, 1.0, if p.shadows { 1.0 } else { 0.0 }, 0.0];
+    for (i, pos) in p.positions.iter().take(lanterns).enumerate() {
         g.lights[i] = [pos[0], pos[1], pos[2], p.range_m];
         let c = color * intensity * flame_strength(t, i, p.flicker);
         g.colors[i] = [c.x, c.y, c.z, p.source_radius_m];
+        g.cones[i] = point;
         for (k, m) in face_matrices(Vec3::from(*pos), p.range_m).iter().enumerate() {
             g.faces[i * 6 + k] = m.to_cols_array_2d();
         }
     }
-    g.params = [n as f32, if p.shadows { 1.0 } else { 0.0 }, pcf_texels(p.quality), p.shadow_resolution as f32];
+    let mut n = lanterns;
+    for l in scene_lights.iter().take(MAX_LANTERNS - lanterns) {
+        let range = light_range(l);
+        g.lights[n] = [l.position.x, l.position.y, l.position.z, range];
+        let c = Vec3::from(l.color) * l.intensity_cd;
+        g.colors[n] = [c.x, c.y, c.z, SCENE_LIGHT_RADIUS_M];
+        g.cones[n] = match l.kind {
+            LightKind::Point => [-2.0, 1.0, 1.0, 0.0],
+            LightKind::Spot { inner, outer } => {
+                let (ci, co) = (inner.cos(), outer.cos());
+                [co, 1.0 / (ci - co).max(1e-4), 1.0, 0.0]
+            }
+        };
+        g.spots[n] = [l.direction.x, l.direction.y, l.direction.z, 0.0];
+        for (k, m) in face_matrices(l.position, range).iter().enumerate() {
+            g.faces[n * 6 + k] = m.to_cols_array_2d();
+        }
+        n += 1;
+    }
+    let shadowed = (0..n).any(|i| g.cones[i][2] > 0.5);
+    g.params = [n as f32, if shadowed { 1.0 } else { 0.0 }, pcf_texels(p.quality), p.shadow_resolution as f32];
     g
 }
+
+/// The radius bounding a glTF light's falloff near it, metres (the files give none).
+const SCENE_LIGHT_RADIUS_M: f32 = 0.05;
 
 const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
 
@@ -157,10 +197,11 @@ pub struct LanternLights {
     pub flames: Vec<[f32; 4]>,
 }
 
-/// Whether the lanterns burn: `Ok`, or why not.
-pub fn when(p: &LanternParams, sun_elevation_deg: f32) -> Result<(), Skip> {
-    let why = if p.enabled { "the sun is above passes.lanterns.lit_below_deg" } else { "passes.lanterns.enabled is false" };
-    super::gate(lit(p, sun_elevation_deg), why)
+/// Whether the pass has lights: the lanterns burn, or the scene's glTF files have point or
+/// spot lights (always on). `Ok`, or why not.
+pub fn when(p: &LanternParams, sun_elevation_deg: f32, scene_lights: usize) -> Result<(), Skip> {
+    let why = if p.enabled { "the sun is above passes.lanterns.lit_below_deg and the scene has no glTF lights" } else { "passes.lanterns.enabled is false and the scene has no glTF lights" };
+    super::gate(lit(p, sun_elevation_deg) || scene_lights > 0, why)
 }
 
 pub struct LanternsPass {
@@ -185,7 +226,7 @@ impl LanternsPass {
     }
 
     /// The shadow faces as a 2D array view (a placeholder when there are none).
-    fn map_view(&self) -> &wgpu::TextureView {
+    pub fn map_view(&self) -> &wgpu::TextureView {
         self.map.as_ref().map_or(&self.dummy.view, |t| &t.view)
     }
 
@@ -195,7 +236,7 @@ impl LanternsPass {
 
     /// The lights of a frame in which they do not burn: the uniform says there are none.
     pub fn off(&mut self, queue: &wgpu::Queue, p: &LanternParams, t: f32) -> LanternLights {
-        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&gpu(p, false, t)));
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&gpu(p, false, t, &[])));
         LanternLights { uniform: self.uniform.clone(), lit: false, flames: Vec::new() }
     }
 
@@ -230,13 +271,16 @@ impl LanternsPass {
         pass.draw(0..3, 0..1);
     }
 
-    /// Lights the lanterns at animation time `t` (their flicker): writes the uniform and
-    /// renders their cube shadows when the lights or the scene changed.
-    pub fn record(&mut self, f: &mut Frame, scene: &GpuScene, caster: DepthCaster, p: &LanternParams, t: f32) -> Outcome<LanternLights> {
-        let g = &gpu(p, true, t);
+    /// Lights the lanterns (when `lanterns_lit`) at animation time `t` (their flicker) and
+    /// the scene's glTF lights: writes the uniform and renders their cube shadows when the
+    /// lights or the scene changed.
+    pub fn record(&mut self, f: &mut Frame, scene: &GpuScene, caster: DepthCaster, p: &LanternParams, t: f32, lanterns_lit: bool) -> Outcome<LanternLights> {
+        let g = &gpu(p, lanterns_lit, t, &scene.lights);
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(g));
         let n = g.params[0] as usize;
-        let flames = (0..n.min(MAX_LANTERNS))
+        // Flames burn in the lanterns only, not in the file's lights.
+        let lanterns = if lanterns_lit { p.positions.len().min(MAX_LANTERNS) } else { 0 };
+        let flames = (0..lanterns)
             .map(|i| {
                 let l = g.lights[i];
                 // The flame sits just below the light's centre.
@@ -245,7 +289,7 @@ impl LanternsPass {
             .collect();
         let out = LanternLights { uniform: self.uniform.clone(), lit: true, flames };
         let reused = "lit; cube shadows unchanged, reused";
-        if !p.shadows || n == 0 {
+        if g.params[1] < 0.5 || n == 0 {
             return ran(out, reused);
         }
         let depth_pipeline = caster.pipeline;
@@ -257,7 +301,6 @@ impl LanternsPass {
         if self.map.is_some() && key == self.key && self.scene.as_ref() == Some(&scene.objects) {
             return ran(out, reused);
         }
-        let Some(pipeline) = f.cache.get_render(depth_pipeline) else { return Err(Skip::NOT_COMPILED) };
         let layers = (n * 6) as u32;
         if self.map.as_ref().is_none_or(|t| t.texture.width() != res || t.texture.depth_or_array_layers() != layers) {
             self.map = Some(Target::new(f.device, "lanterns::shadow", res, res, layers, DEPTH_FORMAT));
@@ -283,9 +326,7 @@ impl LanternsPass {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &bind, &[]);
-            scene.draw(&mut pass, true, None);
+            caster.draw(&mut pass, f.cache, scene, &bind)?;
         }
         self.renders += (n * 6) as u32;
         self.key = key;

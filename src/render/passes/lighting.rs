@@ -84,6 +84,8 @@ pub struct LightingInputs<'a> {
 pub struct Lit {
     /// The `LightingParams` uniform (the lanterns' light reads the snow cover from it).
     pub params: wgpu::Buffer,
+    /// The split-sum BRDF table, for the surfaces lit forward.
+    pub brdf_lut: wgpu::TextureView,
 }
 
 crate::uniform! {
@@ -185,7 +187,7 @@ impl LightingPass {
         pass.set_bind_group(1, &g1, &[]);
         pass.set_bind_group(2, &g2, &[]);
         pass.draw(0..3, 0..1);
-        ran(Lit { params: self.uniform.clone() }, "always")
+        ran(Lit { params: self.uniform.clone(), brdf_lut: self.brdf_lut_view.clone() }, "always")
     }
 }
 

@@ -16,6 +16,7 @@ pub mod shadows;
 pub mod sky;
 pub mod ssao;
 pub mod tonemap;
+pub mod transparent;
 pub mod volumetrics;
 pub mod water;
 

@@ -50,6 +50,20 @@ crate::uniform! {
     }
 }
 
+/// Depth of the alpha-tested casters (MASK, and BLEND at 0.5): the material's base colour alpha decides.
+pub const MASKED_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "shadows::masked",
+    shader: "passes/shadows_masked.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_main", stage: Stage::Fragment }],
+    groups: &[
+        &[
+            BindingDecl::uniform(0, &crate::render::passes::shadows::CascadeViewGpu::LAYOUT, wgpu::ShaderStages::VERTEX),
+            BindingDecl::new(1, BindingKind::Storage { read_only: true }, wgpu::ShaderStages::VERTEX),
+        ],
+        crate::render::passes::gbuffer::MATERIAL_GROUP,
+    ],
+};
+
 pub fn pcf_taps(q: Quality) -> u32 {
     match q {
         Quality::Low => 1,
@@ -124,15 +138,37 @@ pub struct ShadowMaps {
     pub on: bool,
 }
 
-/// How to render scene depth from a light: the lanterns' cube faces use the same pipeline.
+/// How to render scene depth from a light: the lanterns' cube faces use the same pipelines.
 #[derive(Clone, Copy)]
 pub struct DepthCaster {
+    /// Opaque casters, positions only.
     pub pipeline: PipelineId,
+    /// Alpha-tested casters, with their materials in group 1.
+    pub masked: PipelineId,
+}
+
+impl DepthCaster {
+    /// Draws every shadow caster of `scene` into `pass`, whose group 0 is `view` (a
+    /// `CascadeView` and the objects): opaque ones, then the alpha-tested ones.
+    pub fn draw<'a>(&self, pass: &mut wgpu::RenderPass<'a>, cache: &'a PipelineCache, scene: &'a GpuScene, view: &'a wgpu::BindGroup) -> Result<(), Skip> {
+        use crate::scene::mesh::AlphaMode;
+        let (Some(opaque), Some(masked)) = (cache.get_render(self.pipeline), cache.get_render(self.masked)) else { return Err(Skip::NOT_COMPILED) };
+        pass.set_bind_group(0, view, &[]);
+        pass.set_pipeline(opaque);
+        scene.draw(pass, None, |d| d.casts_shadow && d.alpha == AlphaMode::Opaque);
+        if scene.draws.iter().any(|d| d.casts_shadow && d.alpha != AlphaMode::Opaque) {
+            pass.set_pipeline(masked);
+            scene.draw(pass, Some(1), |d| d.casts_shadow && d.alpha != AlphaMode::Opaque);
+        }
+        Ok(())
+    }
 }
 
 pub struct ShadowsPass {
     /// Scene depth from a light.
     pipeline: PipelineId,
+    /// Scene depth of the alpha-tested casters.
+    masked: PipelineId,
     map: Option<(Target, u32, u32)>,
     dummy: Target,
     cascade_buffers: Vec<wgpu::Buffer>,
@@ -158,16 +194,15 @@ struct DrawnFrom {
     cascades: Vec<u8>,
     settings: [u32; 5],
     casters: [wgpu::Buffer; 3],
-    pipelines: [Option<wgpu::RenderPipeline>; 3],
+    pipelines: [Option<wgpu::RenderPipeline>; 4],
 }
 
 impl ShadowsPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
-        let pipeline = cache.register(
-            &PIPELINE,
+        let depth = |position_only| {
             PipelineKind::Render(RenderState {
                 scene_vertices: true,
-                position_only: true,
+                position_only,
                 targets: vec![],
                 depth: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
@@ -177,9 +212,12 @@ impl ShadowsPass {
                     // A small slope-scaled raster bias on top of the shader's texel-sized bias.
                     bias: wgpu::DepthBiasState { constant: 0, slope_scale: 1.5, clamp: 0.0 },
                 }),
+                // Both faces cast, whatever the material's sidedness (a single-sided roof still shades).
                 cull: None,
-            }),
-        );
+            })
+        };
+        let pipeline = cache.register(&PIPELINE, depth(true));
+        let masked = cache.register(&MASKED_PIPELINE, depth(false));
         let cascade_buffers = (0..MAX_CASCADES)
             .map(|_| {
                 device.create_buffer(&wgpu::BufferDescriptor {
@@ -207,7 +245,7 @@ impl ShadowsPass {
         let moments_pipeline = cache.register(&MOMENTS_PIPELINE, super::fullscreen(MOMENTS_FORMAT));
         let blur_pipeline = cache.register(&BLUR_PIPELINE, super::fullscreen(MOMENTS_FORMAT));
         let moments_dummy = Target::new(device, "shadows::no_moments", 1, 1, 2, MOMENTS_FORMAT);
-        ShadowsPass { pipeline, map: None, dummy, cascade_buffers, uniform, sampler, last, moments_pipeline, blur_pipeline, moments: None, moments_dummy, drawn: None, reuse: true }
+        ShadowsPass { pipeline, masked, map: None, dummy, cascade_buffers, uniform, sampler, last, moments_pipeline, blur_pipeline, moments: None, moments_dummy, drawn: None, reuse: true }
     }
 
     /// What the shadowed passes read; `on` says whether it holds this frame's shadows.
@@ -217,7 +255,7 @@ impl ShadowsPass {
 
     /// The depth pipeline, for other lights' shadow maps.
     pub fn caster(&self) -> DepthCaster {
-        DepthCaster { pipeline: self.pipeline }
+        DepthCaster { pipeline: self.pipeline, masked: self.masked }
     }
 
     /// The shadow map as a 2D array view (a 1×1 placeholder when the pass is off).
@@ -297,14 +335,14 @@ impl ShadowsPass {
             cascades: bytemuck::bytes_of(&cascades).to_vec(),
             settings: [count, res, p.filter as u32, p.evsm_exponent.to_bits(), p.blur_texels.to_bits()],
             casters: [scene.vertices.clone(), scene.indices.clone(), scene.objects.clone()],
-            pipelines: [self.pipeline, self.moments_pipeline, self.blur_pipeline].map(|id| f.cache.get_render(id).cloned()),
+            pipelines: [self.pipeline, self.masked, self.moments_pipeline, self.blur_pipeline].map(|id| f.cache.get_render(id).cloned()),
         };
         if self.reuse && self.drawn.as_ref() == Some(&drawn) {
             return reused(self.maps(true), "the light, the cascades and the casters are unchanged; the maps are reused");
         }
         self.drawn = None;
-        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return Err(Skip::NOT_COMPILED) };
         let Some((map, _, _)) = self.map.as_ref() else { return Err(Skip::NOT_COMPILED) };
+        let caster = self.caster();
         for i in 0..count as usize {
             f.queue.write_buffer(&self.cascade_buffers[i], 0, bytemuck::bytes_of(&CascadeViewGpu { light_from_world: cascades.light_from_world[i] }));
             let resources = [self.cascade_buffers[i].as_entire_binding(), scene.objects.as_entire_binding()];
@@ -322,9 +360,7 @@ impl ShadowsPass {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &bind, &[]);
-            scene.draw(&mut pass, true, None);
+            caster.draw(&mut pass, f.cache, scene, &bind)?;
         }
         if p.filter != ShadowFilter::Pcf {
             self.record_moments(f, p, count, res)?;
@@ -403,7 +439,7 @@ pub fn fit_cascades(frame: &FrameSetup, casters: (Vec3, Vec3), p: &ShadowParams,
 }
 
 impl Pass for ShadowsPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &MOMENTS_PIPELINE, &BLUR_PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &MASKED_PIPELINE, &MOMENTS_PIPELINE, &BLUR_PIPELINE];
     const TAPS: &'static [&'static str] = &["shadows.cascade0", "shadows.cascade1", "shadows.cascade2", "shadows.cascade3"];
 
     fn new(init: &mut PassInit) -> Self {

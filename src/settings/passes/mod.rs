@@ -15,6 +15,7 @@ pub mod shadows;
 pub mod sky;
 pub mod ssao;
 pub mod tonemap;
+pub mod transparent;
 pub mod volumetrics;
 pub mod water;
 
@@ -33,6 +34,7 @@ pub use shadows::*;
 pub use sky::*;
 pub use ssao::*;
 pub use tonemap::*;
+pub use transparent::*;
 pub use volumetrics::*;
 pub use water::*;
 
@@ -50,11 +52,12 @@ macro_rules! for_each_pass {
             environment: EnvironmentParams, EnvironmentPass, "sky and clouds captured into a cube map, filtered for image-based light";
             ocean: OceanParams, OceanPass, "FFT ocean: spectrum evolved and inverse-transformed per cascade on the GPU";
             shadows: ShadowParams, ShadowsPass, "cascaded shadow maps of the sun (or the moon at night)";
-            lanterns: LanternParams, LanternsPass, "point lights lit at dusk and night, with cube-map shadows (re-rendered only when they change), added after lighting";
+            lanterns: LanternParams, LanternsPass, "point lights lit at dusk and night, and the glTF files' point and spot lights, with cube-map shadows (re-rendered only when they change), added after lighting";
             gbuffer: GBufferParams, GBufferPass, "materials into the G-buffer";
             ssao: SsaoParams, SsaoPass, "ambient occlusion of the sky light: hemisphere kernel (fast) or GTAO";
             lighting: LightingParams, LightingPass, "directional light (PBR, shadowed) and image-based sky light";
             water: WaterParams, WaterPass, "the ocean surface: reflection, refraction, glint, foam, subsurface glow";
+            transparent: TransparentParams, TransparentPass, "the glTF files' blended surfaces, lit forward and composited farthest first";
             clouds: CloudParams, CloudsPass, "ray-marched volumetric clouds and the 2D layer";
             volumetrics: VolumetricsParams, VolumetricsPass, "light shafts in height fog through the shadow map";
             dof: DofParams, DofPass, "depth of field of a thin-lens camera: depth-band box blur or gather bokeh";
