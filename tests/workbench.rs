@@ -494,3 +494,62 @@ fn a_files_camera_is_picked_from_the_camera_section() {
     assert!(h.state_mut().undo());
     assert_eq!(h.state().preset().camera, before, "undone");
 }
+
+/// Every shown frame's GPU time per pass is kept, and the bottom panel plots it.
+#[test]
+fn the_gpu_time_of_each_pass_is_plotted_over_the_frames() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/pavilion_afternoon.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    // A setting changed twice: two more frames (a preview and its refinement each).
+    for _ in 0..2 {
+        h.get_by_label("tonemap").click();
+        steps(&mut h, 2);
+        h.get_by_label("dither").click();
+        steps(&mut h, 3);
+        h.get_by_label("tonemap").click();
+        steps(&mut h, 1);
+    }
+    h.get_by_label("GPU time").click();
+    steps(&mut h, 2);
+    let history = h.state().gpu_history();
+    if history.is_empty() {
+        return; // an adapter without timestamp queries times nothing
+    }
+    assert!(history.len() >= 3, "{} frames", history.len());
+    assert!(history.windows(2).all(|w| w[0].0 < w[1].0), "frames in order");
+    let last = &history[history.len() - 1].1;
+    for pass in ["gbuffer", "lighting", "tonemap"] {
+        assert!(last.iter().any(|(p, ms)| *p == pass && ms.is_finite() && *ms >= 0.0), "{pass} in {last:?}");
+    }
+    assert!(h.query_by_label("total").is_some(), "the plot's legend shows the total");
+}
+
+/// The hovered pixel's values go to the clipboard with a right click (or Ctrl+C).
+#[test]
+fn the_hovered_pixels_values_are_copied() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/pavilion_afternoon.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    let at = egui::pos2(750.0, 400.0);
+    let mut copied = None;
+    for _ in 0..200 {
+        h.input_mut().events.push(egui::Event::PointerMoved(at));
+        h.step();
+        std::thread::sleep(Duration::from_millis(20));
+        h.input_mut().events.push(egui::Event::PointerButton { pos: at, button: egui::PointerButton::Secondary, pressed: true, modifiers: Default::default() });
+        h.step();
+        h.input_mut().events.push(egui::Event::PointerButton { pos: at, button: egui::PointerButton::Secondary, pressed: false, modifiers: Default::default() });
+        h.step();
+        copied = h.state().console().iter().find(|l| l.starts_with("copied ")).cloned();
+        if copied.is_some() {
+            break;
+        }
+    }
+    let line = copied.unwrap_or_else(|| panic!("nothing copied: {:?}", h.state().console()));
+    // "copied tonemap.ldr (x, y): r g b a": the tap, the texel and four numbers.
+    let values: Vec<f32> = line.rsplit(": ").next().unwrap_or("").split_whitespace().filter_map(|v| v.parse().ok()).collect();
+    assert_eq!(values.len(), 4, "{line}");
+}

@@ -225,6 +225,12 @@ pub struct Workbench {
     /// When the file behind the oldest reload not yet on screen changed, and the first
     /// request that shows it.
     pending_edit: Option<(Instant, u64)>,
+    /// Each shown frame's GPU time per pass (ms), the latest last, for the history plot.
+    gpu_history: std::collections::VecDeque<GpuSample>,
+    /// Frames shown so far: the plot's x axis.
+    frames_shown: u64,
+    /// The bottom panel shows the GPU time history instead of the console.
+    gpu_plot_shown: bool,
     /// The `override` constants the running pipelines declare (the render thread tells).
     shader_params: Vec<crate::shader::params::ShaderParam>,
     /// The last good shader reload: what it changed, and the frames before and after it.
@@ -321,6 +327,9 @@ impl Workbench {
             woken: false,
             stats: None,
             pending_edit: None,
+            gpu_history: Default::default(),
+            frames_shown: 0,
+            gpu_plot_shown: false,
             shader_params,
             edit_diff: None,
             view_before: ViewState::new(2),
@@ -371,6 +380,11 @@ impl Workbench {
     }
 
     /// Whether the preset has edits that are not saved.
+    /// The GPU time history the plot draws: (frame, [(pass, ms)]) per timed frame shown.
+    pub fn gpu_history(&self) -> Vec<(u64, Vec<(&'static str, f64)>)> {
+        self.gpu_history.iter().map(|s| (s.frame, s.passes.clone())).collect()
+    }
+
     pub fn dirty(&self) -> bool {
         self.preset.preset != self.saved
     }
@@ -539,6 +553,14 @@ impl Workbench {
             self.in_flight = None;
         }
         self.last_frame_ms = f.ms;
+        self.frames_shown += 1;
+        let sample: Vec<(&'static str, f64)> = f.report.passes.iter().filter_map(|p| p.gpu_ms.filter(|_| p.ran).map(|ms| (p.name, ms))).collect();
+        if !sample.is_empty() {
+            if self.gpu_history.len() == GPU_HISTORY {
+                self.gpu_history.pop_front();
+            }
+            self.gpu_history.push_back(GpuSample { frame: self.frames_shown, full: f.full, passes: sample });
+        }
         self.last_report = Some(f.report);
         self.taps = f.taps;
         match f.a {
@@ -1262,7 +1284,10 @@ impl Workbench {
 
     fn console_panel(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
-            ui.strong("Shader console");
+            ui.selectable_value(&mut self.gpu_plot_shown, false, egui::RichText::new("Shader console").strong());
+            ui.selectable_value(&mut self.gpu_plot_shown, true, egui::RichText::new("GPU time").strong())
+                .on_hover_text("Each pass's GPU time over the last frames shown (previews and refined frames alike), and their total.");
+            ui.separator();
             if ui.button("clear").clicked() {
                 self.console.clear();
             }
@@ -1277,6 +1302,10 @@ impl Workbench {
                 }
             }
         });
+        if self.gpu_plot_shown {
+            gpu_history_plot(ui, &self.gpu_history);
+            return;
+        }
         egui::ScrollArea::vertical().stick_to_bottom(true).auto_shrink([false, false]).show(ui, |ui| {
             for line in &self.console {
                 let colour = if line.contains(": ") && !line.starts_with("reloaded") && !line.starts_with("saved") { egui::Color32::LIGHT_RED } else { egui::Color32::GRAY };
@@ -1404,7 +1433,13 @@ impl Workbench {
         if let Some(pos) = response.hover_pos() {
             let uv = (pos - rect.min) / rect.size();
             if let Some(text) = self.inspect(uv.x, uv.y) {
-                painter.text(rect.left_bottom() + egui::vec2(8.0, -8.0), egui::Align2::LEFT_BOTTOM, text, egui::FontId::monospace(13.0), egui::Color32::WHITE);
+                // Ctrl+C (with no text field focused) or a right click copies the values shown.
+                let copy = response.secondary_clicked() || (ui.memory(|m| m.focused().is_none()) && ui.input(|i| i.events.iter().any(|e| matches!(e, egui::Event::Copy))));
+                if copy {
+                    ui.ctx().copy_text(text.clone());
+                    self.console.push(format!("copied {text}"));
+                }
+                painter.text(rect.left_bottom() + egui::vec2(8.0, -8.0), egui::Align2::LEFT_BOTTOM, format!("{text}   (Ctrl+C / right click: copy)"), egui::FontId::monospace(13.0), egui::Color32::WHITE);
             }
         }
         // Shader errors over the viewport, as in the console.
@@ -1535,6 +1570,53 @@ fn shader_param_control(ui: &mut egui::Ui, values: &mut crate::settings::preset:
         return true;
     }
     false
+}
+
+/// Frames the GPU time history keeps.
+const GPU_HISTORY: usize = 240;
+
+/// One shown frame's GPU time per pass.
+struct GpuSample {
+    frame: u64,
+    /// A refined (full-resolution) frame, not a preview.
+    full: bool,
+    passes: Vec<(&'static str, f64)>,
+}
+
+/// Every pass's GPU time (ms) against the frame number, one line per pass that ran, and the
+/// total; a pass that did not run in a frame leaves a gap there.
+fn gpu_history_plot(ui: &mut egui::Ui, history: &std::collections::VecDeque<GpuSample>) {
+    use egui_plot::{Legend, Line, Plot, PlotPoints};
+    if history.is_empty() {
+        ui.weak("no timed frames yet (the adapter may lack timestamp queries)");
+        return;
+    }
+    Plot::new("gpu_time_history").height(ui.available_height().max(80.0)).legend(Legend::default()).include_y(0.0).y_axis_label("ms").x_axis_label("frame").allow_scroll(false).show(ui, |plot| {
+        let total: PlotPoints = history.iter().map(|s| [s.frame as f64, s.passes.iter().map(|p| p.1).sum::<f64>()]).collect();
+        plot.line(Line::new("total", total));
+        // The refined (full-resolution) frames among the previews, marked on the total.
+        let refined: PlotPoints = history.iter().filter(|s| s.full).map(|s| [s.frame as f64, s.passes.iter().map(|p| p.1).sum::<f64>()]).collect();
+        plot.points(egui_plot::Points::new("refined frame", refined).radius(3.0));
+        for (i, pass) in PASSES.iter().enumerate() {
+            if !history.iter().any(|s| s.passes.iter().any(|p| p.0 == pass.name)) {
+                continue;
+            }
+            // One colour per pass, golden-ratio hues, so its segments read as one line.
+            let color = egui::Color32::from(egui::ecolor::Hsva::new((i as f32 * 0.618_034).fract(), 0.75, 0.95, 1.0));
+            // Runs of consecutive frames where the pass ran, each its own segment.
+            let mut runs: Vec<Vec<[f64; 2]>> = vec![Vec::new()];
+            for s in history {
+                match s.passes.iter().find(|p| p.0 == pass.name) {
+                    Some(p) => runs.last_mut().map_or((), |r| r.push([s.frame as f64, p.1])),
+                    None if runs.last().is_some_and(|r| !r.is_empty()) => runs.push(Vec::new()),
+                    None => {}
+                }
+            }
+            for run in runs.into_iter().filter(|r| !r.is_empty()) {
+                plot.line(Line::new(pass.name, PlotPoints::from(run)).color(color));
+            }
+        }
+    });
 }
 
 /// "Look through" a glTF camera of the scene: sets the preset's camera from it (an undoable
