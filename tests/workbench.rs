@@ -553,3 +553,67 @@ fn the_hovered_pixels_values_are_copied() {
     let values: Vec<f32> = line.rsplit(": ").next().unwrap_or("").split_whitespace().filter_map(|v| v.parse().ok()).collect();
     assert_eq!(values.len(), 4, "{line}");
 }
+
+/// Open… and Save as… are file dialogs in the window: Ctrl+O lists what can be opened and a
+/// pick opens it; Ctrl+Shift+S saves where the dialog says.
+#[test]
+fn the_file_dialogs_open_and_save_presets() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, path) = workbench_on("scenes/tests/pavilion_afternoon.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    let other = dir.path().join("other.ron");
+    std::fs::copy(&path, &other).expect("copy");
+    std::fs::write(&other, std::fs::read_to_string(&path).expect("read").replace("hour: 17.3", "hour: 8.5")).expect("write");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    steps(&mut h, 2);
+    assert!(h.state_mut().file_dialog_mut().is_some(), "Ctrl+O opens the dialog");
+    // The folder's presets are listed; picking one and pressing Open opens it.
+    h.get_by_label("other.ron").click();
+    steps(&mut h, 1);
+    h.get_by_label("Open").click();
+    steps(&mut h, 3);
+    assert!(h.state_mut().file_dialog_mut().is_none());
+    assert_eq!(h.state().preset_path(), other.as_path(), "{:?}", h.state().console());
+    assert_eq!(h.state().preset().time.hour, 8.5);
+    // Save as: a new name in the same folder.
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::S);
+    steps(&mut h, 2);
+    h.state_mut().file_dialog_mut().expect("save dialog").set_name("third");
+    steps(&mut h, 1);
+    h.get_by_label("Save as").click();
+    steps(&mut h, 3);
+    let third = dir.path().join("third.ron");
+    assert!(third.is_file(), "{:?}", h.state().console());
+    assert_eq!(h.state().preset_path().file_name(), third.file_name());
+    // Cancel leaves everything as it was.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    steps(&mut h, 2);
+    h.get_by_label("Cancel").click();
+    steps(&mut h, 2);
+    assert!(h.state_mut().file_dialog_mut().is_none());
+    assert_eq!(h.state().preset_path().file_name(), third.file_name());
+}
+
+/// Two viewports side by side show two taps of the same frame.
+#[test]
+fn two_viewports_show_two_taps_of_one_frame() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/pavilion_afternoon.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    h.get_by_label("two viewports").click();
+    steps(&mut h, 3);
+    h.state_mut().set_side_tap(Some(Some("gbuffer.normal")));
+    steps(&mut h, 4);
+    let (tap, side) = h.state().shown_side();
+    assert_eq!(tap, Some("gbuffer.normal"), "{:?}", h.state().console());
+    let (main_tap, main) = h.state().shown();
+    assert!(matches!(main_tap, Some("tonemap.ldr") | Some("fxaa.ldr")), "the first viewport keeps the final image: {main_tap:?}");
+    assert!(!side.is_empty() && side.len() == main.len(), "both halves the same size: {} and {} bytes", side.len(), main.len());
+    let differ = side.chunks_exact(4).zip(main.chunks_exact(4)).filter(|(a, b)| a != b).count();
+    assert!(differ * 4 > side.len() / 4, "the normals are not the final image ({differ} pixels differ)");
+    h.get_by_label("two viewports").click();
+    steps(&mut h, 2);
+    assert_eq!(h.state_mut().shown_side().0, Some("gbuffer.normal"), "the side view is kept, but hidden");
+}

@@ -4,6 +4,7 @@
 //! are sliders with their documentation as tooltips; shaders and the preset hot-reload.
 //! This is the only module that uses egui.
 
+pub mod files;
 mod render_thread;
 mod view;
 
@@ -172,6 +173,8 @@ pub struct Workbench {
     /// The preset as last loaded or saved: edits are compared against it.
     saved: Preset,
     save_as: String,
+    /// The file dialog, while one is open.
+    file_dialog: Option<files::FileDialog>,
     view: ViewState,
     settings: ViewSettings,
     selected: Option<&'static str>,
@@ -216,6 +219,10 @@ pub struct Workbench {
     /// A/B: show the saved preset beside the current state, split at this fraction.
     ab_split: Option<f32>,
     view_b: ViewState,
+    /// The second viewport, beside the first: another tap of the same frame.
+    view_side: ViewState,
+    /// The second viewport's tap (Some(None): the final image); None: one viewport.
+    side_tap: Option<Option<&'static str>>,
     /// The taps the last frame has (asked once per frame, not once per UI update).
     taps: Vec<&'static str>,
     /// Whether the render thread and the watcher have this UI's context to wake it with.
@@ -283,6 +290,7 @@ impl Workbench {
             viewer: Viewer::spawn(device, queue, viewport_pass),
             render_state: None,
             save_as: preset_path.display().to_string(),
+            file_dialog: None,
             preset,
             thread: RenderThread::spawn(live),
             thread_alive: true,
@@ -323,6 +331,8 @@ impl Workbench {
             last_autosave: Instant::now(),
             ab_split: None,
             view_b: ViewState::new(1),
+            view_side: ViewState::new(4),
+            side_tap: None,
             taps: Vec::new(),
             woken: false,
             stats: None,
@@ -417,7 +427,7 @@ impl Workbench {
     /// True when nothing is waiting: no edit to render, no frame or reload on the render
     /// thread, no refinement due (tests and screenshots wait for this).
     pub fn idle(&self) -> bool {
-        let viewport = self.view.waiting() || self.view_b.waiting();
+        let viewport = self.view.waiting() || self.view_b.waiting() || self.view_side.waiting();
         !self.thread_alive || (!self.dirty_frame && self.in_flight.is_none() && self.refine_at.is_none() && self.reloads.is_empty() && !viewport)
     }
 
@@ -570,6 +580,11 @@ impl Workbench {
         if let Some(b) = f.b {
             self.view_b.set(b);
         }
+        match f.side {
+            Some(Ok(t)) => self.view_side.set(t),
+            Some(Err(e)) => self.console.push(format!("second viewport: {e}")),
+            None => {}
+        }
         self.shown_full = f.full;
         // The frame's GPU time (the wall time where the adapter has no timestamps): waits
         // behind the window's own painting are not the renderer's to shrink.
@@ -706,7 +721,8 @@ impl Workbench {
             b
         });
         self.generation += 1;
-        let request = Request { generation: self.generation, preset: self.preset.preset.clone(), b, width: w, height: h, full, tap: self.selected, anim_steps };
+        let side = self.side_tap.filter(|_| b.is_none());
+        let request = Request { generation: self.generation, preset: self.preset.preset.clone(), b, width: w, height: h, full, tap: self.selected, side, anim_steps };
         if self.thread.send(Command::Render(Box::new(request))) {
             self.in_flight = Some((self.generation, Instant::now(), full));
         }
@@ -763,6 +779,7 @@ impl Workbench {
         });
         egui::Panel::bottom("console").default_size(120.0).show(ui, |ui| self.console_panel(ui));
         egui::CentralPanel::default_margins().show(ui, |ui| self.viewport(ui));
+        self.file_dialog_ui(&ctx);
         self.track_undo();
         self.shortcuts(&ctx);
         self.dropped_files(&ctx);
@@ -881,15 +898,13 @@ impl Workbench {
         let take = |m: Modifiers, k: Key| ctx.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(m, k)));
         // The shifted ones first: a plain Ctrl+S would also match Ctrl+Shift+S.
         if take(shift, Key::S) {
-            let p = PathBuf::from(self.save_as.trim());
-            self.save_to(&p);
+            self.open_dialog(files::Purpose::SaveAs);
         } else if take(Modifiers::COMMAND, Key::S) {
             let p = self.preset_path.clone();
             self.save_to(&p);
         }
         if take(Modifiers::COMMAND, Key::O) {
-            let p = PathBuf::from(self.save_as.trim());
-            self.open_preset(&p);
+            self.open_dialog(files::Purpose::Open);
         }
         // A text field being typed in keeps its own undo.
         if ctx.egui_wants_keyboard_input() {
@@ -899,6 +914,47 @@ impl Workbench {
             self.redo();
         } else if take(Modifiers::COMMAND, Key::Z) {
             self.undo();
+        }
+    }
+
+    /// Shows `tap` in a second viewport beside the first (Some(None): the final image), or
+    /// goes back to one viewport (None).
+    pub fn set_side_tap(&mut self, tap: Option<Option<&'static str>>) {
+        self.side_tap = tap;
+        self.dirty_frame = true;
+    }
+
+    /// The second viewport's image as displayed (RGBA8), and its tap.
+    pub fn shown_side(&self) -> (Option<&str>, Vec<u8>) {
+        (self.view_side.tap_name(), self.view_side.pixels(&self.viewer))
+    }
+
+    /// Opens the file dialog for `purpose`, in the folder of the path field.
+    pub fn open_dialog(&mut self, purpose: files::Purpose) {
+        let start = PathBuf::from(self.save_as.trim());
+        self.file_dialog = Some(files::FileDialog::new(purpose, &start));
+    }
+
+    /// The open file dialog, for tests and scripts.
+    pub fn file_dialog_mut(&mut self) -> Option<&mut files::FileDialog> {
+        self.file_dialog.as_mut()
+    }
+
+    /// Shows the file dialog while one is open and acts on what is picked: Open as a dropped
+    /// file (a preset opens, a glTF joins the scene, an HDRI lights it), Save as saves there.
+    fn file_dialog_ui(&mut self, ctx: &egui::Context) {
+        let Some(d) = self.file_dialog.as_mut() else { return };
+        let purpose = d.purpose;
+        match d.show(ctx) {
+            files::Outcome::Open => {}
+            files::Outcome::Cancelled => self.file_dialog = None,
+            files::Outcome::Picked(p) => {
+                self.file_dialog = None;
+                match purpose {
+                    files::Purpose::Open => self.drop_file(&p),
+                    files::Purpose::SaveAs => self.save_to(&p),
+                }
+            }
         }
     }
 
@@ -970,14 +1026,12 @@ impl Workbench {
                 let p = self.preset_path.clone();
                 self.save_to(&p);
             }
-            ui.add(egui::TextEdit::singleline(&mut self.save_as).desired_width(260.0)).on_hover_text("Path for Open and Save as.");
-            if ui.button("Save as").clicked() {
-                let p = PathBuf::from(self.save_as.trim());
-                self.save_to(&p);
+            ui.add(egui::TextEdit::singleline(&mut self.save_as).desired_width(260.0)).on_hover_text("A path: where the Save as… and Open… dialogs start.");
+            if ui.button("Save as…").on_hover_text("Choose where to save the preset (Ctrl+Shift+S).").clicked() {
+                self.open_dialog(files::Purpose::SaveAs);
             }
-            if ui.button("Open").on_hover_text("Open the preset at the path (unsaved edits stay in the autosave file).").clicked() {
-                let p = PathBuf::from(self.save_as.trim());
-                self.open_preset(&p);
+            if ui.button("Open…").on_hover_text("Open a preset, add a glTF to the scene or light it with an HDRI (Ctrl+O); unsaved edits stay in the autosave file.").clicked() {
+                self.open_dialog(files::Purpose::Open);
             }
             if ui.button("Revert").on_hover_text("Back to the preset as saved (Ctrl+Z goes back to the edits).").clicked() {
                 let before = std::mem::replace(&mut self.preset.preset, self.saved.clone());
@@ -986,6 +1040,22 @@ impl Workbench {
             }
             if ui.button("Repro pack").on_hover_text("Write every tap, the image, the preset, the shaders and their composed WGSL, timings, the adapter and the command into captures/packs/ (render --from-pack renders it again).").clicked() {
                 self.write_pack();
+            }
+            let mut two = self.side_tap.is_some();
+            if ui.checkbox(&mut two, "two viewports").on_hover_text("A second viewport beside the first, showing another tap of the same frame (the final image to start with).").changed() {
+                self.set_side_tap(two.then_some(None));
+            }
+            if let Some(side) = self.side_tap {
+                let mut chosen = side;
+                egui::ComboBox::from_id_salt("side_tap").selected_text(side.unwrap_or("final image")).show_ui(ui, |ui| {
+                    ui.selectable_value(&mut chosen, None, "final image");
+                    for &t in &self.taps {
+                        ui.selectable_value(&mut chosen, Some(t), t);
+                    }
+                });
+                if chosen != side {
+                    self.set_side_tap(Some(chosen));
+                }
             }
             let mut ab = self.ab_split.is_some();
             if ui.checkbox(&mut ab, "A/B vs saved").on_hover_text("Left: the current state. Right: the preset as saved on disk.").changed() {
@@ -1315,8 +1385,18 @@ impl Workbench {
     }
 
     fn viewport(&mut self, ui: &mut egui::Ui) {
-        let size = ui.available_size();
-        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        let full_size = ui.available_size();
+        let (whole, response) = ui.allocate_exact_size(full_size, egui::Sense::click_and_drag());
+        // Two viewports side by side: the frame is rendered at one half's size and each half
+        // shows a tap of it.
+        let two = self.side_tap.is_some() && self.ab_split.is_none() && self.edit_split.is_none();
+        let (rect, side_rect) = if two {
+            let mid = whole.center().x;
+            (egui::Rect::from_min_max(whole.min, egui::pos2(mid - 1.0, whole.bottom())), Some(egui::Rect::from_min_max(egui::pos2(mid + 1.0, whole.top()), whole.max)))
+        } else {
+            (whole, None)
+        };
+        let size = rect.size();
         // Rendered in physical pixels: on a HiDPI screen a point is several of them.
         let pixels = size * ui.ctx().pixels_per_point();
         // Orbit with the left button, dolly with the wheel.
@@ -1394,6 +1474,9 @@ impl Workbench {
             }
         }
         self.view.refresh_if_needed(&self.viewer, &self.settings);
+        if side_rect.is_some() {
+            self.view_side.refresh_if_needed(&self.viewer, &self.settings);
+        }
         if self.ab_split.is_some() {
             self.view_b.refresh_if_needed(&self.viewer, &self.settings);
         }
@@ -1401,8 +1484,26 @@ impl Workbench {
             self.view_before.refresh_if_needed(&self.viewer, &self.settings);
             self.view_after.refresh_if_needed(&self.viewer, &self.settings);
         }
-        let painter = ui.painter_at(rect);
         let rs = self.render_state.clone();
+        if let Some(r) = side_rect {
+            let painter = ui.painter_at(r);
+            if let Some(tex) = rs.as_ref().and_then(|rs| self.view_side.texture_id(rs)) {
+                painter.image(tex, r, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+            }
+            let name = self.view_side.tap_name().unwrap_or("final image").to_owned();
+            painter.text(r.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, name, egui::FontId::proportional(14.0), egui::Color32::WHITE);
+            if let Some(pos) = response.hover_pos().filter(|p| r.contains(*p)) {
+                let uv = (pos - r.min) / r.size();
+                if let Some(text) = self.view_side.inspect(&self.viewer, uv.x, uv.y) {
+                    if response.secondary_clicked() {
+                        ui.ctx().copy_text(text.clone());
+                        self.console.push(format!("copied {text}"));
+                    }
+                    painter.text(r.left_bottom() + egui::vec2(8.0, -8.0), egui::Align2::LEFT_BOTTOM, text, egui::FontId::monospace(13.0), egui::Color32::WHITE);
+                }
+            }
+        }
+        let painter = ui.painter_at(rect);
         if let Some(tex) = rs.as_ref().and_then(|rs| self.view.texture_id(rs)) {
             painter.image(tex, rect, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
         }
@@ -1430,7 +1531,7 @@ impl Workbench {
             painter.text(rect.left_top() + egui::vec2(8.0, 8.0), egui::Align2::LEFT_TOP, "before the edit", egui::FontId::proportional(14.0), egui::Color32::YELLOW);
             painter.text(egui::pos2(rect.right() - 8.0, rect.top() + 8.0), egui::Align2::RIGHT_TOP, "after", egui::FontId::proportional(14.0), egui::Color32::YELLOW);
         }
-        if let Some(pos) = response.hover_pos() {
+        if let Some(pos) = response.hover_pos().filter(|p| rect.contains(*p)) {
             let uv = (pos - rect.min) / rect.size();
             if let Some(text) = self.inspect(uv.x, uv.y) {
                 // Ctrl+C (with no text field focused) or a right click copies the values shown.
@@ -1467,11 +1568,13 @@ impl Workbench {
             let failed = match &done {
                 view::Done::Drawn { side: 1, .. } | view::Done::Texel { side: 1, .. } => self.view_b.finish(done),
                 view::Done::Drawn { side: 2, .. } | view::Done::Texel { side: 2, .. } => self.view_before.finish(done),
+                view::Done::Drawn { side: 4, .. } | view::Done::Texel { side: 4, .. } => self.view_side.finish(done),
                 view::Done::Drawn { side: 3, .. } | view::Done::Texel { side: 3, .. } => self.view_after.finish(done),
                 view::Done::Reloaded { errors, .. } => {
                     self.console.extend(errors.iter().cloned());
                     self.view.redraw();
                     self.view_b.redraw();
+                    self.view_side.redraw();
                     self.view_before.redraw();
                     self.view_after.redraw();
                     None

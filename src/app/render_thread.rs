@@ -29,6 +29,8 @@ pub struct Request {
     pub full: bool,
     /// The tap to show; None for the final image.
     pub tap: Option<&'static str>,
+    /// The second viewport's tap, beside the first (Some(None): the final image); None: one viewport.
+    pub side: Option<Option<&'static str>>,
     /// Particle and flicker steps since the last frame.
     pub anim_steps: u32,
 }
@@ -40,6 +42,8 @@ pub struct Rendered {
     pub report: FrameReport,
     pub a: Result<TapTexture, String>,
     pub b: Option<TapTexture>,
+    /// The second viewport's tap of the same frame, when one was asked for.
+    pub side: Option<Result<TapTexture, String>>,
     /// The taps this frame has.
     pub taps: Vec<&'static str>,
     /// Wall time of the render and the tap's copy (ms).
@@ -264,6 +268,7 @@ impl Worker {
             last.0 = self.live.preset.preset.clone();
         }
         let a = renderer.tap_texture(name);
+        let side = r.side.map(|t| renderer.tap_texture(t.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" })));
         let b = r.b.and_then(|b| {
             let a_materials = self.live.preset.preset.materials.clone();
             self.apply(&b.materials);
@@ -273,7 +278,7 @@ impl Worker {
             self.apply(&a_materials);
             tap
         });
-        Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, taps, ms: t.elapsed().as_secs_f64() * 1e3 }))
+        Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, side, taps, ms: t.elapsed().as_secs_f64() * 1e3 }))
     }
 
     /// The last frame asked for, rendered from a fresh view at its full size, as a repro pack.
