@@ -148,6 +148,7 @@ fn preset(dir: &std::path::Path, hour: f32, extra_passes: &str) -> scene::Loaded
 struct Rendered {
     r: Renderer,
     ran: Vec<&'static str>,
+    ev100: f32,
 }
 
 const W: u32 = 96;
@@ -160,7 +161,7 @@ fn render(lp: &scene::LoadedPreset) -> Rendered {
     let mut v = pavilion::render::View::new();
     let report = r.render_frame(&mut v, &s, &lp.preset, W, H);
     assert!(r.pipeline_errors().is_empty(), "{:?}", r.pipeline_errors().iter().map(|(l, e)| format!("{l}: {e:?}")).collect::<Vec<_>>());
-    Rendered { ran: report.ran(), r }
+    Rendered { ran: report.ran(), ev100: report.ev100, r }
 }
 
 impl Rendered {
@@ -324,6 +325,8 @@ fn punctual_lights_light_and_shadow_the_scene() {
     assert_eq!(assets.assets[0].0.lights.len(), 1, "the directional light is not drawn as a spot");
     let out = render(&lp);
     assert!(out.ran.contains(&"lanterns"), "the file's lights run the lights pass with the lanterns off: {:?}", out.ran);
+    // The automatic exposure meters them (moonlight alone meters about EV -8).
+    assert!(out.ev100 > -3.0, "the spot-lit night metered EV {}", out.ev100);
     let lum = |c: [f32; 4]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
     // The cone (0.3 rad) meets the backdrop 3 m away within about 0.9 m of its axis.
     let (centre, lit_ring, outside) = (lum(out.at("lighting.hdr", -0.3, 0.3)), lum(out.at("lighting.hdr", 0.0, -0.4)), lum(out.at("lighting.hdr", -1.6, 0.0)));

@@ -242,6 +242,22 @@ pub fn estimate_sky_luminance(a: &Atmosphere, cam_km: f32, lights: &[(Vec3, Vec3
 }
 
 /// Exposure scale for an EV100 (Lagarde & de Rousiers 2014: saturation-based, q = 0.65).
+impl FrameSetup {
+    /// Meters the scene's glTF point and spot lights too (automatic exposure only): the
+    /// exposure is the one [`FrameSetup::lit_by`] gives with their light added to the lanterns'.
+    pub fn meter_scene_lights(&mut self, p: &Preset, lights: &[crate::scene::mesh::LightData]) {
+        if p.exposure.mode != ExposureMode::Auto || lights.is_empty() {
+            return;
+        }
+        let elevation = self.dir_to_sun.y.clamp(-1.0, 1.0).asin().to_degrees();
+        let lanterns = &p.passes.lanterns;
+        let local = crate::render::passes::lanterns::meter_lux(lanterns, elevation, self.camera.position)
+            + crate::render::passes::lanterns::meter_scene_lights(lanterns, elevation, lights, self.camera.position);
+        self.ev100 = auto_ev100(self.light_dir, self.light_lux, self.sky_luminance, local) - p.exposure.compensation_ev;
+        self.pre_exposure = pre_exposure(self.ev100);
+    }
+}
+
 pub fn pre_exposure(ev100: f32) -> f32 {
     1.0 / (1.2 * 2f32.powf(ev100))
 }

@@ -177,7 +177,7 @@ impl Renderer {
         self.cache.set_param_values(&pipelines::param_values(preset));
         // An HDRI the preset names and the scene has loaded replaces the physical sky.
         let hdri = preset.passes.sky.hdri.as_ref().zip(scene.hdri.as_ref());
-        let (p, frame) = (&preset.passes, view.begin(preset, width, height, hdri.map(|(_, g)| &*g.map)));
+        let (p, frame) = (&preset.passes, view.begin(preset, width, height, hdri.map(|(_, g)| &*g.map), &scene.lights));
         if let Some((hp, g)) = hdri {
             g.update(&self.queue, hp);
         }

@@ -54,8 +54,9 @@ impl View {
     }
 
     /// This frame's setup, numbered after the last one.
-    pub(crate) fn begin(&self, preset: &Preset, width: u32, height: u32, hdri: Option<&crate::scene::hdri::HdriMap>) -> FrameSetup {
+    pub(crate) fn begin(&self, preset: &Preset, width: u32, height: u32, hdri: Option<&crate::scene::hdri::HdriMap>, lights: &[crate::scene::mesh::LightData]) -> FrameSetup {
         let mut frame = FrameSetup::lit_by(preset, width, height, hdri);
+        frame.meter_scene_lights(preset, lights);
         if let Some(last) = &self.last {
             frame.frame_index = last.frame_index.wrapping_add(1);
             frame.prev_clip_from_world = last.clip_from_world();

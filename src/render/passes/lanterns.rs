@@ -89,11 +89,22 @@ pub fn meter_lux(p: &LanternParams, sun_elevation_deg: f32, camera: Vec3) -> f32
         return 0.0;
     }
     let intensity = p.luminous_power_lm / (4.0 * std::f32::consts::PI);
-    let sum: f32 = p.positions.iter().take(MAX_LANTERNS).map(|&q| {
-        let d2 = Vec3::from(q).distance_squared(camera).max(1e-6);
+    meter_lights(p.positions.iter().take(MAX_LANTERNS).map(|&q| (Vec3::from(q), intensity)), camera)
+}
+
+/// What point lights (position, candela) add to the exposure meter, lux (see [`meter_lux`]).
+pub fn meter_lights(lights: impl Iterator<Item = (Vec3, f32)>, camera: Vec3) -> f32 {
+    let sum: f32 = lights.map(|(q, intensity)| {
+        let d2 = q.distance_squared(camera).max(1e-6);
         intensity / 9.0 * (25.0 / d2).clamp(0.005, 1.0)
     }).sum();
     0.5 * sum
+}
+
+/// What the scene's glTF lights (as many as are drawn beside the lanterns) add to the meter, lux.
+pub fn meter_scene_lights(p: &LanternParams, sun_elevation_deg: f32, lights: &[LightData], camera: Vec3) -> f32 {
+    let room = MAX_LANTERNS - if lit(p, sun_elevation_deg) { p.positions.len().min(MAX_LANTERNS) } else { 0 };
+    meter_lights(lights.iter().take(room).map(|l| (l.position, l.intensity_cd * (0.2126 * l.color[0] + 0.7152 * l.color[1] + 0.0722 * l.color[2]))), camera)
 }
 
 fn pcf_texels(q: Quality) -> f32 {
