@@ -617,3 +617,29 @@ fn two_viewports_show_two_taps_of_one_frame() {
     steps(&mut h, 2);
     assert_eq!(h.state_mut().shown_side().0, Some("gbuffer.normal"), "the side view is kept, but hidden");
 }
+
+/// The panels dock left, right or below the viewport, or hide, and the layout is remembered.
+#[test]
+fn panels_dock_where_they_are_put_and_the_layout_is_remembered() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/pavilion_afternoon.ron", dir.path(), shaders.path());
+    steps(&mut h, 3);
+    let left_of = |h: &Harness<'_, Workbench>, label: &str| h.get_by_label(label).rect().left();
+    // By default the passes are left of the viewport and the settings right of it.
+    assert!(left_of(&h, "final image") < 300.0 && left_of(&h, "Scene") > 1000.0);
+    h.get_by_label("Layout").click();
+    steps(&mut h, 2);
+    // Swap them through the layout.
+    h.state_mut().layout.passes = pavilion::app::Dock::Right;
+    h.state_mut().layout.settings = pavilion::app::Dock::Left;
+    steps(&mut h, 3);
+    assert!(left_of(&h, "final image") > 1000.0 && left_of(&h, "Scene") < 400.0, "swapped");
+    // Hidden: gone from the window.
+    h.state_mut().layout.console = pavilion::app::Dock::Hidden;
+    steps(&mut h, 3);
+    assert!(h.query_by_label("Shader console").is_none());
+    let remembered = h.state().remembered();
+    assert_eq!(remembered.layout.passes, pavilion::app::Dock::Right);
+    assert_eq!(remembered.layout.console, pavilion::app::Dock::Hidden);
+}

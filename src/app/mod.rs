@@ -147,6 +147,70 @@ pub struct Remembered {
     pub interactive_budget_ms: f32,
     /// The preset edited last.
     pub last_preset: Option<PathBuf>,
+    /// Where each panel is docked.
+    pub layout: Layout,
+}
+
+/// Where a panel is docked in the window.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Dock {
+    #[default]
+    Left,
+    Right,
+    Bottom,
+    Hidden,
+}
+
+impl Dock {
+    pub const ALL: [Dock; 4] = [Dock::Left, Dock::Right, Dock::Bottom, Dock::Hidden];
+}
+
+/// The workbench's panels around the viewport.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PanelKind {
+    /// The view controls and the passes with their taps.
+    Passes,
+    /// The preset's settings and materials.
+    Settings,
+    /// The shader console and the GPU time plot.
+    Console,
+}
+
+impl PanelKind {
+    pub const ALL: [PanelKind; 3] = [PanelKind::Passes, PanelKind::Settings, PanelKind::Console];
+
+    fn name(self) -> &'static str {
+        match self {
+            PanelKind::Passes => "passes",
+            PanelKind::Settings => "settings",
+            PanelKind::Console => "console",
+        }
+    }
+}
+
+/// Where each panel is docked (menu "Layout"; remembered between sessions).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct Layout {
+    pub passes: Dock,
+    pub settings: Dock,
+    pub console: Dock,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Layout { passes: Dock::Left, settings: Dock::Right, console: Dock::Bottom }
+    }
+}
+
+impl Layout {
+    pub fn dock_mut(&mut self, p: PanelKind) -> &mut Dock {
+        match p {
+            PanelKind::Passes => &mut self.passes,
+            PanelKind::Settings => &mut self.settings,
+            PanelKind::Console => &mut self.console,
+        }
+    }
 }
 
 const REMEMBERED_KEY: &str = "pavilion";
@@ -175,6 +239,8 @@ pub struct Workbench {
     save_as: String,
     /// The file dialog, while one is open.
     file_dialog: Option<files::FileDialog>,
+    /// Where the panels are docked.
+    pub layout: Layout,
     view: ViewState,
     settings: ViewSettings,
     selected: Option<&'static str>,
@@ -291,6 +357,7 @@ impl Workbench {
             render_state: None,
             save_as: preset_path.display().to_string(),
             file_dialog: None,
+            layout: Layout::default(),
             preset,
             thread: RenderThread::spawn(live),
             thread_alive: true,
@@ -773,11 +840,40 @@ impl Workbench {
         self.autosave();
         let ctx = ui.ctx().clone();
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
-        egui::Panel::left("passes").default_size(230.0).show(ui, |ui| self.passes_panel(ui));
-        egui::Panel::right("settings").default_size(330.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| self.settings_panel(ui));
-        });
-        egui::Panel::bottom("console").default_size(120.0).show(ui, |ui| self.console_panel(ui));
+        // The panels where they are docked: the side ones first, so they run the window's
+        // full height and what is docked below sits under the viewport only.
+        let order = |d: Dock| if d == Dock::Bottom { 1 } else { 0 };
+        let mut panels = PanelKind::ALL;
+        panels.sort_by_key(|&k| order(*self.layout.dock_mut(k)));
+        for kind in panels {
+            let dock = *self.layout.dock_mut(kind);
+            let id = format!("{}_{dock:?}", kind.name());
+            let content = |wb: &mut Self, ui: &mut egui::Ui| match kind {
+                PanelKind::Passes => wb.passes_panel(ui),
+                PanelKind::Settings => {
+                    egui::ScrollArea::vertical().id_salt("settings_scroll").show(ui, |ui| wb.settings_panel(ui));
+                }
+                PanelKind::Console => wb.console_panel(ui),
+            };
+            let width = match kind {
+                PanelKind::Passes => 230.0,
+                PanelKind::Settings => 330.0,
+                PanelKind::Console => 360.0,
+            };
+            match dock {
+                Dock::Left => {
+                    egui::Panel::left(id).default_size(width).show(ui, |ui| content(self, ui));
+                }
+                Dock::Right => {
+                    egui::Panel::right(id).default_size(width).show(ui, |ui| content(self, ui));
+                }
+                Dock::Bottom => {
+                    let height = if kind == PanelKind::Console { 120.0 } else { 220.0 };
+                    egui::Panel::bottom(id).default_size(height).show(ui, |ui| content(self, ui));
+                }
+                Dock::Hidden => {}
+            }
+        }
         egui::CentralPanel::default_margins().show(ui, |ui| self.viewport(ui));
         self.file_dialog_ui(&ctx);
         self.track_undo();
@@ -824,6 +920,7 @@ impl Workbench {
             render_scale: self.render_scale,
             interactive_budget_ms: self.interactive_budget_ms,
             last_preset: Some(self.preset_path.clone()),
+            layout: self.layout,
         }
     }
 
@@ -832,6 +929,7 @@ impl Workbench {
     pub fn restore(&mut self, storage: &dyn eframe::Storage) {
         let Some(r) = eframe::get_value::<Remembered>(storage, REMEMBERED_KEY) else { return };
         self.settings = r.view;
+        self.layout = r.layout;
         if r.render_scale.is_finite() && r.render_scale > 0.0 {
             self.render_scale = r.render_scale.clamp(0.1, 1.0);
         }
@@ -1038,6 +1136,22 @@ impl Workbench {
                 self.sync_assets(&before);
                 self.dirty_frame = true;
             }
+            ui.menu_button("Layout", |ui| {
+                for kind in PanelKind::ALL {
+                    ui.horizontal(|ui| {
+                        ui.label(kind.name());
+                        let dock = self.layout.dock_mut(kind);
+                        for d in Dock::ALL {
+                            ui.selectable_value(dock, d, format!("{d:?}").to_lowercase());
+                        }
+                    });
+                }
+                if ui.button("reset").clicked() {
+                    self.layout = Layout::default();
+                }
+            })
+            .response
+            .on_hover_text("Dock the passes, the settings and the console left, right or below the viewport, or hide them.");
             if ui.button("Repro pack").on_hover_text("Write every tap, the image, the preset, the shaders and their composed WGSL, timings, the adapter and the command into captures/packs/ (render --from-pack renders it again).").clicked() {
                 self.write_pack();
             }
