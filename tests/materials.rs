@@ -79,7 +79,9 @@ impl Buf {
 /// with its buffer beside it; images are (URI, sampler JSON) pairs, texture i using image i.
 fn write_gltf(dir: &std::path::Path, quads: &[Quad], images: &[(String, Value)], nodes_extra: Vec<Value>, extra: Value) -> std::path::PathBuf {
     let backdrop = Quad::new([0.0, 0.0, -1.0], 6.0, json!({"name": "backdrop", "pbrMetallicRoughness": {"baseColorFactor": [1.0, 1.0, 1.0, 1.0], "metallicFactor": 0.0, "roughnessFactor": 1.0}}));
-    let all: Vec<&Quad> = std::iter::once(&backdrop).chain(quads).collect();
+    // `"noBackdrop": true` in `extra` leaves the sky behind the quads.
+    let with_backdrop = extra.get("noBackdrop") != Some(&json!(true));
+    let all: Vec<&Quad> = with_backdrop.then_some(&backdrop).into_iter().chain(quads).collect();
     let mut buf = Buf::default();
     let (mut meshes, mut materials, mut nodes) = (vec![], vec![], vec![]);
     for (i, q) in all.iter().enumerate() {
@@ -125,7 +127,7 @@ fn write_gltf(dir: &std::path::Path, quads: &[Quad], images: &[(String, Value)],
         doc["textures"] = json!((0..images.len()).map(|i| json!({"source": i, "sampler": i})).collect::<Vec<_>>());
     }
     if let Value::Object(m) = extra {
-        for (k, v) in m {
+        for (k, v) in m.into_iter().filter(|(k, _)| k != "noBackdrop") {
             doc[k] = v;
         }
     }
@@ -236,6 +238,15 @@ fn blended_surfaces_composite_farthest_first() {
         // Half transparent: the white backdrop's light still comes through (blue stays).
         assert!(c[2] > 0.05 * c[0], "{label}: the backdrop shows through: {c:?}");
     }
+    // Against the sky: the sky and clouds, drawn where no geometry wrote depth, are under it.
+    let mut sky_only = preset(dir.path(), 13.0, "");
+    // (A file needs a mesh: this one is out of view.)
+    write_gltf(dir.path(), &[Quad::new([100.0, 0.0, 0.0], 0.1, red("OPAQUE", 1.0))], &[], vec![], json!({"noBackdrop": true}));
+    let sky = render(&sky_only).at("lighting.hdr", 0.0, 0.0);
+    write_gltf(dir.path(), &[Quad::new([0.0, 0.0, 0.0], 0.6, red("BLEND", 0.8))], &[], vec![], json!({"noBackdrop": true}));
+    sky_only = preset(dir.path(), 13.0, "");
+    let c = render(&sky_only).at("lighting.hdr", 0.0, 0.0);
+    assert!(c[0] > 1.5 * c[2] && (c[0] - sky[0]).abs() > 0.1 * sky[0].max(1e-3), "a red pane before the sky shows: {c:?} (sky {sky:?})");
     // A scene without blended materials does not run the pass.
     write_gltf(dir.path(), &[Quad::new([0.0, 0.0, 0.0], 0.5, red("OPAQUE", 1.0))], &[], vec![], json!({}));
     let out = render(&preset(dir.path(), 13.0, ""));

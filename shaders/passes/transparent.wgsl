@@ -1,5 +1,5 @@
 // transparent: the glTF files' blended surfaces (alphaMode BLEND), drawn forward over the lit
-// opaque scene and the water, farthest first, tested against the scene's depth without writing
+// opaque scene, the water, the sky and the clouds, farthest first, tested against the scene's depth without writing
 // it. Each is shaded as the lighting pass shades the G-buffer (the directional light through the
 // cascades, the image-based light, emission) plus the lanterns' and the files' point and spot
 // lights, and composited by its alpha as coverage (premultiplied, "over").

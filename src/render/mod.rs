@@ -246,13 +246,6 @@ impl Renderer {
         // 8. the water surface over the lit scene (before the sky's aerial perspective).
         let water_on = ocean.clone().ok_or(Skip(if p.ocean.enabled { "the ocean did not run" } else { "passes.ocean.enabled is false" }.into()));
         f.pass("water", water_on, |f, o| ps.water.record(f, targets, &o, &shadows, &environment, &p.water));
-        // 8b. the glTF files' blended surfaces over the lit scene and the water, farthest first.
-        let transparent_on = passes::transparent::when(&p.transparent, scene).and(lit.clone().ok_or(Skip("the scene was not lit".into())));
-        let lantern_map = ps.lanterns.map_view().clone();
-        f.pass("transparent", transparent_on, |f, lit| {
-            let inputs = passes::transparent::TransparentInputs { lit: &lit, shadows: &shadows, lanterns: &lanterns, lantern_map: &lantern_map, environment: &environment, options: &ps.gbuffer.options };
-            ps.transparent.record(f, scene, targets, frame.camera.position, inputs)
-        });
         // 9. the sky behind the geometry and aerial perspective over it (or only its LUTs).
         let sky_on = match hdri_background {
             Some(g) => Ok(Some(g)),
@@ -271,6 +264,14 @@ impl Renderer {
         if clouds.is_none() {
             view.clouds.reset();
         }
+        // 10b. the glTF files' blended surfaces over the lit scene, the water, the sky and the
+        // clouds (which paint wherever the depth buffer holds no geometry), farthest first.
+        let transparent_on = passes::transparent::when(&p.transparent, scene).and(lit.clone().ok_or(Skip("the scene was not lit".into())));
+        let lantern_map = ps.lanterns.map_view().clone();
+        f.pass("transparent", transparent_on, |f, lit| {
+            let inputs = passes::transparent::TransparentInputs { lit: &lit, shadows: &shadows, lanterns: &lanterns, lantern_map: &lantern_map, environment: &environment, options: &ps.gbuffer.options };
+            ps.transparent.record(f, scene, targets, frame.camera.position, inputs)
+        });
         // 11. light shafts in the fog, the lens's depth of field, then the particles blurred by it.
         let fog = f.pass("volumetrics", enabled(p.volumetrics.enabled, "volumetrics"), |f, ()| ps.volumetrics.record(f, targets, &shadows, &frame, &p.volumetrics));
         let lens = f.pass("dof", enabled(p.dof.enabled, "dof"), |f, ()| ps.dof.record(f, targets, preset.camera.fov_deg, &p.dof));

@@ -1,5 +1,6 @@
 //! transparent: the glTF files' blended surfaces (alphaMode BLEND), drawn forward after the
-//! opaque scene is lit and the water drawn, farthest first (by the centre of each draw's
+//! opaque scene is lit and the water, the sky and the clouds drawn (they fill wherever no
+//! geometry wrote depth, so they must come first), farthest first (by the centre of each draw's
 //! bounds), depth-tested against the G-buffer's depth without writing it. Each is lit like the
 //! G-buffer (sun through the cascades, image-based light, emission) and by the lanterns' and the
 //! files' point and spot lights, and blended by its alpha as coverage. A scene without blended

@@ -57,8 +57,8 @@ macro_rules! for_each_pass {
             ssao: SsaoParams, SsaoPass, "ambient occlusion of the sky light: hemisphere kernel (fast) or GTAO";
             lighting: LightingParams, LightingPass, "directional light (PBR, shadowed) and image-based sky light";
             water: WaterParams, WaterPass, "the ocean surface: reflection, refraction, glint, foam, subsurface glow";
-            transparent: TransparentParams, TransparentPass, "the glTF files' blended surfaces, lit forward and composited farthest first";
             clouds: CloudParams, CloudsPass, "ray-marched volumetric clouds and the 2D layer";
+            transparent: TransparentParams, TransparentPass, "the glTF files' blended surfaces, lit forward and composited farthest first";
             volumetrics: VolumetricsParams, VolumetricsPass, "light shafts in height fog through the shadow map";
             dof: DofParams, DofPass, "depth of field of a thin-lens camera: depth-band box blur or gather bokeh";
             particles: ParticleParams, ParticlesPass, "GPU-simulated snow and lantern flames, lit, soft, fogged and blurred by the lens";
