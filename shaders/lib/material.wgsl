@@ -1,10 +1,48 @@
-// A glTF metallic-roughness material evaluated at a surface point: what the G-buffer stores
-// and what the transparent pass shades. Bindings (group 1 of both): the Material uniform, the
-// base colour, normal, metallic-roughness, occlusion and emissive textures, then a sampler
-// for each. Rust side: src/render/scene_gpu.rs.
+// A glTF metallic-roughness material evaluated at a surface point: what the G-buffer stores,
+// and what the transparent pass shades (the masked shadow casters use its vertex). Its
+// bindings are group 1 of those pipelines: the Material uniform, the base colour, normal,
+// metallic-roughness, occlusion and emissive textures, then a sampler for each
+// (MATERIAL_GROUP in src/render/passes/gbuffer.rs; values from src/render/scene_gpu.rs).
 #define_import_path pavilion::material
 
-#import pavilion::scene::Material
+#import pavilion::scene::{Object, Material, VertexIn}
+
+@group(1) @binding(0) var<uniform> material: Material;
+@group(1) @binding(1) var base_color_tex: texture_2d<f32>;
+@group(1) @binding(2) var normal_tex: texture_2d<f32>;
+@group(1) @binding(3) var metallic_roughness_tex: texture_2d<f32>;
+@group(1) @binding(4) var occlusion_tex: texture_2d<f32>;
+@group(1) @binding(5) var emissive_tex: texture_2d<f32>;
+@group(1) @binding(6) var base_color_sampler: sampler;
+@group(1) @binding(7) var normal_sampler: sampler;
+@group(1) @binding(8) var metallic_roughness_sampler: sampler;
+@group(1) @binding(9) var occlusion_sampler: sampler;
+@group(1) @binding(10) var emissive_sampler: sampler;
+
+// A scene vertex as the material passes interpolate it.
+struct SurfaceVertex {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world_pos: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) tangent: vec4<f32>,
+    @location(3) uv: vec2<f32>,
+    @location(4) color: vec4<f32>,
+    @location(5) @interpolate(flat) has_colors: f32,
+};
+
+// A scene vertex placed by its object and projected by `clip_from_world`.
+fn surface_vertex(v: VertexIn, obj: Object, clip_from_world: mat4x4<f32>) -> SurfaceVertex {
+    let world = obj.world_from_local * vec4<f32>(v.position, 1.0);
+    var out: SurfaceVertex;
+    out.clip = clip_from_world * world;
+    out.world_pos = world.xyz;
+    out.normal = (obj.normal_from_local * vec4<f32>(v.normal, 0.0)).xyz;
+    out.tangent = vec4<f32>((obj.world_from_local * vec4<f32>(v.tangent.xyz, 0.0)).xyz, v.tangent.w);
+    out.uv = v.uv;
+    out.color = v.color;
+    out.has_colors = obj.flags.x;
+    return out;
+}
 
 struct MaterialSample {
     // Linear albedo and alpha (texture × factor × vertex colour).
@@ -27,30 +65,28 @@ fn vertex_color(has_colors: f32, color: vec4<f32>) -> vec4<f32> {
 }
 
 // Whether a fragment of this material is cut away: MASK below its cutoff.
-fn alpha_cut(material: Material, alpha: f32) -> bool {
+fn alpha_cut(alpha: f32) -> bool {
     return material.params.z > 0.5 && material.params.z < 1.5 && alpha < material.params.w;
 }
 
 // flags: x normal maps, y roughness/metalness maps, z occlusion maps (1/0 each).
-fn sample_material(material: Material, flags: vec4<f32>,
-                   base_tex: texture_2d<f32>, normal_tex: texture_2d<f32>, mr_tex: texture_2d<f32>,
-                   occ_tex: texture_2d<f32>, em_tex: texture_2d<f32>,
-                   base_s: sampler, normal_s: sampler, mr_s: sampler, occ_s: sampler, em_s: sampler,
-                   uv: vec2<f32>, normal: vec3<f32>, tangent: vec4<f32>, front: bool, color: vec4<f32>) -> MaterialSample {
-    let base = textureSample(base_tex, base_s, uv);
-    let mr = textureSample(mr_tex, mr_s, uv);
-    let occ = textureSample(occ_tex, occ_s, uv).r;
-    let nt = textureSample(normal_tex, normal_s, uv).xyz * 2.0 - 1.0;
-    let em = textureSample(em_tex, em_s, uv).rgb;
+fn sample_material(flags: vec4<f32>, in: SurfaceVertex, front: bool) -> MaterialSample {
+    let uv = in.uv;
+    let color = vertex_color(in.has_colors, in.color);
+    let base = textureSample(base_color_tex, base_color_sampler, uv);
+    let mr = textureSample(metallic_roughness_tex, metallic_roughness_sampler, uv);
+    let occ = textureSample(occlusion_tex, occlusion_sampler, uv).r;
+    let nt = textureSample(normal_tex, normal_sampler, uv).xyz * 2.0 - 1.0;
+    let em = textureSample(emissive_tex, emissive_sampler, uv).rgb;
 
     // Double-sided: a back face shades with the flipped normal.
     let side = select(-1.0, 1.0, front);
-    var n = normalize(normal) * side;
-    let t_raw = tangent.xyz - n * dot(n, tangent.xyz);
+    var n = normalize(in.normal) * side;
+    let t_raw = in.tangent.xyz - n * dot(n, in.tangent.xyz);
     let use_normal_map = flags.x > 0.5 && dot(t_raw, t_raw) > 1e-10;
     if use_normal_map {
         let t = normalize(t_raw);
-        let b = cross(n, t) * tangent.w * side;
+        let b = cross(n, t) * in.tangent.w * side;
         let scale = material.params.y;
         let ts = normalize(vec3<f32>(nt.xy * scale, max(nt.z, 1e-3)));
         n = normalize(t * ts.x + b * ts.y + n * ts.z);

@@ -1,8 +1,9 @@
 // shadows masked: depth of the alpha-tested casters (alphaMode MASK at its cutoff, BLEND at
 // 0.5) from the sun's cascades and the lanterns' cube faces; opaque casters use shadows.wgsl.
 // Reads: scene geometry, material base colour. Writes: shadows.map / lanterns.shadow (depth).
-#import pavilion::scene::{Object, Material, VertexIn}
-#import pavilion::material::vertex_color
+#import pavilion::scene::{Object, VertexIn}
+#import pavilion::scene::Material
+#import pavilion::material::{SurfaceVertex, surface_vertex, vertex_color}
 
 struct CascadeView {
     light_from_world: mat4x4<f32>,
@@ -10,7 +11,8 @@ struct CascadeView {
 
 @group(0) @binding(0) var<uniform> cascade: CascadeView;
 @group(0) @binding(1) var<storage, read> objects: array<Object>;
-
+// The material's bind group as the G-buffer binds it (lib/material.wgsl); only the base colour
+// is read, but the layout is the whole group's.
 @group(1) @binding(0) var<uniform> material: Material;
 @group(1) @binding(1) var base_color_tex: texture_2d<f32>;
 @group(1) @binding(2) var normal_tex: texture_2d<f32>;
@@ -23,28 +25,16 @@ struct CascadeView {
 @group(1) @binding(9) var occlusion_sampler: sampler;
 @group(1) @binding(10) var emissive_sampler: sampler;
 
-struct VertexOut {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) uv: vec2<f32>,
-    @location(1) color: vec4<f32>,
-    @location(2) @interpolate(flat) has_colors: f32,
-};
-
 @vertex
-fn vs_main(v: VertexIn, @builtin(instance_index) instance: u32) -> VertexOut {
-    let obj = objects[instance];
-    var out: VertexOut;
-    out.clip = cascade.light_from_world * (obj.world_from_local * vec4<f32>(v.position, 1.0));
+fn vs_main(v: VertexIn, @builtin(instance_index) instance: u32) -> SurfaceVertex {
+    var out = surface_vertex(v, objects[instance], cascade.light_from_world);
     // Casters in front of the near plane still cast: clamp them onto it ("pancaking").
     out.clip.z = max(out.clip.z, 0.0);
-    out.uv = v.uv;
-    out.color = v.color;
-    out.has_colors = obj.flags.x;
     return out;
 }
 
 @fragment
-fn fs_main(in: VertexOut) {
+fn fs_main(in: SurfaceVertex) {
     let alpha = textureSample(base_color_tex, base_color_sampler, in.uv).a * material.base_color.a * vertex_color(in.has_colors, in.color).a;
     // A blended surface casts where it is more than half opaque.
     let cutoff = select(material.params.w, 0.5, material.params.z > 1.5);
