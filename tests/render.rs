@@ -237,7 +237,10 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     // Editing a shared module rebuilds exactly its dependents.
     let (rebuilt, errors) = r.cache.reload("lib/view.wgsl");
     assert!(errors.is_empty(), "{errors:?}");
-    let importers = pavilion::render::passes::pipelines().iter().filter(|d| r.cache.library().dependents("lib/view.wgsl").iter().any(|x| x == d.shader)).count();
+    // (Counted per built pipeline: a shader can be built with two states, as the G-buffer's
+    // double- and single-sided pipelines are.)
+    let dependents = r.cache.library().dependents("lib/view.wgsl");
+    let importers = r.cache.composed_wgsl().iter().filter(|(_, shader, _)| dependents.iter().any(|x| x == shader)).count();
     assert_eq!(rebuilt, importers, "view.wgsl feeds exactly the pipelines whose shaders import it");
     assert!(rebuilt >= 8, "gbuffer, lighting, the sky's LUTs and main pass, environment, clouds, volumetrics: {rebuilt}");
 
