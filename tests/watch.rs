@@ -114,8 +114,11 @@ fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
     let text = std::fs::read_to_string(&view).expect("read");
     std::fs::write(&view, format!("{text}\n// touched\n")).expect("write");
     let r = next_line(&rx);
-    let lib = pavilion::shader::ShaderLibrary::load(shaders.path()).expect("library");
-    let importers = pavilion::render::passes::pipelines().iter().filter(|d| lib.dependents("lib/view.wgsl").iter().any(|x| x == d.shader)).count();
+    // Counted per built pipeline, as the renderer builds them (the G-buffer's shader is built
+    // double- and single-sided).
+    let renderer = pavilion::render::Renderer::new(common::gpu(), shaders.path()).expect("renderer");
+    let dependents = renderer.cache.library().dependents("lib/view.wgsl");
+    let importers = renderer.cache.composed_wgsl().iter().filter(|(_, shader, _)| dependents.iter().any(|x| x == shader)).count();
     assert_eq!((r["ok"].clone(), r["pipelines_rebuilt"].clone()), (true.into(), importers.into()), "exactly the pipelines that import view.wgsl: {r}");
 
     // 4. The preset: a valid edit changes the image, an invalid one is located and ignored.
