@@ -244,7 +244,7 @@ enum Command {
 
 #[derive(Subcommand)]
 enum Bake {
-    /// Generate the procedural pavilion, island, rocks and sea as glTF 2.0 (.glb).
+    /// Generate the procedural pavilion, island, rocks, sea, material spheres and mirror board as glTF 2.0 (.glb).
     Assets {
         /// Folder the .glb files are written to.
         #[arg(long, default_value = "scenes/assets")]

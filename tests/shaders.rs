@@ -112,7 +112,7 @@ fn the_reverse_import_graph_finds_exactly_the_dependent_entries() {
     let lib = ShaderLibrary::load(common::shaders()).expect("library");
     let mut brdf = lib.dependents("lib/brdf.wgsl");
     brdf.sort();
-    assert_eq!(brdf, vec!["debug/brdf_probe.wgsl", "passes/environment_filter.wgsl", "passes/lanterns_light.wgsl", "passes/lighting.wgsl", "passes/lighting_brdf_lut.wgsl", "passes/transparent.wgsl", "passes/water.wgsl"]);
+    assert_eq!(brdf, vec!["debug/brdf_probe.wgsl", "passes/environment_filter.wgsl", "passes/lanterns_light.wgsl", "passes/lighting.wgsl", "passes/lighting_brdf_lut.wgsl", "passes/reflection.wgsl", "passes/transparent.wgsl", "passes/water.wgsl"]);
     let view = lib.dependents("lib/view.wgsl");
     for p in ["passes/gbuffer.wgsl", "passes/lighting.wgsl", "passes/sky.wgsl"] {
         assert!(view.iter().any(|d| d == p), "{p} imports view: {view:?}");

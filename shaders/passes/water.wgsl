@@ -2,12 +2,14 @@
 // reaches the horizon (its far vertices are clamped to the far plane rather than clipped),
 // displaced by the three FFT cascades; per pixel: normals from the cascades' slopes, each
 // cascade fading out where it is finer than the pixel and its slope variance moving into the
-// glint's roughness (no shimmer at distance); Schlick Fresnel; reflection by a screen-space
-// march with the environment map as fallback; refraction of the scene below with Beer
+// glint's roughness (no shimmer at distance); the dielectric Fresnel of water; reflection of
+// the scene mirrored about the water (the reflection pass) where the sea is calm, else by a
+// screen-space march, with the environment map behind both; refraction of the scene below with Beer
 // absorption and in-scattering by depth; the sun's (or moon's) glint with GGX; foam; and the
 // Frostbite fast translucency term (Barre-Brisebois & Bouchard 2011) for subsurface glow.
 // Reads: ocean.displacement/derivatives, lighting.hdr (copy), gbuffer.depth (copy), shadows.map,
-// environment.*. Writes: lighting.hdr, gbuffer.depth. Taps: lighting.hdr.
+// environment.*, reflection.color and its depth. Writes: lighting.hdr, gbuffer.depth.
+// Taps: lighting.hdr.
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, finite_rgb, saturate}
 #import pavilion::brdf::{d_ggx, v_smith_ggx_correlated}
@@ -16,7 +18,8 @@
 #import pavilion::ocean::normal_cdf
 
 struct WaterParams {
-    // x rings, y segments, z max radius (m), w 1 = screen-space reflections.
+    // x rings, y segments, z max radius (m), w reflections: 0 environment only, 1 screen-space
+    // march, 2 the mirrored scene (reflection pass).
     grid: vec4<f32>,
     // Patch length of each cascade (m); w the wind's direction on the water (rad from +x to +z).
     lengths: vec4<f32>,
@@ -47,6 +50,8 @@ struct WaterParams {
 @group(1) @binding(5) var linear_sampler: sampler;
 @group(1) @binding(6) var shadow_map: texture_depth_2d_array;
 @group(1) @binding(7) var shadow_sampler: sampler_comparison;
+@group(1) @binding(8) var mirrored_color: texture_2d<f32>;
+@group(1) @binding(9) var mirrored_depth: texture_depth_2d;
 @group(2) @binding(0) var env_irradiance: texture_cube<f32>;
 @group(2) @binding(1) var env_specular: texture_cube<f32>;
 @group(2) @binding(2) var env_sampler: sampler;
@@ -103,14 +108,64 @@ fn vs_main(@builtin(vertex_index) index: u32) -> VertexOut {
     return out;
 }
 
+// Refractive index of water against air (fresh to sea water, visible light: 1.333-1.34).
+const WATER_IOR: f32 = 1.333;
+
+// Unpolarised Fresnel reflectance of the air-water interface for light arriving at
+// cos_theta to the normal (the full dielectric equations: Schlick's fit is 15 % high at 80°,
+// where calm water is watched most).
 fn fresnel_water(cos_theta: f32) -> f32 {
-    return 0.02 + 0.98 * pow(1.0 - saturate(cos_theta), 5.0);
+    let ci = saturate(cos_theta);
+    let st2 = (1.0 - ci * ci) / (WATER_IOR * WATER_IOR);
+    let ct = sqrt(max(1.0 - st2, 0.0));
+    let rs = (ci - WATER_IOR * ct) / (ci + WATER_IOR * ct);
+    let rp = (WATER_IOR * ci - ct) / (WATER_IOR * ci + ct);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+// The water's mean level, the mirror plane of the reflection pass.
+const MIRROR_LEVEL_M: f32 = 0.0;
+
+// Where on screen the mirrored scene shows the point q (the frame's view sees q mirrored).
+fn mirrored_uv(q: vec3<f32>) -> vec2<f32> {
+    let clip = view.clip_from_world * vec4<f32>(q.x, 2.0 * MIRROR_LEVEL_M - q.y, q.z, 1.0);
+    let ndc = clip.xy / max(clip.w, 1e-6);
+    return clamp(vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5), vec2<f32>(0.0), vec2<f32>(1.0));
+}
+
+// How far the reflected ray travels from the water point before it meets what the mirrored
+// scene holds at `uv` (m), or `none` where the mirror shows only sky there.
+fn mirrored_distance(uv: vec2<f32>, from_eye: f32, none: f32) -> f32 {
+    let size = vec2<f32>(textureDimensions(mirrored_depth));
+    let depth = textureLoad(mirrored_depth, vec2<i32>(min(uv * size, size - 1.0)), 0);
+    if depth <= 0.0 {
+        return none;
+    }
+    // The frame's view unprojects the mirrored image to the mirrored point: the eye's path to it
+    // is the reflected path, eye to water to the surface.
+    let q = world_from_pixel(view, uv * view.viewport.xy, depth);
+    return max(length(q - view.camera_pos.xyz) - from_eye, 0.05);
+}
+
+// The scene's reflection along r from the water point p (the eye `from_eye` metres away),
+// over `behind` (the sky) where the mirror holds nothing. On still water r points where the
+// mirror image of this very pixel lies; waves move it: the ray's end is estimated from the
+// mirrored depth (twice, from the still guess and from where the first guess landed) and
+// looked up in the mirrored image.
+fn planar_reflection(p: vec3<f32>, r: vec3<f32>, from_eye: f32, uv: vec2<f32>, behind: vec3<f32>) -> vec3<f32> {
+    var d = mirrored_distance(uv, from_eye, 1000.0);
+    var at = mirrored_uv(p + r * d);
+    d = mirrored_distance(at, from_eye, d);
+    at = mirrored_uv(p + r * d);
+    // Colour with coverage: its filtering blends a silhouette with the sky behind it.
+    let m = textureSampleLevel(mirrored_color, linear_sampler, at, 0.0);
+    return m.rgb + behind * (1.0 - m.a);
 }
 
 // Screen-space reflection: march the reflected ray against the opaque depth; a = confidence.
 fn screen_reflection(origin: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
     let steps = u32(water.misc.y);
-    if water.grid.w < 0.5 || steps == 0u {
+    if water.grid.w < 0.5 || water.grid.w > 1.5 || steps == 0u {
         return vec4<f32>(0.0);
     }
     let max_d = water.misc.z;
@@ -199,8 +254,13 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     r_dir.y = abs(r_dir.y);
     let mips = f32(textureNumLevels(env_specular));
     let sky = textureSampleLevel(env_specular, env_sampler, r_dir, saturate(sqrt(alpha)) * (mips - 1.0)).rgb;
-    let ssr = screen_reflection(in.world, r);
-    let reflected = mix(sky, ssr.rgb, ssr.a);
+    var reflected = sky;
+    if water.grid.w > 1.5 {
+        reflected = planar_reflection(in.world, r, dist, uv, sky);
+    } else {
+        let ssr = screen_reflection(in.world, r);
+        reflected = mix(sky, ssr.rgb, ssr.a);
+    }
 
     // Refraction: the scene below, offset by the normal, absorbed and scattered by depth.
     let offset = n.xz * water.absorption.w / max(dist * 0.05, 1.0);
@@ -212,15 +272,23 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         ruv = uv;
         below_depth = textureLoad(scene_depth, vec2<i32>(pixel), 0);
     }
+    // Beer-Lambert per channel over the light's real path under water: down from the surface
+    // to what lies below (it was lit as if in air) and back up to the eye.
+    let l = view.light_dir.xyz;
     var thickness = 200.0;
+    var down = 200.0;
     if below_depth > 0.0 {
         let below = world_from_pixel(view, ruv * view.viewport.xy, below_depth);
         thickness = clamp(length(below - in.world), 0.0, 200.0);
+        // Refracted into the water, light runs at most 48.6° from the vertical.
+        let cos_down = sqrt(1.0 - (1.0 - saturate(l.y * l.y)) / (WATER_IOR * WATER_IOR));
+        down = clamp((in.world.y - below.y) / cos_down, 0.0, 200.0);
     }
     let scene_below = textureSampleLevel(scene_color, linear_sampler, ruv, 0.0).rgb;
-    let transmit = exp(-water.absorption.rgb * thickness);
+    // Radiance over n² is what crosses the surface: light that left a surface under water
+    // reaches the eye spread over a wider cone, 1/n² as bright as had it been in air.
+    let transmit = exp(-water.absorption.rgb * (thickness + down)) / (WATER_IOR * WATER_IOR);
     let irradiance = textureSampleLevel(env_irradiance, env_sampler, vec3<f32>(0.0, 1.0, 0.0), 0.0).rgb;
-    let l = view.light_dir.xyz;
     // The pavilion and the island shadow the glint, the foam and the light in the water.
     let view_dist = -(view.view_from_world * vec4<f32>(in.world, 1.0)).z;
     let vis = shadow_visibility(cascades, shadow_map, shadow_sampler, in.world, n, max(dot(n, l), 0.05), view_dist);

@@ -34,6 +34,25 @@ crate::uniform! {
     }
 }
 
+impl ViewGpu {
+    /// This view with the world mirrored about the horizontal plane y = `level`, rendered at
+    /// `width`×`height`: what a still surface at that level reflects, pixel for pixel, with the
+    /// eye mirrored below it. Lights and the sky stay as they are.
+    pub fn mirrored(&self, level: f32, width: u32, height: u32) -> ViewGpu {
+        let m = Mat4::from_translation(Vec3::new(0.0, 2.0 * level, 0.0)) * Mat4::from_scale(Vec3::new(1.0, -1.0, 1.0));
+        let mirror = |a: &[[f32; 4]; 4]| (Mat4::from_cols_array_2d(a) * m).to_cols_array_2d();
+        let mut v = *self;
+        v.clip_from_world = mirror(&self.clip_from_world);
+        // The mirror is its own inverse.
+        v.world_from_clip = (m * Mat4::from_cols_array_2d(&self.world_from_clip)).to_cols_array_2d();
+        v.view_from_world = mirror(&self.view_from_world);
+        v.prev_clip_from_world = mirror(&self.prev_clip_from_world);
+        v.camera_pos[1] = 2.0 * level - self.camera_pos[1];
+        v.viewport = [width as f32, height as f32, 1.0 / width.max(1) as f32, 1.0 / height.max(1) as f32];
+        v
+    }
+}
+
 /// Which body lights the scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub enum LightSource {

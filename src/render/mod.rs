@@ -243,9 +243,15 @@ impl Renderer {
         if let Some(lit) = &lit {
             ps.lanterns.record_light(&mut f, targets, &lanterns, &shadows, lit);
         }
-        // 8. the water surface over the lit scene (before the sky's aerial perspective).
+        // 8. the scene mirrored about the water where the sea is calm, then the water surface
+        // over the lit scene (before the sky's aerial perspective).
+        let lantern_map = ps.lanterns.map_view().clone();
+        // What the surfaces drawn forward (mirrored, blended) are lit by.
+        let forward = lit.as_ref().map(|lit| passes::transparent::TransparentInputs { lit, shadows: &shadows, lanterns: &lanterns, lantern_map: &lantern_map, environment: &environment, options: &ps.gbuffer.options });
+        let reflection_on = passes::reflection::when(&p.reflection, &p.ocean).and(ocean.as_ref().map(|_| ()).ok_or(Skip("the ocean did not run".into()))).and_then(|()| forward.ok_or(Skip("the scene was not lit".into())));
+        let mirror = f.pass("reflection", reflection_on, |f, inputs| ps.reflection.record(f, scene, &view_gpu, (frame.width, frame.height), inputs, &p.reflection));
         let water_on = ocean.clone().ok_or(Skip(if p.ocean.enabled { "the ocean did not run" } else { "passes.ocean.enabled is false" }.into()));
-        f.pass("water", water_on, |f, o| ps.water.record(f, targets, &o, &shadows, &environment, &p.water));
+        f.pass("water", water_on, |f, o| ps.water.record(f, targets, &o, &shadows, &environment, mirror.as_ref(), &p.water));
         // 9. the sky behind the geometry and aerial perspective over it (or only its LUTs).
         let sky_on = match hdri_background {
             Some(g) => Ok(Some(g)),
@@ -266,12 +272,8 @@ impl Renderer {
         }
         // 10b. the glTF files' blended surfaces over the lit scene, the water, the sky and the
         // clouds (which paint wherever the depth buffer holds no geometry), farthest first.
-        let transparent_on = passes::transparent::when(&p.transparent, scene).and(lit.clone().ok_or(Skip("the scene was not lit".into())));
-        let lantern_map = ps.lanterns.map_view().clone();
-        f.pass("transparent", transparent_on, |f, lit| {
-            let inputs = passes::transparent::TransparentInputs { lit: &lit, shadows: &shadows, lanterns: &lanterns, lantern_map: &lantern_map, environment: &environment, options: &ps.gbuffer.options };
-            ps.transparent.record(f, scene, targets, frame.camera.position, inputs)
-        });
+        let transparent_on = passes::transparent::when(&p.transparent, scene).and_then(|()| forward.ok_or(Skip("the scene was not lit".into())));
+        f.pass("transparent", transparent_on, |f, inputs| ps.transparent.record(f, scene, targets, frame.camera.position, inputs));
         // 11. light shafts in the fog, the lens's depth of field, then the particles blurred by it.
         let fog = f.pass("volumetrics", enabled(p.volumetrics.enabled, "volumetrics"), |f, ()| ps.volumetrics.record(f, targets, &shadows, &frame, &p.volumetrics));
         let lens = f.pass("dof", enabled(p.dof.enabled, "dof"), |f, ()| ps.dof.record(f, targets, preset.camera.fov_deg, &p.dof));

@@ -614,6 +614,23 @@ pub fn spheres() -> AssetData {
     asset
 }
 
+/// A checkered board 4 m wide and 3 m tall standing in the water (its foot 5 cm below the
+/// mean level), its broad faces towards ±Z: half-metre squares of white and charcoal, for
+/// measuring the water's mirror image against the board itself.
+pub fn mirror_board() -> AssetData {
+    let mut asset = AssetData { name: "mirror_board".into(), ..Default::default() };
+    let flat = HeightMap::new(TEX, TEX, |_, _| 0.0);
+    // One texture tile is a metre (uv in metres): 2 × 2 squares of half a metre.
+    let checker = |u: f32, v: f32, _| if ((u * 2.0).floor() + (v * 2.0).floor()) as i32 % 2 == 0 { [0.8; 3] } else { [0.04; 3] };
+    let m = textured(&mut asset, "checker", flat, checker, 0.0, OrmParams { base_roughness: 0.6, crevice_roughness: 0.6, metalness: 0.0, occlusion: 0.0 });
+    asset.materials.push(m);
+    let mut b = Builder::default();
+    b.cuboid(Vec3::new(0.0, 1.475, 0.0), Vec3::new(2.0, 1.525, 0.1), 1.0);
+    asset.nodes.push(NodeInstance { mesh: 0, world_from_local: Mat4::IDENTITY });
+    asset.meshes.push(b.finish("board", 0));
+    asset
+}
+
 /// Every procedural asset with its file name under `scenes/assets/`.
 pub fn all() -> Vec<(&'static str, AssetData)> {
     vec![
@@ -622,5 +639,6 @@ pub fn all() -> Vec<(&'static str, AssetData)> {
         ("rocks.glb", rocks()),
         ("sea.glb", sea()),
         ("spheres.glb", spheres()),
+        ("mirror_board.glb", mirror_board()),
     ]
 }

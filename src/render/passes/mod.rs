@@ -12,6 +12,7 @@ pub mod lanterns;
 pub mod lighting;
 pub mod ocean;
 pub mod particles;
+pub mod reflection;
 pub mod shadows;
 pub mod sky;
 pub mod ssao;

@@ -25,6 +25,9 @@ pub use crate::settings::passes::transparent::*;
 const VF: wgpu::ShaderStages = wgpu::ShaderStages::VERTEX_FRAGMENT;
 const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
 
+/// The forward pipelines' bindings (shaders/lib/forward.wgsl and the material group).
+pub const FORWARD_GROUPS: &[&[BindingDecl]] = PIPELINE.groups;
+
 pub const PIPELINE: PipelineDecl = PipelineDecl {
     label: "transparent::main",
     shader: "passes/transparent.wgsl",
@@ -52,7 +55,8 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     ],
 };
 
-/// What the blended surfaces are lit by: every light of the frame.
+/// What the blended surfaces (and the mirrored scene) are lit by: every light of the frame.
+#[derive(Clone, Copy)]
 pub struct TransparentInputs<'a> {
     pub lit: &'a Lit,
     pub shadows: &'a ShadowMaps,
@@ -62,6 +66,44 @@ pub struct TransparentInputs<'a> {
     pub environment: &'a Environment,
     /// The G-buffer pass's material switches.
     pub options: &'a wgpu::Buffer,
+}
+
+/// The forward pipelines' frame and light bind groups (groups 0 and 2 of [`PIPELINE`]'s
+/// layout, which the reflection's pipeline shares) for the view in `view`.
+pub fn forward_groups(f: &Frame, pipeline: PipelineId, view: &wgpu::Buffer, scene: &GpuScene, inputs: &TransparentInputs) -> (wgpu::BindGroup, wgpu::BindGroup) {
+    let TransparentInputs { lit, shadows, lanterns, lantern_map, environment, options } = *inputs;
+    let layout = |g| f.cache.layout(pipeline, g);
+    let g0 = super::bind_group(
+        f.device,
+        "forward::frame",
+        layout(0),
+        &[
+            view.as_entire_binding(),
+            scene.objects.as_entire_binding(),
+            options.as_entire_binding(),
+            lit.params.as_entire_binding(),
+            shadows.uniform.as_entire_binding(),
+            lanterns.uniform.as_entire_binding(),
+        ],
+    );
+    let tex = wgpu::BindingResource::TextureView;
+    let env = &environment.maps;
+    let g2 = super::bind_group(
+        f.device,
+        "forward::lights",
+        layout(2),
+        &[
+            tex(&shadows.map),
+            wgpu::BindingResource::Sampler(&shadows.sampler),
+            tex(&shadows.moments),
+            tex(lantern_map),
+            tex(&env.irradiance.view),
+            tex(&env.specular.view),
+            tex(&lit.brdf_lut),
+            wgpu::BindingResource::Sampler(&environment.sampler),
+        ],
+    );
+    (g0, g2)
 }
 
 pub struct TransparentPass {
@@ -104,38 +146,7 @@ impl TransparentPass {
     /// Draws the blended surfaces over the HDR target, farthest first.
     pub fn record(&mut self, f: &mut Frame, scene: &GpuScene, targets: &Targets, eye: glam::Vec3, inputs: TransparentInputs) -> Outcome<()> {
         let (Some(both), Some(front)) = (f.cache.get_render(self.both), f.cache.get_render(self.front)) else { return Err(Skip::NOT_COMPILED) };
-        let TransparentInputs { lit, shadows, lanterns, lantern_map, environment, options } = inputs;
-        let layout = |g| f.cache.layout(self.both, g);
-        let g0 = super::bind_group(
-            f.device,
-            "transparent::frame",
-            layout(0),
-            &[
-                f.view.as_entire_binding(),
-                scene.objects.as_entire_binding(),
-                options.as_entire_binding(),
-                lit.params.as_entire_binding(),
-                shadows.uniform.as_entire_binding(),
-                lanterns.uniform.as_entire_binding(),
-            ],
-        );
-        let tex = wgpu::BindingResource::TextureView;
-        let env = &environment.maps;
-        let g2 = super::bind_group(
-            f.device,
-            "transparent::lights",
-            layout(2),
-            &[
-                tex(&shadows.map),
-                wgpu::BindingResource::Sampler(&shadows.sampler),
-                tex(&shadows.moments),
-                tex(lantern_map),
-                tex(&env.irradiance.view),
-                tex(&env.specular.view),
-                tex(&lit.brdf_lut),
-                wgpu::BindingResource::Sampler(&environment.sampler),
-            ],
-        );
+        let (g0, g2) = forward_groups(f, self.both, f.view, scene, &inputs);
         let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("transparent"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {

@@ -1,14 +1,16 @@
 //! water: the ocean's surface, shaded forward over the lit scene (model in
 //! shaders/passes/water.wgsl): a polar grid to the horizon displaced by the ocean's cascades,
-//! Fresnel, screen-space and environment reflection, refraction with depth absorption and
+//! Fresnel, the mirrored scene's (calm seas), screen-space and environment reflection, refraction with depth absorption and
 //! scattering, the light's glint with roughness from unresolved slopes, foam, and the Frostbite
 //! fast subsurface-scattering term whose parameters are live here.
-//! Reads: ocean.*, lighting.hdr (copied), gbuffer.depth (copied), shadows.map, environment.*.
+//! Reads: ocean.*, lighting.hdr (copied), gbuffer.depth (copied), shadows.map, environment.*,
+//! reflection.color and its depth.
 //! Writes: lighting.hdr, gbuffer.depth. Taps: lighting.hdr.
 //! Shader: shaders/passes/water.wgsl
 
 use super::environment::Environment;
 use super::ocean::OceanFields;
+use super::reflection::Reflection;
 use super::shadows::ShadowMaps;
 use super::{ran, Outcome, Pass, PassInit, Skip};
 use crate::render::frame::Frame;
@@ -36,6 +38,8 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
             BindingDecl::new(5, BindingKind::Sampler, F),
             BindingDecl::new(6, BindingKind::DepthTexture { dim: TexDim::D2Array }, F),
             BindingDecl::new(7, BindingKind::ComparisonSampler, F),
+            BindingDecl::new(8, BindingKind::Texture { dim: TexDim::D2 }, F),
+            BindingDecl::new(9, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
         ],
         &[
             BindingDecl::new(0, BindingKind::Texture { dim: TexDim::Cube }, F),
@@ -48,7 +52,7 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
 crate::uniform! {
     /// Mirrors `WaterParams` in shaders/passes/water.wgsl.
     pub struct WaterGpu {
-        /// Rings, segments, max radius (m), SSR on (1/0).
+        /// Rings, segments, max radius (m), reflections (0 environment, 1 screen-space, 2 the mirrored scene).
         pub grid: [f32; 4],
         /// Patch length of each cascade (m), the wind's direction on the water (rad from +x towards +z).
         pub lengths: [f32; 4],
@@ -75,6 +79,8 @@ pub struct WaterPass {
     ocean_sampler: wgpu::Sampler,
     linear: wgpu::Sampler,
     copies: Option<(Target, Target)>,
+    /// Stand-ins for the mirrored scene when the reflection pass did not run.
+    no_mirror: (Target, Target),
 }
 
 impl WaterPass {
@@ -103,11 +109,12 @@ impl WaterPass {
             ocean_sampler: super::linear_sampler(device, "water::ocean", wgpu::AddressMode::Repeat),
             linear: super::linear_sampler(device, "water::linear", wgpu::AddressMode::ClampToEdge),
             copies: None,
+            no_mirror: (Target::new(device, "water::no_mirror", 1, 1, 1, HDR_FORMAT), Target::new(device, "water::no_mirror_depth", 1, 1, 1, DEPTH_FORMAT)),
         }
     }
 
     #[allow(clippy::too_many_arguments)]
-    pub fn record(&mut self, f: &mut Frame, targets: &Targets, ocean: &OceanFields, shadows: &ShadowMaps, environment: &Environment, p: &WaterParams) -> Outcome<()> {
+    pub fn record(&mut self, f: &mut Frame, targets: &Targets, ocean: &OceanFields, shadows: &ShadowMaps, environment: &Environment, mirror: Option<&Reflection>, p: &WaterParams) -> Outcome<()> {
         let (env, env_sampler) = (&environment.maps, &environment.sampler);
         let (w, h) = (targets.width, targets.height);
         if self.copies.as_ref().is_none_or(|(c, _)| c.texture.width() != w || c.texture.height() != h) {
@@ -125,7 +132,7 @@ impl WaterPass {
         let shortest = crate::scene::ocean::shortest_wavelengths(&l, ocean.n as usize);
         let b = |x: bool| if x { 1.0f32 } else { 0.0 };
         let params = WaterGpu {
-            grid: [p.rings as f32, p.segments as f32, p.radius_m, b(p.ssr)],
+            grid: [p.rings as f32, p.segments as f32, p.radius_m, if mirror.is_some() { 2.0 } else { b(p.ssr) }],
             lengths: [l[0], l[1], l[2], ocean.wind.0[1].atan2(ocean.wind.0[0])],
             slope_variance: [sv[0], sv[1], sv[2], p.roughness],
             absorption: [p.absorption[0], p.absorption[1], p.absorption[2], p.refraction],
@@ -152,6 +159,8 @@ impl WaterPass {
                 wgpu::BindingResource::Sampler(&self.linear),
                 tex(&shadows.map),
                 wgpu::BindingResource::Sampler(&shadows.sampler),
+                tex(mirror.map_or(&self.no_mirror.0.view, |m| &m.color)),
+                tex(mirror.map_or(&self.no_mirror.1.view, |m| &m.depth)),
             ],
         );
         let g2 = super::bind_group(

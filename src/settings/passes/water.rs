@@ -19,8 +19,10 @@ settings! {
         sss_color: [f32; 3] = [0.05, 0.35, 0.3] => 0.0..=4.0,
         /// Absorption of the water body, 1/m per RGB channel (default 0.45, 0.09, 0.06: clear coastal water; range 0-100).
         absorption: [f32; 3] = [0.45, 0.09, 0.06] => 0.0..=100.0,
-        /// Albedo of the water body's in-scattering (linear RGB, default 0.02, 0.08, 0.09; range 0-1).
-        scattering_color: [f32; 3] = [0.02, 0.08, 0.09] => 0.0..=1.0,
+        /// Albedo of the water body's in-scattering: the light it sends back up is this times the
+        /// light reaching it over π (linear RGB, default 0.003, 0.02, 0.022: π times the remote-sensing
+        /// reflectance of clear coastal water, about 0.006 per steradian in green; range 0-1).
+        scattering_color: [f32; 3] = [0.003, 0.02, 0.022] => 0.0..=1.0,
         /// Scattering coefficient of the water body, 1/m (default 0.15, range 0-100).
         scattering: f32 = 0.15 => 0.0..=100.0,
         /// Screen-space offset of the refraction by the normal (default 0.03, range 0-0.5).

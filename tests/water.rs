@@ -1,0 +1,111 @@
+//! The water's reflection: a board standing in still water is mirrored about the waterline
+//! (its image against the board itself, pixel for pixel) as bright as the Fresnel reflectance
+//! of water at each angle; the mirror runs only on a calm sea.
+
+mod common;
+
+use pavilion::render::{Renderer, View};
+use pavilion::scene::Preset;
+
+const W: u32 = 640;
+const H: u32 = 360;
+
+/// Fresnel reflectance of water (n = 1.333), unpolarised, from the dielectric equations.
+fn fresnel(cos_i: f64) -> f64 {
+    let n = 1.333f64;
+    let cos_t = (1.0 - (1.0 - cos_i * cos_i) / (n * n)).sqrt();
+    let rs = (cos_i - n * cos_t) / (cos_i + n * cos_t);
+    let rp = (n * cos_i - cos_t) / (n * cos_i + cos_t);
+    0.5 * (rs * rs + rp * rp)
+}
+
+/// The frame's luminance (pre-exposed HDR), and which passes ran.
+fn render(r: &mut Renderer, p: &Preset, with_board: bool) -> (Vec<f64>, Vec<&'static str>) {
+    let lp = Preset::load(common::repo().join("scenes/tests/mirror_still.ron")).expect("preset");
+    let mut lp = lp;
+    if !with_board {
+        lp.preset.assets.clear();
+    }
+    let assets = pavilion::scene::load_assets(&lp).expect("assets");
+    let s = r.upload_scene(&assets, p);
+    let mut v = View::new();
+    let report = r.render_frame(&mut v, &s, p, W, H);
+    let hdr = r.read_tap("lighting.hdr").expect("hdr");
+    let lum = hdr.rgba.chunks(4).map(|c| 0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64).collect();
+    (lum, report.ran())
+}
+
+#[test]
+fn still_water_mirrors_a_board_with_fresnel_strength() {
+    let mut r = Renderer::new(common::gpu(), &common::shaders()).expect("renderer");
+    let p = Preset::load(common::repo().join("scenes/tests/mirror_still.ron")).expect("preset").preset;
+    let (with, ran) = render(&mut r, &p, true);
+    assert!(ran.contains(&"reflection"), "the mirror must run on still water: {ran:?}");
+    let (without, _) = render(&mut r, &p, false);
+    // What the board adds: on itself, and in the water where its image lies.
+    let delta: Vec<f64> = with.iter().zip(&without).map(|(a, b)| a - b).collect();
+    let at = |x: usize, y: usize| delta[y * W as usize + x];
+
+    // The level camera 1.5 m up, the board's face 19.9 m away, 4 m wide, from the water to 3 m:
+    // its image about the waterline is the board flipped about the waterline's row.
+    let f = (H as f64 / 2.0) / (p.camera.fov_deg as f64 / 2.0).to_radians().tan();
+    let (cx, cy, d, eye) = (W as f64 / 2.0, H as f64 / 2.0, 19.9, 1.5);
+    let row_of = |y_m: f64| cy - f * (y_m - eye) / d - 0.5;
+    let water_row = row_of(0.0);
+    let half_w = f * 2.0 / d;
+    let (x0, x1) = ((cx - half_w + 4.0) as usize, (cx + half_w - 4.0) as usize);
+    // Mirror offsets j: the board's row waterline - j against the water's waterline + j.
+    let (j0, j1) = (4usize, (water_row - row_of(3.0) - 4.0) as usize);
+    let w0 = water_row.round() as isize;
+    let (mut direct, mut mirrored) = (Vec::new(), Vec::new());
+    for j in j0..j1 {
+        for x in x0..x1 {
+            direct.push(at(x, (w0 - j as isize) as usize));
+            mirrored.push(at(x, (w0 + j as isize) as usize));
+        }
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (ma, mb) = (mean(&direct), mean(&mirrored));
+    let cov: f64 = direct.iter().zip(&mirrored).map(|(a, b)| (a - ma) * (b - mb)).sum();
+    let var = |v: &[f64], m: f64| v.iter().map(|a| (a - m) * (a - m)).sum::<f64>();
+    let corr = cov / (var(&direct, ma) * var(&mirrored, mb)).sqrt();
+    println!("mirror image against the board: correlation {corr:.3} over {} pixels", direct.len());
+    assert!(corr >= 0.8, "the reflection is not the board's mirror image: correlation {corr:.3}");
+
+    // Brightness, band by band: the image's contrast over the board's own (white squares
+    // against charcoal, inside the squares) is the reflectance at the angle the eye meets the
+    // water there. Contrast, not level: the sky behind the board and the light scattered up
+    // out of the water add the same to both kinds of square.
+    let contrast = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        let q = v.len() / 4;
+        mean(&v[v.len() - q..]) - mean(&v[..q])
+    };
+    let band = 6;
+    let mut j = j0;
+    while j + band <= j1 {
+        let rows = j..j + band;
+        let pixels = |sign: isize| rows.clone().flat_map(|k| (x0..x1).map(move |x| (x, (w0 + sign * k as isize) as usize))).map(|(x, y)| with[y * W as usize + x]).collect::<Vec<f64>>();
+        let ratio = contrast(pixels(1)) / contrast(pixels(-1));
+        // The rows' centre: the ray's depression below the horizon is the incidence's cosine.
+        let row = w0 as f64 + (j as f64 + band as f64 / 2.0 - 0.5);
+        let depression = ((row + 0.5 - cy) / f).atan();
+        let expected = fresnel(depression.sin());
+        println!("rows +{j}..+{}: depression {:.2}°, reflected/direct {ratio:.3}, Fresnel {expected:.3}", j + band, depression.to_degrees());
+        assert!((ratio / expected - 1.0).abs() <= 0.15, "rows +{j}: the reflection is {ratio:.3} of the board, Fresnel says {expected:.3}");
+        j += band;
+    }
+}
+
+#[test]
+fn the_mirror_runs_only_on_a_calm_sea() {
+    let mut r = Renderer::new(common::gpu(), &common::shaders()).expect("renderer");
+    let mut p = Preset::load(common::repo().join("scenes/tests/mirror_still.ron")).expect("preset").preset;
+    p.passes.ocean.wind_speed = p.passes.reflection.max_wind_m_s + 1.0;
+    let (lum, ran) = render(&mut r, &p, true);
+    assert!(!ran.contains(&"reflection") && ran.contains(&"water"), "{ran:?}");
+    assert!(lum.iter().all(|x| x.is_finite()));
+    p.passes.ocean.enabled = false;
+    let (_, ran) = render(&mut r, &p, true);
+    assert!(!ran.contains(&"reflection"), "no water, no mirror: {ran:?}");
+}
