@@ -115,8 +115,10 @@ fn each_preset_runs_only_the_passes_it_needs() {
         ("scenes/tests/night_still.ron", vec!["environment", "gbuffer", "lighting", "sky", "tonemap"]),
         ("scenes/tests/pavilion_afternoon.ron", vec!["environment", "shadows", "gbuffer", "lighting", "sky", "tonemap"]),
         ("scenes/tests/clouds_only.ron", vec!["environment", "gbuffer", "lighting", "sky", "clouds", "tonemap"]),
-        ("scenes/dawn.ron", vec!["environment", "ocean", "shadows", "gbuffer", "lighting", "water", "sky", "clouds", "volumetrics", "tonemap"]),
+        // A 2 m/s dawn breeze is calm enough for the mirror.
+        ("scenes/dawn.ron", vec!["environment", "ocean", "shadows", "gbuffer", "lighting", "reflection", "water", "sky", "clouds", "volumetrics", "tonemap"]),
         ("scenes/tests/ocean_breeze.ron", vec!["environment", "ocean", "gbuffer", "lighting", "water", "sky", "tonemap"]),
+        ("scenes/tests/mirror_still.ron", vec!["environment", "ocean", "shadows", "gbuffer", "lighting", "reflection", "water", "sky", "tonemap"]),
     ];
     for (rel, want) in expect {
         let lp = preset(rel);
