@@ -109,3 +109,27 @@ fn the_mirror_runs_only_on_a_calm_sea() {
     let (_, ran) = render(&mut r, &p, true);
     assert!(!ran.contains(&"reflection"), "no water, no mirror: {ran:?}");
 }
+
+#[test]
+fn waves_wash_a_foam_line_against_what_stands_in_them() {
+    let mut r = Renderer::new(common::gpu(), &common::shaders()).expect("renderer");
+    let mut p = Preset::load(common::repo().join("scenes/tests/mirror_still.ron")).expect("preset").preset;
+    // Closer, over a lake breeze: the board's foot in the waves.
+    (p.camera.position, p.camera.target) = ([0.0, 1.5, 8.0], [0.0, 1.0, 0.0]);
+    (p.passes.ocean.wind_speed, p.passes.ocean.fetch_km) = (6.0, 8.0);
+    let water_below_board = |r: &mut Renderer, p: &Preset| {
+        let (lum, _) = render(r, p, true);
+        // The board's columns, from its foot down across the water in front of it.
+        let (x0, x1) = (W as usize / 2 - 60, W as usize / 2 + 60);
+        let rows = (H as usize * 2 / 3)..(H as usize * 2 / 3 + 40);
+        let px: Vec<f64> = rows.flat_map(|y| (x0..x1).map(move |x| (x, y))).map(|(x, y)| lum[y * W as usize + x]).collect();
+        px.iter().sum::<f64>() / px.len() as f64
+    };
+    p.passes.water.foam_line_m = 0.0;
+    let without = water_below_board(&mut r, &p);
+    p.passes.water.foam_line_m = 1.5;
+    let with = water_below_board(&mut r, &p);
+    println!("water at the board's foot: {without:.4} without the foam line, {with:.4} with it (Hs {:.2} m)", r.passes.ocean.hs_m);
+    assert!(r.passes.ocean.hs_m > 0.1, "a 6 m/s breeze over 8 km raises waves");
+    assert!(with > without * 1.05, "the foam line does not show: {without} -> {with}");
+}

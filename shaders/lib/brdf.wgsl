@@ -46,6 +46,20 @@ fn with_snow(s: Surface, n: vec3<f32>, world_y: f32, cover_in: f32) -> Surface {
     return Surface(mix(s.base_color, vec3<f32>(0.85), cover), mix(s.roughness, 0.8, cover), s.metalness * (1.0 - cover));
 }
 
+// What the waves reach is wet: up to `top` metres above the mean water level (half the sea's
+// significant wave height; 0, no sea, nothing), fading over a hand's breadth above. A film of
+// water darkens a rough dielectric (light trapped by total internal reflection in the film,
+// Lekner & Dorf 1988) and makes it glossy; a metal only glossy. Shared by every pass that
+// lights the scene's surfaces so each sees the same surface.
+fn with_wet(s: Surface, world_y: f32, top: f32) -> Surface {
+    if top <= 0.0 {
+        return s;
+    }
+    let wet = 1.0 - smoothstep(top, top + 0.1 + 0.2 * top, world_y);
+    let dark = mix(vec3<f32>(1.0), 0.35 + 0.4 * s.base_color, wet * (1.0 - s.metalness));
+    return Surface(s.base_color * dark, mix(s.roughness, min(s.roughness, 0.3), wet), s.metalness);
+}
+
 fn f0_of(s: Surface) -> vec3<f32> {
     // Dielectrics reflect 4% at normal incidence (IOR 1.5); metals tint by their base colour.
     return mix(vec3<f32>(0.04), s.base_color, s.metalness);

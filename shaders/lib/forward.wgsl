@@ -10,7 +10,7 @@
 #import pavilion::scene::Object
 #import pavilion::gbuffer::GBufferOptions
 #import pavilion::material::MaterialSample
-#import pavilion::brdf::{Surface, brdf_cos, f0_of}
+#import pavilion::brdf::{Surface, brdf_cos, f0_of, with_wet}
 #import pavilion::shadow::{Cascades, shadow_visibility_filtered}
 #import pavilion::lighting::LightingParams
 #import pavilion::lanterns::{Lanterns, lantern_shadow, lantern_shadow_layer, point_falloff, spot_cone}
@@ -36,7 +36,7 @@
 fn shade_forward(m: MaterialSample, pos: vec3<f32>) -> vec3<f32> {
     let n = m.n;
     let v = normalize(view.camera_pos.xyz - pos);
-    let s = Surface(m.base.rgb, m.roughness, m.metalness);
+    let s = with_wet(Surface(m.base.rgb, m.roughness, m.metalness), pos.y, lighting.snow.y);
     let exposure = view.camera_pos.w;
     var color = vec3<f32>(0.0);
 

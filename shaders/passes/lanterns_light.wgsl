@@ -5,7 +5,7 @@
 // Reads: gbuffer.*, lanterns.shadow. Writes: lighting.hdr (added).
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{finite_rgb, fullscreen_position}
-#import pavilion::brdf::{Surface, brdf_cos, with_snow}
+#import pavilion::brdf::{Surface, brdf_cos, with_snow, with_wet}
 #import pavilion::lanterns::{Lanterns, lantern_shadow, lantern_shadow_layer, point_falloff, spot_cone}
 #import pavilion::lighting::LightingParams
 
@@ -35,7 +35,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let mat = textureLoad(gbuf_material, pixel, 0);
     let pos = world_from_pixel(view, frag.xy, depth);
     let v = normalize(view.camera_pos.xyz - pos);
-    let s = with_snow(Surface(textureLoad(gbuf_albedo, pixel, 0).rgb, mat.r, mat.g), n, pos.y, lighting.snow.x);
+    let s = with_wet(with_snow(Surface(textureLoad(gbuf_albedo, pixel, 0).rgb, mat.r, mat.g), n, pos.y, lighting.snow.x), pos.y, lighting.snow.y);
     var color = vec3<f32>(0.0);
     for (var i = 0u; i < u32(lanterns.params.x); i++) {
         let to_light = lanterns.lights[i].xyz - pos;

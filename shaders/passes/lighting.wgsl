@@ -7,7 +7,7 @@
 // Writes: lighting.hdr (pre-exposed). Taps: lighting.hdr.
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, finite_rgb, fullscreen_position}
-#import pavilion::brdf::{Surface, brdf_cos, f0_of, with_snow}
+#import pavilion::brdf::{Surface, brdf_cos, f0_of, with_snow, with_wet}
 #import pavilion::shadow::{Cascades, shadow_visibility_filtered}
 #import pavilion::clouds::{CloudParams, cloud_shadow}
 #import pavilion::lighting::LightingParams
@@ -56,7 +56,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let to_cam = view.camera_pos.xyz - pos;
     let v = normalize(to_cam);
     let view_dist = -(view.view_from_world * vec4<f32>(pos, 1.0)).z;
-    let s = with_snow(Surface(albedo.rgb, mat.r, mat.g), n, pos.y, lighting.snow.x);
+    let s = with_wet(with_snow(Surface(albedo.rgb, mat.r, mat.g), n, pos.y, lighting.snow.x), pos.y, lighting.snow.y);
     let l = view.light_dir.xyz;
     let n_dot_l = dot(n, l);
 

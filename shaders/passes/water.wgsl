@@ -37,6 +37,9 @@ struct WaterParams {
     misc: vec4<f32>,
     // xyz the shortest wave each cascade holds (m), w how much longer foam streaks are along the wind.
     shortest: vec4<f32>,
+    // x how far above the mean level the waves reach (m, half the significant height), y the
+    // width of the foam line where the water meets what stands in it (m), zw unused.
+    shore: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> view: View;
@@ -316,8 +319,22 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let translucency = (i_sss + water.sss.w) * water.sss_color.w * crest;
     color += water.sss_color.rgb * (e * max(l.y + 0.2, 0.0) + irradiance) * translucency * (1.0 - f);
 
+    // The waterline: the water thins to nothing where it meets what stands in it (a soft edge
+    // over the last few centimetres of water in front of it), and a broken line of foam washes
+    // against it, moving as the waves rise and fall on it; still water has none.
+    let straight_depth = textureLoad(scene_depth, vec2<i32>(pixel), 0);
+    var foam_line = 0.0;
+    if straight_depth > 0.0 {
+        let behind = world_from_pixel(view, pixel, straight_depth);
+        let gap = length(behind - in.world);
+        let seen = textureSampleLevel(scene_color, linear_sampler, uv, 0.0).rgb;
+        color = mix(seen, color, smoothstep(0.0, 0.06, gap));
+        let wash = perlin3(vec3<f32>(in.base_xz * 2.5, view.near_far.z * 0.6), 0) * 0.5 + 0.5;
+        foam_line = (1.0 - smoothstep(0.0, water.shore.y, gap)) * smoothstep(0.3, 0.55, wash) * saturate(water.shore.x * 20.0);
+    }
+
     // Foam: a rough white diffuse layer.
-    let foam_amount = saturate(foam_patches(in.base_xz, saturate(foam), footprint) * water.misc.x);
+    let foam_amount = saturate(max(foam_patches(in.base_xz, saturate(foam), footprint) * water.misc.x, foam_line));
     let foam_light = 0.8 * (e * max(n_dot_l, 0.0) / PI + irradiance);
     color = mix(color, foam_light, foam_amount);
     return vec4<f32>(finite_rgb(color), 1.0);

@@ -158,6 +158,7 @@ impl FrameSetup {
         let moon_lux = at_scene(moon.dir) * moon_top * sun::disc_above_horizon(moon.dir, moon::MOON_ANGULAR_RADIUS);
         let through_clouds = |d: Vec3| crate::render::passes::clouds::light_through_clouds(&p.passes.clouds, d);
         let sun_lux = sun_lux * through_clouds(dir);
+        let moon_lux_clear = moon_lux;
         let moon_lux = moon_lux * through_clouds(moon.dir);
         let (light, light_dir, light_lux) = if sun_lux.max_element() >= moon_lux.max_element() && sun_lux.max_element() > 0.0 {
             (LightSource::Sun, dir, sun_lux)
@@ -168,6 +169,9 @@ impl FrameSetup {
         };
         let sky_luminance =
             (estimate_sky_luminance(&atmosphere, cam_km, &[(dir, sun_top), (moon.dir, moon_top)]) + p.passes.sky.airglow * 0.7) * p.passes.sky.intensity;
+        let lum = |c: Vec3| c.dot(Vec3::new(0.2126, 0.7152, 0.0722));
+        let above = lum(at_scene(dir) * sun_top * sun_visible) * dir.y.max(0.0) + lum(moon_lux_clear) * moon.dir.y.max(0.0);
+        let sky_luminance = crate::render::passes::clouds::sky_under_clouds(&p.passes.clouds, sky_luminance, above);
         let ev100 = match p.exposure.mode {
             ExposureMode::Manual => p.exposure.ev100,
             ExposureMode::Auto => {

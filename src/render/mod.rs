@@ -237,7 +237,9 @@ impl Renderer {
         let snow_cover = if p.particles.enabled { p.particles.snow_cover } else { 0.0 };
         let lighting_on = gbuffer.ok_or(Skip("the G-buffer is missing".into()));
         let lit = f.pass("lighting", lighting_on, |f, g| {
-            let inputs = LightingInputs { gbuffer: &g, shadows: &shadows, environment: &environment, clouds: &cloud_shadow, occlusion: &occlusion, snow_cover };
+            // The waves wet what stands in them up to about half their significant height.
+            let wet_to_m = ocean.as_ref().map_or(0.0, |o| 0.5 * o.hs_m);
+            let inputs = LightingInputs { gbuffer: &g, shadows: &shadows, environment: &environment, clouds: &cloud_shadow, occlusion: &occlusion, snow_cover, wet_to_m };
             ps.lighting.record(f, targets, inputs, &p.lighting)
         });
         if let Some(lit) = &lit {

@@ -353,6 +353,8 @@ pub struct Cascade {
     /// Variance of the surface slope this cascade carries (Σ k² Ψ Δk²): what it adds to the
     /// glint's roughness where it is too fine to resolve.
     pub slope_variance: f32,
+    /// Expected variance of the height this cascade carries (Σ Ψ Δk², m²).
+    pub height_variance: f32,
 }
 
 impl Cascade {
@@ -362,7 +364,7 @@ impl Cascade {
         let dk = TAU / length;
         let (lo, hi) = band(&lengths, cascade);
         let mut h0 = vec![Complex32::new(0.0, 0.0); size * size];
-        let mut slope_variance = 0.0;
+        let (mut slope_variance, mut height_variance) = (0.0, 0.0);
         let half = size as i32 / 2;
         let spec = Spectrum::new(p);
         for n in 0..size {
@@ -386,9 +388,10 @@ impl Cascade {
                 h0[n * size + m] = Complex32::new(a, b) * amp;
                 // E|h(k)|² = 2 E|h0|² = 4 amp².
                 slope_variance += kl * kl * 4.0 * amp * amp;
+                height_variance += 4.0 * amp * amp;
             }
         }
-        Cascade { size, length, h0, slope_variance }
+        Cascade { size, length, h0, slope_variance, height_variance }
     }
 
     fn k_of(&self, m: usize, n: usize) -> Vec2 {

@@ -89,6 +89,21 @@ pub fn light_through_clouds(p: &CloudParams, dir: Vec3) -> f32 {
     1.0 - p.coverage.powf(1.5) * (1.0 - (-tau).exp())
 }
 
+/// The mean sky luminance seen from under the cloud layer (cd/m²), from the clear sky's
+/// `clear_cd` and the illuminance on a horizontal surface above the layer `above_lux`: where the
+/// layer covers the sky, the light it lets through diffusely (the two-stream transmittance of a
+/// conservatively scattering slab, 1 / (1 + ¾ τ (1 − g)), g = 0.85), spread over the sky; where
+/// it is clear, the clear sky. The auto exposure meters by it, so a storm deck reads dark.
+pub fn sky_under_clouds(p: &CloudParams, clear_cd: f32, above_lux: f32) -> f32 {
+    if !p.enabled || p.coverage <= 0.0 {
+        return clear_cd;
+    }
+    let diffuse = 1.0 / (1.0 + 0.75 * layer_optical_depth(p) * (1.0 - 0.85));
+    let covered = diffuse * (above_lux / std::f32::consts::PI + clear_cd);
+    let c = p.coverage.powf(1.5);
+    clear_cd * (1.0 - c) + covered * c
+}
+
 /// Mean of the shape noise's remapped base where the layer is covered (what `cloud_density`
 /// in shaders/lib/clouds.wgsl multiplies the height profile by), before erosion.
 const SHAPE_NOISE_MEAN: f32 = 0.5;

@@ -77,6 +77,8 @@ pub struct LightingInputs<'a> {
     pub occlusion: &'a Occlusion,
     /// Fraction of up-facing surfaces under snow (0 without snow).
     pub snow_cover: f32,
+    /// How far above the mean water level the waves wet what stands in them, m (0 without a sea).
+    pub wet_to_m: f32,
 }
 
 /// The lit frame (in the HDR target) and the lighting parameters other lights reuse.
@@ -93,7 +95,7 @@ crate::uniform! {
     pub struct LightingGpu {
         /// Ambient intensity, specular ambient intensity, shadows on (1/0), specular mip count.
         pub params: [f32; 4],
-        /// Settled snow cover (0-1), unused ×3.
+        /// Settled snow cover (0-1), the top of what the waves wet (m above the mean water level; 0 without a sea), unused ×2.
         pub snow: [f32; 4],
     }
 }
@@ -147,12 +149,12 @@ impl LightingPass {
 
     /// Lights the G-buffer into the HDR target.
     pub fn record(&mut self, f: &mut Frame, targets: &Targets, inputs: LightingInputs, p: &LightingParams) -> Outcome<Lit> {
-        let LightingInputs { gbuffer: gbuf, shadows, environment, clouds, occlusion, snow_cover } = inputs;
+        let LightingInputs { gbuffer: gbuf, shadows, environment, clouds, occlusion, snow_cover, wet_to_m } = inputs;
         let (env, env_sampler, shadows_on) = (&environment.maps, &environment.sampler, shadows.on);
         self.ensure_lut(f);
         let params = LightingGpu {
             params: [p.ambient_intensity, p.specular_ambient_intensity, if shadows_on { 1.0 } else { 0.0 }, env.specular.mips as f32],
-            snow: [snow_cover, 0.0, 0.0, 0.0],
+            snow: [snow_cover, wet_to_m, 0.0, 0.0],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
         let frame = [f.view.as_entire_binding(), shadows.uniform.as_entire_binding(), self.uniform.as_entire_binding(), clouds.uniform.as_entire_binding()];

@@ -141,6 +141,8 @@ pub struct OceanFields {
     pub slopes: SlopeBudget,
     /// The direction the wind blows towards on the water (x, z; unit) and its speed (m/s).
     pub wind: ([f32; 2], f32),
+    /// Expected significant wave height (m; 0 for Phillips, whose units are not metres).
+    pub hs_m: f32,
 }
 
 /// A view's ocean history: the foam carries from frame to frame (see [`crate::render::View`]).
@@ -171,6 +173,8 @@ pub struct OceanPass {
     pub slopes: SlopeBudget,
     /// Patch lengths of the sampled sea (m).
     pub lengths: [f32; CASCADES],
+    /// Expected significant wave height of the sampled sea, 4 σ of its heights (m).
+    pub hs_m: f32,
     pub uploads: u32,
 }
 
@@ -190,6 +194,7 @@ impl OceanPass {
             spectrum_of: None,
             slopes: SlopeBudget::default(),
             lengths: crate::scene::ocean::PATCH_LENGTHS,
+            hs_m: 0.0,
             uploads: 0,
         }
     }
@@ -240,14 +245,17 @@ impl OceanPass {
         let key = (OceanParams { foam_threshold: 0.0, foam_gain: 0.0, foam_decay_s: 0.0, choppiness: 0.0, ..p.clone() }, n);
         if self.spectrum_of.as_ref() != Some(&key) {
             let mut h0 = Vec::with_capacity(CASCADES * n * n);
-            let mut resolved = [0.0; CASCADES];
+            let (mut resolved, mut heights) = ([0.0; CASCADES], 0.0);
             for (i, r) in resolved.iter_mut().enumerate() {
                 let c = Cascade::new(p, i, n);
                 *r = c.slope_variance;
+                heights += c.height_variance;
                 h0.extend(c.h0.iter().map(|v| [v.re, v.im]));
             }
             self.slopes = SlopeBudget::new(resolved, p);
             self.lengths = patch_lengths(p);
+            // Phillips is in the seed's units, not metres.
+            self.hs_m = if p.spectrum == crate::settings::passes::SpectrumKind::Phillips { 0.0 } else { 4.0 * heights.sqrt() };
             f.queue.write_buffer(&sized.h0, 0, bytemuck::cast_slice(&h0));
             self.spectrum_of = Some(key);
             self.uploads += 1;
@@ -324,6 +332,7 @@ impl OceanPass {
             derivatives: derivatives[next].clone(),
             lengths: self.lengths,
             slopes: self.slopes,
+            hs_m: self.hs_m,
             wind: (crate::scene::ocean::wind_direction(p).to_array(), p.wind_speed),
         };
         ran(fields, "passes.ocean.enabled")

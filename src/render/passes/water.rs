@@ -70,6 +70,8 @@ crate::uniform! {
         pub misc: [f32; 4],
         /// The shortest wave each cascade holds (m), how much longer foam streaks are along the wind.
         pub shortest: [f32; 4],
+        /// How far above the mean level the waves reach (m), the foam line's width (m), unused ×2.
+        pub shore: [f32; 4],
     }
 }
 
@@ -142,6 +144,8 @@ impl WaterPass {
             misc: [p.foam, p.ssr_steps as f32, p.ssr_distance_m, ocean.slopes.unresolved],
             // Foam streaks along the wind grow with it (windrows): round in a breeze, 4:1 in a gale.
             shortest: [shortest[0], shortest[1], shortest[2], 1.0 + ocean.wind.1.max(0.0) / 8.0],
+            // Bigger waves wash further up and out: the line widens with them.
+            shore: [0.5 * ocean.hs_m, p.foam_line_m * (1.0 + ocean.hs_m), 0.0, 0.0],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
         let tex = wgpu::BindingResource::TextureView;

@@ -32,6 +32,10 @@ settings! {
         roughness: f32 = 0.04 => 0.0..=1.0,
         /// Foam brightness multiplier (default 1, range 0-10).
         foam: f32 = 1.0 => 0.0..=10.0,
+        /// Width of the broken foam line where the water meets rocks, stilts and shore, metres
+        /// of water in front of them, in a sea of no height (default 0.5, range 0-5); it widens
+        /// with the significant wave height (× 1 + Hs/m). Still water has none.
+        foam_line_m: f32 = 0.5 => 0.0..=5.0,
         /// Screen-space reflections (default true); off uses only the environment map.
         ssr: bool = true,
         /// Steps of the reflection march (default 24, range 1-256).
