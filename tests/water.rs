@@ -133,3 +133,98 @@ fn waves_wash_a_foam_line_against_what_stands_in_them() {
     assert!(r.passes.ocean.hs_m > 0.1, "a 6 m/s breeze over 8 km raises waves");
     assert!(with > without * 1.05, "the foam line does not show: {without} -> {with}");
 }
+
+/// The sun's glitter on the open sea, seen from 3 m up towards the sun 30° up with the wind
+/// blowing towards the sun or across: the spread σ of the slopes along the view that the
+/// glitter shows (the slope density inverted from its radiance as Cox and Munk did from their
+/// photographs), and the simulated sea's total mean square slope.
+fn glitter_spread(r: &mut Renderer, wind: f32, across: bool) -> (f64, f64) {
+    let lp = Preset::load(common::repo().join("scenes/tests/ocean_breeze.ron")).expect("preset");
+    let mut p = lp.preset.clone();
+    p.passes.ocean.wind_speed = wind;
+    p.passes.ocean.swell = 0.0;
+    (p.exposure.mode, p.exposure.ev100) = (pavilion::scene::preset::ExposureMode::Manual, 15.0);
+    // The afternoon hour when the sun stands 30° up.
+    let elevation = |p: &Preset| pavilion::scene::sun::dir_to_sun(&p.time).y.asin().to_degrees();
+    let (mut a, mut b) = (12.0f32, 19.5f32);
+    for _ in 0..40 {
+        p.time.hour = 0.5 * (a + b);
+        if elevation(&p) > 30.0 { a = p.time.hour } else { b = p.time.hour }
+    }
+    let sun = pavilion::scene::sun::dir_to_sun(&p.time);
+    let e = (sun.y as f64).asin();
+    // The wind blows towards the sun's bearing (clockwise from north, -Z), or across it.
+    p.passes.ocean.wind_direction_deg = sun.x.atan2(-sun.z).to_degrees() + if across { 90.0 } else { 0.0 };
+    // Towards the sun's azimuth, pitched 25° down, so the glitter's whole core is in the frame.
+    let pitch = 25f64.to_radians();
+    let flat = glam::Vec3::new(sun.x, 0.0, sun.z).normalize();
+    p.camera.position = [0.0, 3.0, 0.0];
+    let look = flat * (pitch.cos() as f32) - glam::Vec3::Y * (pitch.sin() as f32);
+    p.camera.target = [look.x * 10.0, 3.0 + look.y * 10.0, look.z * 10.0];
+    p.camera.fov_deg = 110.0;
+    let (w, h) = (320u32, 320u32);
+    let s = r.upload_scene(&pavilion::scene::load_assets(&lp).expect("assets"), &p);
+    let f = (h as f64 / 2.0) / (p.camera.fov_deg as f64 / 2.0).to_radians().tan();
+    // Each row: the mean over the columns about the sun's azimuth, over three moments of the sea.
+    let band = 48usize;
+    let mut rows = vec![0.0f64; h as usize];
+    r.set_probe(Some("passes/water.wgsl:glint".parse().expect("probe"))).expect("probe");
+    for k in 0..3 {
+        let mut q = p.clone();
+        q.time.hour += k as f32 * 1.7 / 3600.0;
+        let mut v = View::new();
+        r.render_frame(&mut v, &s, &q, w, h);
+        // The glint alone: the water shader's own term, not the sky it also reflects.
+        let hdr = r.read_tap("probe").expect("probe");
+        for (y, row) in rows.iter_mut().enumerate() {
+            *row += ((w as usize / 2 - band)..(w as usize / 2 + band)).map(|x| {
+                let c = &hdr.rgba[(y * w as usize + x) * 4..][..3];
+                0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64
+            }).sum::<f64>() / (6 * band) as f64;
+        }
+    }
+    r.set_probe(None).expect("no probe");
+    // Cox and Munk's inversion: the glitter's radiance is E F(v·h) p(slope) / (4 cos⁴β cos θv),
+    // so the slope density at a row is its radiance times cos⁴β cos θv over F; β is half the
+    // angle between the eye's and the sun's directions from the vertical, cos θv = sin δ.
+    let density: Vec<(f64, f64)> = rows.iter().enumerate().filter_map(|(y, &l)| {
+        let d = pitch + ((y as f64 + 0.5 - h as f64 / 2.0) / f).atan();
+        (d > 0.02).then(|| {
+            let beta = (d - e) / 2.0;
+            (beta.tan(), l * beta.cos().powi(4) * d.sin() / fresnel(((d + e) / 2.0).sin()))
+        })
+    }).collect();
+    // The density's spread by its quartiles (robust to the sparkle of the resolved waves): a
+    // Gaussian's interquartile range is 1.349 σ.
+    let mass: Vec<(f64, f64)> = density.windows(2).map(|p| (0.5 * (p[0].0 + p[1].0), 0.5 * (p[0].1 + p[1].1) * (p[1].0 - p[0].0))).collect();
+    let total: f64 = mass.iter().map(|m| m.1).sum();
+    let quantile = |q: f64| {
+        let mut acc = 0.0;
+        mass.iter().find(|m| { acc += m.1; acc >= q * total }).map_or(f64::NAN, |m| m.0)
+    };
+    if std::env::var("GLITTER_DUMP").is_ok() {
+        for r in &density { println!("prof {wind} {:.3} {:.4}", r.0, r.1); }
+    }
+    let sigma = (quantile(0.75) - quantile(0.25)) / 1.349;
+    // What the renderer simulates: the cascades' slopes, those below them, the still surface's.
+    let mss = r.passes.ocean.slopes.total() as f64 + (p.passes.water.roughness as f64).powi(2);
+    (sigma, mss)
+}
+
+#[test]
+fn the_glitter_spreads_as_the_slopes_do() {
+    let mut r = Renderer::new(common::gpu(), &common::shaders()).expect("renderer");
+    let mut spread = Vec::new();
+    for wind in [3.0f32, 10.0] {
+        let (up, mss) = glitter_spread(&mut r, wind, false);
+        let (cross, _) = glitter_spread(&mut r, wind, true);
+        // Upwind and crosswind variances add up to the total mean square slope.
+        let seen = up * up + cross * cross;
+        println!("{wind} m/s: the glitter's slopes spread {up:.3} along the wind, {cross:.3} across; σu² + σc² = {seen:.4}, the simulated sea's mss {mss:.4}");
+        assert!((seen / mss - 1.0).abs() <= 0.35, "{wind} m/s: the glitter shows a mean square slope of {seen:.4}, the sea has {mss:.4}");
+        assert!(up >= cross * 0.95, "{wind} m/s: the glitter should be longest along the wind ({up:.3} against {cross:.3} across)");
+        spread.push((seen, mss));
+    }
+    let (grown, expected) = (spread[1].0 / spread[0].0, spread[1].1 / spread[0].1);
+    assert!((grown / expected - 1.0).abs() <= 0.25, "the glitter's mss grew {grown:.2}× with the wind, the sea's {expected:.2}×");
+}

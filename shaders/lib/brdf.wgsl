@@ -21,6 +21,17 @@ fn d_ggx(n_dot_h: f32, alpha: f32) -> f32 {
     return a2 / (PI * d * d);
 }
 
+// Beckmann's distribution of normals: a Gaussian distribution of slopes with α² the mean
+// square slope (2σ² per axis), as Cox and Munk found the sea's to be (near enough; their
+// skewness and peakedness are small). GGX has the same α but a core 0.77 times as wide and
+// far heavier tails, which is right for rough solids and wrong for water.
+fn d_beckmann(n_dot_h: f32, alpha: f32) -> f32 {
+    let a2 = max(alpha * alpha, 1e-7);
+    let c2 = max(n_dot_h * n_dot_h, 1e-7);
+    let tan2 = (1.0 - c2) / c2;
+    return exp(-tan2 / a2) / (PI * a2 * c2 * c2);
+}
+
 fn v_smith_ggx_correlated(n_dot_v: f32, n_dot_l: f32, alpha: f32) -> f32 {
     let a2 = alpha * alpha;
     let gv = n_dot_l * sqrt(n_dot_v * n_dot_v * (1.0 - a2) + a2);

@@ -5,14 +5,14 @@
 // glint's roughness (no shimmer at distance); the dielectric Fresnel of water; reflection of
 // the scene mirrored about the water (the reflection pass) where the sea is calm, else by a
 // screen-space march, with the environment map behind both; refraction of the scene below with Beer
-// absorption and in-scattering by depth; the sun's (or moon's) glint with GGX; foam; and the
+// absorption and in-scattering by depth; the sun's (or moon's) glint with Beckmann's lobe; foam; and the
 // Frostbite fast translucency term (Barre-Brisebois & Bouchard 2011) for subsurface glow.
 // Reads: ocean.displacement/derivatives, lighting.hdr (copy), gbuffer.depth (copy), shadows.map,
 // environment.*, reflection.color and its depth. Writes: lighting.hdr, gbuffer.depth.
 // Taps: lighting.hdr.
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, finite_rgb, saturate}
-#import pavilion::brdf::{d_ggx, v_smith_ggx_correlated}
+#import pavilion::brdf::{d_beckmann, v_smith_ggx_correlated}
 #import pavilion::shadow::{Cascades, shadow_visibility}
 #import pavilion::noise::perlin3
 #import pavilion::ocean::normal_cdf
@@ -40,6 +40,8 @@ struct WaterParams {
     // x how far above the mean level the waves reach (m, half the significant height), y the
     // width of the foam line where the water meets what stands in it (m), zw unused.
     shore: vec4<f32>,
+    // xyz the slope variance bilinear filtering takes from each cascade's texels, w unused.
+    filtered_out: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> view: View;
@@ -239,7 +241,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         slope += s.xy * fade;
         // Each cascade's foam is the whole sea's breaking probability as that cascade sees it.
         foam += s.w * fade / 3.0;
-        unresolved += water.slope_variance[c] * (1.0 - fade);
+        // What the pixel cannot resolve, and what the texels' filtering smooths away of what it can.
+        unresolved += water.slope_variance[c] * (1.0 - fade) + water.filtered_out[c] * fade;
     }
     let n = normalize(vec3<f32>(-slope.x, 1.0, -slope.y));
     let n_dot_v = max(dot(n, v), 1e-3);
@@ -305,12 +308,15 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 
     // Glint of the directional light.
     let n_dot_l = dot(n, l);
+    var glint = vec3<f32>(0.0);
     if n_dot_l > 0.0 {
         let h = normalize(v + l);
         let a = clamp(alpha, 0.002, 1.0);
-        let spec = d_ggx(max(dot(n, h), 0.0), a) * v_smith_ggx_correlated(n_dot_v, n_dot_l, a) * fresnel_water(max(dot(v, h), 0.0));
-        color += e * spec * n_dot_l;
+        // The unresolved slopes are Gaussian (Cox-Munk), so the glint's lobe is Beckmann's.
+        let spec = d_beckmann(max(dot(n, h), 0.0), a) * v_smith_ggx_correlated(n_dot_v, n_dot_l, a) * fresnel_water(max(dot(v, h), 0.0));
+        glint = e * spec * n_dot_l;
     }
+    color += glint;
 
     // Subsurface glow (Frostbite fast translucency): light through the thin wave crests.
     let lt = normalize(l + n * water.sss.x);

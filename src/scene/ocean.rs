@@ -355,6 +355,10 @@ pub struct Cascade {
     pub slope_variance: f32,
     /// Expected variance of the height this cascade carries (Σ Ψ Δk², m²).
     pub height_variance: f32,
+    /// The part of `slope_variance` that bilinear filtering of the cascade's texels keeps,
+    /// averaged over where in a texel the water is sampled: a wave of k Δ per axis keeps
+    /// (2 + cos k Δ) / 3 of its variance along it (a third at the Nyquist limit).
+    pub filtered_slope_variance: f32,
 }
 
 impl Cascade {
@@ -364,7 +368,9 @@ impl Cascade {
         let dk = TAU / length;
         let (lo, hi) = band(&lengths, cascade);
         let mut h0 = vec![Complex32::new(0.0, 0.0); size * size];
-        let (mut slope_variance, mut height_variance) = (0.0, 0.0);
+        let (mut slope_variance, mut height_variance, mut filtered_slope_variance) = (0.0, 0.0, 0.0);
+        let texel = length / size as f32;
+        let keeps = |k: f32| (2.0 + (k * texel).cos()) / 3.0;
         let half = size as i32 / 2;
         let spec = Spectrum::new(p);
         for n in 0..size {
@@ -389,9 +395,10 @@ impl Cascade {
                 // E|h(k)|² = 2 E|h0|² = 4 amp².
                 slope_variance += kl * kl * 4.0 * amp * amp;
                 height_variance += 4.0 * amp * amp;
+                filtered_slope_variance += kl * kl * 4.0 * amp * amp * keeps(k.x) * keeps(k.y);
             }
         }
-        Cascade { size, length, h0, slope_variance, height_variance }
+        Cascade { size, length, h0, slope_variance, height_variance, filtered_slope_variance }
     }
 
     fn k_of(&self, m: usize, n: usize) -> Vec2 {
@@ -425,6 +432,9 @@ impl Cascade {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SlopeBudget {
     pub cascades: [f32; 3],
+    /// What bilinear filtering of each cascade's texels takes from its slopes where the water
+    /// samples it: the shading adds it back as roughness so the surface keeps the whole.
+    pub filtered_out: [f32; 3],
     /// The spectrum's slope variance beyond what the grids hold (0 for Phillips).
     pub unresolved: f32,
 }
@@ -432,7 +442,7 @@ pub struct SlopeBudget {
 impl SlopeBudget {
     pub fn new(cascades: [f32; 3], p: &OceanParams) -> SlopeBudget {
         let whole = spectrum_slope_variance(p);
-        SlopeBudget { cascades, unresolved: (whole - cascades.iter().sum::<f32>()).max(0.0) }
+        SlopeBudget { cascades, filtered_out: [0.0; 3], unresolved: (whole - cascades.iter().sum::<f32>()).max(0.0) }
     }
 
     pub fn total(&self) -> f32 {

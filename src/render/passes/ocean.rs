@@ -245,14 +245,15 @@ impl OceanPass {
         let key = (OceanParams { foam_threshold: 0.0, foam_gain: 0.0, foam_decay_s: 0.0, choppiness: 0.0, ..p.clone() }, n);
         if self.spectrum_of.as_ref() != Some(&key) {
             let mut h0 = Vec::with_capacity(CASCADES * n * n);
-            let (mut resolved, mut heights) = ([0.0; CASCADES], 0.0);
+            let (mut resolved, mut heights, mut filtered_out) = ([0.0; CASCADES], 0.0, [0.0; CASCADES]);
             for (i, r) in resolved.iter_mut().enumerate() {
                 let c = Cascade::new(p, i, n);
                 *r = c.slope_variance;
                 heights += c.height_variance;
+                filtered_out[i] = (c.slope_variance - c.filtered_slope_variance).max(0.0);
                 h0.extend(c.h0.iter().map(|v| [v.re, v.im]));
             }
-            self.slopes = SlopeBudget::new(resolved, p);
+            self.slopes = SlopeBudget { filtered_out, ..SlopeBudget::new(resolved, p) };
             self.lengths = patch_lengths(p);
             // Phillips is in the seed's units, not metres.
             self.hs_m = if p.spectrum == crate::settings::passes::SpectrumKind::Phillips { 0.0 } else { 4.0 * heights.sqrt() };
