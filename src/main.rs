@@ -126,6 +126,11 @@ enum Command {
         /// Output folder: the CSV, the plot and each variant's numbers.
         #[arg(long, default_value = "captures/out/tradeoff")]
         out: PathBuf,
+        /// Also check that each reference is converged: render it at twice the size each way,
+        /// average it down, and report its error against the reference at the size measured (it
+        /// should be smaller than the levels' errors against the reference).
+        #[arg(long)]
+        converge: bool,
     },
     /// The FFT ocean, GPU against the rustfft CPU path, at every FFT size: the inverse FFTs of
     /// one cascade and the whole ocean step (three cascades: evolve, 4 complex 2D FFTs, resolve).
@@ -436,7 +441,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Command::Tradeoff { scene, passes, size, frames, out } => {
+        Command::Tradeoff { scene, passes, size, frames, out, converge } => {
             use pavilion::measure::{plot, tradeoff};
             let lp = load_preset(&scene)?;
             let size = (size.0, size.1);
@@ -450,7 +455,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 })
                 .collect::<Result<_>>()?;
             let (_gpu, mut renderer, gpu_scene) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
-            let total: u64 = knobs.iter().map(|k| k.variants.len() as u64 + 1).sum();
+            let total: u64 = knobs.iter().map(|k| k.variants.len() as u64 + 1 + converge as u64).sum();
             let bar = indicatif::ProgressBar::new(total);
             bar.set_style(
                 indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed}, ~{eta} left]")
@@ -477,6 +482,19 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 say(format!("recommended per time budget of {}:", k.cost.join(" + ")));
                 for (budget, what) in tradeoff::recommend(&rows) {
                     say(format!("  <= {budget:>8.3} ms: {what}"));
+                }
+                if converge {
+                    let c = tradeoff::reference_convergence(&mut renderer, &gpu_scene, k, size, frames).map_err(|e| anyhow!(e))?;
+                    bar.inc(1);
+                    let best = rows.iter().map(|r| r.flip_mean).filter(|e| *e > 0.0).fold(f64::INFINITY, f64::min);
+                    say(format!(
+                        "reference against {}: FLIP {:.5}, {:.1} dB ({} the closest level's FLIP {:.5})",
+                        c.2,
+                        c.0,
+                        c.1,
+                        if c.0 < best { "converged: below" } else { "NOT converged: not below" },
+                        best
+                    ));
                 }
             }
             bar.finish_and_clear();
@@ -991,7 +1009,7 @@ fn ocean_stats(adapter: Option<&str>, shaders: &Path, scene: &Path, a: OceanStat
         "{} on {}: {} FFT, swell {}, {:.0} s simulated at {:.0} Hz after {:.0} s to settle; Hs against JONSWAP (Pierson–Moskowitz when fully developed)",
         lp.preset.name,
         gpu.describe(),
-        pavilion::render::passes::ocean::fft_size(p.quality),
+        pavilion::render::passes::ocean::fft_size_of(&p),
         p.swell,
         run.seconds,
         1.0 / run.dt,
@@ -1011,7 +1029,7 @@ fn ocean_stats(adapter: Option<&str>, shaders: &Path, scene: &Path, a: OceanStat
     }
     if let Some(path) = &a.plot {
         let (w, h) = (1350, 450);
-        let title = format!("{}: simulated sea against the laws (fetch {} km, swell {}, FFT {})", lp.preset.name, p.fetch_km, p.swell, pavilion::render::passes::ocean::fft_size(p.quality));
+        let title = format!("{}: simulated sea against the laws (fetch {} km, swell {}, FFT {})", lp.preset.name, p.fetch_km, p.swell, pavilion::render::passes::ocean::fft_size_of(&p));
         let img = pavilion::measure::plot::sea_plot(&title, &runs, w, h).map_err(|e| anyhow!(e))?;
         capture::write_png(path, w, h, &img)?;
         println!("wrote {}", path.display());

@@ -17,7 +17,7 @@
 
 use serde::Serialize;
 
-use crate::render::passes::ocean::{fft_size, CASCADES};
+use crate::render::passes::ocean::{fft_size_of, CASCADES};
 use crate::render::passes::OceanParams;
 use crate::render::{Renderer, View};
 use crate::scene::ocean::{wind_at_height, GRAVITY};
@@ -182,7 +182,7 @@ pub fn measure(renderer: &mut Renderer, p: &OceanParams, micro_roughness: f32, r
         wind_speed_m_s: p.wind_speed,
         fetch_km: p.fetch_km,
         swell: p.swell,
-        fft_size: fft_size(p.quality),
+        fft_size: fft_size_of(&p),
         patch_lengths_m: fields.lengths,
         seconds: steps as f32 * dt,
         samples,

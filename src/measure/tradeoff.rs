@@ -80,6 +80,36 @@ pub fn run(
     Ok(rows)
 }
 
+/// How far a pass's reference is from something more accurate still (FLIP mean, PSNR dB, and
+/// what it was): the pass's own setting beyond the reference where it has one (the ocean's
+/// FFT 1024), else the reference itself rendered at twice the size each way and averaged down
+/// 2 × 2 in linear light (detail its pixels cannot resolve). A converged reference differs from
+/// it less than its levels differ from the reference.
+pub fn reference_convergence(renderer: &mut Renderer, scene: &GpuScene, knobs: &PassKnobs, size: (u32, u32), frames: u32) -> Result<(f64, f64, &'static str), String> {
+    renderer.passes.shadows.reuse = false;
+    let (_, _, reference) = measure(renderer, scene, &knobs.reference, knobs.cost, size, frames)?;
+    if let Some((what, beyond)) = &knobs.beyond {
+        let (_, _, img) = measure(renderer, scene, beyond, knobs.cost, size, frames)?;
+        let (cmp, _) = flip_compare(size.0, size.1, &reference, &img, Tolerance::default());
+        return Ok((cmp.mean as f64, super::psnr(&reference, &img), what));
+    }
+    let (w, h) = (size.0 as usize, size.1 as usize);
+    measure(renderer, scene, &knobs.reference, knobs.cost, (size.0 * 2, size.1 * 2), 1)?;
+    let big = renderer.final_image()?;
+    let mut small = big.clone();
+    (small.width, small.height) = (size.0, size.1);
+    small.rgba = (0..h * w)
+        .flat_map(|i| {
+            let (x, y) = (i % w, i / w);
+            let at = |dx: usize, dy: usize| &big.rgba[((2 * y + dy) * 2 * w + 2 * x + dx) * 4..][..4];
+            (0..4).map(move |c| (at(0, 0)[c] + at(1, 0)[c] + at(0, 1)[c] + at(1, 1)[c]) * 0.25).collect::<Vec<f32>>()
+        })
+        .collect();
+    let img = small.to_rgba8();
+    let (cmp, _) = flip_compare(size.0, size.1, &reference, &img, Tolerance::default());
+    Ok((cmp.mean as f64, super::psnr(&reference, &img), "the reference 2×2 supersampled"))
+}
+
 /// Marks the rows no other row beats in both time and error.
 pub fn mark_pareto(rows: &mut [Row]) {
     let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.pass_ms, r.flip_mean)).collect();

@@ -166,6 +166,9 @@ pub struct PassKnobs {
     pub variants: Vec<Variant>,
     /// The base preset with the pass turned on: what each variant changes one knob of.
     pub on: Preset,
+    /// A setting beyond the reference, more accurate still, if the pass has one: what the
+    /// reference's convergence is checked against (else the reference supersampled).
+    pub beyond: Option<(&'static str, Preset)>,
 }
 
 impl PassKnobs {
@@ -176,7 +179,15 @@ impl PassKnobs {
         on(&mut base);
         let mut r = base.clone();
         reference(&mut r);
-        PassKnobs { pass, cost, reference: r, variants: Vec::new(), on: base }
+        PassKnobs { pass, cost, reference: r, variants: Vec::new(), on: base, beyond: None }
+    }
+
+    /// A setting beyond the reference, called `what`: `set` on the reference.
+    pub fn beyond(mut self, what: &'static str, set: impl Fn(&mut Preset)) -> PassKnobs {
+        let mut p = self.reference.clone();
+        set(&mut p);
+        self.beyond = Some((what, p));
+        self
     }
 
     /// Adds one variant per value of knob `knob`, each `set` on the pass turned on.

@@ -32,6 +32,15 @@ pub fn fft_size(q: Quality) -> usize {
     }
 }
 
+/// The FFT size a preset's ocean runs at: its `fft_size` (a power of two, 16-1024) where set,
+/// else its quality's.
+pub fn fft_size_of(p: &OceanParams) -> usize {
+    match p.fft_size {
+        0 => fft_size(p.quality),
+        n => 1usize << (n.clamp(16, 1024).ilog2()),
+    }
+}
+
 const C: wgpu::ShaderStages = wgpu::ShaderStages::COMPUTE;
 const RO: BindingKind = BindingKind::Storage { read_only: true };
 const RW: BindingKind = BindingKind::Storage { read_only: false };
@@ -227,7 +236,7 @@ impl OceanPass {
 
     /// Evolves and transforms the ocean to `time_s`, the foam carried on from the view's last frame.
     pub fn record(&mut self, f: &mut Frame, history: &mut OceanHistory, p: &OceanParams, time_s: f32) -> Outcome<OceanFields> {
-        let n = fft_size(p.quality);
+        let n = fft_size_of(p);
         if self.sized.as_ref().is_none_or(|s| s.n != n) {
             self.sized = Some(Self::make_sized(f.device, n));
             self.spectrum_of = None;
@@ -386,7 +395,7 @@ impl Pass for OceanPass {
     fn knobs(base: &Preset) -> Option<PassKnobs> {
         let on = |p: &mut Preset| p.passes.ocean.enabled = true;
         let knobs = PassKnobs::new("ocean", &["ocean", "water"], base, on, |p| p.passes.ocean.quality = Quality::Reference);
-        Some(knobs.knob("quality (FFT size)", &Quality::ALL, |p, q| p.passes.ocean.quality = q))
+        Some(knobs.knob("quality (FFT size)", &Quality::ALL, |p, q| p.passes.ocean.quality = q).beyond("FFT 1024", |p| p.passes.ocean.fft_size = 1024))
     }
 }
 

@@ -25,6 +25,10 @@ settings! {
         enabled: bool = false,
         /// FFT size per cascade: Low 64, Medium 128, High 256, Reference 512 (default Medium).
         quality: Quality = Quality::Medium,
+        /// FFT size per cascade overriding `quality` (default 0: by quality; else rounded down to
+        /// a power of two, 16-1024). 1024 is beyond the Reference level: what `tradeoff
+        /// --converge` checks the reference against.
+        fft_size: u32 = 0 => 0..=1024,
         /// Unified (Elfouhaily), Jonswap or Phillips (default Unified).
         spectrum: SpectrumKind = SpectrumKind::Unified,
         /// Wind speed at 10 m, m/s (default 7, range 0-50). The seed used 30.
