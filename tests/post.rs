@@ -128,6 +128,31 @@ fn particle_simulation_is_deterministic_for_a_seed() {
     }
 }
 
+/// Rain falls at a drop's terminal speed (Gunn and Kinzer's measurements, as Atlas et al. fit
+/// them) carried by the wind, and is drawn as rain, not snow.
+#[test]
+fn rain_falls_at_its_terminal_speed_with_the_wind() {
+    let mut r = renderer();
+    let mut v = pavilion::render::View::new();
+    let lp = preset("scenes/tests/lanterns_night.ron");
+    let s = upload(&r, &lp);
+    let mut p = lp.preset.clone();
+    let pp = &mut p.passes.particles;
+    (pp.enabled, pp.rain, pp.rain_count, pp.drop_diameter_mm, pp.wind, pp.fire) = (true, true, 3000, 2.0, [5.0, 0.0, -3.0], false);
+    for _ in 0..3 {
+        let report = r.render_frame(&mut v, &s, &p, 64, 36);
+        assert!(report.ran().contains(&"particles"), "{:?}", report.passes);
+    }
+    let state = r.particle_state().expect("particles");
+    assert_eq!(state.len(), 3000 * 12);
+    // Gunn and Kinzer measured 6.49 m/s for a 2.0 mm drop.
+    for (k, d) in state.chunks(12).enumerate() {
+        let (vel, kind) = (&d[4..7], d[9].to_bits());
+        assert_eq!(kind, 2, "drop {k} is not rain");
+        assert!((vel[1] + 6.49).abs() < 0.1 && (vel[0] - 5.0).abs() < 1e-3 && (vel[2] + 3.0).abs() < 1e-3, "drop {k} falls at {vel:?}");
+    }
+}
+
 /// At night the lanterns light what is around them; at noon they are out and record nothing.
 /// Their cube shadows are rendered once and reused while nothing moves.
 #[test]

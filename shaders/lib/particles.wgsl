@@ -7,18 +7,18 @@ struct Particle {
     pos: vec4<f32>,
     // xyz velocity (m/s), w lifetime (s; fire only).
     vel: vec4<f32>,
-    // x respawn count, y kind (0 snow, 1 fire), z emitter, w unused.
+    // x respawn count, y kind (0 snow, 1 fire, 2 rain), z emitter, w unused.
     info: vec4<u32>,
 };
 
 struct ParticleSim {
-    // x snow count, y fire particles per lantern, z lanterns, w seed.
+    // x falling (snow or rain) count, y fire particles per lantern, z lanterns, w seed.
     counts: vec4<u32>,
     // x time step (s), y steps this dispatch, z mode (0 initialise, 1 step), w time at the first step (s).
     step: vec4<f32>,
     // xyz camera position (m), w half-width of the snow box around it (m).
     camera: vec4<f32>,
-    // x fall speed (m/s), y flake size (m), z snow box height (m), w turbulence (m/s).
+    // x fall speed (m/s), y flake (or drop) radius (m), z box height (m), w turbulence (m/s).
     snow: vec4<f32>,
     // xyz wind (m/s), w sky luminance for the flakes (cd/m^2).
     wind: vec4<f32>,
@@ -28,7 +28,7 @@ struct ParticleSim {
     emitters: array<vec4<f32>, 8>,
     // The depth of field's lens (see dof_coc.wgsl): focal length, aperture, focus (m), sensor px/m.
     lens: vec4<f32>,
-    // x largest CoC radius (px), y 1 when the depth of field is on, zw unused.
+    // x largest CoC radius (px), y 1 when the depth of field is on, z 1 when it rains, w unused.
     blur: vec4<f32>,
 };
 

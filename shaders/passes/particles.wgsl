@@ -47,7 +47,18 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
     var out: VsOut;
     var size = 0.0;
     var color = vec4<f32>(0.0);
-    if p.info.y == 0u {
+    // A raindrop is a streak: the distance it falls while the shutter is open (1/60 s).
+    var streak = vec3<f32>(0.0);
+    if p.info.y == 2u {
+        size = sim.snow.y;
+        streak = p.vel.xyz * (0.5 / 60.0);
+        let view_dist = -(view.view_from_world * vec4<f32>(p.pos.xyz, 1.0)).z;
+        let sun = shadow_visibility(cascades, shadow_map, shadow_sampler, p.pos.xyz, view.light_dir.xyz, 1.0, view_dist);
+        // A drop refracts the sky around it into the eye and glints: about the sky's own
+        // radiance, a little of the light's, mostly clear.
+        let e = view.light_illuminance.rgb * sun * 0.15 + vec3<f32>(PI * sim.wind.w);
+        color = vec4<f32>(e / PI * view.camera_pos.w, 0.35);
+    } else if p.info.y == 0u {
         size = sim.snow.y * mix(0.6, 1.4, particle_random(sim.counts.w, ii, 0u, 9u));
         // The directional light through the cascaded shadow map (flakes under the roof are in
         // its shadow), the sky, and the lanterns.
@@ -80,10 +91,18 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
         min_px = max(min_px, min(coc, sim.blur.x));
     }
     let min_size = min_px * dist * view.sky.y;
-    let coverage = pow(min(size / max(min_size, 1e-9), 1.0), 2.0);
+    // A dot covers its share of the pixel in both directions, a streak (as long as it is) across only.
+    let coverage = pow(min(size / max(min_size, 1e-9), 1.0), select(2.0, 1.0, p.info.y == 2u));
     size = max(size, min_size);
     color = vec4<f32>(color.rgb * select(1.0, coverage, color.a == 0.0), color.a * coverage);
-    let world = p.pos.xyz + (right * corner.x + up * corner.y) * size;
+    var world = p.pos.xyz + (right * corner.x + up * corner.y) * size;
+    if p.info.y == 2u {
+        // Across the streak its width, along it its length (at least the width).
+        let to_eye = normalize(view.camera_pos.xyz - p.pos.xyz);
+        let across = normalize(cross(streak, to_eye) + vec3<f32>(1e-6, 0.0, 0.0));
+        let along = streak * max(1.0, size / max(length(streak), 1e-6));
+        world = p.pos.xyz + across * corner.x * size + along * corner.y;
+    }
     out.clip = view.clip_from_world * vec4<f32>(world, 1.0);
     out.uv = corner;
     out.color = color;

@@ -1,8 +1,9 @@
-// particles sim: snow and flames integrated on the GPU with a fixed time step, several steps
+// particles sim: snow (or rain) and flames integrated on the GPU with a fixed time step, several steps
 // per dispatch (the warm-up of a new sequence is one dispatch). Every random number comes
 // from (seed, particle, respawn count), so a seed gives the same particles on every run.
 //   snow: falls at its terminal speed with the wind and a per-flake sway, wraps around the
-//     camera's box sideways and respawns at the top when it reaches the water or the bottom.
+//     camera's box sideways and respawns at the top when it reaches the water or the bottom;
+//     rain the same, at a drop's terminal speed and without the sway.
 //   fire: born in a small disc at a lantern, rises with buoyancy, is drawn to the flame's
 //     axis and dies after its lifetime.
 // Reads/writes: the particle buffer.
@@ -25,7 +26,8 @@ fn spawn_snow(i: u32, respawn: u32, anywhere: bool) -> Particle {
     var p: Particle;
     p.pos = vec4<f32>(x, y, z, 0.0);
     p.vel = vec4<f32>(sim.wind.xyz - vec3<f32>(0.0, sim.snow.x, 0.0), 0.0);
-    p.info = vec4<u32>(respawn, 0u, 0u, 0u);
+    // Snow, or rain: the same fall, straight and faster.
+    p.info = vec4<u32>(respawn, select(0u, 2u, sim.blur.z > 0.5), 0u, 0u);
     return p;
 }
 

@@ -122,14 +122,26 @@ pub struct ParticlesPass {
     cleared: bool,
 }
 
+/// Terminal fall speed of a raindrop of diameter `d_mm` in still air at sea level, m/s (Atlas,
+/// Srivastava and Sekhon 1973's fit to Gunn and Kinzer 1949): 9.65 − 10.3 e^(−0.6 D).
+pub fn rain_terminal_speed(d_mm: f32) -> f32 {
+    (9.65 - 10.3 * (-0.6 * d_mm).exp()).max(0.1)
+}
+
 /// The uniform for this frame. `emitters` are the lit lanterns' positions with their flame strength.
 pub fn sim_gpu(p: &ParticleParams, camera: glam::Vec3, emitters: &[[f32; 4]], sky_luminance: f32) -> ParticleSimGpu {
     let mut g: ParticleSimGpu = bytemuck::Zeroable::zeroed();
-    let snow = if p.snow { p.snow_count } else { 0 };
+    let falling = if p.rain { p.rain_count } else if p.snow { p.snow_count } else { 0 };
     let lanterns = if p.fire { emitters.len().min(8) as u32 } else { 0 };
-    g.counts = [snow, if lanterns > 0 { p.fire_count } else { 0 }, lanterns, p.seed];
+    g.counts = [falling, if lanterns > 0 { p.fire_count } else { 0 }, lanterns, p.seed];
     g.camera = [camera.x, camera.y, camera.z, p.snow_radius_m];
-    g.snow = [p.fall_speed, p.flake_size_m, p.snow_height_m, p.turbulence];
+    g.snow = if p.rain {
+        // Drops fall straight at their terminal speed (no sway); the size is the radius.
+        [rain_terminal_speed(p.drop_diameter_mm), p.drop_diameter_mm * 0.5e-3, p.snow_height_m, 0.0]
+    } else {
+        [p.fall_speed, p.flake_size_m, p.snow_height_m, p.turbulence]
+    };
+    g.blur[2] = if p.rain { 1.0 } else { 0.0 };
     g.wind = [p.wind[0], p.wind[1], p.wind[2], sky_luminance];
     g.fire = [p.fire_rise, p.fire_height_m, p.fire_size_m, p.fire_luminance];
     for (i, e) in emitters.iter().take(8).enumerate() {
@@ -157,11 +169,11 @@ impl ParticlesPass {
         let ParticleInputs { lanterns, shadows, fog, lens, clock: (t, frame_steps) } = inputs;
         let mut g = sim_gpu(p, frame.camera.position, &lanterns.flames, frame.sky_luminance);
         if let Some(l) = lens {
-            (g.lens, g.blur) = (l.lens, [l.max_coc_px, 1.0, 0.0, 0.0]);
+            (g.lens, g.blur[0], g.blur[1]) = (l.lens, l.max_coc_px, 1.0);
         }
         let count = g.counts[0] + g.counts[1] * g.counts[2];
         if count == 0 {
-            return Err(Skip("nothing to simulate: snow is off and no flame burns (fire off or no lantern lit)".into()));
+            return Err(Skip("nothing to simulate: snow and rain are off and no flame burns (fire off or no lantern lit)".into()));
         }
         let (Some(sim), Some(draw)) = (f.cache.get_compute(self.sim_pipeline), f.cache.get_render(self.pipeline)) else { return Err(Skip::NOT_COMPILED) };
         if !self.cleared {

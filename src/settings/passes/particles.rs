@@ -27,6 +27,15 @@ settings! {
         turbulence: f32 = 0.35 => 0.0..=5.0,
         /// Flake radius, metres (default 0.012, range 0.001-0.2).
         flake_size_m: f32 = 0.012 => 0.001..=0.2,
+        /// Rain instead of snow (default false): the falling particles are raindrops at their
+        /// terminal speed with the wind, in the same box around the camera, drawn as streaks.
+        rain: bool = false,
+        /// Number of raindrops (default 30000, range 0-262144).
+        rain_count: u32 = 30000 => 0..=262144,
+        /// Raindrop diameter, millimetres (default 2, range 0.5-6): it sets the terminal speed
+        /// (Atlas et al. 1973, from Gunn and Kinzer's measurements: 9.65 − 10.3 e^(−0.6 D) m/s,
+        /// 6.5 m/s at 2 mm) and the streak's width.
+        drop_diameter_mm: f32 = 2.0 => 0.5..=6.0,
         /// Settled snow on upward-facing surfaces, 0 none to 1 covered (default 0, range 0-1).
         snow_cover: f32 = 0.0 => 0.0..=1.0,
         /// Flames in the lit lanterns (default true when particles are on).
