@@ -10,7 +10,7 @@ use crate::render::taps::{TapKind, TapSource};
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::scene_gpu::GpuScene;
-use crate::render::targets::{Targets, ALBEDO_FORMAT, DEPTH_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
+use crate::render::targets::{Targets, ALBEDO_FORMAT, EMISSIVE_FORMAT, MATERIAL_FORMAT, NORMAL_FORMAT};
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
 pub use crate::settings::passes::gbuffer::*;
@@ -89,13 +89,7 @@ impl GBufferPass {
                 scene_vertices: true,
                 position_only: false,
                 targets: vec![target(ALBEDO_FORMAT), target(NORMAL_FORMAT), target(MATERIAL_FORMAT), target(EMISSIVE_FORMAT)],
-                depth: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Greater),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
+                depth: Some(super::scene_depth_test(true)),
                 cull,
             })
         };

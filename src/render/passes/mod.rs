@@ -368,6 +368,17 @@ pub fn linear_sampler(device: &wgpu::Device, label: &'static str, address: wgpu:
 }
 
 /// A uniform buffer for one `T` (a struct declared with [`crate::uniform`]).
+/// The scene's depth test: reverse-Z (nearer is greater), writing the depth or not.
+pub fn scene_depth_test(write: bool) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: crate::render::targets::DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(wgpu::CompareFunction::Greater),
+        stencil: Default::default(),
+        bias: Default::default(),
+    }
+}
+
 pub fn uniform_buffer<T: bytemuck::Pod>(device: &wgpu::Device, label: &'static str) -> wgpu::Buffer {
     params_uniform_sized(device, label, std::mem::size_of::<T>() as u64)
 }

@@ -63,24 +63,13 @@ impl ReflectionPass {
             scene_vertices: true,
             position_only: false,
             targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })],
-            depth: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Greater),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
+            depth: Some(super::scene_depth_test(true)),
             // The mirror reverses the winding, and back faces are hidden by depth anyway.
             cull: None,
         });
         ReflectionPass {
             pipeline: cache.register(&PIPELINE, state),
-            view: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("reflection::view"),
-                size: std::mem::size_of::<ViewGpu>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            view: super::uniform_buffer::<ViewGpu>(device, "reflection::view"),
             targets: None,
         }
     }

@@ -17,7 +17,7 @@ use super::{ran, Outcome, Pass, PassInit, Skip};
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::scene_gpu::GpuScene;
-use crate::render::targets::{Targets, DEPTH_FORMAT, HDR_FORMAT};
+use crate::render::targets::{Targets, HDR_FORMAT};
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
 pub use crate::settings::passes::transparent::*;
@@ -130,13 +130,7 @@ impl TransparentPass {
                 position_only: false,
                 targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(premultiplied_over), write_mask: wgpu::ColorWrites::COLOR })],
                 // Hidden behind opaque geometry; blended surfaces do not hide one another.
-                depth: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(false),
-                    depth_compare: Some(wgpu::CompareFunction::Greater),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
+                depth: Some(super::scene_depth_test(false)),
                 cull,
             })
         };

@@ -93,23 +93,12 @@ impl WaterPass {
             scene_vertices: false,
             position_only: false,
             targets: vec![Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })],
-            depth: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Greater),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
+            depth: Some(super::scene_depth_test(true)),
             cull: None,
         });
         WaterPass {
             pipeline: cache.register(&PIPELINE, state),
-            uniform: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("water::params"),
-                size: std::mem::size_of::<WaterGpu>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            uniform: super::uniform_buffer::<WaterGpu>(device, "water::params"),
             ocean_sampler: super::linear_sampler(device, "water::ocean", wgpu::AddressMode::Repeat),
             linear: super::linear_sampler(device, "water::linear", wgpu::AddressMode::ClampToEdge),
             copies: None,
