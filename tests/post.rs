@@ -242,8 +242,10 @@ fn flare_needs_a_visible_source() {
             // The frame is mostly the bright aureole of a 20° sun through the day's aerosol, so
             // the ghosts' share of the mean is small; where the flare must not show it is exactly 0.
             assert!(after > before * 1.0002, "looking at the sun the flare added nothing ({before} -> {after})");
-            // The same view under a thick, full cloud deck: the clouds' transmittance hides the sun.
-            let clear_gain = after - before;
+            // The same view under a thick, full cloud deck: the clouds' transmittance hides the
+            // sun. Compared as radiance (cd/m²), not pre-exposed: the dark deck is exposed brighter.
+            let radiance = |x: f64, ev100: f32| x / pavilion::render::frame::pre_exposure(ev100) as f64;
+            let clear_gain = radiance(after - before, report.ev100);
             let mut overcast = p.clone();
             let c = &mut overcast.passes.clouds;
             (c.enabled, c.coverage, c.density, c.quality) = (true, 1.0, 0.1, Quality::High);
@@ -251,8 +253,8 @@ fn flare_needs_a_visible_source() {
             r.render_frame(&mut v, &s, &overcast, 96, 54);
             let dim = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
             overcast.passes.flare.enabled = true;
-            r.render_frame(&mut v, &s, &overcast, 96, 54);
-            let gain = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1) - dim;
+            let under = r.render_frame(&mut v, &s, &overcast, 96, 54);
+            let gain = radiance(channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1) - dim, under.ev100);
             assert!(gain < clear_gain * 0.05, "behind the clouds the flare added {gain}, in clear sky {clear_gain}");
         } else {
             assert_eq!(after, before, "the sun out of view or behind the pavilion still flared (camera {c}, sign {sign})");
