@@ -118,7 +118,8 @@ fn workbench_on(rel: &str, dir: &std::path::Path, shaders: &std::path::Path) -> 
     let live = Live::new(common::gpu(), shaders, &preset_path).expect("live scene");
     let watcher = Watcher::new(shaders, Some(&preset_path)).expect("watcher");
     let app = Workbench::new(live, watcher, preset_path.clone(), None);
-    let h = Harness::builder().with_size(egui::vec2(1500.0, 900.0)).build_eframe(|_cc| app);
+    // Tall enough that an open pass section near the end of the list is on screen.
+    let h = Harness::builder().with_size(egui::vec2(1500.0, 1100.0)).build_eframe(|_cc| app);
     (h, preset_path)
 }
 
