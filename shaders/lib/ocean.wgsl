@@ -16,6 +16,14 @@ struct OceanFrame {
     breaking: vec4<f32>,
 };
 
+// Texture coordinates of world position xz (m) on a cascade of patch `length` (m) and n texels
+// a side. Grid point j is the FFT's value at j * length / n, so it lies at its texel's centre:
+// without the half texel each FFT size would shift the waves by its own half texel, and the
+// levels would differ by where the waves are rather than by what they hold.
+fn cascade_uv(xz: vec2<f32>, length: f32, n: f32) -> vec2<f32> {
+    return xz / length + 0.5 / n;
+}
+
 // The standard normal distribution function (Abramowitz and Stegun 7.1.26, |error| < 1.5e-7).
 fn normal_cdf(z: f32) -> f32 {
     let x = abs(z) * 0.70710678;

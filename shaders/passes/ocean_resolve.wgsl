@@ -18,13 +18,14 @@
 // The other cascades' Jacobians less one where this texel lies, from the previous step (a
 // frame's lag): with this cascade's, the first-order Jacobian of the whole resolved sea.
 fn others_jacobian(c: u32, texel: vec2<u32>, n: u32) -> f32 {
-    let world = (vec2<f32>(texel) + 0.5) / f32(n) * frame.lengths[c];
+    let world = vec2<f32>(texel) / f32(n) * frame.lengths[c];
     var sum = 0.0;
     for (var o = 0u; o < 3u; o++) {
         if o == c {
             continue;
         }
-        let t = min(vec2<u32>(fract(world / frame.lengths[o]) * f32(n)), vec2<u32>(n - 1u));
+        // The nearest grid point: grid point j is the field at j * length / n.
+        let t = vec2<u32>(fract(world / frame.lengths[o]) * f32(n) + 0.5) % n;
         sum += textureLoad(previous, vec2<i32>(t), i32(o), 0).z - 1.0;
     }
     return sum;

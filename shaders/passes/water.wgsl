@@ -15,7 +15,7 @@
 #import pavilion::brdf::{d_beckmann, v_smith_ggx_correlated}
 #import pavilion::shadow::{Cascades, shadow_visibility}
 #import pavilion::noise::perlin3
-#import pavilion::ocean::normal_cdf
+#import pavilion::ocean::{cascade_uv, normal_cdf}
 
 struct WaterParams {
     // x rings, y segments, z max radius (m), w reflections: 0 environment only, 1 screen-space
@@ -40,7 +40,8 @@ struct WaterParams {
     // x how far above the mean level the waves reach (m, half the significant height), y the
     // width of the foam line where the water meets what stands in it (m), zw unused.
     shore: vec4<f32>,
-    // xyz the slope variance bilinear filtering takes from each cascade's texels, w unused.
+    // xyz the slope variance bilinear filtering takes from each cascade's texels, w the FFT
+    // size (texels a side).
     filtered_out: vec4<f32>,
 };
 
@@ -98,7 +99,7 @@ fn vs_main(@builtin(vertex_index) index: u32) -> VertexOut {
     let dist = r;
     var d = vec3<f32>(0.0);
     for (var c = 0; c < 3; c++) {
-        let uv = base / water.lengths[c];
+        let uv = cascade_uv(base, water.lengths[c], water.filtered_out.w);
         d += textureSampleLevel(displacement, ocean_sampler, uv, c, 0.0).xyz * geometry_fade(c, dist);
     }
     let world = vec3<f32>(base.x + d.x, d.y, base.y + d.z);
@@ -237,7 +238,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         // Fade a cascade out once a pixel is as big as its shortest waves (the same at every FFT
         // size but for the finest cascade's, so the levels differ only in what is visible).
         let fade = saturate(2.0 - footprint / water.shortest[c]);
-        let s = textureSample(derivatives, ocean_sampler, in.base_xz / water.lengths[c], c);
+        let s = textureSample(derivatives, ocean_sampler, cascade_uv(in.base_xz, water.lengths[c], water.filtered_out.w), c);
         slope += s.xy * fade;
         // Each cascade's foam is the whole sea's breaking probability as that cascade sees it.
         foam += s.w * fade / 3.0;

@@ -552,10 +552,11 @@ pub fn reference_fields(c: &Cascade, t: f32, choppiness: f32) -> Fields {
 }
 
 impl Fields {
-    /// Bilinear, tiling sample of a field at world (x, z) for a patch of `length` metres.
+    /// Bilinear, tiling sample of a field at world (x, z) for a patch of `length` metres (grid
+    /// point j is the FFT's value at j length / n, as the GPU's water samples it).
     pub fn sample(&self, field: &[f32], length: f32, x: f32, z: f32) -> f32 {
         let n = self.size as f32;
-        let (u, v) = (x / length * n - 0.5, z / length * n - 0.5);
+        let (u, v) = (x / length * n, z / length * n);
         let (x0, z0) = (u.floor(), v.floor());
         let (fx, fz) = (u - x0, v - z0);
         let at = |i: f32, j: f32| {

@@ -72,7 +72,7 @@ crate::uniform! {
         pub shortest: [f32; 4],
         /// How far above the mean level the waves reach (m), the foam line's width (m), unused ×2.
         pub shore: [f32; 4],
-        /// The slope variance bilinear filtering takes from each cascade, unused.
+        /// The slope variance bilinear filtering takes from each cascade, the FFT size.
         pub filtered_out: [f32; 4],
     }
 }
@@ -137,7 +137,7 @@ impl WaterPass {
             shortest: [shortest[0], shortest[1], shortest[2], 1.0 + ocean.wind.1.max(0.0) / 8.0],
             // Bigger waves wash further up and out: the line widens with them.
             shore: [0.5 * ocean.hs_m, p.foam_line_m * (1.0 + ocean.hs_m), 0.0, 0.0],
-            filtered_out: [ocean.slopes.filtered_out[0], ocean.slopes.filtered_out[1], ocean.slopes.filtered_out[2], 0.0],
+            filtered_out: [ocean.slopes.filtered_out[0], ocean.slopes.filtered_out[1], ocean.slopes.filtered_out[2], ocean.n as f32],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
         let tex = wgpu::BindingResource::TextureView;
