@@ -153,6 +153,48 @@ fn rain_falls_at_its_terminal_speed_with_the_wind() {
     }
 }
 
+/// Spray is torn from the gale's whitecaps: none below the onset wind, more the harder it blows,
+/// and what flies is carried along the wind at about the log profile's speed near the water.
+#[test]
+fn spray_flies_from_the_whitecaps_along_the_wind() {
+    let mut r = renderer();
+    let lp = preset("scenes/storm.ron");
+    let s = upload(&r, &lp);
+    let mut airborne = |wind: f32| {
+        let mut v = pavilion::render::View::new();
+        let mut p = lp.preset.clone();
+        p.passes.ocean.wind_speed = wind;
+        let pp = &mut p.passes.particles;
+        (pp.enabled, pp.rain, pp.snow, pp.fire, pp.spray, pp.spray_count) = (true, false, false, false, true, 4000);
+        for _ in 0..2 {
+            let report = r.render_frame(&mut v, &s, &p, 64, 36);
+            assert!(report.ran().contains(&"particles"), "{:?}", report.passes);
+        }
+        let state = r.particle_state().expect("particles");
+        assert_eq!(state.len(), 4000 * 12);
+        let (dir, u10) = r.ocean_fields().expect("ocean").wind;
+        let flying: Vec<&[f32]> = state.chunks(12).filter(|d| d[9].to_bits() == 3 && d[11].to_bits() == 1).collect();
+        for d in &flying {
+            assert!(d[0..7].iter().all(|x| x.is_finite()) && d[1] > -20.0, "a spray drop at {:?}", &d[0..7]);
+        }
+        (flying.iter().map(|d| [d[4], d[5], d[6]]).collect::<Vec<_>>(), dir, u10)
+    };
+    let (calm, _, _) = airborne(6.0);
+    assert!(calm.is_empty(), "{} drops fly below the 9 m/s onset", calm.len());
+    let (fresh, _, _) = airborne(14.0);
+    let (gale, dir, u10) = airborne(24.0);
+    println!("airborne spray: {} of 4000 at 14 m/s, {} at 24 m/s", fresh.len(), gale.len());
+    assert!(gale.len() > 200 && gale.len() > fresh.len(), "spray does not grow with the gale: {} at 14 m/s, {} at 24", fresh.len(), gale.len());
+    let n = gale.len() as f32;
+    let mean = gale.iter().fold([0.0f32; 2], |m, v| [m[0] + v[0] / n, m[1] + v[2] / n]);
+    let speed = (mean[0] * mean[0] + mean[1] * mean[1]).sqrt();
+    let along = (mean[0] * dir[0] + mean[1] * dir[1]) / speed.max(1e-6);
+    println!("spray moves at {speed:.1} m/s, {along:.3} of it along the wind of {u10} m/s");
+    assert!(along > 0.97, "spray does not stream along the wind: cos {along}");
+    // Within a few metres of the water the log profile blows at 0.6-0.9 of U10.
+    assert!(speed > 0.45 * u10 && speed < u10, "spray moves at {speed} m/s in a {u10} m/s wind");
+}
+
 /// At night the lanterns light what is around them; at noon they are out and record nothing.
 /// Their cube shadows are rendered once and reused while nothing moves.
 #[test]

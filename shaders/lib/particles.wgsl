@@ -7,7 +7,8 @@ struct Particle {
     pos: vec4<f32>,
     // xyz velocity (m/s), w lifetime (s; fire only).
     vel: vec4<f32>,
-    // x respawn count, y kind (0 snow, 1 fire, 2 rain), z emitter, w unused.
+    // x respawn count, y kind (0 snow, 1 fire, 2 rain, 3 spray), z emitter, w 1 while a spray
+    // particle is airborne (0: waiting for a breaking crest).
     info: vec4<u32>,
 };
 
@@ -30,6 +31,15 @@ struct ParticleSim {
     lens: vec4<f32>,
     // x largest CoC radius (px), y 1 when the depth of field is on, z 1 when it rains, w unused.
     blur: vec4<f32>,
+    // x spray particles, yzw unused.
+    spray_count: vec4<u32>,
+    // x wind at 10 m over the sea (m/s; 0 without the ocean), yz the direction it blows towards
+    // (x, z), w the wind above which crests give spray (m/s).
+    spray: vec4<f32>,
+    // x drop terminal speed (m/s), y puff radius (m), z half-width of the square spray is born in (m), w the sea's roughness length (m).
+    spray_drop: vec4<f32>,
+    // xyz the ocean cascades' patch lengths (m), w their FFT size.
+    ocean: vec4<f32>,
 };
 
 // A uniform number in [0, 1) from (seed, particle, respawn, slot): the same for the same inputs.

@@ -1,5 +1,6 @@
 // particles: camera-facing quads pulled from the particle buffer. Snow flakes are lit by the
-// directional light, the sky and the lanterns and blended over; flames are emissive and
+// directional light, the sky and the lanterns and blended over; raindrops and puffs of spray
+// are streaks along their flight, lit by the light and the sky; flames are emissive and
 // added (premultiplied alpha does both in one blend: flames have alpha 0). Each fragment
 // fades against the scene's depth (soft particles) and is fogged for its own distance:
 // the fog's transmittance and in-scattering to the scene behind the pixel are scaled to the
@@ -38,6 +39,12 @@ fn flame_color(x: f32) -> vec3<f32> {
     return mix(a, vec3<f32>(0.55, 0.08, 0.01), saturate(x * 2.0 - 1.0));
 }
 
+// The directional light's visibility at a particle, through the cascaded shadow map.
+fn sun_at(pos: vec3<f32>) -> f32 {
+    let view_dist = -(view.view_from_world * vec4<f32>(pos, 1.0)).z;
+    return shadow_visibility(cascades, shadow_map, shadow_sampler, pos, view.light_dir.xyz, 1.0, view_dist);
+}
+
 @vertex
 fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> VsOut {
     let p = particles[ii];
@@ -49,11 +56,24 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
     var color = vec4<f32>(0.0);
     // A raindrop is a streak: the distance it falls while the shutter is open (1/60 s).
     var streak = vec3<f32>(0.0);
-    if p.info.y == 2u {
+    let streaked = p.info.y == 2u || p.info.y == 3u;
+    if p.info.y == 3u {
+        // Spray waiting for a crest draws nothing.
+        if p.info.w == 0u {
+            out.clip = vec4<f32>(0.0, 0.0, -1.0, 1.0);
+            return out;
+        }
+        size = sim.spray_drop.y;
+        streak = p.vel.xyz * (0.5 / 60.0);
+        let sun = sun_at(p.pos.xyz);
+        // A puff of drops scatters the light and the sky about evenly, white (albedo near 1),
+        // and thins as it spreads.
+        let e = view.light_illuminance.rgb * sun + vec3<f32>(PI * sim.wind.w);
+        color = vec4<f32>(0.9 / PI * e * view.camera_pos.w, 0.25);
+    } else if p.info.y == 2u {
         size = sim.snow.y;
         streak = p.vel.xyz * (0.5 / 60.0);
-        let view_dist = -(view.view_from_world * vec4<f32>(p.pos.xyz, 1.0)).z;
-        let sun = shadow_visibility(cascades, shadow_map, shadow_sampler, p.pos.xyz, view.light_dir.xyz, 1.0, view_dist);
+        let sun = sun_at(p.pos.xyz);
         // A drop refracts the sky around it into the eye and glints: about the sky's own
         // radiance, a little of the light's, mostly clear.
         let e = view.light_illuminance.rgb * sun * 0.15 + vec3<f32>(PI * sim.wind.w);
@@ -62,8 +82,7 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
         size = sim.snow.y * mix(0.6, 1.4, particle_random(sim.counts.w, ii, 0u, 9u));
         // The directional light through the cascaded shadow map (flakes under the roof are in
         // its shadow), the sky, and the lanterns.
-        let view_dist = -(view.view_from_world * vec4<f32>(p.pos.xyz, 1.0)).z;
-        let sun = shadow_visibility(cascades, shadow_map, shadow_sampler, p.pos.xyz, view.light_dir.xyz, 1.0, view_dist);
+        let sun = sun_at(p.pos.xyz);
         var e = view.light_illuminance.rgb * sun + vec3<f32>(PI * sim.wind.w);
         for (var i = 0u; i < u32(lanterns.params.x); i++) {
             let to_flake = p.pos.xyz - lanterns.lights[i].xyz;
@@ -92,11 +111,11 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
     }
     let min_size = min_px * dist * view.sky.y;
     // A dot covers its share of the pixel in both directions, a streak (as long as it is) across only.
-    let coverage = pow(min(size / max(min_size, 1e-9), 1.0), select(2.0, 1.0, p.info.y == 2u));
+    let coverage = pow(min(size / max(min_size, 1e-9), 1.0), select(2.0, 1.0, streaked));
     size = max(size, min_size);
     color = vec4<f32>(color.rgb * select(1.0, coverage, color.a == 0.0), color.a * coverage);
     var world = p.pos.xyz + (right * corner.x + up * corner.y) * size;
-    if p.info.y == 2u {
+    if streaked {
         // Across the streak its width, along it its length (at least the width).
         let to_eye = normalize(view.camera_pos.xyz - p.pos.xyz);
         let across = normalize(cross(streak, to_eye) + vec3<f32>(1e-6, 0.0, 0.0));

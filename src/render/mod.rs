@@ -279,7 +279,7 @@ impl Renderer {
         // 11. light shafts in the fog, the lens's depth of field, then the particles blurred by it.
         let fog = f.pass("volumetrics", enabled(p.volumetrics.enabled, "volumetrics"), |f, ()| ps.volumetrics.record(f, targets, &shadows, &frame, &p.volumetrics));
         let lens = f.pass("dof", enabled(p.dof.enabled, "dof"), |f, ()| ps.dof.record(f, targets, preset.camera.fov_deg, &p.dof));
-        let particle_in = ParticleInputs { lanterns: &lanterns, shadows: &shadows, fog: fog.as_ref(), lens: lens.as_ref(), clock: (t, view.anim_steps) };
+        let particle_in = ParticleInputs { lanterns: &lanterns, shadows: &shadows, fog: fog.as_ref(), lens: lens.as_ref(), ocean: ocean.as_ref(), clock: (t, view.anim_steps) };
         let particles_on = enabled(p.particles.enabled, "particles");
         f.pass("particles", particles_on, |f, ()| ps.particles.record(f, &mut view.particles, targets, particle_in, &frame, &p.particles));
         // 12. bloom of the finished HDR frame, the flare after it, tone mapping and FXAA.

@@ -145,7 +145,7 @@ pub fn friction_velocity(u10: f32) -> f32 {
 
 /// The sea's aerodynamic roughness length z0 (m) for friction velocity `us`: Charnock's term
 /// plus the smooth-flow term with air's kinematic viscosity 1.5·10⁻⁵ m²/s.
-fn roughness_length(us: f32) -> f32 {
+pub fn roughness_length(us: f32) -> f32 {
     0.011 * us * us / GRAVITY + 0.11 * 1.5e-5 / us
 }
 

@@ -14,6 +14,7 @@
 use super::dof::Lens;
 use super::lanterns::LanternLights;
 use super::shadows::ShadowMaps;
+use super::ocean::OceanFields;
 use super::volumetrics::Fog;
 use super::{ran, Outcome, Pass, PassInit, Skip};
 use crate::render::frame::FrameSetup;
@@ -41,6 +42,10 @@ crate::uniform! {
         pub emitters: [[f32; 4]; 8],
         pub lens: [f32; 4],
         pub blur: [f32; 4],
+        pub spray_count: [u32; 4],
+        pub spray: [f32; 4],
+        pub spray_drop: [f32; 4],
+        pub ocean: [f32; 4],
     }
 }
 
@@ -52,7 +57,13 @@ pub const SIM_PIPELINE: PipelineDecl = PipelineDecl {
     label: "particles::sim",
     shader: "passes/particles_sim.wgsl",
     entries: &[EntryDecl { name: "cs_main", stage: Stage::Compute }],
-    groups: &[&[BindingDecl::uniform(0, &crate::render::passes::particles::ParticleSimGpu::LAYOUT, C), BindingDecl::new(1, BindingKind::Storage { read_only: false }, C)]],
+    groups: &[&[
+        BindingDecl::uniform(0, &crate::render::passes::particles::ParticleSimGpu::LAYOUT, C),
+        BindingDecl::new(1, BindingKind::Storage { read_only: false }, C),
+        BindingDecl::new(2, BindingKind::Texture { dim: TexDim::D2Array }, C),
+        BindingDecl::new(3, BindingKind::Texture { dim: TexDim::D2Array }, C),
+        BindingDecl::new(4, BindingKind::Sampler, C),
+    ]],
 };
 
 pub const PIPELINE: PipelineDecl = PipelineDecl {
@@ -109,6 +120,8 @@ pub struct ParticleInputs<'a> {
     pub shadows: &'a ShadowMaps,
     pub fog: Option<&'a Fog>,
     pub lens: Option<&'a Lens>,
+    /// The sea the spray is torn from (none: no spray).
+    pub ocean: Option<&'a OceanFields>,
     /// Seconds since the sequence started, and the 1/60 s steps this frame advances.
     pub clock: (f32, u32),
 }
@@ -118,6 +131,9 @@ pub struct ParticlesPass {
     pipeline: PipelineId,
     uniform: wgpu::Buffer,
     no_fog: Target,
+    /// Stands in for the ocean's textures when there is none.
+    no_ocean: wgpu::TextureView,
+    ocean_sampler: wgpu::Sampler,
     fog_sampler: wgpu::Sampler,
     cleared: bool,
 }
@@ -126,6 +142,18 @@ pub struct ParticlesPass {
 /// Srivastava and Sekhon 1973's fit to Gunn and Kinzer 1949): 9.65 − 10.3 e^(−0.6 D).
 pub fn rain_terminal_speed(d_mm: f32) -> f32 {
     (9.65 - 10.3 * (-0.6 * d_mm).exp()).max(0.1)
+}
+
+/// Terminal fall speed of a spray drop of diameter `d_mm` (m/s): Stokes' law (water in air,
+/// μ = 1.8·10⁻⁵ Pa s) up to 0.1 mm, where the drop's Reynolds number is about one; Atlas et
+/// al.'s fit of Gunn and Kinzer from 0.3 mm; linear between.
+pub fn spray_terminal_speed(d_mm: f32) -> f32 {
+    let stokes = |d: f32| 9.81 * (d * 1e-3).powi(2) * 1000.0 / (18.0 * 1.8e-5);
+    match d_mm {
+        d if d <= 0.1 => stokes(d).max(1e-3),
+        d if d >= 0.3 => rain_terminal_speed(d),
+        d => stokes(0.1) + (rain_terminal_speed(0.3) - stokes(0.1)) * (d - 0.1) / 0.2,
+    }
 }
 
 /// The uniform for this frame. `emitters` are the lit lanterns' positions with their flame strength.
@@ -150,6 +178,18 @@ pub fn sim_gpu(p: &ParticleParams, camera: glam::Vec3, emitters: &[[f32; 4]], sk
     g
 }
 
+/// The spray of a sea: how many particles, the wind over the water and the drops (see
+/// `ParticleSim` in shaders/lib/particles.wgsl).
+pub fn with_spray(g: &mut ParticleSimGpu, p: &ParticleParams, ocean: &OceanFields) {
+    let (dir, u10) = ocean.wind;
+    let us = crate::scene::ocean::friction_velocity(u10.max(0.1));
+    g.spray_count = [p.spray_count, 0, 0, 0];
+    g.spray = [u10, dir[0], dir[1], p.spray_onset_m_s];
+    g.spray_drop = [spray_terminal_speed(p.spray_drop_diameter_mm), p.spray_puff_m, p.spray_radius_m, crate::scene::ocean::roughness_length(us)];
+    let l = ocean.lengths;
+    g.ocean = [l[0], l[1], l[2], ocean.n as f32];
+}
+
 impl ParticlesPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
         // Premultiplied: flakes (alpha > 0) blend over, flames (alpha 0) add.
@@ -159,6 +199,10 @@ impl ParticlesPass {
             pipeline: cache.register(&PIPELINE, draw),
             uniform: super::uniform_buffer::<ParticleSimGpu>(device, "particles::sim"),
             no_fog: Target::new(device, "particles::no_fog", 1, 1, 1, HDR_FORMAT),
+            no_ocean: Target::new(device, "particles::no_ocean", 1, 1, 1, HDR_FORMAT)
+                .texture
+                .create_view(&wgpu::TextureViewDescriptor { dimension: Some(wgpu::TextureViewDimension::D2Array), ..Default::default() }),
+            ocean_sampler: super::linear_sampler(device, "particles::ocean", wgpu::AddressMode::Repeat),
             fog_sampler: super::linear_sampler(device, "particles::fog", wgpu::AddressMode::ClampToEdge),
             cleared: false,
         }
@@ -166,14 +210,17 @@ impl ParticlesPass {
 
     /// Advances the view's simulation by the inputs' clock and draws it.
     pub fn record(&mut self, f: &mut Frame, state: &mut ParticleState, targets: &Targets, inputs: ParticleInputs, frame: &FrameSetup, p: &ParticleParams) -> Outcome<()> {
-        let ParticleInputs { lanterns, shadows, fog, lens, clock: (t, frame_steps) } = inputs;
+        let ParticleInputs { lanterns, shadows, fog, lens, ocean, clock: (t, frame_steps) } = inputs;
         let mut g = sim_gpu(p, frame.camera.position, &lanterns.flames, frame.sky_luminance);
+        if let (Some(o), true) = (ocean, p.spray) {
+            with_spray(&mut g, p, o);
+        }
         if let Some(l) = lens {
             (g.lens, g.blur[0], g.blur[1]) = (l.lens, l.max_coc_px, 1.0);
         }
-        let count = g.counts[0] + g.counts[1] * g.counts[2];
+        let count = g.counts[0] + g.counts[1] * g.counts[2] + g.spray_count[0];
         if count == 0 {
-            return Err(Skip("nothing to simulate: snow and rain are off and no flame burns (fire off or no lantern lit)".into()));
+            return Err(Skip("nothing to simulate: snow, rain and spray (or the ocean it needs) are off and no flame burns (fire off or no lantern lit)".into()));
         }
         let (Some(sim), Some(draw)) = (f.cache.get_compute(self.sim_pipeline), f.cache.get_render(self.pipeline)) else { return Err(Skip::NOT_COMPILED) };
         if !self.cleared {
@@ -198,14 +245,23 @@ impl ParticlesPass {
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&g));
         state.key = key;
         state.count = count;
-        let bind = super::bind_group(f.device, "particles::sim", f.cache.layout(self.sim_pipeline, 0), &[self.uniform.as_entire_binding(), buffer.as_entire_binding()]);
+        let tex = wgpu::BindingResource::TextureView;
+        let (displacement, derivatives) = match ocean {
+            Some(o) if g.spray_count[0] > 0 => (&o.displacement.view, &o.derivatives.view),
+            _ => (&self.no_ocean, &self.no_ocean),
+        };
+        let bind = super::bind_group(
+            f.device,
+            "particles::sim",
+            f.cache.layout(self.sim_pipeline, 0),
+            &[self.uniform.as_entire_binding(), buffer.as_entire_binding(), tex(displacement), tex(derivatives), wgpu::BindingResource::Sampler(&self.ocean_sampler)],
+        );
         {
             let mut pass = f.enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("particles"), timestamp_writes: f.timer.compute_pass("particles") });
             pass.set_pipeline(sim);
             pass.set_bind_group(0, &bind, &[]);
             pass.dispatch_workgroups(count.div_ceil(64), 1, 1);
         }
-        let tex = wgpu::BindingResource::TextureView;
         let g0 = super::bind_group(
             f.device,
             "particles::draw",

@@ -36,6 +36,25 @@ settings! {
         /// (Atlas et al. 1973, from Gunn and Kinzer's measurements: 9.65 − 10.3 e^(−0.6 D) m/s,
         /// 6.5 m/s at 2 mm) and the streak's width.
         drop_diameter_mm: f32 = 2.0 => 0.5..=6.0,
+        /// Spray torn from breaking crests (default false; needs the ocean): drops are born where
+        /// the sea is white with foam once the wind passes `spray_onset_m_s`, carried by the wind
+        /// at their height above the water and pulled down by gravity until they fall back.
+        spray: bool = false,
+        /// Number of spray particles the sea may have airborne at once (default 8000, range
+        /// 0-262144); how many fly is the sea's: the foam under them and the wind.
+        spray_count: u32 = 8000 => 0..=262144,
+        /// Wind at 10 m above which the crests give spray, m/s (default 9: spume drops are torn
+        /// from the crests above about 9 m/s, Monahan et al. 1986; range 0-50).
+        spray_onset_m_s: f32 = 9.0 => 0.0..=50.0,
+        /// Spray drop diameter, millimetres (default 0.3, range 0.05-3): it sets the drops'
+        /// terminal speed and how quickly they take up the wind (a relaxation time of terminal
+        /// speed / g, 0.1 s at 0.3 mm).
+        spray_drop_diameter_mm: f32 = 0.3 => 0.05..=3.0,
+        /// Radius of one spray particle, metres (default 0.15, range 0.01-2): each stands for a
+        /// puff of drops, drawn streaked along its flight.
+        spray_puff_m: f32 = 0.15 => 0.01..=2.0,
+        /// Half-width of the square around the camera where spray is born, metres (default 40, range 2-400).
+        spray_radius_m: f32 = 40.0 => 2.0..=400.0,
         /// Settled snow on upward-facing surfaces, 0 none to 1 covered (default 0, range 0-1).
         snow_cover: f32 = 0.0 => 0.0..=1.0,
         /// Flames in the lit lanterns (default true when particles are on).
