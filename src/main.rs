@@ -215,6 +215,11 @@ enum Command {
         /// Output size WIDTHxHEIGHT.
         #[arg(long, default_value = "640x360")]
         size: Size,
+        /// GPU time the first frame after a good edit may take (ms; 0: every frame at full size).
+        /// That frame is rendered small enough to fit, by the GPU time measured of the frames
+        /// before, and written scaled up; the full-size frame follows and replaces it.
+        #[arg(long, default_value_t = 100.0)]
+        budget: f64,
     },
     /// Validate every shader and every preset; exit non-zero on any error.
     Check {
@@ -500,7 +505,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             bar.finish_and_clear();
             Ok(ExitCode::SUCCESS)
         }
-        Command::Watch { scene, out, size } => watch(cli.adapter.as_deref(), &shaders, &scene, &out, (size.0, size.1)),
+        Command::Watch { scene, out, size, budget } => watch(cli.adapter.as_deref(), &shaders, &scene, &out, (size.0, size.1), budget),
         Command::OceanBench { scene, frames } => ocean_bench(cli.adapter.as_deref(), &shaders, &scene, frames.max(1)),
         Command::OceanStats { scene, wind, winds, fetch, swell, quality, seconds, settle, json, plot } => {
             ocean_stats(cli.adapter.as_deref(), &shaders, &scene, OceanStatsArgs { wind, winds, fetch, swell, quality, seconds, settle, json, plot })
@@ -565,7 +570,7 @@ fn load_preset(path: &Path) -> Result<scene::LoadedPreset> {
     })
 }
 
-fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h): (u32, u32)) -> Result<ExitCode> {
+fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h): (u32, u32), budget_ms: f64) -> Result<ExitCode> {
     use std::io::{BufRead, Write};
     use std::sync::atomic::{AtomicBool, Ordering};
     use std::sync::Arc;
@@ -586,6 +591,17 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
         Ok(snap)
     };
     let mut last_good = write(&mut live)?;
+    let gpu_total = |snap: &pavilion::capture::diff::Snapshot| snap.gpu_ms.values().sum::<f64>();
+    // The preview's scale of the output size, from the GPU time of the frames measured so far.
+    let mut preview = pavilion::live::PreviewScale::new(budget_ms);
+    preview.measured(1.0, gpu_total(&last_good));
+    // The first frame after an edit, small enough for the budget, scaled up to the output size.
+    let write_preview = |live: &mut pavilion::live::Live, scale: f32| -> Result<f64> {
+        let (pw, ph) = (((w as f32 * scale).round() as u32).max(1), ((h as f32 * scale).round() as u32).max(1));
+        let (_, snap) = live.render_snapshot(pw, ph).map_err(|e| anyhow!(e))?;
+        capture::write_png(out, w, h, &pavilion::capture::diff::scale_rgba8(&snap.rgba, (pw, ph), (w, h)))?;
+        Ok(gpu_total(&snap))
+    };
     let watcher = Watcher::new(shaders, Some(scene)).map_err(|e| anyhow!(e))?;
     eprintln!("watching {} and {}; writing {} (Ctrl-C or end of input stops)", shaders.display(), scene.display(), out.display());
 
@@ -609,10 +625,23 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 Change::Shader(rel) => live.reload_shader(rel),
                 Change::Preset => live.reload_preset(),
             };
+            let mut first_pixels = None;
             if report.ok {
+                let scale = preview.scale();
+                if scale < 1.0 {
+                    match write_preview(&mut live, scale) {
+                        Ok(cost) => {
+                            report.preview_scale = Some(scale);
+                            first_pixels = Some(c.at.elapsed().as_secs_f64() * 1e3);
+                            preview.measured(scale, cost);
+                        }
+                        Err(e) => eprintln!("the budget's preview frame failed: {e}"),
+                    }
+                }
                 match write(&mut live) {
                     Ok(snap) => {
                         report.diff = pavilion::capture::diff::diff(&last_good, &snap);
+                        preview.measured(1.0, gpu_total(&snap));
                         last_good = snap;
                     }
                     Err(e) => {
@@ -621,7 +650,9 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                     }
                 }
             }
-            report.latency_ms = c.at.elapsed().as_secs_f64() * 1e3;
+            let done = c.at.elapsed().as_secs_f64() * 1e3;
+            report.latency_ms = first_pixels.unwrap_or(done);
+            report.refined_latency_ms = first_pixels.map(|_| done);
             let mut lock = stdout.lock();
             writeln!(lock, "{}", serde_json::to_string(&report)?)?;
             lock.flush()?;

@@ -25,22 +25,17 @@ fn save_by_rename(path: &std::path::Path, text: &str) {
     std::fs::rename(&tmp, path).expect("rename");
 }
 
-#[test]
-fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
-    let shaders = common::shader_copy();
-    let dir = tempfile::tempdir().expect("tmp");
-    let preset = dir.path().join("p.ron");
-    let preset_text = std::fs::read_to_string(common::repo().join("scenes/tests/sky_only.ron")).expect("preset");
-    std::fs::write(&preset, &preset_text).expect("write");
-    let out = dir.path().join("frame.png");
+/// Starts `watch` on a preset with a shader folder, writing `out`; returns once it is watching,
+/// with its JSON lines.
+fn spawn_watch(preset: &std::path::Path, shaders: &std::path::Path, out: &std::path::Path, args: &[&str]) -> (std::process::Child, Receiver<String>) {
     let mut child = common::pavilion()
         .arg("watch")
-        .arg(&preset)
+        .arg(preset)
         .arg("--shaders")
-        .arg(shaders.path())
+        .arg(shaders)
         .arg("--out")
-        .arg(&out)
-        .args(["--size", "48x27"])
+        .arg(out)
+        .args(args)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -67,6 +62,51 @@ fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
             break;
         }
     }
+    (child, rx)
+}
+
+/// With a budget the frame cannot meet, the first pixels after an edit are a smaller frame
+/// scaled up to the output size; the full-size frame follows and is the one left on disk.
+/// Without one, every frame is full size.
+#[test]
+fn watch_shows_an_edit_first_at_the_budget_then_refines() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let preset = common::repo().join("scenes/tests/sky_only.ron");
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    let good = std::fs::read_to_string(&tonemap).expect("read");
+    for (budget, previews) in [("0.001", true), ("0", false)] {
+        let out = dir.path().join(format!("frame{budget}.png"));
+        let (mut child, rx) = spawn_watch(&preset, shaders.path(), &out, &["--size", "96x54", "--budget", budget]);
+        let full = image::open(&out).expect("first image").to_rgba8();
+        save_by_rename(&tonemap, &format!("{good}\n// budget {budget}\n"));
+        let r = next_line(&rx);
+        assert_eq!(r["ok"], true, "{r}");
+        let latency = r["latency_ms"].as_f64().expect("latency");
+        if previews {
+            let scale = r["preview_scale"].as_f64().expect("a preview under a budget nothing meets");
+            assert!((0.1..1.0).contains(&scale), "{r}");
+            assert!(r["refined_latency_ms"].as_f64().is_some_and(|t| t >= latency), "{r}");
+        } else {
+            assert!(r.get("preview_scale").is_none() && r.get("refined_latency_ms").is_none(), "{r}");
+        }
+        let after = image::open(&out).expect("image").to_rgba8();
+        assert_eq!((after.width(), after.height()), (96, 54));
+        assert_eq!(after.as_raw(), full.as_raw(), "a comment changes nothing in the refined frame");
+        drop(child.stdin.take());
+        assert!(child.wait().expect("wait").success());
+    }
+}
+
+#[test]
+fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let preset = dir.path().join("p.ron");
+    let preset_text = std::fs::read_to_string(common::repo().join("scenes/tests/sky_only.ron")).expect("preset");
+    std::fs::write(&preset, &preset_text).expect("write");
+    let out = dir.path().join("frame.png");
+    let (mut child, rx) = spawn_watch(&preset, shaders.path(), &out, &["--size", "48x27"]);
     let first = std::fs::read(&out).expect("first image");
     let t0 = modified(&out);
 

@@ -37,6 +37,31 @@ pub struct FrameDiff {
     pub gpu_ms_delta: BTreeMap<String, f64>,
 }
 
+/// An RGBA8 image of size `from` resampled bilinearly to `to` (texel centres aligned, edges
+/// clamped): how a preview rendered small is shown at the output's size.
+pub fn scale_rgba8(rgba: &[u8], from: (u32, u32), to: (u32, u32)) -> Vec<u8> {
+    let (fw, fh) = (from.0.max(1) as usize, from.1.max(1) as usize);
+    let (tw, th) = (to.0 as usize, to.1 as usize);
+    let at = |x: usize, y: usize, c: usize| rgba.get((y * fw + x) * 4 + c).copied().unwrap_or(0) as f32;
+    let mut out = vec![0u8; tw * th * 4];
+    for y in 0..th {
+        let v = ((y as f32 + 0.5) * fh as f32 / th as f32 - 0.5).clamp(0.0, (fh - 1) as f32);
+        let (y0, fy) = (v.floor() as usize, v.fract());
+        let y1 = (y0 + 1).min(fh - 1);
+        for x in 0..tw {
+            let u = ((x as f32 + 0.5) * fw as f32 / tw as f32 - 0.5).clamp(0.0, (fw - 1) as f32);
+            let (x0, fx) = (u.floor() as usize, u.fract());
+            let x1 = (x0 + 1).min(fw - 1);
+            for c in 0..4 {
+                let top = at(x0, y0, c) * (1.0 - fx) + at(x1, y0, c) * fx;
+                let bottom = at(x0, y1, c) * (1.0 - fx) + at(x1, y1, c) * fx;
+                out[(y * tw + x) * 4 + c] = (top * (1.0 - fy) + bottom * fy).round() as u8;
+            }
+        }
+    }
+    out
+}
+
 /// The difference of `after` against `before`; None when their sizes differ.
 pub fn diff(before: &Snapshot, after: &Snapshot) -> Option<FrameDiff> {
     if (before.width, before.height) != (after.width, after.height) {
@@ -56,4 +81,20 @@ pub fn diff(before: &Snapshot, after: &Snapshot) -> Option<FrameDiff> {
         gpu_ms_delta.insert(name.clone(), a - b);
     }
     Some(FrameDiff { flip_mean, flip_max, changed_fraction: changed as f64 / pixels as f64, gpu_ms_delta })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn scaling_up_interpolates_between_texel_centres() {
+        // Two texels, black and white, to four: the outer ones keep their texel's value (edges
+        // clamp), the inner ones lie a quarter and three quarters of the way.
+        let src = [0, 0, 0, 255, 200, 200, 200, 255];
+        let out = super::scale_rgba8(&src, (2, 1), (4, 1));
+        let red: Vec<u8> = out.chunks(4).map(|p| p[0]).collect();
+        assert_eq!(red, vec![0, 50, 150, 200]);
+        assert!(out.chunks(4).all(|p| p[3] == 255));
+        // The same size is the identity.
+        assert_eq!(super::scale_rgba8(&src, (2, 1), (2, 1)), src.to_vec());
+    }
 }
