@@ -89,9 +89,11 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     ],
 };
 
-/// What the simulation must start again for: counts, seed and emitters.
+/// What the simulation must start again for: counts (the spray's too: the buffer is laid out by
+/// them), seed and emitters.
 fn sequence_key(g: &ParticleSimGpu) -> Vec<u32> {
     let mut k = g.counts.to_vec();
+    k.push(g.spray_count[0]);
     k.extend(g.emitters[..g.counts[2] as usize].iter().flat_map(|e| e[..3].iter().map(|x| x.to_bits())));
     k
 }
