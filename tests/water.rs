@@ -117,13 +117,22 @@ fn waves_wash_a_foam_line_against_what_stands_in_them() {
     // Closer, over a lake breeze: the board's foot in the waves.
     (p.camera.position, p.camera.target) = ([0.0, 1.5, 8.0], [0.0, 1.0, 0.0]);
     (p.passes.ocean.wind_speed, p.passes.ocean.fetch_km) = (6.0, 8.0);
+    // Over a few moments of the waves: the line moves with them, and one moment may find the
+    // water low against the board.
     let water_below_board = |r: &mut Renderer, p: &Preset| {
-        let (lum, _) = render(r, p, true);
-        // The board's columns, from its foot down across the water in front of it.
-        let (x0, x1) = (W as usize / 2 - 60, W as usize / 2 + 60);
-        let rows = (H as usize * 2 / 3)..(H as usize * 2 / 3 + 40);
-        let px: Vec<f64> = rows.flat_map(|y| (x0..x1).map(move |x| (x, y))).map(|(x, y)| lum[y * W as usize + x]).collect();
-        px.iter().sum::<f64>() / px.len() as f64
+        (0..4)
+            .map(|k| {
+                let mut q = p.clone();
+                q.time.hour += k as f32 * 0.9 / 3600.0;
+                let (lum, _) = render(r, &q, true);
+                // The board's columns, from its foot down across the water in front of it.
+                let (x0, x1) = (W as usize / 2 - 60, W as usize / 2 + 60);
+                let rows = (H as usize * 2 / 3)..(H as usize * 2 / 3 + 40);
+                let px: Vec<f64> = rows.flat_map(|y| (x0..x1).map(move |x| (x, y))).map(|(x, y)| lum[y * W as usize + x]).collect();
+                px.iter().sum::<f64>() / px.len() as f64
+            })
+            .sum::<f64>()
+            / 4.0
     };
     p.passes.water.foam_line_m = 0.0;
     let without = water_below_board(&mut r, &p);
@@ -165,11 +174,13 @@ fn glitter_spread(r: &mut Renderer, wind: f32, across: bool) -> (f64, f64) {
     let (w, h) = (320u32, 320u32);
     let s = r.upload_scene(&pavilion::scene::load_assets(&lp).expect("assets"), &p);
     let f = (h as f64 / 2.0) / (p.camera.fov_deg as f64 / 2.0).to_radians().tan();
-    // Each row: the mean over the columns about the sun's azimuth, over three moments of the sea.
+    // Each row: the mean over the columns about the sun's azimuth, over eight moments of the sea
+    // (one realisation's few glints are a noisy sample of the slope density).
     let band = 48usize;
+    let moments = 8;
     let mut rows = vec![0.0f64; h as usize];
     r.set_probe(Some("passes/water.wgsl:glint".parse().expect("probe"))).expect("probe");
-    for k in 0..3 {
+    for k in 0..moments {
         let mut q = p.clone();
         q.time.hour += k as f32 * 1.7 / 3600.0;
         let mut v = View::new();
@@ -180,7 +191,7 @@ fn glitter_spread(r: &mut Renderer, wind: f32, across: bool) -> (f64, f64) {
             *row += ((w as usize / 2 - band)..(w as usize / 2 + band)).map(|x| {
                 let c = &hdr.rgba[(y * w as usize + x) * 4..][..3];
                 0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64
-            }).sum::<f64>() / (6 * band) as f64;
+            }).sum::<f64>() / (2 * band * moments) as f64;
         }
     }
     r.set_probe(None).expect("no probe");
