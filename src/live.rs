@@ -54,9 +54,9 @@ impl Reload {
 /// sizes give both parts. Where the fixed part alone (shadows, the ocean, geometry) exceeds the
 /// budget no size fits; the preview then shrinks only until its pixels cost a tenth of the
 /// fixed part, since smaller would blur it for next to no time.
-#[derive(Clone, Copy, Debug)]
+/// The workbench's previews and `watch`'s first frame after an edit both use it.
+#[derive(Clone, Copy, Debug, Default)]
 pub struct PreviewScale {
-    budget_ms: f64,
     /// GPU time of the last full-size frame (ms).
     full_ms: Option<f64>,
     /// The last preview's scale and GPU time (ms).
@@ -64,26 +64,22 @@ pub struct PreviewScale {
 }
 
 impl PreviewScale {
-    /// A budget of 0 (or less) turns previews off.
-    pub fn new(budget_ms: f64) -> PreviewScale {
-        PreviewScale { budget_ms, full_ms: None, preview: None }
-    }
-
-    /// The scale the next preview renders at: 1 (no preview) when the full frame fits, when
-    /// there is no budget, or when a smaller frame was measured to cost no less.
-    pub fn scale(&self) -> f32 {
-        let Some(full) = self.full_ms.filter(|&f| self.budget_ms > 0.0 && f > self.budget_ms) else { return 1.0 };
+    /// The scale the next preview renders at for `budget_ms` of GPU time: 1 (no preview) when
+    /// the full frame fits, when there is no budget (0 or less), or when a smaller frame was
+    /// measured to cost no less.
+    pub fn scale(&self, budget_ms: f64) -> f32 {
+        let Some(full) = self.full_ms.filter(|&f| budget_ms > 0.0 && f > budget_ms) else { return 1.0 };
         let (s, cost) = match self.preview {
             Some(p) if p.0 < 1.0 => p,
             // Nothing but the full frame measured yet: take the cost as all pixels.
-            _ => return ((self.budget_ms / full).sqrt() as f32).clamp(0.1, 1.0),
+            _ => return ((budget_ms / full).sqrt() as f32).clamp(0.1, 1.0),
         };
         let per_pixel = (full - cost) / (1.0 - (s * s) as f64);
         if per_pixel <= 0.0 {
             return 1.0;
         }
         let fixed = (full - per_pixel).max(0.0);
-        let pixels = if self.budget_ms > fixed { self.budget_ms - fixed } else { 0.1 * fixed };
+        let pixels = if budget_ms > fixed { budget_ms - fixed } else { 0.1 * fixed };
         ((pixels / per_pixel).sqrt() as f32).clamp(0.1, 1.0)
     }
 
@@ -106,26 +102,26 @@ mod tests {
 
     #[test]
     fn the_preview_fits_the_budget_where_it_can() {
-        let mut p = PreviewScale::new(100.0);
-        assert_eq!(p.scale(), 1.0, "nothing measured");
+        let mut p = PreviewScale::default();
+        assert_eq!(p.scale(100.0), 1.0, "nothing measured");
         p.measured(1.0, 80.0);
-        assert_eq!(p.scale(), 1.0, "the full frame fits");
+        assert_eq!(p.scale(100.0), 1.0, "the full frame fits");
         // All pixels: a quarter of the cost at half the size.
         p.measured(1.0, 400.0);
-        assert!((p.scale() - 0.5).abs() < 1e-6, "{}", p.scale());
+        assert!((p.scale(100.0) - 0.5).abs() < 1e-6, "{}", p.scale(100.0));
         // 40 fixed + 360 per pixel: 60 ms of pixels fit.
         p.measured(0.5, 130.0);
-        assert!((p.scale() - (60.0f32 / 360.0).sqrt()).abs() < 1e-4, "{}", p.scale());
+        assert!((p.scale(100.0) - (60.0f32 / 360.0).sqrt()).abs() < 1e-4, "{}", p.scale(100.0));
         // 344 fixed, more than the budget: the pixels a tenth of it.
-        let mut q = PreviewScale::new(100.0);
+        let mut q = PreviewScale::default();
         q.measured(1.0, 900.0);
         q.measured(0.1, 350.0);
         let pp: f64 = 550.0 / 0.99;
-        assert!((q.scale() - ((0.1 * (900.0 - pp)) / pp).sqrt() as f32).abs() < 1e-4, "{}", q.scale());
+        assert!((q.scale(100.0) - ((0.1 * (900.0 - pp)) / pp).sqrt() as f32).abs() < 1e-4, "{}", q.scale(100.0));
         // Smaller cost no less: no preview.
         q.measured(0.1, 950.0);
-        assert_eq!(q.scale(), 1.0);
-        assert_eq!(PreviewScale::new(0.0).scale(), 1.0, "no budget");
+        assert_eq!(q.scale(100.0), 1.0);
+        assert_eq!(PreviewScale::default().scale(0.0), 1.0, "no budget");
     }
 }
 

@@ -584,24 +584,22 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
         }
     }
     // Every frame starts a fresh sequence, so each one is what `render` writes and the one
-    // before an edit differs from the one after only by the edit.
-    let write = |live: &mut pavilion::live::Live| -> Result<pavilion::capture::diff::Snapshot> {
-        let (_, snap) = live.render_snapshot(w, h).map_err(|e| anyhow!(e))?;
-        capture::write_png(out, snap.width, snap.height, &snap.rgba)?;
-        Ok(snap)
-    };
-    let mut last_good = write(&mut live)?;
-    let gpu_total = |snap: &pavilion::capture::diff::Snapshot| snap.gpu_ms.values().sum::<f64>();
-    // The preview's scale of the output size, from the GPU time of the frames measured so far.
-    let mut preview = pavilion::live::PreviewScale::new(budget_ms);
-    preview.measured(1.0, gpu_total(&last_good));
-    // The first frame after an edit, small enough for the budget, scaled up to the output size.
-    let write_preview = |live: &mut pavilion::live::Live, scale: f32| -> Result<f64> {
+    // before an edit differs from the one after only by the edit. At a scale below 1 (the
+    // budget's preview) it is rendered smaller and written scaled up to the output size.
+    let write = |live: &mut pavilion::live::Live, scale: f32| -> Result<pavilion::capture::diff::Snapshot> {
         let (pw, ph) = (((w as f32 * scale).round() as u32).max(1), ((h as f32 * scale).round() as u32).max(1));
         let (_, snap) = live.render_snapshot(pw, ph).map_err(|e| anyhow!(e))?;
-        capture::write_png(out, w, h, &pavilion::capture::diff::scale_rgba8(&snap.rgba, (pw, ph), (w, h)))?;
-        Ok(gpu_total(&snap))
+        match (pw, ph) == (w, h) {
+            true => capture::write_png(out, w, h, &snap.rgba)?,
+            false => capture::write_png(out, w, h, &pavilion::capture::diff::scale_rgba8(&snap.rgba, (pw, ph), (w, h)))?,
+        }
+        Ok(snap)
     };
+    let mut last_good = write(&mut live, 1.0)?;
+    let gpu_total = |snap: &pavilion::capture::diff::Snapshot| snap.gpu_ms.values().sum::<f64>();
+    // The preview's scale of the output size, from the GPU time of the frames measured so far.
+    let mut preview = pavilion::live::PreviewScale::default();
+    preview.measured(1.0, gpu_total(&last_good));
     let watcher = Watcher::new(shaders, Some(scene)).map_err(|e| anyhow!(e))?;
     eprintln!("watching {} and {}; writing {} (Ctrl-C or end of input stops)", shaders.display(), scene.display(), out.display());
 
@@ -627,18 +625,18 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
             };
             let mut first_pixels = None;
             if report.ok {
-                let scale = preview.scale();
+                let scale = preview.scale(budget_ms);
                 if scale < 1.0 {
-                    match write_preview(&mut live, scale) {
-                        Ok(cost) => {
+                    match write(&mut live, scale) {
+                        Ok(snap) => {
                             report.preview_scale = Some(scale);
                             first_pixels = Some(c.at.elapsed().as_secs_f64() * 1e3);
-                            preview.measured(scale, cost);
+                            preview.measured(scale, gpu_total(&snap));
                         }
                         Err(e) => eprintln!("the budget's preview frame failed: {e}"),
                     }
                 }
-                match write(&mut live) {
+                match write(&mut live, 1.0) {
                     Ok(snap) => {
                         report.diff = pavilion::capture::diff::diff(&last_good, &snap);
                         preview.measured(1.0, gpu_total(&snap));

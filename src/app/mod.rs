@@ -251,8 +251,11 @@ pub struct Workbench {
     /// render scale). The preview's scale follows the frames' measured times on this machine
     /// to fit it, between 0.1 and the render scale. 0–5000, default 250.
     interactive_budget_ms: f32,
-    /// The preview scale the budget chose from the last previews.
-    budget_scale: f32,
+    /// The frames' measured GPU times the budget picks the preview's scale from (the same
+    /// model as `watch --budget`).
+    budget_scale: crate::live::PreviewScale,
+    /// The scale of the last frame asked for (what a finished preview was rendered at).
+    requested_scale: f32,
     /// Whether an autosave is being written (on a thread of its own: it syncs to disk).
     autosave_busy: std::sync::Arc<std::sync::atomic::AtomicBool>,
     autosave_errors: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
@@ -371,7 +374,8 @@ impl Workbench {
             selected: None,
             render_scale: 0.5,
             interactive_budget_ms: 250.0,
-            budget_scale: 0.5,
+            budget_scale: crate::live::PreviewScale::default(),
+            requested_scale: 1.0,
             autosave_busy: Default::default(),
             autosave_errors: Default::default(),
             dirty_frame: true,
@@ -657,12 +661,8 @@ impl Workbench {
         // behind the window's own painting are not the renderer's to shrink.
         let gpu: f64 = self.last_report.as_ref().map_or(0.0, |r| r.passes.iter().filter_map(|p| p.gpu_ms).sum());
         let cost = if gpu > 0.0 { gpu } else { f.ms };
-        if !f.full && self.interactive_budget_ms > 0.0 && cost > 0.0 {
-            // Time goes roughly with the pixels, the square of the scale; half a step at a
-            // time, so that one slow frame does not swing it.
-            let used = self.preview_scale();
-            let fit = used * (self.interactive_budget_ms as f64 / cost).sqrt() as f32;
-            self.budget_scale = (used * fit).sqrt().clamp(0.1, self.render_scale);
+        if cost > 0.0 {
+            self.budget_scale.measured(if f.full { 1.0 } else { self.requested_scale }, cost);
         }
         // Still after the preview: the full resolution follows.
         if !f.full && !self.dirty_frame {
@@ -764,7 +764,7 @@ impl Workbench {
     /// The fraction of the viewport's size a preview renders at.
     pub fn preview_scale(&self) -> f32 {
         match self.interactive_budget_ms > 0.0 {
-            true => self.budget_scale.min(self.render_scale),
+            true => self.budget_scale.scale(self.interactive_budget_ms as f64).min(self.render_scale),
             false => self.render_scale,
         }
     }
@@ -791,6 +791,7 @@ impl Workbench {
         let side = self.side_tap.filter(|_| b.is_none());
         let request = Request { generation: self.generation, preset: self.preset.preset.clone(), b, width: w, height: h, full, tap: self.selected, side, anim_steps };
         if self.thread.send(Command::Render(Box::new(request))) {
+            self.requested_scale = scale;
             self.in_flight = Some((self.generation, Instant::now(), full));
         }
     }
