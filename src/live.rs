@@ -34,6 +34,9 @@ pub struct Reload {
     /// The preview's size as a fraction of the output's, each way.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub preview_scale: Option<f32>,
+    /// The settings the budget lowered for the preview.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub preview_lowered: Vec<crate::render::budget::Lowered>,
     /// After a good shader reload: what the preset sets that the shaders no longer declare
     /// (or no longer accept). The preset keeps the values; they are not applied.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -45,83 +48,7 @@ pub struct Reload {
 
 impl Reload {
     pub fn new(file: String, ok: bool, errors: Vec<ErrorLoc>, pipelines_rebuilt: usize) -> Reload {
-        Reload { file, ok, errors, pipelines_rebuilt, latency_ms: 0.0, refined_latency_ms: None, preview_scale: None, preset_errors: Vec::new(), diff: None }
-    }
-}
-
-/// The scale a preview frame is rendered at to fit a GPU-time budget, from the measured cost
-/// of the last full frame and the last preview: cost = fixed + per-pixel share × scale², so two
-/// sizes give both parts. Where the fixed part alone (shadows, the ocean, geometry) exceeds the
-/// budget no size fits; the preview then shrinks only until its pixels cost a tenth of the
-/// fixed part, since smaller would blur it for next to no time.
-/// The workbench's previews and `watch`'s first frame after an edit both use it.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct PreviewScale {
-    /// GPU time of the last full-size frame (ms).
-    full_ms: Option<f64>,
-    /// The last preview's scale and GPU time (ms).
-    preview: Option<(f32, f64)>,
-}
-
-impl PreviewScale {
-    /// The scale the next preview renders at for `budget_ms` of GPU time: 1 (no preview) when
-    /// the full frame fits, when there is no budget (0 or less), or when a smaller frame was
-    /// measured to cost no less.
-    pub fn scale(&self, budget_ms: f64) -> f32 {
-        let Some(full) = self.full_ms.filter(|&f| budget_ms > 0.0 && f > budget_ms) else { return 1.0 };
-        let (s, cost) = match self.preview {
-            Some(p) if p.0 < 1.0 => p,
-            // Nothing but the full frame measured yet: take the cost as all pixels.
-            _ => return ((budget_ms / full).sqrt() as f32).clamp(0.1, 1.0),
-        };
-        let per_pixel = (full - cost) / (1.0 - (s * s) as f64);
-        if per_pixel <= 0.0 {
-            return 1.0;
-        }
-        let fixed = (full - per_pixel).max(0.0);
-        let pixels = if budget_ms > fixed { budget_ms - fixed } else { 0.1 * fixed };
-        ((pixels / per_pixel).sqrt() as f32).clamp(0.1, 1.0)
-    }
-
-    /// A frame at `scale` (1: full size) took `gpu_ms`.
-    pub fn measured(&mut self, scale: f32, gpu_ms: f64) {
-        if !(gpu_ms > 0.0) {
-            return;
-        }
-        if scale >= 1.0 {
-            self.full_ms = Some(gpu_ms);
-        } else {
-            self.preview = Some((scale, gpu_ms));
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::PreviewScale;
-
-    #[test]
-    fn the_preview_fits_the_budget_where_it_can() {
-        let mut p = PreviewScale::default();
-        assert_eq!(p.scale(100.0), 1.0, "nothing measured");
-        p.measured(1.0, 80.0);
-        assert_eq!(p.scale(100.0), 1.0, "the full frame fits");
-        // All pixels: a quarter of the cost at half the size.
-        p.measured(1.0, 400.0);
-        assert!((p.scale(100.0) - 0.5).abs() < 1e-6, "{}", p.scale(100.0));
-        // 40 fixed + 360 per pixel: 60 ms of pixels fit.
-        p.measured(0.5, 130.0);
-        assert!((p.scale(100.0) - (60.0f32 / 360.0).sqrt()).abs() < 1e-4, "{}", p.scale(100.0));
-        // 344 fixed, more than the budget: the pixels a tenth of it.
-        let mut q = PreviewScale::default();
-        q.measured(1.0, 900.0);
-        q.measured(0.1, 350.0);
-        let pp: f64 = 550.0 / 0.99;
-        assert!((q.scale(100.0) - ((0.1 * (900.0 - pp)) / pp).sqrt() as f32).abs() < 1e-4, "{}", q.scale(100.0));
-        // Smaller cost no less: no preview.
-        q.measured(0.1, 950.0);
-        assert_eq!(q.scale(100.0), 1.0);
-        assert_eq!(PreviewScale::default().scale(0.0), 1.0, "no budget");
+        Reload { file, ok, errors, pipelines_rebuilt, latency_ms: 0.0, refined_latency_ms: None, preview_scale: None, preview_lowered: Vec::new(), preset_errors: Vec::new(), diff: None }
     }
 }
 
@@ -179,8 +106,14 @@ impl Live {
     /// Renders the frame from a restarted view (frame 0: the same jitter, particle time and
     /// history whatever came before) and keeps it to compare the next one with.
     pub fn render_snapshot(&mut self, width: u32, height: u32) -> Result<(FrameReport, crate::capture::diff::Snapshot), String> {
+        let preset = self.preset.preset.clone();
+        self.render_snapshot_of(&preset, width, height)
+    }
+
+    /// [`Live::render_snapshot`] of another preset on the same scene (the budget's lowered one).
+    pub fn render_snapshot_of(&mut self, preset: &Preset, width: u32, height: u32) -> Result<(FrameReport, crate::capture::diff::Snapshot), String> {
         self.view.restart();
-        let report = self.render(width, height);
+        let report = self.renderer.render_frame(&mut self.view, &self.scene, preset, width, height);
         let snap = crate::capture::diff::Snapshot::of(&self.renderer, &report)?;
         Ok((report, snap))
     }

@@ -109,6 +109,10 @@ enum Command {
         /// Also write the report as JSON.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Also find the frame an interactive budget of MS GPU milliseconds chooses (cheaper
+        /// levels, then a smaller size), time it and give its FLIP against this frame.
+        #[arg(long, value_name = "MS")]
+        budget: Option<f64>,
     },
     /// Time against error for every quality level of every pass that has levels.
     Tradeoff {
@@ -434,11 +438,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
         }
         Command::Bake { what } => bake(what, cli.adapter.as_deref(), &shaders),
-        Command::Bench { scene, size, frames, warmup, json } => {
+        Command::Bench { scene, size, frames, warmup, json, budget } => {
             let lp = load_preset(&scene)?;
             let (gpu, mut renderer, gpu_scene) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
             let name = scene.display().to_string();
-            let report = pavilion::measure::bench::run(&mut renderer, &gpu_scene, &lp.preset, &name, gpu.describe(), (size.0, size.1), warmup, frames);
+            let mut report = pavilion::measure::bench::run(&mut renderer, &gpu_scene, &lp.preset, &name, gpu.describe(), (size.0, size.1), warmup, frames);
+            if let Some(ms) = budget.filter(|ms| *ms > 0.0) {
+                let b = pavilion::measure::bench::run_budget(&mut renderer, &gpu_scene, &lp.preset, (size.0, size.1), ms, warmup, frames).map_err(|e| anyhow!("--budget: {e}"))?;
+                report.budget = Some(b);
+            }
             print!("{}", report.table());
             if let Some(path) = json {
                 capture::write_atomic(&path, serde_json::to_string_pretty(&report)?.as_bytes())?;
@@ -584,22 +592,22 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
         }
     }
     // Every frame starts a fresh sequence, so each one is what `render` writes and the one
-    // before an edit differs from the one after only by the edit. At a scale below 1 (the
-    // budget's preview) it is rendered smaller and written scaled up to the output size.
-    let write = |live: &mut pavilion::live::Live, scale: f32| -> Result<pavilion::capture::diff::Snapshot> {
-        let (pw, ph) = (((w as f32 * scale).round() as u32).max(1), ((h as f32 * scale).round() as u32).max(1));
-        let (_, snap) = live.render_snapshot(pw, ph).map_err(|e| anyhow!(e))?;
+    // before an edit differs from the one after only by the edit. The budget's preview is
+    // rendered at its lowered settings and scale, and written scaled up to the output size.
+    use pavilion::render::budget::{Choice, FrameBudget};
+    let mut budget = FrameBudget::default();
+    let write = |live: &mut pavilion::live::Live, budget: &mut FrameBudget, choice: &Choice| -> Result<pavilion::capture::diff::Snapshot> {
+        let (pw, ph) = pavilion::measure::bench::scaled((w, h), choice.scale);
+        let preset = choice.apply(&live.preset.preset);
+        let (report, snap) = live.render_snapshot_of(&preset, pw, ph).map_err(|e| anyhow!(e))?;
+        budget.measured(&preset, choice.scale, &report);
         match (pw, ph) == (w, h) {
             true => capture::write_png(out, w, h, &snap.rgba)?,
             false => capture::write_png(out, w, h, &pavilion::capture::diff::scale_rgba8(&snap.rgba, (pw, ph), (w, h)))?,
         }
         Ok(snap)
     };
-    let mut last_good = write(&mut live, 1.0)?;
-    let gpu_total = |snap: &pavilion::capture::diff::Snapshot| snap.gpu_ms.values().sum::<f64>();
-    // The preview's scale of the output size, from the GPU time of the frames measured so far.
-    let mut preview = pavilion::live::PreviewScale::default();
-    preview.measured(1.0, gpu_total(&last_good));
+    let mut last_good = write(&mut live, &mut budget, &Choice::none())?;
     let watcher = Watcher::new(shaders, Some(scene)).map_err(|e| anyhow!(e))?;
     eprintln!("watching {} and {}; writing {} (Ctrl-C or end of input stops)", shaders.display(), scene.display(), out.display());
 
@@ -625,21 +633,20 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
             };
             let mut first_pixels = None;
             if report.ok {
-                let scale = preview.scale(budget_ms);
-                if scale < 1.0 {
-                    match write(&mut live, scale) {
-                        Ok(snap) => {
-                            report.preview_scale = Some(scale);
+                let choice = budget.choose(&live.preset.preset, budget_ms, 1.0);
+                if !choice.is_full() {
+                    match write(&mut live, &mut budget, &choice) {
+                        Ok(_) => {
+                            report.preview_scale = Some(choice.scale);
+                            report.preview_lowered = choice.lowered.clone();
                             first_pixels = Some(c.at.elapsed().as_secs_f64() * 1e3);
-                            preview.measured(scale, gpu_total(&snap));
                         }
                         Err(e) => eprintln!("the budget's preview frame failed: {e}"),
                     }
                 }
-                match write(&mut live, 1.0) {
+                match write(&mut live, &mut budget, &Choice::none()) {
                     Ok(snap) => {
                         report.diff = pavilion::capture::diff::diff(&last_good, &snap);
-                        preview.measured(1.0, gpu_total(&snap));
                         last_good = snap;
                     }
                     Err(e) => {

@@ -98,6 +98,32 @@ fn watch_shows_an_edit_first_at_the_budget_then_refines() {
     }
 }
 
+/// Under a budget the preview first lowers what costs least error per millisecond saved (the
+/// ocean's FFT size here), by the tradeoff tables, and says so; the refined frame keeps the
+/// preset's own settings.
+#[test]
+fn watch_lowers_settings_for_the_preview() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let preset = dir.path().join("sea.ron");
+    let sea = std::fs::read_to_string(common::repo().join("scenes/tests/ocean_breeze.ron")).expect("read");
+    std::fs::write(&preset, sea.replace("quality: Low", "quality: High")).expect("write");
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    let good = std::fs::read_to_string(&tonemap).expect("read");
+    let out = dir.path().join("frame.png");
+    let (mut child, rx) = spawn_watch(&preset, shaders.path(), &out, &["--size", "96x54", "--budget", "0.001"]);
+    let full = image::open(&out).expect("first image").to_rgba8();
+    save_by_rename(&tonemap, &format!("{good}\n// lowered\n"));
+    let r = next_line(&rx);
+    assert_eq!(r["ok"], true, "{r}");
+    let lowered = r["preview_lowered"].as_array().expect("settings lowered for the preview");
+    assert!(lowered.iter().any(|l| l["pass"] == "ocean" && l["knob"] == "quality" && l["from"] == "High" && l["to"] == "Low"), "{r}");
+    let after = image::open(&out).expect("image").to_rgba8();
+    assert_eq!(after.as_raw(), full.as_raw(), "the refined frame is the preset's own");
+    drop(child.stdin.take());
+    assert!(child.wait().expect("wait").success());
+}
+
 #[test]
 fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
     let shaders = common::shader_copy();

@@ -111,8 +111,13 @@ fn a_user_tunes_saves_and_sees_shader_errors() {
 }
 
 fn workbench_on(rel: &str, dir: &std::path::Path, shaders: &std::path::Path) -> (Harness<'static, Workbench>, std::path::PathBuf) {
+    workbench_with(rel, dir, shaders, |t| t)
+}
+
+/// [`workbench_on`] with the preset's text changed by `edit` first.
+fn workbench_with(rel: &str, dir: &std::path::Path, shaders: &std::path::Path, edit: impl Fn(String) -> String) -> (Harness<'static, Workbench>, std::path::PathBuf) {
     let preset_path = dir.join("edited.ron");
-    let text = std::fs::read_to_string(common::repo().join(rel)).expect("preset");
+    let text = edit(std::fs::read_to_string(common::repo().join(rel)).expect("preset"));
     let assets = common::repo().join("scenes/assets");
     std::fs::write(&preset_path, text.replace("../assets", &assets.display().to_string())).expect("write");
     let live = Live::new(common::gpu(), shaders, &preset_path).expect("live scene");
@@ -267,6 +272,28 @@ fn previews_shrink_to_fit_the_interactive_budget() {
     assert!(shrunk < start * 0.5, "the preview scale went from {start} to {shrunk}");
     h.state_mut().set_interactive_budget(0.0);
     assert_eq!(h.state().preview_scale(), 0.5, "off: the render scale");
+}
+
+/// Under a budget no frame meets, previews first lower the settings that cost least error per
+/// millisecond by the tradeoff tables (the ocean's FFT size here) and the toolbar says which;
+/// once the refined frame follows, the preview's FLIP against it is known.
+#[test]
+fn the_budget_lowers_settings_and_measures_their_error() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_with("scenes/tests/ocean_breeze.ron", dir.path(), shaders.path(), |t| t.replace("quality: Low", "quality: High"));
+    steps(&mut h, 3);
+    h.state_mut().set_interactive_budget(0.01);
+    for _ in 0..3 {
+        h.state_mut().request_frame();
+        steps(&mut h, 2);
+    }
+    let (choice, flip) = h.state().budget_shown();
+    assert!(choice.lowered.iter().any(|l| l.pass == "ocean" && l.knob == "quality" && l.to == "Low"), "{choice:?}");
+    assert!(choice.scale < 0.5, "then the scale: {choice:?}");
+    let flip = flip.expect("the refined frame followed the preview");
+    assert!(flip > 0.0 && flip < 0.5, "FLIP {flip}");
+    h.get_by_label_contains("lowered, FLIP");
 }
 
 #[test]

@@ -248,14 +248,20 @@ pub struct Workbench {
     /// follows when you stop). 0.1–1, default 0.5.
     render_scale: f32,
     /// `interactive_budget_ms`: the GPU time a preview frame may take (ms, 0 = off: always the
-    /// render scale). The preview's scale follows the frames' measured times on this machine
-    /// to fit it, between 0.1 and the render scale. 0–5000, default 250.
+    /// render scale at the preset's own settings). The budget lowers the settings that cost
+    /// least error per millisecond by the tradeoff tables, then the scale, between 0.1 and the
+    /// render scale, from the frames' measured times on this machine. 0–5000, default 250.
     interactive_budget_ms: f32,
-    /// The frames' measured GPU times the budget picks the preview's scale from (the same
+    /// The frames' measured GPU times per pass and setting the budget chooses from (the same
     /// model as `watch --budget`).
-    budget_scale: crate::live::PreviewScale,
-    /// The scale of the last frame asked for (what a finished preview was rendered at).
-    requested_scale: f32,
+    budget: crate::render::budget::FrameBudget,
+    /// What each frame in flight was asked with: generation, the preset sent, the scale, and
+    /// the budget's choice.
+    sent: std::collections::VecDeque<(u64, Preset, f32, crate::render::budget::Choice)>,
+    /// What the budget chose for the last preview shown.
+    budget_choice: crate::render::budget::Choice,
+    /// FLIP of the last budget preview against the refined frame that followed it.
+    budget_flip: Option<f64>,
     /// Whether an autosave is being written (on a thread of its own: it syncs to disk).
     autosave_busy: std::sync::Arc<std::sync::atomic::AtomicBool>,
     autosave_errors: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
@@ -374,8 +380,10 @@ impl Workbench {
             selected: None,
             render_scale: 0.5,
             interactive_budget_ms: 250.0,
-            budget_scale: crate::live::PreviewScale::default(),
-            requested_scale: 1.0,
+            budget: Default::default(),
+            sent: std::collections::VecDeque::new(),
+            budget_choice: crate::render::budget::Choice::none(),
+            budget_flip: None,
             autosave_busy: Default::default(),
             autosave_errors: Default::default(),
             dirty_frame: true,
@@ -657,12 +665,19 @@ impl Workbench {
             None => {}
         }
         self.shown_full = f.full;
-        // The frame's GPU time (the wall time where the adapter has no timestamps): waits
-        // behind the window's own painting are not the renderer's to shrink.
-        let gpu: f64 = self.last_report.as_ref().map_or(0.0, |r| r.passes.iter().filter_map(|p| p.gpu_ms).sum());
-        let cost = if gpu > 0.0 { gpu } else { f.ms };
-        if cost > 0.0 {
-            self.budget_scale.measured(if f.full { 1.0 } else { self.requested_scale }, cost);
+        // The frame's GPU time per pass (the whole frame's where the adapter has no
+        // timestamps): waits behind the window's own painting are not the renderer's to shrink.
+        while self.sent.front().is_some_and(|s| s.0 < f.generation) {
+            self.sent.pop_front();
+        }
+        if let (Some((_, preset, scale, choice)), Some(report)) = (self.sent.pop_front(), self.last_report.as_ref()) {
+            self.budget.measured(&preset, scale, report);
+            if !f.full {
+                self.budget_choice = choice;
+            }
+        }
+        if f.budget_flip.is_some() {
+            self.budget_flip = f.budget_flip;
         }
         // Still after the preview: the full resolution follows.
         if !f.full && !self.dirty_frame {
@@ -761,19 +776,32 @@ impl Workbench {
         self.interactive_budget_ms = ms.max(0.0);
     }
 
+    /// What the next preview renders with: the budget's choice of settings and scale, or the
+    /// render scale alone without a budget.
+    pub fn preview_choice(&self) -> crate::render::budget::Choice {
+        use crate::render::budget::Choice;
+        match self.interactive_budget_ms > 0.0 {
+            true => self.budget.choose(&self.preset.preset, self.interactive_budget_ms as f64, self.render_scale),
+            false => Choice { scale: self.render_scale.clamp(0.1, 1.0), ..Choice::none() },
+        }
+    }
+
     /// The fraction of the viewport's size a preview renders at.
     pub fn preview_scale(&self) -> f32 {
-        match self.interactive_budget_ms > 0.0 {
-            true => self.budget_scale.scale(self.interactive_budget_ms as f64).min(self.render_scale),
-            false => self.render_scale,
-        }
+        self.preview_choice().scale
+    }
+
+    /// What the budget chose for the last preview shown, and its FLIP against the refined
+    /// frame after it (once one has followed).
+    pub fn budget_shown(&self) -> (&crate::render::budget::Choice, Option<f64>) {
+        (&self.budget_choice, self.budget_flip)
     }
 
     /// Asks for a frame at `size` physical pixels (times the render scale unless `full`).
     fn request(&mut self, size: egui::Vec2, full: bool) {
-        let preview = self.preview_scale();
-        let full = full || preview >= 1.0;
-        let scale = if full { 1.0 } else { preview };
+        let choice = if full { crate::render::budget::Choice::none() } else { self.preview_choice() };
+        let full = full || choice.is_full();
+        let scale = choice.scale;
         let w = ((size.x * scale) as u32).max(8);
         let h = ((size.y * scale) as u32).max(8);
         // Particles and flicker run in real time: as many 1/60 s steps as have passed (at most
@@ -789,9 +817,12 @@ impl Workbench {
         });
         self.generation += 1;
         let side = self.side_tap.filter(|_| b.is_none());
-        let request = Request { generation: self.generation, preset: self.preset.preset.clone(), b, width: w, height: h, full, tap: self.selected, side, anim_steps };
+        let preset = choice.apply(&self.preset.preset);
+        // A budget's preview is compared with the refined frame that follows it.
+        let budget_base = (!full && self.interactive_budget_ms > 0.0).then(|| Box::new(self.preset.preset.clone()));
+        let request = Request { generation: self.generation, preset: preset.clone(), budget_base, b, width: w, height: h, full, tap: self.selected, side, anim_steps };
         if self.thread.send(Command::Render(Box::new(request))) {
-            self.requested_scale = scale;
+            self.sent.push_back((self.generation, preset, scale, choice));
             self.in_flight = Some((self.generation, Instant::now(), full));
         }
     }
@@ -1207,7 +1238,13 @@ impl Workbench {
             ui.add(egui::Slider::new(&mut self.interactive_budget_ms, 0.0..=5000.0).logarithmic(true).suffix(" ms").text("budget"))
                 .on_hover_text("interactive_budget_ms: the GPU time a preview frame may take (0: off). The preview's scale follows the measured frame times to fit it, between 0.1 and the render scale.");
             if self.interactive_budget_ms > 0.0 {
-                ui.label(format!("preview {:.2}", self.preview_scale())).on_hover_text("The preview scale the budget chose from the last frames.");
+                let (choice, flip) = self.budget_shown();
+                let lowered = if choice.lowered.is_empty() { String::new() } else { format!(", {} lowered", choice.lowered.len()) };
+                let flip = flip.map_or(String::new(), |f| format!(", FLIP {f:.3} vs refined"));
+                ui.label(format!("preview {:.2}{lowered}{flip}", choice.scale)).on_hover_text(format!(
+                    "What the budget chose for the last preview: {}. Settings are lowered first where the tradeoff tables give least error per ms saved, then the scale. The FLIP is the preview's, scaled up, against the refined frame that followed it.",
+                    choice.describe()
+                ));
             }
         });
         if let Some(p) = self.recovered.clone() {

@@ -21,6 +21,9 @@ pub struct Request {
     /// Increases with every request: answers come back in this order.
     pub generation: u64,
     pub preset: Preset,
+    /// A preview under the interactive budget: the preset before the budget lowered its
+    /// settings. The refined frame of that preset that follows is compared with it.
+    pub budget_base: Option<Box<Preset>>,
     /// A/B: the right half's preset, rendered in its own view on the same clock.
     pub b: Option<Preset>,
     pub width: u32,
@@ -48,6 +51,9 @@ pub struct Rendered {
     pub taps: Vec<&'static str>,
     /// Wall time of the render and the tap's copy (ms).
     pub ms: f64,
+    /// For a refined frame after a budget's preview of the same preset: the preview's FLIP
+    /// mean against it (the preview scaled up; both at most 640 pixels a side).
+    pub budget_flip: Option<f64>,
 }
 
 /// A material's name and the values its file gives (the sliders start from them).
@@ -173,6 +179,8 @@ struct Worker {
     full_size: Option<(u32, u32)>,
     /// The last comparison's after frame, the next one's before while nothing changed since.
     compared: Option<(CompareKey, TapTexture, crate::capture::diff::Snapshot)>,
+    /// The last budget preview's final image (at most 640 a side) and the preset it stood for.
+    preview: Option<(Preset, u32, u32, Vec<u8>)>,
 }
 
 /// What a comparison frame was rendered from: the request and the pipelines' build count.
@@ -183,7 +191,7 @@ impl Worker {
         live.renderer.slice_submissions = true;
         let applied = live.preset.preset.materials.clone();
         let params_version = live.renderer.cache.params_version();
-        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None, full_size: None }
+        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None, full_size: None, preview: None }
     }
 
     fn run(mut self, inbox: Receiver<Command>) {
@@ -247,7 +255,7 @@ impl Worker {
             c.store(false, Ordering::Relaxed);
         }
         self.apply(&r.preset.materials);
-        self.live.preset.preset = r.preset;
+        self.live.preset.preset = r.preset.clone();
         self.live.view.anim_steps = r.anim_steps;
         let report = self.live.render(r.width, r.height);
         if report.cancelled {
@@ -267,6 +275,8 @@ impl Worker {
         } else if let Some(last) = &mut self.last {
             last.0 = self.live.preset.preset.clone();
         }
+        let budget_flip = self.budget_compare(&r);
+        let renderer = &self.live.renderer;
         let a = renderer.tap_texture(name);
         let side = r.side.map(|t| renderer.tap_texture(t.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" })));
         let b = r.b.and_then(|b| {
@@ -278,7 +288,30 @@ impl Worker {
             self.apply(&a_materials);
             tap
         });
-        Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, side, taps, ms: t.elapsed().as_secs_f64() * 1e3 }))
+        Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, side, taps, ms: t.elapsed().as_secs_f64() * 1e3, budget_flip }))
+    }
+
+    /// Keeps a budget preview's final image; for the refined frame of the same preset after
+    /// it, the preview's FLIP against it.
+    fn budget_compare(&mut self, r: &Request) -> Option<f64> {
+        let small = |w: u32, h: u32| {
+            let shrink = (COMPARE_MAX_SIDE as f32 / w.max(h) as f32).min(1.0);
+            ((w as f32 * shrink).round().max(1.0) as u32, (h as f32 * shrink).round().max(1.0) as u32)
+        };
+        let image = || self.live.renderer.final_image().ok().map(|i| i.to_rgba8());
+        if !r.full {
+            self.preview = r.budget_base.as_ref().and_then(|base| Some(((**base).clone(), r.width, r.height, image()?)));
+            return None;
+        }
+        let (base, pw, ph, rgba) = self.preview.take()?;
+        if base != r.preset {
+            return None;
+        }
+        let (w, h) = small(r.width, r.height);
+        let refined = crate::capture::diff::scale_rgba8(&image()?, (r.width, r.height), (w, h));
+        let preview = crate::capture::diff::scale_rgba8(&rgba, (pw, ph), (w, h));
+        let (cmp, _) = crate::capture::golden::flip_compare(w, h, &refined, &preview, crate::capture::golden::Tolerance::default());
+        Some(cmp.mean as f64)
     }
 
     /// The last frame asked for, rendered from a fresh view at its full size, as a repro pack.

@@ -5,6 +5,7 @@
 use super::Stats;
 use crate::render::scene_gpu::GpuScene;
 use crate::render::Renderer;
+use crate::render::budget::{Choice, FrameBudget};
 use crate::scene::Preset;
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -35,6 +36,106 @@ pub struct BenchReport {
     pub cpu_frame_ms: Stats,
     /// Bytes of GPU memory held by the frame's render targets and shadow maps.
     pub target_bytes: u64,
+    /// With `--budget`: the frame the budget chose and how far it is from the refined one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub budget: Option<BudgetBench>,
+}
+
+/// `bench --budget MS`: the interactive frame the budget chooses for the preset, timed, and
+/// its error against the refined frame (the preset's own levels at full size).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BudgetBench {
+    pub budget_ms: f64,
+    /// The levels lowered and the scale, with the time the measurements predicted.
+    pub choice: Choice,
+    /// Its size (pixels).
+    pub width: u32,
+    pub height: u32,
+    /// Its GPU time per frame (sum of the passes' medians) and as a multiple of the floor.
+    pub gpu_total_ms: Option<f64>,
+    pub floor_multiple: Option<f64>,
+    /// FLIP of the chosen frame, scaled up to the full size, against the refined frame: each
+    /// the first frame of a fresh view, so temporal jitter is not counted.
+    pub flip_mean: f64,
+    pub flip_max: f64,
+}
+
+/// The size of a frame at `scale` of `size` (at least 8 pixels a side).
+pub fn scaled(size: (u32, u32), scale: f32) -> (u32, u32) {
+    let s = |v: u32| ((v as f32 * scale).round() as u32).clamp(8, v.max(8));
+    if scale >= 1.0 { size } else { (s(size.0), s(size.1)) }
+}
+
+/// Finds what the budget chooses by rendering: the full frame's costs, then up to three rounds
+/// of choosing and rendering the choice (each teaches the budget the costs at its levels and
+/// size), then times the final choice over `frames` and compares it with the refined frame.
+pub fn run_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, size: (u32, u32), budget_ms: f64, warmup: u32, frames: u32) -> Result<BudgetBench, String> {
+    renderer.passes.shadows.reuse = false;
+    let mut budget = FrameBudget::default();
+    let mut view = crate::render::View::new();
+    for _ in 0..2 {
+        let r = renderer.render_frame(&mut view, scene, preset, size.0, size.1);
+        budget.measured(preset, 1.0, &r);
+    }
+    let mut choice = budget.choose(preset, budget_ms, 1.0);
+    for _ in 0..3 {
+        if choice.is_full() {
+            break;
+        }
+        let lowered = choice.apply(preset);
+        // At full size and at the chosen one: the levels' own costs, and what shrinks with
+        // the size. The first frame at new levels builds what they need (a smaller ocean grid).
+        for s in [1.0, choice.scale] {
+            let (w, h) = scaled(size, s);
+            renderer.render_frame(&mut view, scene, &lowered, w, h);
+            let r = renderer.render_frame(&mut view, scene, &lowered, w, h);
+            budget.measured(&lowered, s, &r);
+        }
+        let next = budget.choose(preset, budget_ms, 1.0);
+        if next == choice {
+            break;
+        }
+        choice = next;
+    }
+    let lowered = choice.apply(preset);
+    let (w, h) = scaled(size, choice.scale);
+    for _ in 0..warmup.max(1) {
+        renderer.render_frame(&mut view, scene, &lowered, w, h);
+    }
+    let mut floor = Vec::new();
+    let reports: Vec<_> = (0..frames.max(1))
+        .map(|_| {
+            let r = renderer.render_frame(&mut view, scene, &lowered, w, h);
+            floor.extend(renderer.floor_ms(size.0, size.1));
+            r
+        })
+        .collect();
+    let names: Vec<&'static str> = reports[0].passes.iter().filter(|p| p.ran).map(|p| p.name).collect();
+    let medians: Vec<f64> = names
+        .iter()
+        .filter_map(|&n| Stats::of(&reports.iter().filter_map(|r| r.passes.iter().find(|p| p.name == n && p.ran).and_then(|p| p.gpu_ms)).collect::<Vec<_>>()).map(|s| s.median))
+        .collect();
+    let total = (!medians.is_empty()).then(|| medians.iter().sum::<f64>());
+    let floor = Stats::of(&floor).map(|s| s.median).filter(|f| *f > 0.0);
+    // Both images the first frame of a fresh view.
+    let mut fresh = crate::render::View::new();
+    renderer.render_frame(&mut fresh, scene, preset, size.0, size.1);
+    let refined = renderer.final_image()?.to_rgba8();
+    fresh.restart();
+    renderer.render_frame(&mut fresh, scene, &lowered, w, h);
+    let small = renderer.final_image()?.to_rgba8();
+    let up = crate::capture::diff::scale_rgba8(&small, (w, h), size);
+    let (cmp, _) = crate::capture::golden::flip_compare(size.0, size.1, &refined, &up, crate::capture::golden::Tolerance::default());
+    Ok(BudgetBench {
+        budget_ms,
+        choice,
+        width: w,
+        height: h,
+        gpu_total_ms: total,
+        floor_multiple: total.zip(floor).map(|(t, f)| t / f),
+        flip_mean: cmp.mean as f64,
+        flip_max: cmp.max as f64,
+    })
 }
 
 pub fn run(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, name: &str, adapter: String, size: (u32, u32), warmup: u32, frames: u32) -> BenchReport {
@@ -75,6 +176,7 @@ pub fn run(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, name: &st
         passes,
         cpu_frame_ms: Stats::of(&cpu).unwrap_or_default(),
         target_bytes: renderer.target_bytes(),
+        budget: None,
     }
 }
 
@@ -101,6 +203,17 @@ impl BenchReport {
         let c = self.cpu_frame_ms;
         s.push_str(&format!("CPU frame  {:>9.3} {:>9.3} {:>9.3} {:>9.3}  (ms, wall)\n", c.median, c.p10, c.p90, c.max));
         s.push_str(&format!("render targets and shadow maps: {:.1} MiB\n", self.target_bytes as f64 / (1024.0 * 1024.0)));
+        if let Some(b) = &self.budget {
+            let times = |ms: Option<f64>, x: Option<f64>| match (ms, x) {
+                (Some(ms), Some(x)) => format!("{ms:.1} ms ({x:.1}× floor)"),
+                (Some(ms), None) => format!("{ms:.1} ms"),
+                _ => "n/a".into(),
+            };
+            let own = times(self.gpu_total_ms, self.gpu_total_ms.zip(self.floor_ms.filter(|f| *f > 0.0)).map(|(t, f)| t / f));
+            s.push_str(&format!("budget {:.0} ms: {} ({}x{})\n", b.budget_ms, b.choice.describe(), b.width, b.height));
+            s.push_str(&format!("  GPU {} a frame, predicted {:.1} ms; the preset's own levels {}\n", times(b.gpu_total_ms, b.floor_multiple), b.choice.predicted_ms, own));
+            s.push_str(&format!("  FLIP {:.4} mean, {:.3} max against the refined frame (the tables give the levels {:.4})\n", b.flip_mean, b.flip_max, b.choice.table_flip));
+        }
         s
     }
 }

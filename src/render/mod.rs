@@ -3,6 +3,7 @@
 
 pub mod blue_noise;
 pub mod brdf;
+pub mod budget;
 pub mod floor;
 pub mod frame;
 pub mod passes;

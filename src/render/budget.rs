@@ -1,0 +1,436 @@
+//! The frame budget: the cheaper settings, then the render scale, that bring a frame under a
+//! GPU-time budget while the user interacts (the workbench's `interactive_budget_ms`,
+//! `watch --budget`, `bench --budget`).
+//!
+//! What each pass costs is measured on this machine as frames run: per pass and setting, and
+//! the part of it that does not shrink with the frame's size (a full frame and a smaller one
+//! give it). What a setting costs in error, and its time relative to the pass's other settings
+//! until it has run here, come from the tradeoff tables measured by `pavilion tradeoff`
+//! (`docs/tradeoff-<pass>.csv`: FLIP against the pass's reference for each value of each knob).
+//! The knobs are a pass's `quality` and its numeric knobs that name a setting (the shadows'
+//! `cascades` and `resolution`). Settings are lowered one step at a time, the step that adds
+//! least error per millisecond saved first, until the frame fits; then the scale shrinks for
+//! what is left.
+
+use std::collections::HashMap;
+
+use crate::render::FrameReport;
+use crate::settings::preset::Preset;
+use crate::settings::{Quality, Value};
+
+/// The tradeoff tables the budget reads its errors from, as `pavilion tradeoff` wrote them.
+const TABLES: &[&str] = &[
+    include_str!("../../docs/tradeoff-bloom.csv"),
+    include_str!("../../docs/tradeoff-clouds.csv"),
+    include_str!("../../docs/tradeoff-dof.csv"),
+    include_str!("../../docs/tradeoff-flare.csv"),
+    include_str!("../../docs/tradeoff-fxaa.csv"),
+    include_str!("../../docs/tradeoff-lanterns.csv"),
+    include_str!("../../docs/tradeoff-ocean.csv"),
+    include_str!("../../docs/tradeoff-reflection.csv"),
+    include_str!("../../docs/tradeoff-shadows.csv"),
+    include_str!("../../docs/tradeoff-sky.csv"),
+    include_str!("../../docs/tradeoff-ssao.csv"),
+    include_str!("../../docs/tradeoff-volumetrics.csv"),
+];
+
+/// One value of one knob as `tradeoff` measured it: its time there (ms, the passes the knob
+/// changes) and its FLIP mean against the pass's reference.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measured {
+    pub ms: f64,
+    pub flip: f64,
+}
+
+/// Per pass, per knob (`quality`, or a numeric setting's name), its values from the least
+/// accurate to the most: quality levels in their order, numbers ascending.
+pub type Table = HashMap<String, HashMap<String, Vec<(f64, Measured)>>>;
+
+/// A knob's value as a number: a quality level's index in [`Quality::ALL`], else the value.
+fn knob_number(knob: &str, value: &str) -> Option<f64> {
+    if knob == "quality" { Quality::ALL.iter().position(|q| format!("{q:?}") == value).map(|i| i as f64) } else { value.parse().ok() }
+}
+
+/// Reads tradeoff CSVs (`pass,knob,value,pass_gpu_ms,frame_gpu_ms,flip_mean,...`): the rows of
+/// `quality` (also written `quality (what it sets)`) and of knobs named as a setting with a
+/// numeric value; rows it cannot read, and knobs qualified otherwise, are left out.
+pub fn parse_tables(csvs: &[&str]) -> Table {
+    let mut table = Table::new();
+    for line in csvs.iter().flat_map(|c| c.lines().skip(1)) {
+        let cols: Vec<&str> = line.split(',').collect();
+        let (Some(pass), Some(knob), Some(value), Some(ms), Some(flip)) = (cols.first(), cols.get(1), cols.get(2), cols.get(3), cols.get(5)) else { continue };
+        let knob = if knob.starts_with("quality") { "quality" } else { knob };
+        if !knob.chars().all(|c| c.is_ascii_lowercase() || c == '_') {
+            continue;
+        }
+        let (Some(v), Ok(ms), Ok(flip)) = (knob_number(knob, value), ms.parse::<f64>(), flip.parse::<f64>()) else { continue };
+        if v.is_finite() && ms.is_finite() && flip.is_finite() {
+            let values = table.entry(pass.to_string()).or_default().entry(knob.to_string()).or_default();
+            values.retain(|(x, _)| *x != v);
+            values.push((v, Measured { ms, flip }));
+            values.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+    }
+    table
+}
+
+/// Knob `knob` of `passes.<pass>` in `preset` as a number (see [`knob_number`]).
+pub fn get_knob(preset: &Preset, pass: &str, knob: &str) -> Option<f64> {
+    let s = preset.passes.section(pass)?;
+    match s.value(knob)? {
+        Value::Choice(i) if knob == "quality" => Some(i as f64),
+        Value::Numbers(v) if v.len() == 1 => v.first().copied(),
+        _ => None,
+    }
+}
+
+/// Sets knob `knob` of `passes.<pass>` (unchanged where the pass has no such knob).
+pub fn set_knob(preset: &mut Preset, pass: &str, knob: &str, v: f64) {
+    if let Some(s) = preset.passes.section_mut(pass) {
+        if knob == "quality" {
+            s.set_value(knob, &Value::Choice(v as usize));
+        } else {
+            s.set_number(knob, v);
+        }
+    }
+}
+
+/// A knob's value as the tables and the reports write it.
+fn show(knob: &str, v: f64) -> String {
+    if knob == "quality" { Quality::ALL.get(v as usize).map_or_else(|| v.to_string(), |q| format!("{q:?}")) } else { format!("{v}") }
+}
+
+/// One setting lowered by the budget.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Lowered {
+    pub pass: &'static str,
+    pub knob: String,
+    pub from: String,
+    pub to: String,
+    #[serde(skip)]
+    to_value: f64,
+}
+
+/// What the budget chose for the next interactive frame.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Choice {
+    /// The settings lowered, in the order they were chosen (a knob lowered twice once).
+    pub lowered: Vec<Lowered>,
+    /// The frame's size as a fraction of the full size, each way (1: full size).
+    pub scale: f32,
+    /// The GPU time the measurements predict for it (ms).
+    pub predicted_ms: f64,
+    /// The FLIP the tradeoff tables add for the lowered settings, summed.
+    pub table_flip: f64,
+}
+
+impl Choice {
+    /// The full frame: nothing lowered.
+    pub fn none() -> Choice {
+        Choice { lowered: Vec::new(), scale: 1.0, predicted_ms: 0.0, table_flip: 0.0 }
+    }
+
+    /// Whether the frame is the preset's own (nothing lowered, full size).
+    pub fn is_full(&self) -> bool {
+        self.lowered.is_empty() && self.scale >= 1.0
+    }
+
+    /// `preset` with the chosen settings.
+    pub fn apply(&self, preset: &Preset) -> Preset {
+        let mut p = preset.clone();
+        for c in &self.lowered {
+            set_knob(&mut p, c.pass, &c.knob, c.to_value);
+        }
+        p
+    }
+
+    /// "shadows cascades 3 → 1, ocean quality Medium → Low, scale 0.45".
+    pub fn describe(&self) -> String {
+        let mut parts: Vec<String> = self.lowered.iter().map(|c| format!("{} {} {} → {}", c.pass, c.knob, c.from, c.to)).collect();
+        if self.scale < 1.0 {
+            parts.push(format!("scale {:.2}", self.scale));
+        }
+        if parts.is_empty() { "the preset's own settings, full size".into() } else { parts.join(", ") }
+    }
+}
+
+/// A pass's settings the tables know, (knob, value), sorted by knob: what its cost is keyed by.
+type Setting = Vec<(String, f64)>;
+
+/// What one pass cost, per setting: its last full-size frame, and its last smaller frame with
+/// that frame's scale.
+#[derive(Clone, Debug, Default)]
+struct PassCosts {
+    full: Vec<(Setting, f64)>,
+    small: Vec<(Setting, (f32, f64))>,
+}
+
+fn put<T>(list: &mut Vec<(Setting, T)>, key: Setting, v: T) {
+    match list.iter_mut().find(|(k, _)| *k == key) {
+        Some(e) => e.1 = v,
+        None => list.push((key, v)),
+    }
+}
+
+/// The measured costs the budget chooses from, and the tables its errors come from.
+pub struct FrameBudget {
+    costs: HashMap<&'static str, PassCosts>,
+    /// The passes the last full-size frame ran, in frame order.
+    ran: Vec<&'static str>,
+    table: Table,
+}
+
+impl Default for FrameBudget {
+    fn default() -> Self {
+        FrameBudget::with_table(parse_tables(TABLES))
+    }
+}
+
+impl FrameBudget {
+    pub fn with_table(table: Table) -> FrameBudget {
+        FrameBudget { costs: HashMap::new(), ran: Vec::new(), table }
+    }
+
+    /// The settings of `pass` in `preset` that the tables know.
+    fn setting(&self, preset: &Preset, pass: &str) -> Setting {
+        let mut s: Setting = self.table.get(pass).into_iter().flat_map(|knobs| knobs.keys()).filter_map(|k| get_knob(preset, pass, k).map(|v| (k.clone(), v))).collect();
+        s.sort_by(|a, b| a.0.cmp(&b.0));
+        s
+    }
+
+    /// Learns from a finished frame of `preset` rendered at `scale` (1: full size). Passes that
+    /// recorded nothing (reused shadow maps) keep their last cost; without timestamps the whole
+    /// frame's CPU time counts as one pass.
+    pub fn measured(&mut self, preset: &Preset, scale: f32, report: &FrameReport) {
+        if report.cancelled {
+            return;
+        }
+        let timed: Vec<(&'static str, f64)> = report.passes.iter().filter(|p| p.ran).filter_map(|p| p.gpu_ms.map(|ms| (p.name, ms))).collect();
+        let samples = if timed.iter().any(|(_, ms)| *ms > 0.0) { timed } else { vec![("frame", report.cpu_ms)] };
+        if scale >= 1.0 {
+            self.ran = report.passes.iter().filter(|p| p.ran).map(|p| p.name).collect();
+            if !samples.iter().any(|(n, _)| self.ran.contains(n)) {
+                self.ran = samples.iter().map(|(n, _)| *n).collect();
+            }
+        }
+        for (name, ms) in samples {
+            if !(ms > 0.0) {
+                continue;
+            }
+            let key = self.setting(preset, name);
+            let c = self.costs.entry(name).or_default();
+            if scale >= 1.0 {
+                put(&mut c.full, key, ms);
+            } else {
+                put(&mut c.small, key, (scale, ms));
+            }
+        }
+    }
+
+    /// The table's time for `pass`'s `knob` at `v`.
+    fn table_ms(&self, pass: &str, knob: &str, v: f64) -> Option<f64> {
+        self.table.get(pass)?.get(knob)?.iter().find(|(x, _)| *x == v).map(|(_, m)| m.ms.max(1e-6))
+    }
+
+    /// Pass `pass`'s full-size time at `setting`: measured, or else a setting measured at full
+    /// size (the one differing in fewest knobs) times the table's ratio for each knob changed.
+    fn full_at(&self, pass: &'static str, setting: &Setting) -> Option<f64> {
+        let c = self.costs.get(pass)?;
+        let differs = |k: &Setting| k.iter().zip(setting).filter(|(a, b)| a != b).count() + k.len().abs_diff(setting.len());
+        let (known, ms) = c.full.iter().min_by_key(|(k, _)| differs(k))?;
+        if known.len() != setting.len() {
+            return None;
+        }
+        known.iter().zip(setting).try_fold(*ms, |ms, ((knob, from), (_, to))| {
+            if from == to { Some(ms) } else { Some(ms * self.table_ms(pass, knob, *to)? / self.table_ms(pass, knob, *from)?) }
+        })
+    }
+
+    /// The part of pass `pass`'s time that does not shrink with the frame, as a fraction of it
+    /// (taken to be the same at every setting): from a setting measured at both sizes first,
+    /// else from a smaller frame against the full time the tables give its setting, else 0.
+    fn fixed_fraction(&self, pass: &'static str) -> f64 {
+        let Some(c) = self.costs.get(pass) else { return 0.0 };
+        let mut smalls: Vec<&(Setting, (f32, f64))> = c.small.iter().collect();
+        smalls.sort_by_key(|(k, _)| !c.full.iter().any(|(f, _)| f == k));
+        smalls
+            .into_iter()
+            .filter_map(|(k, (s, ms))| {
+                let full = self.full_at(pass, k)?;
+                let s2 = (s * s) as f64;
+                Some(((ms / full - s2) / (1.0 - s2).max(1e-3)).clamp(0.0, 1.0))
+            })
+            .next()
+            .unwrap_or(0.0)
+    }
+
+    /// Pass `pass` at `setting`: (fixed, per pixel at full size) ms.
+    fn parts(&self, pass: &'static str, setting: &Setting) -> Option<(f64, f64)> {
+        let f = self.fixed_fraction(pass);
+        let full = self.full_at(pass, setting).or_else(|| {
+            let (_, (s, ms)) = self.costs.get(pass)?.small.iter().find(|(k, _)| k == setting)?;
+            Some(ms / (f + (1.0 - f) * (s * s) as f64).max(1e-4))
+        })?;
+        Some((full * f, full * (1.0 - f)))
+    }
+
+    /// The frame's predicted (fixed, per pixel) ms with each pass at its setting.
+    fn frame_parts(&self, settings: &[(&'static str, Setting)]) -> (f64, f64) {
+        settings.iter().filter_map(|(p, s)| self.parts(p, s)).fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
+    }
+
+    /// What the next interactive frame of `preset` renders with to fit `budget_ms` of GPU time,
+    /// at most `max_scale` of the full size: the full frame when it fits, when there is no
+    /// budget (0 or less) or when nothing has been measured yet.
+    pub fn choose(&self, preset: &Preset, budget_ms: f64, max_scale: f32) -> Choice {
+        let max_scale = max_scale.clamp(0.1, 1.0);
+        let mut settings: Vec<(&'static str, Setting)> = self.ran.iter().map(|&p| (p, self.setting(preset, p))).collect();
+        let total = |settings: &[(&'static str, Setting)], s: f32| {
+            let (fixed, pixels) = self.frame_parts(settings);
+            fixed + pixels * (s * s) as f64
+        };
+        let mut choice = Choice { predicted_ms: total(&settings, max_scale), scale: max_scale, ..Choice::none() };
+        if !(budget_ms > 0.0) || settings.is_empty() || choice.predicted_ms <= budget_ms {
+            return choice;
+        }
+        // Lower settings while the frame is over the budget: least table error per ms first.
+        while total(&settings, max_scale) > budget_ms {
+            let now = total(&settings, max_scale);
+            let mut best: Option<(usize, usize, f64, f64, f64)> = None;
+            for (i, (pass, setting)) in settings.iter().enumerate() {
+                let Some(knobs) = self.table.get(*pass) else { continue };
+                for (j, (knob, v)) in setting.iter().enumerate() {
+                    let Some(values) = knobs.get(knob) else { continue };
+                    let Some(at) = values.iter().position(|(x, _)| x == v) else { continue };
+                    let Some((lower, m)) = at.checked_sub(1).and_then(|a| values.get(a)) else { continue };
+                    let added = (m.flip - values[at].1.flip).max(1e-5);
+                    let mut next = settings.clone();
+                    next[i].1[j].1 = *lower;
+                    let saved = now - total(&next, max_scale);
+                    if saved > 0.0 && best.is_none_or(|b| added / saved < b.4) {
+                        best = Some((i, j, *lower, added, added / saved));
+                    }
+                }
+            }
+            let Some((i, j, lower, added, _)) = best else { break };
+            let pass = settings[i].0;
+            let (knob, from) = settings[i].1[j].clone();
+            match choice.lowered.iter_mut().find(|c| c.pass == pass && c.knob == knob) {
+                Some(c) => (c.to, c.to_value) = (show(&knob, lower), lower),
+                None => choice.lowered.push(Lowered { pass, from: show(&knob, from), to: show(&knob, lower), knob, to_value: lower }),
+            }
+            choice.table_flip += added;
+            settings[i].1[j].1 = lower;
+        }
+        // Then the scale for what is left; where the fixed part alone is over the budget, only
+        // until the pixels cost a tenth of it (smaller would blur for next to no time).
+        let (fixed, pixels) = self.frame_parts(&settings);
+        if total(&settings, max_scale) > budget_ms && pixels > 0.0 {
+            let room = if budget_ms > fixed { budget_ms - fixed } else { 0.1 * fixed };
+            choice.scale = ((room / pixels).sqrt() as f32).clamp(0.1, max_scale);
+        }
+        choice.predicted_ms = total(&settings, choice.scale);
+        choice
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::PassRun;
+
+    fn report(passes: &[(&'static str, f64)]) -> FrameReport {
+        FrameReport {
+            width: 64,
+            height: 36,
+            passes: passes.iter().map(|&(name, ms)| PassRun { name, ran: true, reason: String::new(), gpu_ms: Some(ms) }).collect(),
+            ev100: 0.0,
+            sun_elevation_deg: 0.0,
+            light: crate::render::frame::LightSource::Sun,
+            cpu_ms: 1.0,
+            cancelled: false,
+            health: None,
+        }
+    }
+
+    fn table() -> Table {
+        parse_tables(&["pass,knob,value,pass_gpu_ms,frame_gpu_ms,flip_mean,psnr_db,pareto\n\
+            ocean,quality (FFT size),Low,10,0,0.028,0,true\n\
+            ocean,quality (FFT size),Medium,20,0,0.013,0,true\n\
+            ocean,quality (FFT size),High,50,0,0.005,0,true\n\
+            ssao,quality,Low,70,0,0.0004,0,true\n\
+            ssao,quality,Medium,75,0,0.0003,0,true\n\
+            ssao,quality,High,100,0,0.0002,0,true\n\
+            ssao,steps (High),8,1,0,0.5,0,true\n\
+            shadows,cascades,1,40,0,0.02,0,true\n\
+            shadows,cascades,3,100,0,0.002,0,true\n\
+            sky,quality,Low,broken,0,0.1,0,true\n"])
+    }
+
+    #[test]
+    fn the_tables_read_quality_and_named_settings() {
+        let t = table();
+        assert_eq!(t["ocean"]["quality"][1], (1.0, Measured { ms: 20.0, flip: 0.013 }));
+        assert_eq!(t["ssao"].len(), 1, "a qualified knob is left out");
+        assert_eq!(t["shadows"]["cascades"].iter().map(|v| v.0).collect::<Vec<_>>(), [1.0, 3.0]);
+        assert!(!t.contains_key("sky"), "an unreadable row is left out");
+        // The committed tables hold every level of the passes they cover.
+        let shipped = parse_tables(TABLES);
+        assert_eq!(shipped["shadows"]["quality"].len(), 4);
+        assert_eq!(shipped["shadows"]["cascades"].len(), 4);
+        assert_eq!(shipped["ocean"]["quality"].len(), 4);
+    }
+
+    #[test]
+    fn the_cheapest_error_goes_first_then_the_scale() {
+        let mut p = Preset::default();
+        set_knob(&mut p, "ocean", "quality", 2.0);
+        set_knob(&mut p, "ssao", "quality", 2.0);
+        set_knob(&mut p, "shadows", "cascades", 3.0);
+        assert_eq!(get_knob(&p, "ocean", "quality"), Some(2.0));
+        assert_eq!(get_knob(&p, "shadows", "cascades"), Some(3.0));
+        assert_eq!(get_knob(&p, "gbuffer", "quality"), None);
+        let mut b = FrameBudget::with_table(table());
+        assert!(b.choose(&p, 100.0, 1.0).is_full(), "nothing measured: the full frame");
+        b.measured(&p, 1.0, &report(&[("ocean", 50.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]));
+        assert!(b.choose(&p, 300.0, 1.0).is_full(), "it fits");
+        // 260 ms against 240: ssao High → Medium saves 25 ms for 0.0001 of FLIP, the ocean's
+        // step 30 ms for 0.008, one cascade 30 ms for 0.018: ssao goes first and is enough.
+        let c = b.choose(&p, 240.0, 1.0);
+        assert_eq!(c.describe(), "ssao quality High → Medium");
+        assert!((c.predicted_ms - 235.0).abs() < 1e-6, "{c:?}");
+        // Far over: every setting down, then the scale. ssao 70, ocean 10, shadows 20, gbuffer 60
+        // all per pixel (one size measured): 160 ms at full size, so 80 ms is half the area.
+        let c = b.choose(&p, 80.0, 1.0);
+        assert_eq!(c.describe(), "ssao quality High → Low, ocean quality High → Low, shadows cascades 3 → 1, scale 0.71");
+        assert!((c.scale - 0.5f32.sqrt()).abs() < 1e-4, "{c:?}");
+        assert!((c.table_flip - (0.0002 + 0.023 + 0.018)).abs() < 1e-9, "{c:?}");
+        // A smaller frame that costs the same: that pass is all fixed, the rest shrinks more.
+        b.measured(&p, 0.5, &report(&[("ocean", 12.5), ("ssao", 25.0), ("gbuffer", 60.0), ("shadows", 50.0)]));
+        let c = b.choose(&p, 100.0, 1.0);
+        let (fixed, pixels): (f64, f64) = (60.0 + 20.0, 80.0);
+        assert!((c.scale as f64 - ((100.0 - fixed) / pixels).sqrt()).abs() < 1e-4, "{c:?}");
+        let lowered = c.apply(&p);
+        assert_eq!(get_knob(&lowered, "ocean", "quality"), Some(0.0));
+        assert_eq!(get_knob(&lowered, "shadows", "cascades"), Some(1.0));
+        // What was measured at the lowered settings is used as measured.
+        b.measured(&lowered, 1.0, &report(&[("ocean", 5.0), ("ssao", 70.0), ("gbuffer", 60.0), ("shadows", 20.0)]));
+        b.measured(&p, 1.0, &report(&[("ocean", 50.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]));
+        assert!((b.full_at("ocean", &b.setting(&lowered, "ocean")).unwrap_or(0.0) - 5.0).abs() < 1e-9);
+        assert!(b.choose(&p, 0.0, 1.0).is_full(), "no budget");
+    }
+
+    #[test]
+    fn fixed_costs_over_the_budget_shrink_only_to_a_tenth() {
+        let p = Preset::default();
+        let mut b = FrameBudget::with_table(Table::new());
+        b.measured(&p, 1.0, &report(&[("gbuffer", 900.0)]));
+        b.measured(&p, 0.1, &report(&[("gbuffer", 350.0)]));
+        let pp: f64 = 550.0 / 0.99;
+        let c = b.choose(&p, 100.0, 1.0);
+        assert!((c.scale - ((0.1 * (900.0 - pp)) / pp).sqrt() as f32).abs() < 1e-4, "{c:?}");
+        assert!(c.lowered.is_empty());
+        // Capped by the render scale, and never below a tenth.
+        assert!((b.choose(&p, 100.0, 0.05).scale - 0.1).abs() < 1e-6);
+    }
+}
