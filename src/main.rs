@@ -600,7 +600,7 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
         let (pw, ph) = pavilion::measure::bench::scaled((w, h), choice.scale);
         let preset = choice.apply(&live.preset.preset);
         let (report, snap) = live.render_snapshot_of(&preset, pw, ph).map_err(|e| anyhow!(e))?;
-        budget.measured(&preset, choice.scale, &report);
+        budget.measured(&preset, pw as f32 / w as f32, &report);
         match (pw, ph) == (w, h) {
             true => capture::write_png(out, w, h, &snap.rgba)?,
             false => capture::write_png(out, w, h, &pavilion::capture::diff::scale_rgba8(&snap.rgba, (pw, ph), (w, h)))?,
@@ -608,6 +608,12 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
         Ok(snap)
     };
     let mut last_good = write(&mut live, &mut budget, &Choice::none())?;
+    // A second frame shows the budget what a still frame costs: the sun's shadow maps are
+    // kept while the light, the camera and the casters hold, so lowering them would only cost
+    // the refined frame a redraw.
+    if budget_ms > 0.0 {
+        last_good = write(&mut live, &mut budget, &Choice::none())?;
+    }
     let watcher = Watcher::new(shaders, Some(scene)).map_err(|e| anyhow!(e))?;
     eprintln!("watching {} and {}; writing {} (Ctrl-C or end of input stops)", shaders.display(), scene.display(), out.display());
 
