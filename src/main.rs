@@ -82,6 +82,10 @@ enum Command {
         /// where the values fit, ZIP, the EV100, the camera and the preset in the header.
         #[arg(long)]
         layers: bool,
+        /// Render the frame an interactive budget of MS GPU milliseconds chooses (cheaper
+        /// settings, then a smaller size, found by rendering) instead of the preset's own.
+        #[arg(long, value_name = "MS", conflicts_with_all = ["timelapse", "from_pack"])]
+        budget: Option<f64>,
         /// Also write a repro pack of the frame into DIR: every tap as EXR, the final PNG, the
         /// preset and its assets, the shader sources and each pipeline's composed WGSL with
         /// hashes, per-pass timings, the adapter and driver, and the command.
@@ -393,7 +397,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { scenes, json } => Ok(check(&shaders, &scenes, json)),
-        Command::Render { scene, size, time, camera, taps, out, explain, frames, timelapse, probe, layers, pack, from_pack } => {
+        Command::Render { scene, size, time, camera, taps, out, explain, frames, timelapse, probe, layers, pack, from_pack, budget } => {
             if let Some(dir) = from_pack {
                 return render_from_pack(cli.adapter.as_deref(), &dir, &out);
             }
@@ -411,7 +415,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             if let Some(Hour(t)) = time {
                 lp.preset.time.hour = t;
             }
-            render(cli.adapter.as_deref(), &shaders, &lp, (w, h), &taps, &out, explain, frames.max(1), probe, layers, pack.as_deref())
+            render(cli.adapter.as_deref(), &shaders, &lp, (w, h), &taps, &out, explain, frames.max(1), probe, layers, pack.as_deref(), budget)
         }
         Command::Golden { scenes, golden, update, junit } => {
             if update {
@@ -767,11 +771,21 @@ fn render(
     probe: Option<pavilion::shader::probe::ProbeSpec>,
     layers: bool,
     pack: Option<&Path>,
+    budget: Option<f64>,
 ) -> Result<ExitCode> {
     let t = std::time::Instant::now();
     let (gpu, mut renderer, gpu_scene) = setup(adapter, shaders, lp)?;
     println!("adapter: {}", gpu.describe());
     println!("scene: {} draws, {} triangles, ready in {:.0} ms", gpu_scene.draws.len(), gpu_scene.triangles, t.elapsed().as_secs_f64() * 1e3);
+    let mut lowered = lp.clone();
+    let (mut w, mut h) = (w, h);
+    if let Some(ms) = budget.filter(|ms| *ms > 0.0) {
+        let choice = pavilion::measure::bench::find_budget(&mut renderer, &gpu_scene, &lp.preset, (w, h), ms);
+        (w, h) = pavilion::measure::bench::scaled((w, h), choice.scale);
+        println!("budget {ms} ms: {} ({w}x{h}), predicted {:.1} ms", choice.describe(), choice.predicted_ms);
+        lowered.preset = choice.apply(&lp.preset);
+    }
+    let lp = &lowered;
     if let (Some(g), Some(h)) = (&gpu_scene.hdri, &lp.preset.passes.sky.hdri) {
         println!("{}", g.map.describe(h));
     }

@@ -1149,7 +1149,9 @@ impl Workbench {
     }
 
     fn menu(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
+        // Wrapped: on a narrow window the frame time, the render scale and the budget flow
+        // onto a second line rather than off the edge.
+        ui.horizontal_wrapped(|ui| {
             let dirty = if self.dirty() { " *" } else { "" };
             ui.strong(format!("{}{dirty}", self.preset_path.display()));
             if ui.button("Save").clicked() {
@@ -1233,6 +1235,8 @@ impl Workbench {
             if let Some(h) = self.last_report.as_ref().and_then(|r| r.health.as_ref()) {
                 health_ui(ui, h);
             }
+            // The interactive controls on a row of their own.
+            ui.end_row();
             ui.add(egui::Slider::new(&mut self.render_scale, 0.1..=1.0).text("render scale"))
                 .on_hover_text("Largest fraction of the viewport's resolution rendered while you interact; the full resolution follows when you stop.");
             ui.add(egui::Slider::new(&mut self.interactive_budget_ms, 0.0..=5000.0).logarithmic(true).suffix(" ms").text("budget"))

@@ -96,11 +96,10 @@ mod tests {
     }
 }
 
-/// Finds what the budget chooses by rendering: the full frame's costs, then up to three rounds
-/// of choosing and rendering the choice (each teaches the budget the costs at its levels and
-/// size), then times the final choice over `frames` and compares it with the refined frame.
-pub fn run_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, size: (u32, u32), budget_ms: f64, warmup: u32, frames: u32) -> Result<BudgetBench, String> {
-    renderer.passes.shadows.reuse = false;
+/// What the budget chooses for `preset` at `size`, found by rendering: the full frame's costs,
+/// then up to three rounds of choosing and rendering the choice (each teaches the budget the
+/// costs at its settings and size).
+pub fn find_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, size: (u32, u32), budget_ms: f64) -> Choice {
     let mut budget = FrameBudget::default();
     let mut view = crate::render::View::new();
     for _ in 0..2 {
@@ -127,8 +126,17 @@ pub fn run_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, si
         }
         choice = next;
     }
+    choice
+}
+
+/// Finds what the budget chooses ([`find_budget`]), times it over `frames` and compares it
+/// with the refined frame.
+pub fn run_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, size: (u32, u32), budget_ms: f64, warmup: u32, frames: u32) -> Result<BudgetBench, String> {
+    renderer.passes.shadows.reuse = false;
+    let choice = find_budget(renderer, scene, preset, size, budget_ms);
     let lowered = choice.apply(preset);
     let (w, h) = scaled(size, choice.scale);
+    let mut view = crate::render::View::new();
     for _ in 0..warmup.max(1) {
         renderer.render_frame(&mut view, scene, &lowered, w, h);
     }
