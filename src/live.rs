@@ -79,6 +79,9 @@ pub struct Live {
     /// The view the preset is rendered in: its history carries from frame to frame.
     pub view: View,
     preset_path: PathBuf,
+    /// Per shader file reloaded: the source its running pipelines were last built from (a
+    /// broken edit leaves them on the one before), for a new device's pipelines.
+    good: std::collections::HashMap<String, String>,
 }
 
 impl Live {
@@ -91,7 +94,7 @@ impl Live {
         }
         let assets = scene::load_assets(&preset).map_err(|e| e.to_string())?;
         let scene = renderer.upload_scene(&assets, &preset.preset);
-        Ok(Live { renderer, preset, scene, view: View::new(), preset_path: preset_path.to_path_buf() })
+        Ok(Live { renderer, preset, scene, view: View::new(), preset_path: preset_path.to_path_buf(), good: Default::default() })
     }
 
     /// The file preset reloads read from (after the workbench opened another one).
@@ -120,13 +123,39 @@ impl Live {
 
     /// Re-reads one shader file and rebuilds the pipelines that depend on it.
     pub fn reload_shader(&mut self, rel: &str) -> Reload {
+        let source = |r: &Renderer| r.cache.library().file(rel).map(|f| f.source.clone());
+        if let Some(running) = source(&self.renderer) {
+            self.good.entry(rel.to_owned()).or_insert(running);
+        }
         let (rebuilt, errors) = self.renderer.cache.reload(rel);
+        if errors.is_empty()
+            && let Some(new) = source(&self.renderer)
+        {
+            self.good.insert(rel.to_owned(), new);
+        }
         let file = self.renderer.cache.library().root().join(rel).display().to_string();
         let errors: Vec<ErrorLoc> =
             errors.into_iter().map(|e| ErrorLoc { path: e.path, line: e.line, col: e.col, message: e.message }).collect();
         let mut r = Reload::new(file, errors.is_empty(), errors, rebuilt);
         r.preset_errors = located(self.renderer.shader_param_errors(&self.preset));
         r
+    }
+
+    /// After the device was lost: a renderer on `gpu` with every pipeline built from the
+    /// shaders the lost one ran (the last good version of each file, whatever is on disk now),
+    /// the scene uploaded again and the view restarted. The preset is kept as it is.
+    pub fn rebuild(&mut self, gpu: &Gpu) -> Result<(), String> {
+        let mut library = self.renderer.cache.library().clone();
+        for (rel, source) in &self.good {
+            let display = library.root().join(rel).display().to_string();
+            library.insert(rel, display, source.clone());
+        }
+        let renderer = Renderer::with_library(gpu, library);
+        let assets = scene::load_assets(&self.preset).map_err(|e| e.to_string())?;
+        self.scene = renderer.upload_scene(&assets, &self.preset.preset);
+        self.renderer = renderer;
+        self.view = View::new();
+        Ok(())
     }
 
     /// Re-reads the preset. A broken preset changes nothing; new assets are loaded only when

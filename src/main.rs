@@ -588,7 +588,7 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
     use std::sync::Arc;
     use pavilion::shader::watcher::{Change, Watcher};
 
-    let gpu = Gpu::headless(adapter)?;
+    let mut gpu = Gpu::headless(adapter)?;
     let mut live = pavilion::live::Live::new(&gpu, shaders, scene).map_err(|e| anyhow!(e))?;
     for (label, errs) in live.renderer.pipeline_errors() {
         for e in errs {
@@ -625,16 +625,53 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
     let on_signal = stop.clone();
     ctrlc::set_handler(move || on_signal.store(true, Ordering::SeqCst)).map_err(|e| anyhow!("cannot handle Ctrl-C: {e}"))?;
     let on_eof = stop.clone();
+    // `lose-device` on standard input destroys the device, as a driver reset would lose it.
+    let lose = Arc::new(AtomicBool::new(false));
+    let on_lose = lose.clone();
     std::thread::spawn(move || {
         for line in std::io::stdin().lock().lines() {
-            if line.is_err() {
-                break;
+            match line {
+                Ok(l) if l.trim() == "lose-device" => on_lose.store(true, Ordering::SeqCst),
+                Ok(_) => {}
+                Err(_) => break,
             }
         }
         on_eof.store(true, Ordering::SeqCst);
     });
     let stdout = std::io::stdout();
     while !stop.load(Ordering::SeqCst) {
+        if lose.swap(false, Ordering::SeqCst) {
+            gpu.device.destroy();
+        }
+        // Polling runs the device-lost callback of a device that is gone.
+        let _ = gpu.device.poll(wgpu::PollType::Poll);
+        if let Some(why) = gpu.lost() {
+            // A new device, the pipelines from the last good shaders, the scene again, the
+            // preset as it was; then the frame as it stands.
+            let at = std::time::Instant::now();
+            eprintln!("the device was lost ({why}); making a new one");
+            let recovered = Gpu::headless(adapter).map_err(|e| e.to_string()).and_then(|g| {
+                live.rebuild(&g)?;
+                gpu = g;
+                budget = FrameBudget::default();
+                write(&mut live, &mut budget, &Choice::none()).map_err(|e| e.to_string())
+            });
+            let line = match recovered {
+                Ok(snap) => {
+                    last_good = snap;
+                    serde_json::json!({"device_lost": why, "recovered": true, "pipeline_errors": live.renderer.cache.error_lines(), "latency_ms": at.elapsed().as_secs_f64() * 1e3})
+                }
+                Err(e) => {
+                    eprintln!("no new device yet: {e}");
+                    std::thread::sleep(std::time::Duration::from_secs(1));
+                    serde_json::json!({"device_lost": why, "recovered": false, "error": e})
+                }
+            };
+            let mut lock = stdout.lock();
+            writeln!(lock, "{line}")?;
+            lock.flush()?;
+            continue;
+        }
         let changes = watcher.poll(std::time::Duration::from_millis(50)).map_err(|e| anyhow!(e))?;
         for c in changes {
             let mut report = match &c.change {

@@ -204,3 +204,38 @@ fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
     let status = child.wait().expect("wait");
     assert!(status.success(), "{status}");
 }
+
+/// A lost device (destroyed here, as a driver reset would lose it) is said so; watch makes a
+/// new one, builds every pipeline from the last good shaders — not the broken edit on disk —
+/// draws the same frame again and goes on reloading.
+#[test]
+fn watch_survives_losing_the_device() {
+    use std::io::Write;
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let preset = common::repo().join("scenes/tests/sky_only.ron");
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    let good = std::fs::read_to_string(&tonemap).expect("read");
+    let out = dir.path().join("frame.png");
+    let (mut child, rx) = spawn_watch(&preset, shaders.path(), &out, &["--size", "96x54"]);
+    let first = image::open(&out).expect("first image").to_rgba8();
+    save_by_rename(&tonemap, &format!("{good}\nfn broken( {{\n"));
+    assert_eq!(next_line(&rx)["ok"], false);
+    let mut stdin = child.stdin.take().expect("stdin");
+    writeln!(stdin, "lose-device").expect("write");
+    stdin.flush().expect("flush");
+    let r = next_line(&rx);
+    assert!(r["device_lost"].as_str().is_some_and(|s| !s.is_empty()), "{r}");
+    assert_eq!(r["recovered"], true, "{r}");
+    assert_eq!(r["pipeline_errors"].as_array().map(Vec::len), Some(0), "the last good shaders, not the file on disk: {r}");
+    let again = image::open(&out).expect("image").to_rgba8();
+    assert_eq!(again.as_raw(), first.as_raw(), "the same frame on the new device");
+    let edited = good.replace("    return vec4<f32>(m, 1.0);", "    return vec4<f32>(m.bgr, 1.0);");
+    assert_ne!(edited, good, "the tone mapper's last line moved; update this test");
+    save_by_rename(&tonemap, &edited);
+    let r = next_line(&rx);
+    assert_eq!(r["ok"], true, "{r}");
+    assert_ne!(image::open(&out).expect("image").to_rgba8().as_raw(), first.as_raw(), "reloads go on after the loss");
+    drop(stdin);
+    assert!(child.wait().expect("wait").success());
+}

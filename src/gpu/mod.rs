@@ -38,6 +38,8 @@ pub struct Gpu {
     pub timestamps: bool,
     /// Device errors no error scope caught, kept instead of aborting the process.
     pub uncaptured: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
+    /// Set when the device is lost (a driver reset, `Device::destroy`): why, as wgpu says it.
+    pub lost: std::sync::Arc<std::sync::Mutex<Option<String>>>,
 }
 
 impl Gpu {
@@ -91,7 +93,19 @@ impl Gpu {
                 v.push(e.to_string());
             }
         }));
-        Ok(Gpu { instance, adapter, device, queue, timestamps, uncaptured })
+        let lost = std::sync::Arc::new(std::sync::Mutex::new(None));
+        let flag = lost.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            if let Ok(mut l) = flag.lock() {
+                *l = Some(if message.is_empty() { format!("{reason:?}") } else { format!("{reason:?}: {message}") });
+            }
+        });
+        Ok(Gpu { instance, adapter, device, queue, timestamps, uncaptured, lost })
+    }
+
+    /// Why the device was lost, once it has been (then nothing on it works: make a new one).
+    pub fn lost(&self) -> Option<String> {
+        self.lost.lock().ok().and_then(|l| l.clone())
     }
 
     /// Device errors seen so far that no error scope caught.

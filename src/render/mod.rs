@@ -128,9 +128,15 @@ impl Renderer {
     /// Loads the shader library from `shader_root` and builds every pipeline. Pipelines that
     /// fail to build are reported by [`Renderer::pipeline_errors`] and their passes skip.
     pub fn new(gpu: &Gpu, shader_root: &Path) -> Result<Renderer, ShaderError> {
+        Ok(Renderer::with_library(gpu, ShaderLibrary::load(shader_root)?))
+    }
+
+    /// A renderer whose pipelines are built from `library` as it is (a new device's renderer
+    /// from the shaders the last one ran, not what is on disk now).
+    pub fn with_library(gpu: &Gpu, library: ShaderLibrary) -> Renderer {
         let device = gpu.device.clone();
         let queue = gpu.queue.clone();
-        let mut cache = PipelineCache::new(device.clone(), ShaderLibrary::load(shader_root)?);
+        let mut cache = PipelineCache::new(device.clone(), library);
         let view_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("frame::view"),
             contents: bytemuck::bytes_of(&<frame::ViewGpu as bytemuck::Zeroable>::zeroed()),
@@ -138,7 +144,7 @@ impl Renderer {
         });
         let blue_noise = blue_noise::texture(&device, &queue);
         let passes = passes::PassSet::new(&mut passes::PassInit { device: &device, queue: &queue, cache: &mut cache, blue_noise: &blue_noise });
-        Ok(Renderer {
+        Renderer {
             adapter: gpu.adapter.get_info(),
             passes,
             taps: TapPass::new(&device, &mut cache),
@@ -157,7 +163,7 @@ impl Renderer {
             cache,
             device,
             queue,
-        })
+        }
     }
 
     pub fn pipeline_errors(&self) -> Vec<(&'static str, &[ShaderError])> {
