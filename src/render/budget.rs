@@ -8,7 +8,7 @@
 //! until it has run here, come from the tradeoff tables measured by `pavilion tradeoff`
 //! (`docs/tradeoff-<pass>.csv`: FLIP against the pass's reference for each value of each knob).
 //! The knobs are a pass's `quality` and its numeric knobs that name a setting (the shadows'
-//! `cascades` and `resolution`). Settings are lowered one step at a time, the step that adds
+//! `cascades` and `resolution`, the water grid's `rings` and `segments`). Settings are lowered one step at a time, the step that adds
 //! least error per millisecond saved first, until the frame fits; then the scale shrinks for
 //! what is left.
 
@@ -32,6 +32,7 @@ const TABLES: &[&str] = &[
     include_str!("../../docs/tradeoff-sky.csv"),
     include_str!("../../docs/tradeoff-ssao.csv"),
     include_str!("../../docs/tradeoff-volumetrics.csv"),
+    include_str!("../../docs/tradeoff-water.csv"),
 ];
 
 /// One value of one knob as `tradeoff` measured it: its time there (ms, the passes the knob

@@ -12,7 +12,8 @@ use super::environment::Environment;
 use super::ocean::OceanFields;
 use super::reflection::Reflection;
 use super::shadows::ShadowMaps;
-use super::{ran, Outcome, Pass, PassInit, Skip};
+use super::{ran, Outcome, Pass, PassInit, PassKnobs, Skip};
+use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
 use crate::render::targets::{Target, Targets, DEPTH_FORMAT, HDR_FORMAT};
@@ -196,5 +197,14 @@ impl Pass for WaterPass {
 
     fn new(init: &mut PassInit) -> Self {
         WaterPass::new(init.device, init.cache)
+    }
+
+    /// The polar grid's resolution: what the interactive budget may coarsen.
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        let reference = |p: &mut Preset| (p.passes.water.rings, p.passes.water.segments) = (640, 1024);
+        let knobs = PassKnobs::new("water", &["water"], base, |p| p.passes.ocean.enabled = true, reference)
+            .knob("rings", &[40u32, 80, 160, 320, 640], |p, r| p.passes.water.rings = r)
+            .knob("segments", &[64u32, 128, 256, 512, 1024], |p, s| p.passes.water.segments = s);
+        Some(knobs)
     }
 }
