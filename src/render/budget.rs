@@ -323,11 +323,11 @@ impl FrameBudget {
             choice.table_flip += added;
             settings[i].1[j].1 = lower;
         }
-        // Then the scale for what is left; where the fixed part alone is over the budget, only
-        // until the pixels cost a tenth of it (smaller would blur for next to no time).
+        // Then the scale for what is left; the pixels keep at least a tenth of the fixed part
+        // (smaller would blur for next to no time), even where that is over the budget.
         let (fixed, pixels) = self.frame_parts(&settings);
         if total(&settings, max_scale) > budget_ms && pixels > 0.0 {
-            let room = if budget_ms > fixed { budget_ms - fixed } else { 0.1 * fixed };
+            let room = (budget_ms - fixed).max(0.1 * fixed);
             choice.scale = ((room / pixels).sqrt() as f32).clamp(0.1, max_scale);
         }
         choice.predicted_ms = total(&settings, choice.scale);

@@ -44,8 +44,9 @@ settings! {
         ssr_distance_m: f32 = 120.0 => 1.0..=10000.0,
         /// Rings of the polar grid (default 160, range 16-1024).
         rings: u32 = 160 => 16..=1024,
-        /// Segments around the polar grid (default 256, range 16-2048).
-        segments: u32 = 256 => 16..=2048,
+        /// Segments around the polar grid (default 128, range 16-2048). Beyond 128 they buy
+        /// no measurable accuracy in the presets' views (the error is in the rings).
+        segments: u32 = 128 => 16..=2048,
         /// Radius the surface reaches, metres (default 20000, range 100-200000); beyond the far plane it is drawn at it.
         radius_m: f32 = 20000.0 => 100.0..=200000.0,
     }
