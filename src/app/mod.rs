@@ -1149,9 +1149,7 @@ impl Workbench {
     }
 
     fn menu(&mut self, ui: &mut egui::Ui) {
-        // Wrapped: on a narrow window the frame time, the render scale and the budget flow
-        // onto a second line rather than off the edge.
-        ui.horizontal_wrapped(|ui| {
+        ui.horizontal(|ui| {
             let dirty = if self.dirty() { " *" } else { "" };
             ui.strong(format!("{}{dirty}", self.preset_path.display()));
             if ui.button("Save").clicked() {
@@ -1235,12 +1233,14 @@ impl Workbench {
             if let Some(h) = self.last_report.as_ref().and_then(|r| r.health.as_ref()) {
                 health_ui(ui, h);
             }
-            // The interactive controls on a row of their own.
-            ui.end_row();
+        });
+        // The interactive controls on a second row: always two rows whatever the texts'
+        // widths (a row that wrapped would resize the viewport and ask for a new frame).
+        ui.horizontal(|ui| {
             ui.add(egui::Slider::new(&mut self.render_scale, 0.1..=1.0).text("render scale"))
                 .on_hover_text("Largest fraction of the viewport's resolution rendered while you interact; the full resolution follows when you stop.");
             ui.add(egui::Slider::new(&mut self.interactive_budget_ms, 0.0..=5000.0).logarithmic(true).suffix(" ms").text("budget"))
-                .on_hover_text("interactive_budget_ms: the GPU time a preview frame may take (0: off). The preview's scale follows the measured frame times to fit it, between 0.1 and the render scale.");
+                .on_hover_text("interactive_budget_ms: the GPU time a preview frame may take (0: off). The passes' settings that cost least error by the tradeoff tables are lowered first, then the scale (between 0.1 and the render scale), by the frame times measured here.");
             if self.interactive_budget_ms > 0.0 {
                 let (choice, flip) = self.budget_shown();
                 let lowered = if choice.lowered.is_empty() { String::new() } else { format!(", {} lowered", choice.lowered.len()) };
