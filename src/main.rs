@@ -601,7 +601,7 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
     use pavilion::render::budget::{Choice, FrameBudget};
     let mut budget = FrameBudget::default();
     let write = |live: &mut pavilion::live::Live, budget: &mut FrameBudget, choice: &Choice| -> Result<pavilion::capture::diff::Snapshot> {
-        let (pw, ph) = pavilion::measure::bench::scaled((w, h), choice.scale);
+        let (pw, ph) = pavilion::render::budget::scaled((w, h), choice.scale);
         let preset = choice.apply(&live.preset.preset);
         let (report, snap) = live.render_snapshot_of(&preset, pw, ph).map_err(|e| anyhow!(e))?;
         budget.measured(&preset, pw as f32 / w as f32, &report);
@@ -818,7 +818,7 @@ fn render(
     let (mut w, mut h) = (w, h);
     if let Some(ms) = budget.filter(|ms| *ms > 0.0) {
         let choice = pavilion::measure::bench::find_budget(&mut renderer, &gpu_scene, &lp.preset, (w, h), ms);
-        (w, h) = pavilion::measure::bench::scaled((w, h), choice.scale);
+        (w, h) = pavilion::render::budget::scaled((w, h), choice.scale);
         println!("budget {ms} ms: {} ({w}x{h}), predicted {:.1} ms", choice.describe(), choice.predicted_ms);
         lowered.preset = choice.apply(&lp.preset);
     }

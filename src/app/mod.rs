@@ -802,8 +802,10 @@ impl Workbench {
         let choice = if full { crate::render::budget::Choice::none() } else { self.preview_choice() };
         let full = full || choice.is_full();
         let scale = choice.scale;
-        let w = ((size.x * scale) as u32).max(8);
-        let h = ((size.y * scale) as u32).max(8);
+        // The same sizes as watch's previews: the output's aspect kept where it can be, so a
+        // still camera's shadow maps stay valid from the preview to the refined frame.
+        let full_size = ((size.x as u32).max(8), (size.y as u32).max(8));
+        let (w, h) = crate::render::budget::scaled(full_size, scale);
         // Particles and flicker run in real time: as many 1/60 s steps as have passed (at most
         // half a second's worth, so a stall does not fast-forward the snow).
         let since = self.last_render.map_or(0.0, |t| t.elapsed().as_secs_f32());
@@ -822,7 +824,7 @@ impl Workbench {
         let budget_base = (!full && self.interactive_budget_ms > 0.0).then(|| Box::new(self.preset.preset.clone()));
         let request = Request { generation: self.generation, preset: preset.clone(), budget_base, b, width: w, height: h, full, tap: self.selected, side, anim_steps };
         if self.thread.send(Command::Render(Box::new(request))) {
-            self.sent.push_back((self.generation, preset, scale, choice));
+            self.sent.push_back((self.generation, preset, w as f32 / full_size.0 as f32, choice));
             self.in_flight = Some((self.generation, Instant::now(), full));
         }
     }

@@ -5,7 +5,7 @@
 use super::Stats;
 use crate::render::scene_gpu::GpuScene;
 use crate::render::Renderer;
-use crate::render::budget::{Choice, FrameBudget};
+use crate::render::budget::{scaled, Choice, FrameBudget};
 use crate::scene::Preset;
 
 #[derive(Clone, Debug, serde::Serialize)]
@@ -58,42 +58,6 @@ pub struct BudgetBench {
     /// the first frame of a fresh view, so temporal jitter is not counted.
     pub flip_mean: f64,
     pub flip_max: f64,
-}
-
-/// The size of a frame at `scale` of `size` (at least 8 pixels a side). Where the size's
-/// aspect can be kept exactly (a multiple of its reduced ratio, not larger than asked) it is:
-/// the sun's cascades are fitted to the camera's frustum, so a preview of another aspect would
-/// redraw shadow maps a still camera keeps, and the full frame after it redraw them again.
-pub fn scaled(size: (u32, u32), scale: f32) -> (u32, u32) {
-    if scale >= 1.0 {
-        return size;
-    }
-    let gcd = |mut a: u32, mut b: u32| {
-        while b != 0 {
-            (a, b) = (b, a % b);
-        }
-        a.max(1)
-    };
-    let g = gcd(size.0, size.1);
-    let (rw, rh) = (size.0 / g, size.1 / g);
-    let k = (scale.max(0.0) * g as f32).floor() as u32;
-    if k >= 1 && rw * k >= 8 && rh * k >= 8 && (k as f32) >= 0.75 * scale * g as f32 {
-        return (rw * k, rh * k);
-    }
-    let s = |v: u32| ((v as f32 * scale).round() as u32).clamp(8, v.max(8));
-    (s(size.0), s(size.1))
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn scaled_sizes_keep_the_aspect_where_they_can() {
-        use super::scaled;
-        assert_eq!(scaled((640, 360), 1.0), (640, 360));
-        assert_eq!(scaled((640, 360), 0.46), (288, 162), "18/40 of 16:9");
-        assert_eq!(scaled((641, 360), 0.5), (321, 180), "no ratio to keep: rounded");
-        assert_eq!(scaled((640, 360), 0.001), (8, 8), "at least 8 pixels");
-    }
 }
 
 /// What the budget chooses for `preset` at `size`, found by rendering: the full frame's costs,

@@ -101,6 +101,30 @@ fn show(knob: &str, v: f64) -> String {
     if knob == "quality" { Quality::ALL.get(v as usize).map_or_else(|| v.to_string(), |q| format!("{q:?}")) } else { format!("{v}") }
 }
 
+/// The size of a frame at `scale` of `size` (at least 8 pixels a side). Where the size's
+/// aspect can be kept exactly (a multiple of its reduced ratio, not larger than asked) it is:
+/// the sun's cascades are fitted to the camera's frustum, so a preview of another aspect would
+/// redraw shadow maps a still camera keeps, and the full frame after it redraw them again.
+pub fn scaled(size: (u32, u32), scale: f32) -> (u32, u32) {
+    if scale >= 1.0 {
+        return size;
+    }
+    let gcd = |mut a: u32, mut b: u32| {
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        a.max(1)
+    };
+    let g = gcd(size.0, size.1);
+    let (rw, rh) = (size.0 / g, size.1 / g);
+    let k = (scale.max(0.0) * g as f32).floor() as u32;
+    if k >= 1 && rw * k >= 8 && rh * k >= 8 && (k as f32) >= 0.75 * scale * g as f32 {
+        return (rw * k, rh * k);
+    }
+    let s = |v: u32| ((v as f32 * scale).round() as u32).clamp(8, v.max(8));
+    (s(size.0), s(size.1))
+}
+
 /// One setting lowered by the budget.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Lowered {
@@ -433,5 +457,13 @@ mod tests {
         assert!(c.lowered.is_empty());
         // Capped by the render scale, and never below a tenth.
         assert!((b.choose(&p, 100.0, 0.05).scale - 0.1).abs() < 1e-6);
+    }
+
+    #[test]
+    fn scaled_sizes_keep_the_aspect_where_they_can() {
+        assert_eq!(scaled((640, 360), 1.0), (640, 360));
+        assert_eq!(scaled((640, 360), 0.46), (288, 162), "18/40 of 16:9");
+        assert_eq!(scaled((641, 360), 0.5), (321, 180), "no ratio to keep: rounded");
+        assert_eq!(scaled((640, 360), 0.001), (8, 8), "at least 8 pixels");
     }
 }
