@@ -87,6 +87,11 @@ pub struct Live {
 impl Live {
     pub fn new(gpu: &Gpu, shaders: &Path, preset_path: &Path) -> Result<Live, String> {
         let preset = Preset::load(preset_path).map_err(|e| e.iter().map(|x| x.to_string()).collect::<Vec<_>>().join("\n"))?;
+        Live::of(gpu, shaders, preset, preset_path)
+    }
+
+    /// The live scene of a preset already loaded (and perhaps edited since), read from `preset_path`.
+    pub fn of(gpu: &Gpu, shaders: &Path, preset: LoadedPreset, preset_path: &Path) -> Result<Live, String> {
         let renderer = Renderer::new(gpu, shaders).map_err(|e| e.to_string())?;
         let param_errors = renderer.shader_param_errors(&preset);
         if !param_errors.is_empty() {
@@ -139,6 +144,16 @@ impl Live {
         let mut r = Reload::new(file, errors.is_empty(), errors, rebuilt);
         r.preset_errors = located(self.renderer.shader_param_errors(&self.preset));
         r
+    }
+
+    /// Runs `source` for shader file `rel` (in memory; the file is not touched): the version
+    /// before a reload, gone back to. A good one is what a new device's pipelines are built from.
+    pub fn set_shader_source(&mut self, rel: &str, source: String) -> (usize, Vec<crate::shader::ShaderError>) {
+        let (rebuilt, errors) = self.renderer.cache.set_source(rel, source.clone());
+        if errors.is_empty() {
+            self.good.insert(rel.to_owned(), source);
+        }
+        (rebuilt, errors)
     }
 
     /// After the device was lost: a renderer on `gpu` with every pipeline built from the

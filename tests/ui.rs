@@ -120,3 +120,48 @@ fn the_workbench_writes_its_responsiveness_on_sigterm() {
     assert!(ui.iter().chain(&render).chain(&edit).all(|x| x.is_finite() && *x >= 0.0), "{v}");
     assert_eq!(v["summary"]["render_ms"]["count"].as_u64(), Some(render.len() as u64));
 }
+
+/// `lose-device` on standard input destroys the device under the open window, as a driver
+/// reset would lose it: the workbench says so, opens its window again on a new device, renders
+/// there and goes on reloading saved shaders; `--stats` records the loss.
+#[test]
+fn the_workbench_survives_losing_the_device_in_a_real_window() {
+    use std::io::Write;
+    let (_x, display) = xvfb();
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let stats = dir.path().join("stats.json");
+    let mut command = common::pavilion();
+    command.arg("--shaders").arg(shaders.path()).args(["open", "scenes/tests/sky_only.ron", "--stats"]).arg(&stats).stdin(Stdio::piped());
+    let mut child = on_display(&mut command, &display);
+    std::thread::sleep(Duration::from_secs(10));
+    let mut stdin = child.stdin.take().expect("stdin");
+    writeln!(stdin, "lose-device").expect("write to the workbench");
+    stdin.flush().expect("flush");
+    std::thread::sleep(Duration::from_secs(10));
+    // Shader edits after the loss: only the new device can show them.
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    for i in 0..5 {
+        let mut text = std::fs::read_to_string(&tonemap).expect("tonemap.wgsl");
+        text.push_str(&format!("// edit {i}\n"));
+        std::fs::write(&tonemap, text).expect("write");
+        std::thread::sleep(Duration::from_secs(5));
+    }
+    let killed = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().expect("kill");
+    assert!(killed.success());
+    let start = Instant::now();
+    while child.try_wait().expect("wait").is_none() {
+        assert!(start.elapsed() < Duration::from_secs(30), "the workbench did not stop on SIGTERM");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let out = child.wait_with_output().expect("output");
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("the device was lost") && text.contains("recovered on a new device"), "{text}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats).unwrap_or_else(|e| panic!("stats: {e}\n{text}"))).expect("json");
+    let loss = &v["device_lost"][0];
+    assert_eq!(loss["recovered"].as_bool(), Some(true), "{v}\n{text}");
+    let before = loss["renders_before"].as_u64().expect("renders_before") as usize;
+    let renders = v["render_ms"].as_array().expect("render_ms").len();
+    assert!(renders > before, "frames rendered on the new device: {renders} in all, {before} before the loss\n{text}");
+    assert!(!v["edit_to_pixels_ms"].as_array().expect("edit_to_pixels_ms").is_empty(), "an edit saved after the loss reached the screen: {v}\n{text}");
+}

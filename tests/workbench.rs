@@ -671,3 +671,66 @@ fn panels_dock_where_they_are_put_and_the_layout_is_remembered() {
     assert_eq!(remembered.layout.passes, pavilion::app::Dock::Right);
     assert_eq!(remembered.layout.console, pavilion::app::Dock::Hidden);
 }
+
+/// The device is lost (destroyed here, as a driver reset loses it) and the workbench carries
+/// on: a new device runs the last good shaders, not the broken file now on disk, and the
+/// preset as edited, unsaved, with its undo history, is still there.
+#[test]
+fn the_workbench_survives_losing_the_device() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let preset_path = dir.path().join("sky.ron");
+    std::fs::copy(common::repo().join("scenes/tests/sky_only.ron"), &preset_path).expect("copy");
+    // A device of its own: losing the tests' shared one would take the other tests with it.
+    let gpu = pavilion::gpu::Gpu::headless(None).expect("a device");
+    let live = Live::new(&gpu, shaders.path(), &preset_path).expect("live scene");
+    let watcher = Watcher::new(shaders.path(), Some(&preset_path)).expect("watcher");
+    let mut app = Workbench::new(live, watcher, preset_path.clone(), None);
+    app.keep_device(gpu, None);
+    let mut h = Harness::builder().with_size(egui::vec2(1500.0, 1100.0)).build_eframe(|_cc| app);
+    steps(&mut h, 3);
+    // An unsaved edit, one undo step.
+    h.get_by_label("tonemap").click();
+    steps(&mut h, 2);
+    h.get_by_label("dither").click();
+    steps(&mut h, 2);
+    assert!(!h.state().preset().passes.tonemap.dither && h.state().dirty());
+    // A good shader edit (red and blue swapped), then a broken one the pipelines do not take.
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    let original = std::fs::read_to_string(&tonemap).expect("read");
+    let swapped = original.replace("    return vec4<f32>(m, 1.0);", "    return vec4<f32>(m.bgr, 1.0);");
+    assert_ne!(swapped, original, "the tone mapper's last line moved; update this test");
+    let warmth = |px: &[u8]| {
+        let n = (px.len() / 4).max(1) as f64;
+        let (r, b) = px.chunks_exact(4).fold((0.0, 0.0), |(r, b), p| (r + p[0] as f64, b + p[2] as f64));
+        (r - b) / n
+    };
+    // Swapping red and blue turns the picture's balance of the two the other way.
+    let before = warmth(&h.state().shown().1);
+    assert!(before.abs() > 2.0, "the picture leans to red or to blue ({before})");
+    let swapped_shown = |px: &[u8]| warmth(px) * before.signum() < -2.0;
+    std::fs::write(&tonemap, &swapped).expect("write");
+    assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.starts_with("reloaded"))), "{:?}", h.state().console());
+    settle(&mut h);
+    assert!(swapped_shown(&h.state().shown().1), "the swap reached the screen");
+    std::fs::write(&tonemap, format!("{swapped}\nfn broken( {{\n")).expect("write");
+    assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.contains("tonemap.wgsl:") && !l.starts_with("reloaded"))), "{:?}", h.state().console());
+    settle(&mut h);
+
+    assert!(h.state_mut().lose_device());
+    assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.starts_with("a new device"))), "{:?}", h.state().console());
+    h.state_mut().request_frame();
+    settle(&mut h);
+    assert!(h.state().device_lost().is_none(), "the new device is not lost");
+    let shown = h.state().shown().1;
+    assert!(!shown.is_empty() && swapped_shown(&shown), "the new device runs the good edit, not the broken file: {:?}", h.state().console());
+    assert!(!h.state().preset().passes.tonemap.dither && h.state().dirty(), "the unsaved edit survived");
+    assert!(h.state_mut().undo());
+    assert!(h.state().preset().passes.tonemap.dither, "and so did its undo step");
+    // The new device reloads as the old one did.
+    std::fs::write(&tonemap, &original).expect("write");
+    let reloads = h.state().console().iter().filter(|l| l.starts_with("reloaded")).count();
+    assert!(step_until(&mut h, |w| w.console().iter().filter(|l| l.starts_with("reloaded")).count() > reloads), "{:?}", h.state().console());
+    settle(&mut h);
+    assert!(warmth(&h.state().shown().1) * before.signum() > 2.0, "the file's own version on the new device");
+}

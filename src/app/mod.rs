@@ -49,6 +49,24 @@ pub struct UiStats {
     /// From the change of a file on disk (shader or preset) to the end of the first render
     /// after its successful reload.
     pub edit_to_pixels_ms: Vec<f64>,
+    /// Every loss of the device and how the workbench came back from it.
+    pub device_lost: Vec<DeviceLoss>,
+}
+
+/// A lost device and the new one after it.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct DeviceLoss {
+    /// Why, as the driver said it.
+    pub why: String,
+    /// Whether the workbench renders again, on a new device.
+    pub recovered: bool,
+    /// From noticing the loss to the new renderer's pipelines built and scene uploaded (ms).
+    pub recovery_ms: f64,
+    /// Renders finished before the loss (`render_ms`'s length then): those after it are the
+    /// new device's.
+    pub renders_before: usize,
+    /// What did not come back, when something did not.
+    pub error: Option<String>,
 }
 
 impl UiStats {
@@ -65,6 +83,7 @@ impl UiStats {
             "paint_frame_ms": self.paint_frame_ms,
             "render_ms": self.render_ms,
             "edit_to_pixels_ms": self.edit_to_pixels_ms,
+            "device_lost": self.device_lost,
             "summary": {
                 "ui_frame_ms": summary(&self.ui_frame_ms),
                 "paint_frame_ms": summary(&self.paint_frame_ms),
@@ -100,19 +119,20 @@ pub fn open(opts: OpenOptions) -> anyhow::Result<()> {
     let gpu = Gpu::headless(opts.adapter.as_deref())?;
     let live = Live::new(&gpu, &opts.shaders, &opts.preset).map_err(|e| anyhow::anyhow!(e))?;
     let watcher = Watcher::new(&opts.shaders, Some(&opts.preset)).map_err(|e| anyhow::anyhow!(e))?;
-    let setup = egui_wgpu::WgpuSetup::Existing(egui_wgpu::WgpuSetupExisting {
-        instance: gpu.instance.clone(),
-        adapter: gpu.adapter.clone(),
-        device: gpu.device.clone(),
-        queue: gpu.queue.clone(),
-    });
-    let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default().with_inner_size([1500.0, 900.0]).with_title("Pavilion"),
-        renderer: eframe::Renderer::Wgpu,
-        wgpu_options: egui_wgpu::WgpuConfiguration { wgpu_setup: setup, ..Default::default() },
-        ..Default::default()
-    };
     let mut app = Workbench::new(live, watcher, opts.preset.clone(), opts.screenshot);
+    app.keep_device(gpu, opts.adapter.clone());
+    // `lose-device` on standard input destroys the device, as a driver reset would lose it.
+    let lose = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let on_lose = lose.clone();
+    std::thread::spawn(move || {
+        use std::io::BufRead;
+        for line in std::io::stdin().lock().lines().map_while(Result::ok) {
+            if line.trim() == "lose-device" {
+                on_lose.store(true, std::sync::atomic::Ordering::SeqCst);
+            }
+        }
+    });
+    app.lose_on = Some(lose);
     if let Some(path) = opts.stats {
         let sink: StatsSink = (path, Default::default());
         let on_signal = sink.clone();
@@ -124,17 +144,62 @@ pub fn open(opts: OpenOptions) -> anyhow::Result<()> {
         .map_err(|e| anyhow::anyhow!("cannot handle Ctrl-C and SIGTERM for --stats: {e}"))?;
         app.stats = Some(sink);
     }
-    eframe::run_native(
-        "Pavilion",
-        options,
-        Box::new(|cc| {
-            if let Some(storage) = cc.storage {
-                app.restore(storage);
+    // A window paints with the renderer's device, so a lost device takes the window with it:
+    // the workbench recovers on a new device and a new window opens on that one, as it was.
+    let mut first = true;
+    loop {
+        let setup = app.wgpu_setup().ok_or_else(|| anyhow::anyhow!("the workbench has no device"))?;
+        let options = eframe::NativeOptions {
+            viewport: egui::ViewportBuilder::default().with_inner_size([1500.0, 900.0]).with_title("Pavilion"),
+            renderer: eframe::Renderer::Wgpu,
+            wgpu_options: egui_wgpu::WgpuConfiguration { wgpu_setup: setup, ..Default::default() },
+            ..Default::default()
+        };
+        let restore = std::mem::replace(&mut first, false);
+        let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            eframe::run_native(
+                "Pavilion",
+                options,
+                Box::new(|cc| {
+                    if let (true, Some(storage)) = (restore, cc.storage) {
+                        app.restore(storage);
+                    }
+                    Ok(Box::new(Window(&mut app)))
+                }),
+            )
+        }));
+        match run {
+            Ok(result) => result.map_err(|e| anyhow::anyhow!("the window failed: {e}"))?,
+            // A device lost between the workbench's frame and egui's paint of it panics in
+            // the painter: the window is gone, the workbench is not.
+            Err(panic) if app.device_lost().is_some() => {
+                eprintln!("the window's painter stopped on the lost device");
+                app.needs_new_window = true;
+                drop(panic);
             }
-            Ok(Box::new(app))
-        }),
-    )
-    .map_err(|e| anyhow::anyhow!("the window failed: {e}"))
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
+        if !(app.needs_new_window && app.recover()) {
+            return Ok(());
+        }
+    }
+}
+
+/// The workbench in one window (a lost device closes it; the next window shows the same workbench).
+struct Window<'a>(&'a mut Workbench);
+
+impl eframe::App for Window<'_> {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        eframe::App::ui(self.0, ui, frame)
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::App::save(self.0, storage)
+    }
+
+    fn on_exit(&mut self) {
+        eframe::App::on_exit(self.0)
+    }
 }
 
 /// What the workbench remembers between sessions (eframe's storage; the window's place and
@@ -232,6 +297,15 @@ pub struct Workbench {
     viewer: Viewer,
     /// egui's wgpu state (None in a headless test harness: the image is drawn but not shown).
     render_state: Option<egui_wgpu::RenderState>,
+    /// The device the workbench renders on, when it was handed one to look after
+    /// ([`Workbench::keep_device`]): watched for loss, and replaced by a new one on the
+    /// adapter asked for.
+    gpu: Option<(crate::gpu::Gpu, Option<String>)>,
+    /// The device was lost and the window, which paints with it, must close before a new one
+    /// can open ([`Workbench::recover`] then [`open`] opens it again).
+    pub needs_new_window: bool,
+    /// Set from another thread (`lose-device` on standard input): destroy the device.
+    lose_on: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     watcher: Watcher,
     preset_path: PathBuf,
     /// The preset as last loaded or saved: edits are compared against it.
@@ -364,6 +438,9 @@ impl Workbench {
         Workbench {
             viewer: Viewer::spawn(device, queue, viewport_pass),
             render_state: None,
+            gpu: None,
+            needs_new_window: false,
+            lose_on: None,
             save_as: preset_path.display().to_string(),
             file_dialog: None,
             layout: Layout::default(),
@@ -433,6 +510,120 @@ impl Workbench {
             probe: None,
             saved,
         }
+    }
+
+    /// Hands the workbench the device its renderer runs on (made on `adapter`), so it can tell
+    /// when the device is lost and make a new one on the same adapter.
+    pub fn keep_device(&mut self, gpu: crate::gpu::Gpu, adapter: Option<String>) {
+        self.gpu = Some((gpu, adapter));
+    }
+
+    /// Destroys the device the workbench renders on, as a driver reset would lose it (the
+    /// workbench then comes back on a new one). False when it was not handed one.
+    pub fn lose_device(&mut self) -> bool {
+        let Some((gpu, _)) = &self.gpu else { return false };
+        gpu.device.destroy();
+        // Polling runs the device-lost callback.
+        let _ = gpu.device.poll(wgpu::PollType::Poll);
+        true
+    }
+
+    /// Why the device was lost, once it has been.
+    pub fn device_lost(&self) -> Option<String> {
+        self.gpu.as_ref().and_then(|(g, _)| g.lost())
+    }
+
+    /// Once the device is lost: in a window (which paints with the same device) asks it to
+    /// close, for [`open`] to recover and open a new one; in a headless harness recovers at once.
+    fn watch_device(&mut self, ctx: &egui::Context) {
+        if self.lose_on.as_ref().is_some_and(|f| f.swap(false, std::sync::atomic::Ordering::SeqCst)) {
+            self.lose_device();
+        }
+        let Some(why) = self.device_lost() else { return };
+        if self.needs_new_window {
+            return;
+        }
+        self.console.push(format!("the device was lost ({why}); making a new one"));
+        eprintln!("the device was lost ({why}); making a new one");
+        if self.render_state.is_some() {
+            self.needs_new_window = true;
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        } else {
+            self.recover();
+        }
+    }
+
+    /// After the device was lost: a new device on the same adapter, every pipeline from the
+    /// last good shaders (whatever is on disk now), the scene uploaded again; the preset as
+    /// edited, its undo history, the views and the panels as they were. A render thread that
+    /// does not give its scene back is replaced by a fresh one from the preset as edited.
+    pub fn recover(&mut self) -> bool {
+        let Some((lost, adapter)) = self.gpu.take() else { return false };
+        let why = lost.lost().unwrap_or_else(|| "unknown".into());
+        let at = Instant::now();
+        let renders_before = self.stats.as_ref().and_then(|(_, s)| s.lock().ok().map(|s| s.render_ms.len())).unwrap_or(0);
+        let old = std::mem::replace(&mut self.thread, RenderThread::stopped());
+        let carried = old.stop(Duration::from_secs(10));
+        let result = crate::gpu::Gpu::headless(adapter.as_deref()).map_err(|e| e.to_string()).and_then(|gpu| {
+            let carried = match carried {
+                Some(mut c) => {
+                    c.live.rebuild(&gpu)?;
+                    c
+                }
+                None => {
+                    self.console.push("the renderer did not stop; starting it from the preset as edited and the shaders on disk".into());
+                    let live = Live::of(&gpu, &self.shader_root, self.preset.clone(), &self.preset_path)?;
+                    render_thread::Carried::new(live)
+                }
+            };
+            Ok((gpu, carried))
+        });
+        self.needs_new_window = false;
+        let (gpu, carried) = match result {
+            Ok(x) => x,
+            Err(e) => {
+                self.console.push(format!("no new device: {e}; save your edits and reopen the workbench"));
+                self.thread_alive = false;
+                self.record(|s| s.device_lost.push(DeviceLoss { why, recovered: false, recovery_ms: at.elapsed().as_secs_f64() * 1e3, renders_before, error: Some(e) }));
+                return false;
+            }
+        };
+        self.pipeline_errors = render_thread::pipeline_errors(&carried.live.renderer);
+        self.shader_params = carried.live.renderer.cache.shader_params();
+        let (device, queue) = (carried.live.renderer.device.clone(), carried.live.renderer.queue.clone());
+        let viewport_pass = crate::render::viewport::ViewportPass::new(&device, carried.live.renderer.cache.library().clone());
+        self.viewer = Viewer::spawn(device, queue, viewport_pass);
+        self.thread = RenderThread::resume(carried);
+        self.thread_alive = true;
+        self.gpu = Some((gpu, adapter));
+        // Everything that lived on the old device goes; what the user made stays.
+        self.render_state = None;
+        for v in [&mut self.view, &mut self.view_b, &mut self.view_side, &mut self.view_before, &mut self.view_after] {
+            v.forget_gpu();
+        }
+        self.edit_split = None;
+        self.in_flight = None;
+        self.sent.clear();
+        self.reloads.clear();
+        self.refine_at = None;
+        self.woken = false;
+        self.dirty_frame = true;
+        let ms = at.elapsed().as_secs_f64() * 1e3;
+        self.console.push(format!("a new device runs the last good shaders ({ms:.0} ms)"));
+        eprintln!("recovered on a new device in {ms:.0} ms");
+        self.record(|s| s.device_lost.push(DeviceLoss { why, recovered: true, recovery_ms: ms, renders_before, error: None }));
+        true
+    }
+
+    /// The device the workbench renders on, for a new window to paint with.
+    pub fn wgpu_setup(&self) -> Option<egui_wgpu::WgpuSetup> {
+        let (gpu, _) = self.gpu.as_ref()?;
+        Some(egui_wgpu::WgpuSetup::Existing(egui_wgpu::WgpuSetupExisting {
+            instance: gpu.instance.clone(),
+            adapter: gpu.adapter.clone(),
+            device: gpu.device.clone(),
+            queue: gpu.queue.clone(),
+        }))
     }
 
     fn record(&self, what: impl FnOnce(&mut UiStats)) {
@@ -833,6 +1024,11 @@ impl Workbench {
 impl eframe::App for Workbench {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let started = Instant::now();
+        self.watch_device(ui.ctx());
+        if self.needs_new_window {
+            // Nothing is drawn: egui's painter cannot upload to a lost device.
+            return;
+        }
         if self.render_state.is_none() {
             self.render_state = frame.wgpu_render_state().cloned();
         }
@@ -849,6 +1045,9 @@ impl eframe::App for Workbench {
     }
 
     fn on_exit(&mut self) {
+        if self.needs_new_window {
+            return;
+        }
         if let Some(sink) = &self.stats {
             write_stats(sink);
         }

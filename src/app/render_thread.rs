@@ -113,6 +113,16 @@ pub struct RenderThread {
     commands: Sender<Command>,
     replies: Receiver<Reply>,
     cancel: Arc<AtomicBool>,
+    /// The thread: it gives back its state when its commands end ([`RenderThread::stop`]).
+    handle: Option<std::thread::JoinHandle<Carried>>,
+}
+
+/// What a render thread's renderer carries to the next one (after the device was lost): the
+/// live scene, and per shader file the source its pipelines run and the one before it.
+pub struct Carried {
+    pub live: Live,
+    good: HashMap<String, String>,
+    before: HashMap<String, String>,
 }
 
 /// Every pipeline's errors, one line each (`label: path:line:col: message`).
@@ -124,19 +134,60 @@ pub fn materials(live: &Live) -> Vec<MaterialInfo> {
     live.scene.materials.iter().map(|m| MaterialInfo { name: m.name.clone(), roughness: m.source.roughness, metalness: m.source.metalness }).collect()
 }
 
+impl Carried {
+    /// A live scene with no shader history.
+    pub fn new(live: Live) -> Carried {
+        Carried { live, good: HashMap::new(), before: HashMap::new() }
+    }
+}
+
 impl RenderThread {
     /// Moves the live scene onto a new thread.
     pub fn spawn(live: Live) -> RenderThread {
+        RenderThread::resume(Carried::new(live))
+    }
+
+    /// A render thread on what an earlier one carried (its live scene rebuilt on a new device).
+    pub fn resume(carried: Carried) -> RenderThread {
         let (commands, inbox) = channel();
         let (outbox, replies) = channel();
         let cancel = Arc::new(AtomicBool::new(false));
-        let mut live = live;
+        let mut live = carried.live;
         live.renderer.cancel = Some(cancel.clone());
-        std::thread::Builder::new()
+        let (good, before) = (carried.good, carried.before);
+        let handle = std::thread::Builder::new()
             .name("pavilion-render".into())
-            .spawn(move || Worker::new(live, outbox).run(inbox))
+            .spawn(move || {
+                let mut worker = Worker::new(live, outbox);
+                (worker.good, worker.before) = (good, before);
+                worker.run(inbox)
+            })
             .expect("the operating system refused to start the render thread");
-        RenderThread { commands, replies, cancel }
+        RenderThread { commands, replies, cancel, handle: Some(handle) }
+    }
+
+    /// A render thread that has stopped: sends fail, nothing answers.
+    pub fn stopped() -> RenderThread {
+        let (commands, _) = channel();
+        let (_, replies) = channel();
+        RenderThread { commands, replies, cancel: Arc::new(AtomicBool::new(false)), handle: None }
+    }
+
+    /// Ends the thread (the frame in flight at its next pass boundary) and takes back what it
+    /// carries; None when it panicked or is still busy after `wait`.
+    pub fn stop(self, wait: std::time::Duration) -> Option<Carried> {
+        self.cancel.store(true, Ordering::Relaxed);
+        let RenderThread { commands, handle, .. } = self;
+        drop(commands);
+        let handle = handle?;
+        let start = Instant::now();
+        while !handle.is_finished() {
+            if start.elapsed() > wait {
+                return None;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        handle.join().ok()
     }
 
     /// Ends the frame being rendered at its next pass boundary (it answers `Cancelled`).
@@ -194,7 +245,12 @@ impl Worker {
         Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None, full_size: None, preview: None }
     }
 
-    fn run(mut self, inbox: Receiver<Command>) {
+    fn run(mut self, inbox: Receiver<Command>) -> Carried {
+        self.serve(inbox);
+        Carried { live: self.live, good: self.good, before: self.before }
+    }
+
+    fn serve(&mut self, inbox: Receiver<Command>) {
         while let Ok(first) = inbox.recv() {
             // Of the frames asked for meanwhile only the newest is drawn; the rest runs in order.
             let batch: Vec<Command> = std::iter::once(first).chain(inbox.try_iter()).collect();
@@ -379,7 +435,7 @@ impl Worker {
     fn previous(&mut self, rel: &str) -> Option<Reply> {
         let at = Instant::now();
         let source = self.before.remove(rel)?;
-        let (rebuilt, errors) = self.live.renderer.cache.set_source(rel, source.clone());
+        let (rebuilt, errors) = self.live.set_shader_source(rel, source.clone());
         let ok = errors.is_empty();
         if ok {
             self.good.insert(rel.to_owned(), source);

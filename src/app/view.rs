@@ -120,6 +120,12 @@ impl ViewState {
         ViewState { side, ..Default::default() }
     }
 
+    /// Forgets the textures and egui's handles of a device that is gone: the next frame's
+    /// tap is drawn afresh (the side and what it shows are kept).
+    pub fn forget_gpu(&mut self) {
+        *self = ViewState { side: self.side, tap_id: self.tap_id, ..Default::default() };
+    }
+
     pub fn tap_name(&self) -> Option<&str> {
         self.tap.as_ref().map(|t| t.name.as_str())
     }
