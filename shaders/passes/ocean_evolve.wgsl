@@ -37,13 +37,17 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
         u = k / kl;
     }
     let lambda = frame.params.z;
-    let dx = -mul_i(h) * u.x * lambda;
-    let dz = -mul_i(h) * u.y * lambda;
+    // The displacement is drawn choppy (x lambda); its derivatives are the linear sea's own
+    // (lambda = 1), which breaking is judged by: the resolve applies lambda for the slopes.
+    let dx1 = -mul_i(h) * u.x;
+    let dz1 = -mul_i(h) * u.y;
+    let dx = dx1 * lambda;
+    let dz = dz1 * lambda;
     let sx = mul_i(h) * k.x;
     let sz = mul_i(h) * k.y;
-    let dxdx = mul_i(dx) * k.x;
-    let dzdz = mul_i(dz) * k.y;
-    let dxdz = mul_i(dx) * k.y;
+    let dxdx = mul_i(dx1) * k.x;
+    let dzdz = mul_i(dz1) * k.y;
+    let dxdz = mul_i(dx1) * k.y;
     // Pack a + i b for two real fields a, b.
     out_a[idx] = vec4<f32>(h + mul_i(dx), dz + mul_i(sx));
     out_b[idx] = vec4<f32>(sz + mul_i(dxdx), dzdz + mul_i(dxdz));

@@ -3,8 +3,10 @@
 // displacement and foam. The surface breaks where the whole sea's Jacobian falls below the
 // threshold: this cascade's J plus the other cascades' (read where this texel lies, first order),
 // and the sub-grid waves' Gaussian first-order part of known variance, so the chance that it
-// breaks is Phi((threshold - J) / sigma); the cover it leaves builds and fades with the decay
-// time, and it rides with the water (the grid is Lagrangian). The (-1)^(x+z) factor moves k = 0 to the array's corner.
+// breaks is Phi((threshold - J) / sigma). The Jacobian is the linear sea's own (its orbital
+// displacement, lambda = 1): how choppy the surface is drawn does not make it break. The cover
+// it leaves builds and fades with the decay time, and it rides with the water (the grid is
+// Lagrangian). The (-1)^(x+z) factor moves k = 0 to the array's corner.
 // Reads: ocean.work, the previous foam. Writes: ocean.displacement, ocean.derivatives.
 #import pavilion::ocean::{OceanFrame, normal_cdf}
 
@@ -46,10 +48,14 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let dz = a.z;
     let sx = a.w;
     let sz = b.x;
-    let dxdx = b.y;
-    let dzdz = b.z;
-    let dxdz = b.w;
-    let jacobian = (1.0 + dxdx) * (1.0 + dzdz) - dxdz * dxdz;
+    // The linear sea's displacement derivatives (lambda = 1), and the drawn surface's.
+    let ax = b.y;
+    let az = b.z;
+    let axz = b.w;
+    let jacobian = (1.0 + ax) * (1.0 + az) - axz * axz;
+    let lambda = frame.params.z;
+    let dxdx = lambda * ax;
+    let dzdz = lambda * az;
     // The first step knows only this cascade; later ones the whole resolved sea, and only the
     // sub-grid waves remain to be taken as Gaussian (so the foam gathers where the sea folds).
     var sea_jacobian = jacobian;

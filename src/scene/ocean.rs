@@ -458,7 +458,7 @@ impl SlopeBudget {
 
 /// The eight real fields of one cascade at time t, each N×N row-major (z rows, x columns):
 /// height, displacement x and z (choppiness applied), slopes ∂h/∂x and ∂h/∂z, and the
-/// Jacobian terms ∂Dx/∂x, ∂Dz/∂z, ∂Dx/∂z.
+/// Jacobian terms ∂Dx/∂x, ∂Dz/∂z, ∂Dx/∂z of the linear sea's own displacement (λ = 1).
 #[derive(Clone, Debug)]
 pub struct Fields {
     pub size: usize,
@@ -490,9 +490,12 @@ pub fn packed_spectra(c: &Cascade, t: f32, choppiness: f32) -> [Vec<Complex32>; 
             let dz = -i * uz * choppiness * hk;
             let sx = i * k.x * hk;
             let sz = i * k.y * hk;
-            let dxdx = i * k.x * dx;
-            let dzdz = i * k.y * dz;
-            let dxdz = i * k.y * dx;
+            // The Jacobian terms are the linear sea's own (λ = 1), as the GPU's: breaking is
+            // judged on them; the drawn surface's are λ times these.
+            let (dx1, dz1) = (-i * ux * hk, -i * uz * hk);
+            let dxdx = i * k.x * dx1;
+            let dzdz = i * k.y * dz1;
+            let dxdz = i * k.y * dx1;
             out[0][idx] = hk + i * dx;
             out[1][idx] = dz + i * sx;
             out[2][idx] = sz + i * dxdx;

@@ -273,12 +273,13 @@ impl OceanPass {
         let dt = history.last_time.map_or(0.0, |t| (time_s - t).abs().min(1.0));
         let keep = if history.last_time.is_some() { 1.0 } else { 0.0 };
         let l = self.lengths;
-        let sigma = |c| self.slopes.jacobian_sigma_without(c, p.choppiness);
+        // Breaking is judged on the linear sea's own displacement (λ = 1), not the drawn one.
+        let sigma = |c| self.slopes.jacobian_sigma_without(c, 1.0);
         let frame = OceanFrameGpu {
             params: [n as f32, crate::scene::ocean::loop_time(time_s), p.choppiness, p.foam_decay_s],
             lengths: [l[0], l[1], l[2], std::f32::consts::TAU / crate::scene::ocean::LOOP_S],
             foam: [p.foam_threshold, p.foam_gain, dt, keep],
-            breaking: [sigma(0), sigma(1), sigma(2), p.choppiness * self.slopes.unresolved.sqrt()],
+            breaking: [sigma(0), sigma(1), sigma(2), self.slopes.unresolved.sqrt()],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&frame));
         let tex = wgpu::BindingResource::TextureView;

@@ -51,10 +51,11 @@ settings! {
         /// spectrum, which Unified rolls off by itself below capillary scales; range 0-10). It
         /// also removes their share of the roughness the water adds for unresolved waves.
         small_wave_cutoff_m: f32 = 0.0 => 0.0..=10.0,
-        /// The surface breaks where its Jacobian (resolved cascades plus the sub-grid waves'
-        /// first-order part) falls below this (default 0.53, range -2 to 2); higher gives more
-        /// foam, and whitecaps that grow less steeply with the wind.
-        foam_threshold: f32 = 0.53 => -2.0..=2.0,
+        /// The surface breaks where the Jacobian of the linear sea's own horizontal displacement
+        /// (resolved cascades plus the sub-grid waves' first-order part; the orbital motion, so
+        /// `choppiness` does not change it) falls below this (default 0.41, range -2 to 2);
+        /// higher gives more foam, and whitecaps that grow less steeply with the wind.
+        foam_threshold: f32 = 0.41 => -2.0..=2.0,
         /// Whitecap cover per unit probability of breaking, once birth and decay balance
         /// (default 2.3, range 0-100): the foam spreads beyond the fold that makes it. With the
         /// default threshold it puts the cover within a factor of 2 of Monahan's law at 6-20 m/s.
