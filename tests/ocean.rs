@@ -111,8 +111,8 @@ fn the_sea_is_flat_without_wind_and_finite_at_extremes() {
         ("no small-wave cut", OceanParams { small_wave_cutoff_m: 0.0, ..params() }),
         ("huge small-wave cut", OceanParams { small_wave_cutoff_m: 10.0, ..params() }),
         ("Jonswap at 50", OceanParams { spectrum: pavilion::render::passes::ocean::SpectrumKind::Jonswap, wind_speed: 50.0, fetch_km: 10000.0, ..params() }),
-        ("foam at its extremes", OceanParams { foam_threshold: 2.0, foam_gain: 100.0, foam_decay_s: 60.0, wind_speed: 50.0, ..params() }),
-        ("no foam", OceanParams { foam_threshold: -2.0, foam_gain: 0.0, foam_decay_s: 0.01, ..params() }),
+        ("foam at its extremes", OceanParams { foam_threshold: 2.0, foam_gain: 100.0, foam_decay_s: 60.0, foam_plume_m: 0.1, wind_speed: 50.0, ..params() }),
+        ("no foam", OceanParams { foam_threshold: -2.0, foam_gain: 0.0, foam_decay_s: 0.01, foam_plume_m: 1000.0, ..params() }),
     ] {
         let p = OceanParams { quality: Quality::Low, ..p };
         r.ocean_step(&mut v, &p, 7.0).expect("ocean");
@@ -128,7 +128,8 @@ fn the_sea_is_flat_without_wind_and_finite_at_extremes() {
 }
 
 /// The sea as simulated, measured as `ocean-stats` does, against the observed laws: fully developed heights (Pierson–Moskowitz) and fetch-limited ones (JONSWAP)
-/// within 35 %, slopes within 35 % of Cox–Munk, whitecaps within a factor of 2 of Monahan.
+/// within 35 %, slopes within 35 % of Cox–Munk, whitecaps within a factor of 2 of Monahan from
+/// a light wind to a gale, whatever the surface's drawn choppiness.
 #[test]
 fn the_simulated_sea_follows_the_observed_laws() {
     use pavilion::measure::sea::{measure, Run};
@@ -137,7 +138,7 @@ fn the_simulated_sea_follows_the_observed_laws() {
     let run = Run { seconds: 12.0, settle_s: 12.0, dt: 1.0 / 20.0 };
     let open = OceanParams { wind_speed: 8.0, fetch_km: 10000.0, swell: 0.0, quality: Quality::Medium, ..params() };
     let mut whitecaps = Vec::new();
-    for u in [8.0, 16.0] {
+    for u in [4.0, 8.0, 16.0, 24.0] {
         let s = measure(&mut r, &OceanParams { wind_speed: u, ..open.clone() }, 0.04, run).expect("measure");
         let (rh, rm, rw) = s.ratios();
         println!("{}\n{}", pavilion::measure::sea::SeaStats::table_header(), s.table_row());
@@ -145,10 +146,17 @@ fn the_simulated_sea_follows_the_observed_laws() {
         assert!((0.65..=1.35).contains(&rh), "{u} m/s: Hs {} m against Pierson–Moskowitz {} m", s.hs_m, s.laws.pierson_moskowitz_hs_m);
         assert!((0.65..=1.35).contains(&rm), "{u} m/s: mss {} against Cox–Munk {}", s.mss, s.laws.cox_munk_mss);
         assert!((0.5..=2.0).contains(&rw), "{u} m/s: whitecaps {} against Monahan {}", s.whitecap_fraction, s.laws.monahan_whitecap_fraction);
-        assert!(s.mss_resolved > 0.3 * s.mss, "{u} m/s: most of the slope is simulated, not added ({} of {})", s.mss_resolved, s.mss);
+        // In a gale most of the slope is in the gravity–capillary range below the finest grid.
+        if u <= 16.0 {
+            assert!(s.mss_resolved > 0.3 * s.mss, "{u} m/s: most of the slope is simulated, not added ({} of {})", s.mss_resolved, s.mss);
+        }
         whitecaps.push(s.whitecap_fraction);
     }
-    assert!(whitecaps[1] > 4.0 * whitecaps[0], "whitecaps grow steeply with the wind: {whitecaps:?}");
+    assert!(whitecaps[2] > 4.0 * whitecaps[1], "whitecaps grow steeply with the wind: {whitecaps:?}");
+    // How choppy the surface is drawn is a look: the sea breaks alike.
+    let choppier = measure(&mut r, &OceanParams { choppiness: 1.3, ..open.clone() }, 0.04, run).expect("measure");
+    let ratio = choppier.whitecap_fraction / whitecaps[1];
+    assert!((0.98..=1.02).contains(&ratio), "choppiness 1.3 against 0.8 changed the whitecaps by {ratio}");
     // The lake: 8 km of fetch keeps a 12 m/s sea young and low.
     let lake = measure(&mut r, &OceanParams { wind_speed: 12.0, fetch_km: 8.0, ..open.clone() }, 0.04, Run { seconds: 4.0, settle_s: 0.0, ..run }).expect("measure");
     let (rh, _, _) = lake.ratios();

@@ -4,11 +4,13 @@
 #define_import_path pavilion::ocean
 
 struct OceanFrame {
-    // x N (texels per side), y time within the loop (s), z choppiness, w foam decay time (s).
+    // x N (texels per side), y time within the loop (s), z choppiness, w this sea's foam decay
+    // time (s: longer as its waves are higher).
     params: vec4<f32>,
     // xyz patch length of each cascade (m), w 2 pi / loop period (rad/s).
     lengths: vec4<f32>,
-    // x foam threshold on the Jacobian, y foam gain, z seconds since the last frame, w 1 = keep the foam history.
+    // x foam threshold on the Jacobian, y cover per unit breaking probability at balance (birth
+    // rate x this sea's decay time), z seconds since the last frame, w 1 = keep the foam history.
     foam: vec4<f32>,
     // xyz per cascade: standard deviation of the Jacobian's first-order part that the other
     // cascades and the sub-grid waves add (what this cascade's grid cannot see); w that of the

@@ -251,7 +251,7 @@ impl OceanPass {
         };
         let (Some(sized), Some((_, derivatives))) = (self.sized.as_ref(), history.derivatives.as_ref()) else { return Err(Skip::NOT_COMPILED) };
         // The spectrum depends on everything but the foam and the quality's timing.
-        let key = (OceanParams { foam_threshold: 0.0, foam_gain: 0.0, foam_decay_s: 0.0, choppiness: 0.0, ..p.clone() }, n);
+        let key = (OceanParams { foam_threshold: 0.0, foam_gain: 0.0, foam_decay_s: 0.0, foam_plume_m: 0.0, choppiness: 0.0, ..p.clone() }, n);
         if self.spectrum_of.as_ref() != Some(&key) {
             let mut h0 = Vec::with_capacity(CASCADES * n * n);
             let (mut resolved, mut heights, mut filtered_out) = ([0.0; CASCADES], 0.0, [0.0; CASCADES]);
@@ -275,10 +275,14 @@ impl OceanPass {
         let l = self.lengths;
         // Breaking is judged on the linear sea's own displacement (λ = 1), not the drawn one.
         let sigma = |c| self.slopes.jacobian_sigma_without(c, 1.0);
+        // Bigger breakers carry their bubbles deeper and the foam lasts while they rise: the
+        // decay time grows with the simulated sea's significant height, and the cover at
+        // balance (birth rate x lifetime) with it.
+        let lasting = 1.0 + self.hs_m / p.foam_plume_m.max(0.1);
         let frame = OceanFrameGpu {
-            params: [n as f32, crate::scene::ocean::loop_time(time_s), p.choppiness, p.foam_decay_s],
+            params: [n as f32, crate::scene::ocean::loop_time(time_s), p.choppiness, p.foam_decay_s * lasting],
             lengths: [l[0], l[1], l[2], std::f32::consts::TAU / crate::scene::ocean::LOOP_S],
-            foam: [p.foam_threshold, p.foam_gain, dt, keep],
+            foam: [p.foam_threshold, p.foam_gain * lasting, dt, keep],
             breaking: [sigma(0), sigma(1), sigma(2), self.slopes.unresolved.sqrt()],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&frame));

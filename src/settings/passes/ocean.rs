@@ -53,16 +53,21 @@ settings! {
         small_wave_cutoff_m: f32 = 0.0 => 0.0..=10.0,
         /// The surface breaks where the Jacobian of the linear sea's own horizontal displacement
         /// (resolved cascades plus the sub-grid waves' first-order part; the orbital motion, so
-        /// `choppiness` does not change it) falls below this (default 0.41, range -2 to 2);
+        /// `choppiness` does not change it) falls below this (default 0.5, range -2 to 2);
         /// higher gives more foam, and whitecaps that grow less steeply with the wind.
-        foam_threshold: f32 = 0.41 => -2.0..=2.0,
-        /// Whitecap cover per unit probability of breaking, once birth and decay balance
-        /// (default 2.3, range 0-100): the foam spreads beyond the fold that makes it. With the
-        /// default threshold it puts the cover within a factor of 2 of Monahan's law at 6-20 m/s.
-        foam_gain: f32 = 2.3 => 0.0..=100.0,
-        /// Time for foam to build and, once the surface stops breaking, to fade to 1/e, seconds
-        /// (default 3.5, the order of observed whitecap decay times; range 0.01-60).
+        foam_threshold: f32 = 0.5 => -2.0..=2.0,
+        /// Whitecap cover per unit probability of breaking, once birth and decay balance, on a
+        /// sea too low for its foam to last longer than `foam_decay_s` (default 0.41, range
+        /// 0-100); `foam_plume_m` raises it with the waves.
+        foam_gain: f32 = 0.41 => 0.0..=100.0,
+        /// Time for foam to build and, once the surface stops breaking, to fade to 1/e on a low
+        /// sea, seconds (default 3.5, the order of observed whitecap decay times; range 0.01-60).
         foam_decay_s: f32 = 3.5 => 0.01..=60.0,
+        /// Significant wave height at which foam lasts twice `foam_decay_s`, m (default 3,
+        /// range 0.1-1000): bigger breakers carry their bubbles deeper and the foam lasts while
+        /// they rise, so the decay time and the cover are (1 + Hs / this) times a low sea's.
+        /// 1000: every sea's foam lasts `foam_decay_s`.
+        foam_plume_m: f32 = 3.0 => 0.1..=1000.0,
         /// Seed of the random sea (default 1, range 0-1000000).
         seed: u32 = 1 => 0..=1000000,
     }
