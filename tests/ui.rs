@@ -85,24 +85,8 @@ fn without_a_display_it_says_how_to_run_headless() {
     assert!(text.contains("no display") && text.contains("pavilion render") && text.contains("xvfb-run"), "{text}");
 }
 
-/// `open --stats`: a SIGTERM writes what the session measured — every UI frame, every render
-/// and the time from a shader saved on disk to the first render after its reload.
-#[test]
-fn the_workbench_writes_its_responsiveness_on_sigterm() {
-    let (_x, display) = xvfb();
-    let shaders = common::shader_copy();
-    let dir = tempfile::tempdir().expect("tmp");
-    let stats = dir.path().join("stats.json");
-    let mut child = on_display(common::pavilion().arg("--shaders").arg(shaders.path()).args(["open", "scenes/tests/sky_only.ron", "--stats"]).arg(&stats), &display);
-    // Edits every few seconds, so one lands once the window is up whatever this machine's speed.
-    std::thread::sleep(Duration::from_secs(10));
-    let tonemap = shaders.path().join("passes/tonemap.wgsl");
-    for i in 0..6 {
-        let mut text = std::fs::read_to_string(&tonemap).expect("tonemap.wgsl");
-        text.push_str(&format!("// edit {i}\n"));
-        std::fs::write(&tonemap, text).expect("write");
-        std::thread::sleep(Duration::from_secs(5));
-    }
+/// Stops the workbench with SIGTERM; its `--stats` record and what it printed.
+fn stop_for_stats(mut child: Child, stats: &std::path::Path) -> (serde_json::Value, String) {
     let killed = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().expect("kill");
     assert!(killed.success());
     let start = Instant::now();
@@ -112,7 +96,29 @@ fn the_workbench_writes_its_responsiveness_on_sigterm() {
     }
     let out = child.wait_with_output().expect("output");
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats).unwrap_or_else(|e| panic!("stats: {e}\n{text}"))).expect("json");
+    let v = serde_json::from_str(&std::fs::read_to_string(stats).unwrap_or_else(|e| panic!("stats: {e}\n{text}"))).expect("json");
+    (v, text)
+}
+
+/// `open --stats`: a SIGTERM writes what the session measured — every UI frame, every render
+/// and the time from a shader saved on disk to the first render after its reload.
+#[test]
+fn the_workbench_writes_its_responsiveness_on_sigterm() {
+    let (_x, display) = xvfb();
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let stats = dir.path().join("stats.json");
+    let child = on_display(common::pavilion().arg("--shaders").arg(shaders.path()).args(["open", "scenes/tests/sky_only.ron", "--stats"]).arg(&stats), &display);
+    // Edits every few seconds, so one lands once the window is up whatever this machine's speed.
+    std::thread::sleep(Duration::from_secs(10));
+    let tonemap = shaders.path().join("passes/tonemap.wgsl");
+    for i in 0..6 {
+        let mut text = std::fs::read_to_string(&tonemap).expect("tonemap.wgsl");
+        text.push_str(&format!("// edit {i}\n"));
+        std::fs::write(&tonemap, text).expect("write");
+        std::thread::sleep(Duration::from_secs(5));
+    }
+    let (v, text) = stop_for_stats(child, &stats);
     let list = |k: &str| v[k].as_array().unwrap_or_else(|| panic!("{k} in {v}")).iter().map(|x| x.as_f64().expect("number")).collect::<Vec<f64>>();
     let (ui, render, edit) = (list("ui_frame_ms"), list("render_ms"), list("edit_to_pixels_ms"));
     assert!(ui.len() >= 2 && render.len() >= 2, "{v}");
@@ -147,17 +153,8 @@ fn the_workbench_survives_losing_the_device_in_a_real_window() {
         std::fs::write(&tonemap, text).expect("write");
         std::thread::sleep(Duration::from_secs(5));
     }
-    let killed = Command::new("kill").args(["-TERM", &child.id().to_string()]).status().expect("kill");
-    assert!(killed.success());
-    let start = Instant::now();
-    while child.try_wait().expect("wait").is_none() {
-        assert!(start.elapsed() < Duration::from_secs(30), "the workbench did not stop on SIGTERM");
-        std::thread::sleep(Duration::from_millis(100));
-    }
-    let out = child.wait_with_output().expect("output");
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let (v, text) = stop_for_stats(child, &stats);
     assert!(text.contains("the device was lost") && text.contains("recovered on a new device"), "{text}");
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats).unwrap_or_else(|e| panic!("stats: {e}\n{text}"))).expect("json");
     let loss = &v["device_lost"][0];
     assert_eq!(loss["recovered"].as_bool(), Some(true), "{v}\n{text}");
     let before = loss["renders_before"].as_u64().expect("renders_before") as usize;
