@@ -202,6 +202,14 @@ impl eframe::App for Window<'_> {
     }
 }
 
+/// The viewport's thread on `live`'s device, with its pipelines' errors as console lines.
+fn viewer_on(live: &Live) -> (Viewer, Vec<String>) {
+    let (device, queue) = (live.renderer.device.clone(), live.renderer.queue.clone());
+    let pass = crate::render::viewport::ViewportPass::new(&device, live.renderer.cache.library().clone());
+    let errors = pass.cache.error_lines().into_iter().map(|e| format!("pipeline {e}")).collect();
+    (Viewer::spawn(device, queue, pass), errors)
+}
+
 /// What the workbench remembers between sessions (eframe's storage; the window's place and
 /// size and the panels' sizes are kept by eframe itself).
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
@@ -431,12 +439,11 @@ impl Workbench {
         let (preset, materials, cameras) = (live.preset.clone(), render_thread::materials(&live), live.scene.cameras.clone());
         let shader_root = live.renderer.cache.library().root().to_path_buf();
         let shader_params = live.renderer.cache.shader_params();
-        let (device, queue) = (live.renderer.device.clone(), live.renderer.queue.clone());
-        let viewport_pass = crate::render::viewport::ViewportPass::new(&device, live.renderer.cache.library().clone());
+        let (viewer, viewer_errors) = viewer_on(&live);
         let mut console: Vec<String> = console;
-        console.extend(viewport_pass.cache.error_lines().into_iter().map(|e| format!("pipeline {e}")));
+        console.extend(viewer_errors);
         Workbench {
-            viewer: Viewer::spawn(device, queue, viewport_pass),
+            viewer,
             render_state: None,
             gpu: None,
             needs_new_window: false,
@@ -590,9 +597,9 @@ impl Workbench {
         };
         self.pipeline_errors = render_thread::pipeline_errors(&carried.live.renderer);
         self.shader_params = carried.live.renderer.cache.shader_params();
-        let (device, queue) = (carried.live.renderer.device.clone(), carried.live.renderer.queue.clone());
-        let viewport_pass = crate::render::viewport::ViewportPass::new(&device, carried.live.renderer.cache.library().clone());
-        self.viewer = Viewer::spawn(device, queue, viewport_pass);
+        let (viewer, viewer_errors) = viewer_on(&carried.live);
+        self.viewer = viewer;
+        self.console.extend(viewer_errors);
         self.thread = RenderThread::resume(carried);
         self.thread_alive = true;
         self.gpu = Some((gpu, adapter));
