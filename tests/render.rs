@@ -175,6 +175,46 @@ fn the_lakeside_renders_a_varied_image() {
 }
 
 #[test]
+fn the_meshes_levels_of_detail_stay_close_and_culling_changes_no_shadow() {
+    let mut r = renderer();
+    let mut v = pavilion::render::View::new();
+    let mut lp = preset("scenes/lakeside.ron");
+    lp.preset.passes.shadows.lod_error_texels = 0.0;
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
+    assert!(!s.lods.is_empty(), "the island's terrain has levels of detail");
+    let (w, h) = (160, 90);
+    r.passes.shadows.reuse = false;
+    let cascades = |r: &Renderer| (0..3).map(|i| r.read_tap(&format!("shadows.cascade{i}")).expect("cascade").rgba).collect::<Vec<_>>();
+    r.passes.shadows.cull = false;
+    r.render_frame(&mut v, &s, &lp.preset, w, h);
+    let whole = cascades(&r);
+    r.passes.shadows.cull = true;
+    v.restart();
+    r.render_frame(&mut v, &s, &lp.preset, w, h);
+    let full = r.final_image().expect("final").to_rgba8();
+    assert!(whole == cascades(&r), "a cascade's culled casters change nothing in its map");
+    let depth_full = r.read_tap("gbuffer.depth").expect("depth").rgba;
+    // Simplified levels within a pixel (and a shadow-map texel) stay close to the full frame.
+    let mut p = lp.preset.clone();
+    (p.passes.gbuffer.lod_error_px, p.passes.shadows.lod_error_texels) = (1.0, 1.0);
+    v.restart();
+    let report = r.render_frame(&mut v, &s, &p, w, h);
+    finite_taps(&r, &report, "levels of detail within a pixel");
+    let near = r.final_image().expect("final").to_rgba8();
+    let (cmp, _) = pavilion::capture::golden::flip_compare(w, h, &full, &near, golden::Tolerance::default());
+    assert!(cmp.mean < 0.03, "FLIP {} at one pixel of error", cmp.mean);
+    // At the range's end the geometry is coarse, but it is still there and finite.
+    (p.passes.gbuffer.lod_error_px, p.passes.shadows.lod_error_texels) = (64.0, 64.0);
+    v.restart();
+    let report = r.render_frame(&mut v, &s, &p, w, h);
+    finite_taps(&r, &report, "the coarsest levels");
+    let depth_coarse = r.read_tap("gbuffer.depth").expect("depth").rgba;
+    assert!(depth_coarse != depth_full, "coarser levels change the surface");
+    let covered = |d: &[f32]| d.chunks_exact(4).filter(|c| c[0] > 0.0).count();
+    assert!(covered(&depth_coarse) * 10 > covered(&depth_full) * 9, "the coarse meshes still cover the view");
+}
+
+#[test]
 fn roughness_and_normal_maps_reach_the_lighting() {
     let mut r = renderer();
     let mut v = pavilion::render::View::new();

@@ -8,7 +8,8 @@
 //! until it has run here, come from the tradeoff tables measured by `pavilion tradeoff`
 //! (`docs/tradeoff-<pass>.csv`: FLIP against the pass's reference for each value of each knob).
 //! The knobs are a pass's `quality` and its numeric knobs that name a setting (the shadows'
-//! `cascades` and `resolution`, the water grid's `rings` and `segments`). Settings are lowered one step at a time, the step that adds
+//! `cascades`, `resolution` and `lod_error_texels`, the G-buffer's `lod_error_px`, the water
+//! grid's `rings` and `segments`). Settings are lowered one step at a time, the step that adds
 //! least error per millisecond saved first, until the frame fits; then the scale shrinks for
 //! what is left.
 
@@ -25,6 +26,7 @@ const TABLES: &[&str] = &[
     include_str!("../../docs/tradeoff-dof.csv"),
     include_str!("../../docs/tradeoff-flare.csv"),
     include_str!("../../docs/tradeoff-fxaa.csv"),
+    include_str!("../../docs/tradeoff-gbuffer.csv"),
     include_str!("../../docs/tradeoff-lanterns.csv"),
     include_str!("../../docs/tradeoff-ocean.csv"),
     include_str!("../../docs/tradeoff-reflection.csv"),
@@ -44,8 +46,15 @@ pub struct Measured {
 }
 
 /// Per pass, per knob (`quality`, or a numeric setting's name), its values from the least
-/// accurate to the most: quality levels in their order, numbers ascending.
+/// accurate to the most: quality levels in their order, numbers ascending (descending for an
+/// error bound such as `lod_error_px`).
 pub type Table = HashMap<String, HashMap<String, Vec<(f64, Measured)>>>;
+
+/// Whether a larger value of `knob` is less accurate (an error bound, `lod_error_px`), where
+/// for other numeric knobs (cascades, rings) a larger one is more.
+fn larger_is_coarser(knob: &str) -> bool {
+    knob.contains("error")
+}
 
 /// A knob's value as a number: a quality level's index in [`Quality::ALL`], else the value.
 fn knob_number(knob: &str, value: &str) -> Option<f64> {
@@ -69,7 +78,11 @@ pub fn parse_tables(csvs: &[&str]) -> Table {
             let values = table.entry(pass.to_string()).or_default().entry(knob.to_string()).or_default();
             values.retain(|(x, _)| *x != v);
             values.push((v, Measured { ms, flip }));
-            values.sort_by(|a, b| a.0.total_cmp(&b.0));
+            if larger_is_coarser(knob) {
+                values.sort_by(|a, b| b.0.total_cmp(&a.0));
+            } else {
+                values.sort_by(|a, b| a.0.total_cmp(&b.0));
+            }
         }
     }
     table
@@ -443,6 +456,23 @@ mod tests {
         b.measured(&p, 1.0, &report(&[("ocean", 50.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]));
         assert!((b.full_at("ocean", &b.setting(&lowered, "ocean")).unwrap_or(0.0) - 5.0).abs() < 1e-9);
         assert!(b.choose(&p, 0.0, 1.0).is_full(), "no budget");
+    }
+
+    #[test]
+    fn an_error_bound_is_lowered_by_raising_it() {
+        let t = parse_tables(&["pass,knob,value,pass_gpu_ms,frame_gpu_ms,flip_mean,psnr_db,pareto\n\
+            gbuffer,lod_error_px,4,40,0,0.01,0,true\n\
+            gbuffer,lod_error_px,0,100,0,0,0,true\n\
+            gbuffer,lod_error_px,1,60,0,0.002,0,true\n"]);
+        assert_eq!(t["gbuffer"]["lod_error_px"].iter().map(|v| v.0).collect::<Vec<_>>(), [4.0, 1.0, 0.0], "least accurate first");
+        let p = Preset::default();
+        assert_eq!(get_knob(&p, "gbuffer", "lod_error_px"), Some(0.0));
+        let mut b = FrameBudget::with_table(t);
+        b.measured(&p, 1.0, &report(&[("gbuffer", 100.0)]));
+        let c = b.choose(&p, 70.0, 1.0);
+        assert_eq!(c.describe(), "gbuffer lod_error_px 0 → 1");
+        assert_eq!(get_knob(&c.apply(&p), "gbuffer", "lod_error_px"), Some(1.0));
+        assert!((c.predicted_ms - 60.0).abs() < 1e-9, "{c:?}");
     }
 
     #[test]

@@ -236,7 +236,7 @@ impl Renderer {
         let lanterns = f.pass("lanterns", lanterns_on, |f, ()| ps.lanterns.record(f, scene, caster, &p.lanterns, t, lanterns_lit));
         let lanterns = lanterns.unwrap_or_else(|| ps.lanterns.off(f.queue, &p.lanterns, t));
         // 6. materials into the G-buffer, then the occlusion of the sky light.
-        let gbuffer = f.pass("gbuffer", Ok(()), |f, ()| ps.gbuffer.record(f, scene, targets, &p.gbuffer));
+        let gbuffer = f.pass("gbuffer", Ok(()), |f, ()| ps.gbuffer.record(f, scene, targets, &frame.camera, &p.gbuffer));
         let ssao_on = enabled(p.ssao.enabled, "ssao").and(gbuffer.clone().ok_or(Skip("the G-buffer is missing".into())));
         let occlusion = f.pass("ssao", ssao_on, |f, g| ps.ssao.record(f, &g, preset.camera.fov_deg, &p.ssao)).unwrap_or_else(|| ps.ssao.off(&mut f));
         // 7. lighting: the directional light and the image-based sky light; the lanterns' light.

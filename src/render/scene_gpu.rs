@@ -39,6 +39,59 @@ pub struct Draw {
     pub double_sided: bool,
     /// World-space centre of its bounds, for sorting blended draws back to front.
     pub center: Vec3,
+    /// Radius of the sphere around `center` that holds it.
+    pub radius: f32,
+    /// Its mesh's levels of detail in [`GpuScene::lods`], when it has them.
+    pub lod: Option<usize>,
+    /// World from the mesh's space, and the largest scale it applies (for the levels' errors).
+    pub world: Mat4,
+    pub scale: f32,
+}
+
+/// One cluster of a mesh's levels of detail: its bounds in the mesh's space and, per level
+/// from the full triangles to the coarsest, its range in the index buffer and its error.
+#[derive(Clone, Debug)]
+pub struct ClusterGpu {
+    pub center: Vec3,
+    pub radius: f32,
+    pub levels: Vec<ClusterLevel>,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct ClusterLevel {
+    pub first_index: u32,
+    pub index_count: u32,
+    /// Bound on its distance from the full surface, in the mesh's units.
+    pub error: f32,
+}
+
+/// Which clusters a view draws and at which level: given a cluster's world bounding sphere
+/// (centre, radius) and its levels' world errors (ascending, 0 first), the level, or `None`
+/// where the view cannot see it.
+pub type Pick<'p> = &'p dyn Fn(Vec3, f32, &[f32]) -> Option<usize>;
+
+/// A view's frustum as planes (`n · p + d ≥ 0` inside), for culling bounding spheres.
+#[derive(Clone, Debug)]
+pub struct Frustum {
+    planes: Vec<glam::Vec4>,
+}
+
+impl Frustum {
+    /// The side planes of `clip_from_world` (any depth convention), and with `depth` also its
+    /// near and far planes (clip depth 0 … w, as wgpu's).
+    pub fn new(clip_from_world: Mat4, depth: bool) -> Frustum {
+        let r = |i: usize| clip_from_world.row(i);
+        let mut planes = vec![r(3) + r(0), r(3) - r(0), r(3) + r(1), r(3) - r(1)];
+        if depth {
+            planes.extend([r(2), r(3) - r(2)]);
+        }
+        Frustum { planes }
+    }
+
+    /// Whether any of the sphere may be inside.
+    pub fn sees(&self, center: Vec3, radius: f32) -> bool {
+        self.planes.iter().all(|p| p.truncate().dot(center) + p.w >= -radius * p.truncate().length())
+    }
 }
 
 pub struct GpuMaterial {
@@ -63,6 +116,8 @@ pub struct GpuScene {
     pub lights: Vec<LightData>,
     /// The glTF files' cameras, in world space.
     pub cameras: Vec<crate::scene::mesh::CameraData>,
+    /// Per mesh with levels of detail, its clusters ([`Draw::lod`] indexes this).
+    pub lods: Vec<Vec<ClusterGpu>>,
 }
 
 impl GpuScene {
@@ -83,6 +138,7 @@ impl GpuScene {
         let mut hi = Vec3::splat(f32::NEG_INFINITY);
         let mut samplers: std::collections::HashMap<SamplerData, wgpu::Sampler> = Default::default();
         let mut lights = Vec::new();
+        let mut lods: Vec<Vec<ClusterGpu>> = Vec::new();
         let defaults = DefaultTextures::new(device, queue);
         for (asset, placement, aref) in &scene.assets {
             let mat_base = materials.len();
@@ -123,12 +179,36 @@ impl GpuScene {
                 materials.push(GpuMaterial { name: m.name.clone(), source: m.clone(), uniform, bind_group });
             }
             let mut mesh_ranges = Vec::with_capacity(asset.meshes.len());
+            let mut mesh_lods = Vec::with_capacity(asset.meshes.len());
             for mesh in &asset.meshes {
                 let base_vertex = vertices.len() as i32;
                 let first_index = indices.len() as u32;
                 vertices.extend_from_slice(&mesh.vertices);
                 indices.extend_from_slice(&mesh.indices);
                 mesh_ranges.push((first_index, mesh.indices.len() as u32, base_vertex));
+                // The levels follow the full index data, so drawing a mesh whole is unchanged.
+                let clusters = crate::scene::lod::build(&mesh.vertices, &mesh.indices);
+                mesh_lods.push((!clusters.is_empty()).then(|| {
+                    lods.push(
+                        clusters
+                            .into_iter()
+                            .map(|c| ClusterGpu {
+                                center: c.center,
+                                radius: c.radius,
+                                levels: c
+                                    .levels
+                                    .into_iter()
+                                    .map(|l| {
+                                        let first_index = indices.len() as u32;
+                                        indices.extend_from_slice(&l.indices);
+                                        ClusterLevel { first_index, index_count: l.indices.len() as u32, error: l.error }
+                                    })
+                                    .collect(),
+                            })
+                            .collect(),
+                    );
+                    lods.len() - 1
+                }));
             }
             for node in &asset.nodes {
                 let world = *placement * node.world_from_local;
@@ -157,6 +237,10 @@ impl GpuScene {
                     alpha: m.alpha_mode,
                     double_sided: m.double_sided,
                     center: (dlo + dhi) * 0.5,
+                    radius: if mesh.vertices.is_empty() { 0.0 } else { (dhi - dlo).length() * 0.5 },
+                    lod: mesh_lods[node.mesh],
+                    world,
+                    scale: world.x_axis.truncate().length().max(world.y_axis.truncate().length()).max(world.z_axis.truncate().length()),
                 });
                 let flags = [if mesh.has_colors { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0];
                 objects.push(ObjectGpu { world_from_local: world.to_cols_array_2d(), normal_from_local: normal.to_cols_array_2d(), flags });
@@ -177,6 +261,7 @@ impl GpuScene {
             indices.extend([0, 0, 0]);
         }
         let triangles = draws.iter().map(|d| d.index_count as usize / 3).sum();
+        let lods = lods;
         GpuScene {
             vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("scene::vertices"),
@@ -200,6 +285,7 @@ impl GpuScene {
             hdri: scene.hdri.clone().map(|m| crate::render::hdri::GpuHdri::upload(device, queue, m)),
             lights,
             cameras: scene.cameras(),
+            lods,
         }
     }
 
@@ -226,6 +312,40 @@ impl GpuScene {
                 pass.set_bind_group(g, &self.materials[d.material].bind_group, &[]);
             }
             pass.draw_indexed(d.first_index..d.first_index + d.index_count, d.base_vertex, d.object..d.object + 1);
+        }
+    }
+
+    /// Records the draws `keep` selects as `pick` sees them: a mesh with levels of detail
+    /// cluster by cluster at the level `pick` chooses, another whole; what `pick` cannot see
+    /// is left out.
+    pub fn draw_picked<'a>(&'a self, pass: &mut wgpu::RenderPass<'a>, material_group: Option<u32>, keep: impl Fn(&Draw) -> bool, pick: Pick) {
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        let mut errors = Vec::new();
+        for d in self.draws.iter().filter(|d| keep(d)) {
+            let mut bound = false;
+            let mut draw = |pass: &mut wgpu::RenderPass<'a>, first: u32, count: u32| {
+                if let (Some(g), false) = (material_group, bound) {
+                    pass.set_bind_group(g, &self.materials[d.material].bind_group, &[]);
+                    bound = true;
+                }
+                pass.draw_indexed(first..first + count, d.base_vertex, d.object..d.object + 1);
+            };
+            match d.lod.and_then(|i| self.lods.get(i)) {
+                Some(clusters) => {
+                    for c in clusters {
+                        errors.clear();
+                        errors.extend(c.levels.iter().map(|l| l.error * d.scale));
+                        let Some(l) = pick(d.world.transform_point3(c.center), c.radius * d.scale, &errors).and_then(|l| c.levels.get(l)) else { continue };
+                        draw(pass, l.first_index, l.index_count);
+                    }
+                }
+                None => {
+                    if pick(d.center, d.radius, &[0.0]).is_some() {
+                        draw(pass, d.first_index, d.index_count);
+                    }
+                }
+            }
         }
     }
 

@@ -6,6 +6,7 @@ pub mod camera;
 pub mod glb_write;
 pub mod gltf_load;
 pub mod hdri;
+pub mod lod;
 pub mod mesh;
 pub mod moon;
 pub mod noise;

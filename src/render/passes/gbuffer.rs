@@ -5,7 +5,8 @@
 //! gbuffer.emissive, gbuffer.depth.
 //! Shader: shaders/passes/gbuffer.wgsl
 
-use super::{ran, LastFrame, Outcome, Pass, PassInit, Skip, TapSpec};
+use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use crate::settings::preset::Preset;
 use crate::render::taps::{TapKind, TapSource};
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
@@ -99,7 +100,7 @@ impl GBufferPass {
         GBufferPass { pipeline, single_sided, options }
     }
 
-    pub fn record(&self, f: &mut Frame, scene: &GpuScene, targets: &Targets, p: &GBufferParams) -> Outcome<GBuffer> {
+    pub fn record(&self, f: &mut Frame, scene: &GpuScene, targets: &Targets, camera: &crate::scene::camera::Camera, p: &GBufferParams) -> Outcome<GBuffer> {
         let flag = |b: bool| if b { 1.0f32 } else { 0.0 };
         let options = GBufferOptionsGpu { flags: [flag(p.normal_maps), flag(p.roughness_maps), flag(p.occlusion_maps), 0.0] };
         f.queue.write_buffer(&self.options, 0, bytemuck::bytes_of(&options));
@@ -129,16 +130,45 @@ impl GBufferPass {
         pass.set_bind_group(0, &bind, &[]);
         // Blended materials are drawn forward by the transparent pass, not here.
         let opaque = |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend;
+        let pick = lod_pick(camera, targets.height, p.lod_error_px);
+        let pick = pick.as_ref().map(|p| p as crate::render::scene_gpu::Pick);
+        fn draw<'a>(pass: &mut wgpu::RenderPass<'a>, scene: &'a GpuScene, pick: Option<crate::render::scene_gpu::Pick>, single_sided: bool) {
+            let keep = |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend && d.double_sided != single_sided;
+            match pick {
+                Some(pick) => scene.draw_picked(pass, Some(1), keep, pick),
+                None => scene.draw(pass, Some(1), keep),
+            }
+        }
         pass.set_pipeline(both);
-        scene.draw(&mut pass, Some(1), |d| opaque(d) && d.double_sided);
+        draw(&mut pass, scene, pick, false);
         if scene.draws.iter().any(|d| opaque(d) && !d.double_sided) {
             pass.set_pipeline(front);
-            scene.draw(&mut pass, Some(1), |d| opaque(d) && !d.double_sided);
+            draw(&mut pass, scene, pick, true);
         }
         let t = targets;
         let out = GBuffer { albedo: t.albedo.view.clone(), normal: t.normal.view.clone(), material: t.material.view.clone(), emissive: t.emissive.view.clone(), depth: t.depth.view.clone(), width: t.width, height: t.height };
         ran(out, "always")
     }
+}
+
+/// How the camera picks the meshes' levels: the coarsest whose error, at the nearest point
+/// of a cluster's bounds, is at most `error_px` pixels of a frame `height` pixels high; what
+/// is outside the frustum is not drawn. `None` (every mesh whole) when `error_px` is 0.
+pub fn lod_pick(camera: &crate::scene::camera::Camera, height: u32, error_px: f32) -> Option<impl Fn(glam::Vec3, f32, &[f32]) -> Option<usize> + use<>> {
+    if !(error_px > 0.0) {
+        return None;
+    }
+    // The G-buffer's projection is jittered by under a pixel: the spheres are grown for it.
+    let frustum = crate::render::scene_gpu::Frustum::new(camera.clip_from_world(), false);
+    let pixels_per_radian = height.max(1) as f32 / (2.0 * (camera.fov_y_rad * 0.5).tan());
+    let (eye, near) = (camera.position, camera.near_m);
+    Some(move |center: glam::Vec3, radius: f32, errors: &[f32]| {
+        if !frustum.sees(center, radius * 1.01 + 0.01) {
+            return None;
+        }
+        let distance = (center.distance(eye) - radius).max(near);
+        Some(crate::scene::lod::pick(errors.iter().copied(), error_px * distance / pixels_per_radian))
+    })
 }
 
 impl Pass for GBufferPass {
@@ -148,6 +178,12 @@ impl Pass for GBufferPass {
 
     fn new(init: &mut PassInit) -> Self {
         GBufferPass::new(init.device, init.cache)
+    }
+
+    /// The meshes' level of detail: what the interactive budget may coarsen.
+    fn knobs(base: &Preset) -> Option<PassKnobs> {
+        let knobs = PassKnobs::new("gbuffer", &["gbuffer"], base, |_| {}, |p| p.passes.gbuffer.lod_error_px = 0.0);
+        Some(knobs.knob("lod_error_px", &[0.0f32, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0], |p, e| p.passes.gbuffer.lod_error_px = e))
     }
 
     fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {

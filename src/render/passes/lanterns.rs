@@ -337,7 +337,10 @@ impl LanternsPass {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            caster.draw(&mut pass, f.cache, scene, &bind)?;
+            // Only what the face sees (the nearest depth wins, so leaving out the rest changes nothing).
+            let frustum = crate::render::scene_gpu::Frustum::new(glam::Mat4::from_cols_array_2d(&g.faces[layer]), true);
+            let pick = |c: glam::Vec3, r: f32, _: &[f32]| frustum.sees(c, r).then_some(0);
+            caster.draw(&mut pass, f.cache, scene, &bind, Some(&pick))?;
         }
         self.renders += (n * 6) as u32;
         self.key = key;

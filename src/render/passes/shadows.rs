@@ -10,7 +10,7 @@
 //! Bias: a slope-scaled normal offset plus a constant depth bias, both in texels of the
 //! cascade, so they scale with the cascade's resolution (no acne, no peter-panning).
 
-use glam::{Vec3, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 use wgpu::util::DeviceExt;
 
 use super::{ran, reused, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
@@ -18,7 +18,7 @@ use crate::render::taps::{TapKind, TapSource};
 use crate::settings::preset::Preset;
 use crate::render::frame::{Frame, FrameSetup};
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
-use crate::render::scene_gpu::GpuScene;
+use crate::render::scene_gpu::{Frustum, GpuScene, Pick};
 use crate::render::targets::{Target, DEPTH_FORMAT};
 use crate::settings::Quality;
 use crate::shader::layout::TexDim;
@@ -150,15 +150,21 @@ pub struct DepthCaster {
 impl DepthCaster {
     /// Draws every shadow caster of `scene` into `pass`, whose group 0 is `view` (a
     /// `CascadeView` and the objects): opaque ones, then the alpha-tested ones.
-    pub fn draw<'a>(&self, pass: &mut wgpu::RenderPass<'a>, cache: &'a PipelineCache, scene: &'a GpuScene, view: &'a wgpu::BindGroup) -> Result<(), Skip> {
+    /// With `pick`, the casters are drawn as it sees them (clusters it cannot see left out;
+    /// depth keeps the nearest, so the order does not matter).
+    pub fn draw<'a>(&self, pass: &mut wgpu::RenderPass<'a>, cache: &'a PipelineCache, scene: &'a GpuScene, view: &'a wgpu::BindGroup, pick: Option<Pick>) -> Result<(), Skip> {
         use crate::scene::mesh::AlphaMode;
         let (Some(opaque), Some(masked)) = (cache.get_render(self.pipeline), cache.get_render(self.masked)) else { return Err(Skip::NOT_COMPILED) };
         pass.set_bind_group(0, view, &[]);
+        let draw = |pass: &mut wgpu::RenderPass<'a>, group, keep: &dyn Fn(&crate::render::scene_gpu::Draw) -> bool| match pick {
+            Some(pick) => scene.draw_picked(pass, group, keep, pick),
+            None => scene.draw(pass, group, keep),
+        };
         pass.set_pipeline(opaque);
-        scene.draw(pass, None, |d| d.casts_shadow && d.alpha == AlphaMode::Opaque);
+        draw(pass, None, &|d| d.casts_shadow && d.alpha == AlphaMode::Opaque);
         if scene.draws.iter().any(|d| d.casts_shadow && d.alpha != AlphaMode::Opaque) {
             pass.set_pipeline(masked);
-            scene.draw(pass, Some(1), |d| d.casts_shadow && d.alpha != AlphaMode::Opaque);
+            draw(pass, Some(1), &|d| d.casts_shadow && d.alpha != AlphaMode::Opaque);
         }
         Ok(())
     }
@@ -185,6 +191,9 @@ pub struct ShadowsPass {
     /// Keep the maps while what they were drawn from holds (default true). `bench` and
     /// `tradeoff` turn it off: they time the pass's work, frame after still frame.
     pub reuse: bool,
+    /// Leave out of each cascade what its box does not hold (default true; off draws every
+    /// caster whole into every cascade, which gives the same maps).
+    pub cull: bool,
 }
 
 /// Everything the sun's cascades depend on: while it is the same, the maps are still right
@@ -192,7 +201,7 @@ pub struct ShadowsPass {
 #[derive(PartialEq)]
 struct DrawnFrom {
     cascades: Vec<u8>,
-    settings: [u32; 5],
+    settings: [u32; 6],
     casters: [wgpu::Buffer; 3],
     pipelines: [Option<wgpu::RenderPipeline>; 4],
 }
@@ -245,7 +254,7 @@ impl ShadowsPass {
         let moments_pipeline = cache.register(&MOMENTS_PIPELINE, super::fullscreen(MOMENTS_FORMAT));
         let blur_pipeline = cache.register(&BLUR_PIPELINE, super::fullscreen(MOMENTS_FORMAT));
         let moments_dummy = Target::new(device, "shadows::no_moments", 1, 1, 2, MOMENTS_FORMAT);
-        ShadowsPass { pipeline, masked, map: None, dummy, cascade_buffers, uniform, sampler, last, moments_pipeline, blur_pipeline, moments: None, moments_dummy, drawn: None, reuse: true }
+        ShadowsPass { pipeline, masked, map: None, dummy, cascade_buffers, uniform, sampler, last, moments_pipeline, blur_pipeline, moments: None, moments_dummy, drawn: None, reuse: true, cull: true }
     }
 
     /// What the shadowed passes read; `on` says whether it holds this frame's shadows.
@@ -333,7 +342,7 @@ impl ShadowsPass {
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&cascades));
         let drawn = DrawnFrom {
             cascades: bytemuck::bytes_of(&cascades).to_vec(),
-            settings: [count, res, p.filter as u32, p.evsm_exponent.to_bits(), p.blur_texels.to_bits()],
+            settings: [count, res, p.filter as u32, p.evsm_exponent.to_bits(), p.blur_texels.to_bits(), p.lod_error_texels.to_bits()],
             casters: [scene.vertices.clone(), scene.indices.clone(), scene.objects.clone()],
             pipelines: [self.pipeline, self.masked, self.moments_pipeline, self.blur_pipeline].map(|id| f.cache.get_render(id).cloned()),
         };
@@ -360,7 +369,11 @@ impl ShadowsPass {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            caster.draw(&mut pass, f.cache, scene, &bind)?;
+            // Only what the cascade's box holds, at the level its texels resolve.
+            let frustum = Frustum::new(Mat4::from_cols_array_2d(&cascades.light_from_world[i]), true);
+            let allowed = p.lod_error_texels.max(0.0) * cascades.texel_world[i];
+            let pick = |c: Vec3, r: f32, errors: &[f32]| frustum.sees(c, r).then(|| crate::scene::lod::pick(errors.iter().copied(), allowed));
+            caster.draw(&mut pass, f.cache, scene, &bind, (self.cull || allowed > 0.0).then_some(&pick as Pick))?;
         }
         if p.filter != ShadowFilter::Pcf {
             self.record_moments(f, p, count, res)?;
@@ -460,13 +473,14 @@ impl Pass for ShadowsPass {
     fn knobs(base: &Preset) -> Option<PassKnobs> {
         let reference = |p: &mut Preset| {
             let s = &mut p.passes.shadows;
-            (s.quality, s.resolution, s.cascades) = (Quality::Reference, 4096, 4);
+            (s.quality, s.resolution, s.cascades, s.lod_error_texels) = (Quality::Reference, 4096, 4, 0.0);
         };
         let knobs = PassKnobs::new("shadows", &["shadows", "lighting"], base, |p| p.passes.shadows.enabled = true, reference)
             .knob("quality", &Quality::ALL, |p, q| p.passes.shadows.quality = q)
             .knob("resolution", &[512u32, 1024, 2048, 4096], |p, r| p.passes.shadows.resolution = r)
             .knob("cascades", &[1u32, 2, 3, 4], |p, c| p.passes.shadows.cascades = c)
-            .knob("filter", &[ShadowFilter::Vsm, ShadowFilter::Evsm], |p, f| p.passes.shadows.filter = f);
+            .knob("filter", &[ShadowFilter::Vsm, ShadowFilter::Evsm], |p, f| p.passes.shadows.filter = f)
+            .knob("lod_error_texels", &[0.0f32, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0], |p, e| p.passes.shadows.lod_error_texels = e);
         Some(knobs)
     }
 }

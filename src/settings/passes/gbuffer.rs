@@ -3,7 +3,8 @@
 use crate::settings;
 
 settings! {
-    /// Tunables under `passes.gbuffer`: switches that isolate what the material maps contribute.
+    /// Tunables under `passes.gbuffer`: the meshes' level of detail, and switches that isolate
+    /// what the material maps contribute.
     pub struct GBufferParams {
         /// Apply normal maps (default true). Off shows the geometric normals.
         normal_maps: bool = true,
@@ -11,5 +12,10 @@ settings! {
         roughness_maps: bool = true,
         /// Apply the materials' occlusion maps (default true).
         occlusion_maps: bool = true,
+        /// Largest error of the meshes' simplified levels, in pixels of the frame (default 0:
+        /// every mesh at full detail; range 0-64). Above 0 each cluster of a large mesh is drawn
+        /// at its coarsest level whose error, seen from the camera at the cluster's nearest
+        /// point, is under this, and clusters out of view are not drawn.
+        lod_error_px: f32 = 0.0 => 0.0..=64.0,
     }
 }

@@ -47,5 +47,10 @@ settings! {
         light_bleed_reduction: f32 = 0.3 => 0.0..=0.95,
         /// EVSM: exponent of the positive warp (default 40, range 1-42; 42 is the largest 32-bit floats hold).
         evsm_exponent: f32 = 40.0 => 1.0..=42.0,
+        /// Largest error of the casters' simplified levels, in texels of each cascade (default 1,
+        /// range 0-64; 0: every caster at full detail). Each cascade draws a large mesh's
+        /// clusters at the coarsest level within it (a texel's error moves a shadow edge by
+        /// less than the PCF kernel blurs it); what is outside a cascade is never drawn into it.
+        lod_error_texels: f32 = 1.0 => 0.0..=64.0,
     }
 }
