@@ -150,6 +150,30 @@ fn luts_and_environment_recompute_only_when_their_inputs_change() {
     p.passes.sky.aerosol_optical_depth *= 4.0;
     r.render_frame(&mut v, &s, &p, 32, 18);
     assert_eq!(r.passes.sky.bakes, 2, "new atmosphere parameters rebake the LUTs");
+    // The sky-view and aerial LUTs are kept while what they read of the view holds.
+    v.restart();
+    r.render_frame(&mut v, &s, &p, 32, 18);
+    let views = r.passes.sky.views;
+    v.restart();
+    r.render_frame(&mut v, &s, &p, 32, 18);
+    assert_eq!(r.passes.sky.views, views, "the same frame again reuses the view-dependent LUTs");
+    let mut moved = p.clone();
+    moved.camera.position[1] += 50.0;
+    v.restart();
+    r.render_frame(&mut v, &s, &moved, 32, 18);
+    assert_eq!(r.passes.sky.views, views + 1, "a camera that moved computes them anew");
+    // A reloaded shader the sky does not use keeps both; one of its LUTs' redoes both.
+    let read = |rel: &str| std::fs::read_to_string(common::shaders().join(rel)).expect("shader");
+    r.render_frame(&mut v, &s, &p, 32, 18);
+    let captures = r.passes.environment.captures;
+    let (rebuilt, errors) = r.cache.set_source("passes/tonemap.wgsl", read("passes/tonemap.wgsl") + "\n// edited\n");
+    assert!(rebuilt > 0 && errors.is_empty(), "{errors:?}");
+    r.render_frame(&mut v, &s, &p, 32, 18);
+    assert_eq!((r.passes.sky.bakes, r.passes.environment.captures), (2, captures), "the tone mapper's reload keeps the LUTs and the capture");
+    let (rebuilt, errors) = r.cache.set_source("passes/sky_transmittance.wgsl", read("passes/sky_transmittance.wgsl") + "\n// edited\n");
+    assert!(rebuilt > 0 && errors.is_empty(), "{errors:?}");
+    r.render_frame(&mut v, &s, &p, 32, 18);
+    assert_eq!((r.passes.sky.bakes, r.passes.environment.captures), (3, captures + 1), "the transmittance LUT's reload rebakes and captures anew");
 }
 
 #[test]

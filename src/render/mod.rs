@@ -210,7 +210,7 @@ impl Renderer {
         let physical_background = hdri_background.is_none() && (p.sky.enabled || p.sky.aerial_perspective);
         let sky_needed = physical_background || (p.environment.enabled && hdri.is_none()) || clouds_wanted;
         let luts = match sky_needed {
-            true => ps.sky.prepare(&mut f, &p.sky),
+            true => ps.sky.prepare(&mut f, &p.sky, &view_gpu),
             false => Err(Skip("passes.sky.enabled and aerial_perspective are false and nothing else needs the atmosphere".into())),
         };
         let sky_luts = || luts.clone().map_err(|_| Skip("the sky LUTs are missing".into()));
@@ -220,8 +220,10 @@ impl Renderer {
             Some((hp, g)) => Ok(passes::environment::EnvSource::Hdri(g, hp)),
             None => luts.as_ref().map(|l| passes::environment::EnvSource::Sky(l, cover)).map_err(|_| Skip("the sky LUTs are missing".into())),
         });
-        // A reloaded shader (the sky's, the capture's or a module of theirs) captures anew.
-        env_key.extend([self.cache.builds() as u32, (self.cache.builds() >> 32) as u32]);
+        // A reloaded shader of the sky's LUTs or of the capture (or a module of theirs) captures
+        // anew; other reloads keep the capture.
+        let built = ps.sky.luts_built(&self.cache).max(ps.environment.built(&self.cache));
+        env_key.extend([built as u32, (built >> 32) as u32]);
         let captured = f.pass("environment", env_on, |f, src| ps.environment.record(f, &mut view.environment, &p.environment, src, env_key));
         // 3. the FFT ocean at this time of day.
         let ocean = f.pass("ocean", enabled(p.ocean.enabled, "ocean"), |f, ()| ps.ocean.record(f, &mut view.ocean, &p.ocean, frame.time_s));

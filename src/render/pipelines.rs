@@ -53,6 +53,8 @@ struct Entry {
     /// pipeline was built with.
     params: Vec<ShaderParam>,
     constants: Vec<(String, f64)>,
+    /// The cache's build count when this pipeline was last built (0: never).
+    built: u64,
 }
 
 pub struct PipelineCache {
@@ -86,7 +88,7 @@ impl PipelineCache {
     /// Registers a pipeline and tries to build it. The ID is valid even if the build failed.
     pub fn register(&mut self, decl: &'static PipelineDecl, kind: PipelineKind) -> PipelineId {
         let layouts = decl.bind_group_layouts(&self.device);
-        self.entries.push(Entry { decl, kind, layouts, pipeline: None, error: None, params: Vec::new(), constants: Vec::new() });
+        self.entries.push(Entry { decl, kind, layouts, pipeline: None, error: None, params: Vec::new(), constants: Vec::new(), built: 0 });
         let id = PipelineId(self.entries.len() - 1);
         // A failed build is recorded on the entry; the ID stays valid.
         let _ = self.build(id);
@@ -236,6 +238,12 @@ impl PipelineCache {
         self.builds
     }
 
+    /// The latest build among `ids`: a cache of what those pipelines computed is redone when
+    /// it changes, and kept while other shaders are reloaded.
+    pub fn built(&self, ids: &[PipelineId]) -> u64 {
+        ids.iter().filter_map(|id| self.entries.get(id.0)).map(|e| e.built).max().unwrap_or(0)
+    }
+
     /// Changes whenever a build may have changed [`Self::shader_params`].
     pub fn params_version(&self) -> u64 {
         self.params_version
@@ -269,6 +277,7 @@ impl PipelineCache {
         match result {
             Ok((p, reflected, constants)) => {
                 self.builds += 1;
+                entry.built = self.builds;
                 entry.pipeline = Some(p);
                 entry.error = None;
                 entry.params = reflected;

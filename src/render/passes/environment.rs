@@ -156,6 +156,13 @@ pub enum EnvSource<'a> {
     Hdri(&'a crate::render::hdri::GpuHdri, &'a crate::render::passes::HdriParams),
 }
 
+impl EnvironmentPass {
+    /// The latest build of the capture's pipelines.
+    pub fn built(&self, cache: &crate::render::pipelines::PipelineCache) -> u64 {
+        cache.built(&[self.capture, self.hdri_capture, self.filter])
+    }
+}
+
 pub struct EnvironmentPass {
     capture: PipelineId,
     hdri_capture: PipelineId,

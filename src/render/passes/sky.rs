@@ -200,8 +200,13 @@ pub struct SkyPass {
     pub clamp_sampler: wgpu::Sampler,
     pub wrap_sampler: wgpu::Sampler,
     /// What the transmittance and multiscattering LUTs were baked from: the atmosphere and
-    /// the pipelines' build count (a reloaded shader bakes them again).
+    /// the latest build of their pipelines (a reload of their shaders bakes them again).
     baked: Option<(AtmosphereGpu, u64)>,
+    /// What the sky-view and aerial-perspective LUTs were last computed from (the atmosphere,
+    /// the pipelines, their parameters and the view's fields they read).
+    viewed: Option<Vec<u32>>,
+    /// Times the sky-view and aerial LUTs were computed (for tests).
+    pub views: u32,
     /// How many times those two LUTs have been computed (for tests and `--explain`).
     pub bakes: u32,
 }
@@ -236,20 +241,44 @@ impl SkyPass {
             // Wraps in azimuth (u); v never leaves [0, 1] (sky_view_uv clamps it to texel centres).
             wrap_sampler: super::linear_sampler(device, "sky::wrap", wgpu::AddressMode::Repeat),
             baked: None,
+            viewed: None,
+            views: 0,
             bakes: 0,
         }
     }
 
     /// Computes the LUTs the frame needs: transmittance and multiple scattering only if the
     /// atmosphere changed, then the sky view and aerial perspective.
-    pub fn prepare(&mut self, f: &mut Frame, p: &SkyParams) -> Result<SkyLuts, Skip> {
+    /// The latest build of the LUTs' pipelines: what was computed from the LUTs is stale when
+    /// it changes.
+    pub fn luts_built(&self, cache: &PipelineCache) -> u64 {
+        cache.built(&[self.transmittance_pipeline, self.multiscatter_pipeline, self.view_pipeline, self.aerial_pipeline])
+    }
+
+    pub fn prepare(&mut self, f: &mut Frame, p: &SkyParams, view: &ViewGpu) -> Result<SkyLuts, Skip> {
         let atmosphere = Atmosphere::from_params(p).gpu();
-        let rebake = self.baked != Some((atmosphere, f.cache.builds()));
         let ids = [self.transmittance_pipeline, self.multiscatter_pipeline, self.view_pipeline, self.aerial_pipeline];
+        // The two LUTs of the atmosphere alone are kept until it or their shaders change.
+        let built = f.cache.built(&ids[..2]);
+        let rebake = self.baked != Some((atmosphere, built));
         let Some(pipes) = ids.iter().map(|&id| f.cache.get_compute(id)).collect::<Option<Vec<_>>>() else { return Err(Skip::NOT_COMPILED) };
+        let lut_params = SkyLutGpu { params: [view_steps(p.quality) as f32, p.intensity, 1.0, 0.0] };
+        let aerial_params = SkyLutGpu { params: [4.0f32, p.intensity, p.aerial_distance_scale, 0.0] };
+        // The view-dependent LUTs read only these of the view: while they hold (a still
+        // camera, the same time of day) the last ones are still right.
+        let mut viewed: Vec<u32> = bytemuck::cast_slice(bytemuck::bytes_of(&atmosphere)).to_vec();
+        viewed.extend(bytemuck::cast_slice::<_, u32>(bytemuck::bytes_of(&lut_params)));
+        viewed.extend(bytemuck::cast_slice::<_, u32>(bytemuck::bytes_of(&aerial_params)));
+        viewed.extend(bytemuck::cast_slice::<_, u32>(bytemuck::cast_slice::<[f32; 4], u8>(&view.world_from_clip)));
+        for v in [view.camera_pos, view.viewport, view.dir_to_sun, view.sun_top, view.dir_to_moon, view.moon_top] {
+            viewed.extend(v.map(f32::to_bits));
+        }
+        let built_all = f.cache.built(&ids);
+        viewed.extend([built_all as u32, (built_all >> 32) as u32]);
+        let review = rebake || self.viewed.as_ref() != Some(&viewed);
         f.queue.write_buffer(&self.atmosphere_buffer, 0, bytemuck::bytes_of(&atmosphere));
-        f.queue.write_buffer(&self.lut_uniform, 0, bytemuck::bytes_of(&SkyLutGpu { params: [view_steps(p.quality) as f32, p.intensity, 1.0, 0.0] }));
-        f.queue.write_buffer(&self.aerial_uniform, 0, bytemuck::bytes_of(&SkyLutGpu { params: [4.0f32, p.intensity, p.aerial_distance_scale, 0.0] }));
+        f.queue.write_buffer(&self.lut_uniform, 0, bytemuck::bytes_of(&lut_params));
+        f.queue.write_buffer(&self.aerial_uniform, 0, bytemuck::bytes_of(&aerial_params));
         let tex = wgpu::BindingResource::TextureView;
         let samp = wgpu::BindingResource::Sampler(&self.clamp_sampler);
         let atm = self.atmosphere_buffer.as_entire_binding();
@@ -285,17 +314,23 @@ impl SkyPass {
             pass.set_bind_group(0, &m_bind, &[]);
             pass.dispatch_workgroups(MULTISCATTER_SIZE.div_ceil(8), MULTISCATTER_SIZE.div_ceil(8), 1);
         }
-        pass.set_pipeline(pipes[2]);
-        pass.set_bind_group(0, &v0, &[]);
-        pass.set_bind_group(1, &v1, &[]);
-        pass.dispatch_workgroups(SKY_VIEW_SIZE.0.div_ceil(8), SKY_VIEW_SIZE.1.div_ceil(8), 1);
-        pass.set_pipeline(pipes[3]);
-        pass.set_bind_group(0, &a0, &[]);
-        pass.set_bind_group(1, &a1, &[]);
-        pass.dispatch_workgroups(AERIAL_SIZE.div_ceil(8), AERIAL_SIZE.div_ceil(8), 1);
+        if review {
+            pass.set_pipeline(pipes[2]);
+            pass.set_bind_group(0, &v0, &[]);
+            pass.set_bind_group(1, &v1, &[]);
+            pass.dispatch_workgroups(SKY_VIEW_SIZE.0.div_ceil(8), SKY_VIEW_SIZE.1.div_ceil(8), 1);
+            pass.set_pipeline(pipes[3]);
+            pass.set_bind_group(0, &a0, &[]);
+            pass.set_bind_group(1, &a1, &[]);
+            pass.dispatch_workgroups(AERIAL_SIZE.div_ceil(8), AERIAL_SIZE.div_ceil(8), 1);
+        }
         drop(pass);
+        if review {
+            self.viewed = Some(viewed);
+            self.views += 1;
+        }
         if rebake {
-            self.baked = Some((atmosphere, f.cache.builds()));
+            self.baked = Some((atmosphere, built));
             self.bakes += 1;
         }
         Ok(SkyLuts {
