@@ -143,18 +143,22 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let blue_noise = blue_noise::texture(&device, &queue);
+        // Every pipeline is registered first, then all are built at once on every core.
+        cache.defer_builds();
         let passes = passes::PassSet::new(&mut passes::PassInit { device: &device, queue: &queue, cache: &mut cache, blue_noise: &blue_noise });
+        let (taps, health, floor) = (TapPass::new(&device, &mut cache), health::HealthPass::new(&device, &mut cache), floor::FloorPass::new(&mut cache));
+        cache.build_deferred();
         Renderer {
             adapter: gpu.adapter.get_info(),
             passes,
-            taps: TapPass::new(&device, &mut cache),
+            taps,
             timer: GpuTimer::new(&device, gpu.timestamps),
             probe: None,
             phase_probe: None,
             expression_probe: None,
-            health: health::HealthPass::new(&device, &mut cache),
+            health,
             measure_health: true,
-            floor: floor::FloorPass::new(&mut cache),
+            floor,
             targets: None,
             last: None,
             slice_submissions: false,

@@ -57,6 +57,9 @@ struct Entry {
     built: u64,
 }
 
+/// One build's outcome and why the probe could not be applied to it.
+type Attempt = (Result<Built, Vec<ShaderError>>, Option<String>);
+
 pub struct PipelineCache {
     device: wgpu::Device,
     library: ShaderLibrary,
@@ -69,6 +72,8 @@ pub struct PipelineCache {
     /// The expression probe, applied to the pipelines of its shader, and why it last failed.
     probe: Option<ProbeSpec>,
     probe_error: Option<String>,
+    /// Registered pipelines wait for [`Self::build_deferred`] instead of building one by one.
+    deferred: bool,
 }
 
 /// The stride and attributes of [`crate::scene::mesh::Vertex`].
@@ -78,7 +83,7 @@ pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_arra
 
 impl PipelineCache {
     pub fn new(device: wgpu::Device, library: ShaderLibrary) -> Self {
-        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_error: None }
+        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_error: None, deferred: false }
     }
 
     pub fn library(&self) -> &ShaderLibrary {
@@ -91,8 +96,23 @@ impl PipelineCache {
         self.entries.push(Entry { decl, kind, layouts, pipeline: None, error: None, params: Vec::new(), constants: Vec::new(), built: 0 });
         let id = PipelineId(self.entries.len() - 1);
         // A failed build is recorded on the entry; the ID stays valid.
-        let _ = self.build(id);
+        if !self.deferred {
+            let _ = self.build(id);
+        }
         id
+    }
+
+    /// Pipelines registered from now on are built together by [`Self::build_deferred`].
+    pub fn defer_builds(&mut self) {
+        self.deferred = true;
+    }
+
+    /// Builds every pipeline registered since [`Self::defer_builds`], in parallel; later
+    /// registrations build at once again.
+    pub fn build_deferred(&mut self) {
+        self.deferred = false;
+        let waiting: Vec<PipelineId> = (0..self.entries.len()).filter(|&i| self.entries[i].built == 0 && self.entries[i].error.is_none()).map(PipelineId).collect();
+        self.build_all(&waiting);
     }
 
     pub fn get_render(&self, id: PipelineId) -> Option<&wgpu::RenderPipeline> {
@@ -214,10 +234,35 @@ impl PipelineCache {
     }
 
     /// Builds each of `ids`; the errors of those that failed (they keep their last good one).
+    /// Each is composed, validated and compiled on its own (a software adapter compiles every
+    /// pipeline with LLVM), so they are built on every core at once.
     fn build_all(&mut self, ids: &[PipelineId]) -> Vec<ShaderError> {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(ids.len());
+        let built: Vec<(PipelineId, Attempt)> = if threads <= 1 {
+            ids.iter().map(|&id| (id, self.try_build(id))).collect()
+        } else {
+            let (this, next) = (&*self, std::sync::atomic::AtomicUsize::new(0));
+            std::thread::scope(|s| {
+                let workers: Vec<_> = (0..threads)
+                    .map(|_| {
+                        s.spawn(|| {
+                            let mut done = Vec::new();
+                            while let Some(&id) = ids.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
+                                done.push((id, this.try_build(id)));
+                            }
+                            done
+                        })
+                    })
+                    .collect();
+                workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect()
+            })
+        };
+        // In the order asked, so the build counts follow it whatever thread finished first.
+        let mut built = built;
+        built.sort_by_key(|(id, _)| ids.iter().position(|i| i == id));
         let mut errors = Vec::new();
-        for &id in ids {
-            if let Err(e) = self.build(id) {
+        for (id, attempt) in built {
+            if let Err(e) = self.finish(id, attempt) {
                 errors.extend(e);
             }
         }
@@ -268,7 +313,12 @@ impl PipelineCache {
 
     /// Builds (or rebuilds) one pipeline; on failure the previous pipeline stays in place.
     pub fn build(&mut self, id: PipelineId) -> Result<(), Vec<ShaderError>> {
-        let (result, probe_error) = self.try_build(id);
+        let attempt = self.try_build(id);
+        self.finish(id, attempt)
+    }
+
+    /// Puts a build's result in place (or keeps the last good pipeline and records why not).
+    fn finish(&mut self, id: PipelineId, (result, probe_error): Attempt) -> Result<(), Vec<ShaderError>> {
         if self.probe.as_ref().is_some_and(|p| p.shader == self.entries[id.0].decl.shader) {
             self.probe_error = probe_error;
         }
@@ -292,7 +342,7 @@ impl PipelineCache {
     }
 
     /// The pipeline (or its errors), and why the probe could not be applied to it.
-    fn try_build(&self, id: PipelineId) -> (Result<Built, Vec<ShaderError>>, Option<String>) {
+    fn try_build(&self, id: PipelineId) -> Attempt {
         let mut probe_error = None;
         let result = self.try_build_probed(id, &mut probe_error);
         (result, probe_error)
