@@ -50,7 +50,7 @@ fn tradeoff_writes_csv_plot_and_recommendations() {
     assert!(text.contains("recommended per time budget"), "{text}");
     let csv = std::fs::read_to_string(dir.path().join("shadows.csv")).expect("csv");
     let rows: Vec<&str> = csv.lines().skip(1).collect();
-    assert_eq!(rows.len(), 14, "4 quality levels, 4 resolutions, 4 cascade counts, 2 variance filters:\n{csv}");
+    assert_eq!(rows.len(), 21, "4 quality levels, 4 resolutions, 4 cascade counts, 2 variance filters, 7 casters' levels of detail:\n{csv}");
     assert!(rows.iter().any(|r| r.ends_with(",true")), "a Pareto front:\n{csv}");
     for r in &rows {
         let cols: Vec<&str> = r.split(',').collect();
@@ -59,14 +59,14 @@ fn tradeoff_writes_csv_plot_and_recommendations() {
             assert!(v.is_finite() && v >= 0.0, "{r}");
         }
     }
-    for pass in ["sky", "ocean", "clouds", "volumetrics", "bloom", "ssao", "dof", "lanterns", "flare", "fxaa"] {
+    for pass in ["gbuffer", "sky", "ocean", "clouds", "volumetrics", "bloom", "ssao", "dof", "lanterns", "flare", "fxaa"] {
         let csv = std::fs::read_to_string(dir.path().join(format!("{pass}.csv"))).unwrap_or_else(|e| panic!("{pass}.csv: {e}"));
         assert!(csv.lines().count() > 4 && csv.lines().skip(1).any(|r| r.ends_with(",true")), "{pass}:\n{csv}");
     }
     let plot = image::open(dir.path().join("shadows.png")).expect("plot").to_rgba8();
     let dark = plot.pixels().filter(|p| p.0[0] < 100).count();
     assert!(dark > 2000, "the plot has axes, points and text");
-    let out = pavilion().args(["tradeoff", "scenes/tests/sky_only.ron", "--pass", "gbuffer"]).output().expect("run");
+    let out = pavilion().args(["tradeoff", "scenes/tests/sky_only.ron", "--pass", "tonemap"]).output().expect("run");
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("no quality levels"));
 }
 
