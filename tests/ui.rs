@@ -102,6 +102,17 @@ fn stop_for_stats(mut child: Child, stats: &std::path::Path) -> (serde_json::Val
 
 /// `open --stats`: a SIGTERM writes what the session measured — every UI frame, every render
 /// and the time from a shader saved on disk to the first render after its reload.
+/// Saves `count` edits of the tone mapper in `shaders`, five seconds apart.
+fn save_tonemap_edits(shaders: &std::path::Path, count: usize) {
+    let tonemap = shaders.join("passes/tonemap.wgsl");
+    for i in 0..count {
+        let mut text = std::fs::read_to_string(&tonemap).expect("tonemap.wgsl");
+        text.push_str(&format!("// edit {i}\n"));
+        std::fs::write(&tonemap, text).expect("write");
+        std::thread::sleep(Duration::from_secs(5));
+    }
+}
+
 #[test]
 fn the_workbench_writes_its_responsiveness_on_sigterm() {
     let (_x, display) = xvfb();
@@ -111,13 +122,7 @@ fn the_workbench_writes_its_responsiveness_on_sigterm() {
     let child = on_display(common::pavilion().arg("--shaders").arg(shaders.path()).args(["open", "scenes/tests/sky_only.ron", "--stats"]).arg(&stats), &display);
     // Edits every few seconds, so one lands once the window is up whatever this machine's speed.
     std::thread::sleep(Duration::from_secs(10));
-    let tonemap = shaders.path().join("passes/tonemap.wgsl");
-    for i in 0..6 {
-        let mut text = std::fs::read_to_string(&tonemap).expect("tonemap.wgsl");
-        text.push_str(&format!("// edit {i}\n"));
-        std::fs::write(&tonemap, text).expect("write");
-        std::thread::sleep(Duration::from_secs(5));
-    }
+    save_tonemap_edits(shaders.path(), 6);
     let (v, text) = stop_for_stats(child, &stats);
     let list = |k: &str| v[k].as_array().unwrap_or_else(|| panic!("{k} in {v}")).iter().map(|x| x.as_f64().expect("number")).collect::<Vec<f64>>();
     let (ui, render, edit) = (list("ui_frame_ms"), list("render_ms"), list("edit_to_pixels_ms"));
@@ -146,13 +151,7 @@ fn the_workbench_survives_losing_the_device_in_a_real_window() {
     stdin.flush().expect("flush");
     std::thread::sleep(Duration::from_secs(10));
     // Shader edits after the loss: only the new device can show them.
-    let tonemap = shaders.path().join("passes/tonemap.wgsl");
-    for i in 0..5 {
-        let mut text = std::fs::read_to_string(&tonemap).expect("tonemap.wgsl");
-        text.push_str(&format!("// edit {i}\n"));
-        std::fs::write(&tonemap, text).expect("write");
-        std::thread::sleep(Duration::from_secs(5));
-    }
+    save_tonemap_edits(shaders.path(), 5);
     let (v, text) = stop_for_stats(child, &stats);
     assert!(text.contains("the device was lost") && text.contains("recovered on a new device"), "{text}");
     let loss = &v["device_lost"][0];
