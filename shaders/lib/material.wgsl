@@ -64,9 +64,11 @@ fn vertex_color(has_colors: f32, color: vec4<f32>) -> vec4<f32> {
     return select(vec4<f32>(1.0), color, has_colors > 0.5);
 }
 
-// Whether a fragment of this material is cut away: MASK below its cutoff.
+// Whether a fragment of this material is cut away: MASK below its cutoff. One condition with
+// `&`, not `&&`: a branch on the material's uniforms alone would make lavapipe compile the
+// shader again for every material drawn (lib/math.wgsl, "Branches on uniforms").
 fn alpha_cut(alpha: f32) -> bool {
-    return material.params.z > 0.5 && material.params.z < 1.5 && alpha < material.params.w;
+    return (material.params.z > 0.5) & (material.params.z < 1.5) & (alpha < material.params.w);
 }
 
 // flags: x normal maps, y roughness/metalness maps, z occlusion maps (1/0 each).
@@ -83,7 +85,7 @@ fn sample_material(flags: vec4<f32>, in: SurfaceVertex, front: bool) -> Material
     let side = select(-1.0, 1.0, front);
     var n = normalize(in.normal) * side;
     let t_raw = in.tangent.xyz - n * dot(n, in.tangent.xyz);
-    let use_normal_map = flags.x > 0.5 && dot(t_raw, t_raw) > 1e-10;
+    let use_normal_map = (flags.x > 0.5) & (dot(t_raw, t_raw) > 1e-10);
     if use_normal_map {
         let t = normalize(t_raw);
         let b = cross(n, t) * in.tangent.w * side;
@@ -92,12 +94,10 @@ fn sample_material(flags: vec4<f32>, in: SurfaceVertex, front: bool) -> Material
         n = normalize(t * ts.x + b * ts.y + n * ts.z);
     }
 
-    var roughness = material.emissive_roughness.w;
-    var metalness = material.params.x;
-    if flags.y > 0.5 {
-        roughness *= mr.g;
-        metalness *= mr.b;
-    }
+    // Selected, not branched on: the flag is a uniform (see alpha_cut).
+    let maps = select(vec2<f32>(1.0), mr.gb, flags.y > 0.5);
+    let roughness = material.emissive_roughness.w * maps.x;
+    let metalness = material.params.x * maps.y;
     var out: MaterialSample;
     out.base = vec4<f32>(base.rgb * material.base_color.rgb * color.rgb, base.a * material.base_color.a * color.a);
     out.n = n;

@@ -5,7 +5,7 @@
 // blends the result energy-conservingly: hdr' = lerp(hdr, bloom / levels, intensity).
 // Alternative (the seed's): a bright pass above the threshold and a separable 9-tap Gaussian
 // as 5 linear taps. Reads: lighting.hdr. Writes: bloom.mip0..N. Taps: bloom.mip0..3.
-#import pavilion::math::{finite_rgb, fullscreen_position}
+#import pavilion::math::{finite_rgb, fullscreen_position, unspecialised_u32}
 #import pavilion::color::luminance
 
 struct BloomParams {
@@ -79,7 +79,9 @@ fn gaussian(uv: vec2<f32>, dir: vec2<f32>) -> vec3<f32> {
 @fragment
 fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let uv = frag.xy * bloom.texel.zw;
-    let mode = u32(bloom.params.x);
+    // Not the mode alone: every level's pass would be compiled again (lib/math.wgsl, "Branches
+    // on uniforms").
+    let mode = unspecialised_u32(u32(bloom.params.x), frag.x);
     var c: vec3<f32>;
     switch mode {
         case 0u: { c = downsample(uv, false); }

@@ -17,11 +17,10 @@ struct Stage {
 
 const TAU: f32 = 6.28318530718;
 
+// Selected, not branched on: a branch on the stage's uniform alone is specialised on by
+// lavapipe and compiled again for every stage dispatched (lib/math.wgsl, "Branches on uniforms").
 fn element(line: u32, pos: u32, n: u32, base: u32) -> u32 {
-    if stage.params.z == 1u {
-        return base + pos * n + line;
-    }
-    return base + line * n + pos;
+    return select(base + line * n + pos, base + pos * n + line, stage.params.z == 1u);
 }
 
 fn twiddle2(v: vec4<f32>, w: vec2<f32>) -> vec4<f32> {

@@ -9,6 +9,7 @@
 // Lagrangian). The (-1)^(x+z) factor moves k = 0 to the array's corner.
 // Reads: ocean.work, the previous foam. Writes: ocean.displacement, ocean.derivatives.
 #import pavilion::ocean::{OceanFrame, normal_cdf}
+#import pavilion::math::unspecialised_bool
 
 @group(0) @binding(0) var<uniform> frame: OceanFrame;
 @group(0) @binding(1) var<storage, read> work_a: array<vec4<f32>>;
@@ -60,7 +61,8 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     // sub-grid waves remain to be taken as Gaussian (so the foam gathers where the sea folds).
     var sea_jacobian = jacobian;
     var sigma = max(frame.breaking[id.z], 1e-3);
-    if frame.foam.w > 0.5 {
+    let later = unspecialised_bool(frame.foam.w > 0.5, f32(id.x));
+    if later {
         sea_jacobian = jacobian + others_jacobian(id.z, id.xy, n);
         sigma = max(frame.breaking.w, 1e-3);
     }
@@ -70,7 +72,7 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     // first frame starts at that balance.
     let balance = breaking * frame.foam.y;
     var foam = saturate(balance);
-    if frame.foam.w > 0.5 {
+    if later {
         let old = textureLoad(previous, vec2<i32>(id.xy), i32(id.z), 0).w;
         let keep = exp(-frame.foam.z / max(frame.params.w, 1e-3));
         foam = saturate(old * keep + balance * (1.0 - keep));

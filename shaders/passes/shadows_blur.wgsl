@@ -1,7 +1,7 @@
 // shadows blur: a separable Gaussian over one cascade's moments (horizontal, then vertical),
 // which is what makes variance shadows soft: the blur is their filter kernel.
 // Reads: moments (a 2D array layer). Writes: moments.
-#import pavilion::math::fullscreen_position
+#import pavilion::math::{fullscreen_position, unspecialised_i32}
 
 struct BlurParams {
     // x radius (texels), y direction (0 horizontal, 1 vertical), z source layer, w unused.
@@ -18,7 +18,8 @@ fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
 
 @fragment
 fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let r = i32(ceil(blur.params.x));
+    // Not the radius alone: each layer's pass would be compiled again (lib/math.wgsl).
+    let r = unspecialised_i32(i32(ceil(blur.params.x)), frag.x);
     let sigma = max(blur.params.x * 0.5, 0.5);
     let dir = select(vec2<i32>(1, 0), vec2<i32>(0, 1), blur.params.y > 0.5);
     let size = vec2<i32>(textureDimensions(source));

@@ -8,7 +8,7 @@
 //     flat ground integrates to exactly 1.
 // Reads: gbuffer.depth, gbuffer.normal. Writes: ssao.raw (visibility, 1 = open). Taps: ssao.raw.
 #import pavilion::view::{View, world_from_pixel}
-#import pavilion::math::{PI, saturate, fullscreen_position}
+#import pavilion::math::{PI, saturate, fullscreen_position, unspecialised_u32, unspecialised_bool}
 #import pavilion::noise::{hash_u32, pixel_jitter}
 
 struct SsaoParams {
@@ -59,7 +59,7 @@ fn hemisphere(pixel: vec2<f32>, p: vec3<f32>, n: vec3<f32>) -> f32 {
     // (and with the depth buffer's reconstruction error, ~2e-4 z).
     let cos_v = abs(dot(n, normalize(view.camera_pos.xyz - p)));
     let bias = ssao.shape.z + abs(pz) * (2e-4 + 0.5 * view.sky.y / max(cos_v, 0.05));
-    let count = u32(ssao.method.y);
+    let count = unspecialised_u32(u32(ssao.method.y), pz);
     // The seed's 4x4 rotation noise, tiled over the screen.
     let cell = vec2<u32>(pixel) % vec2<u32>(4u);
     let a = unit_hash(cell.x + cell.y * 4u + 101u) * 2.0 * PI * ssao.method.w;
@@ -103,8 +103,8 @@ fn fast_acos(x: f32) -> f32 {
 
 fn gtao(pixel: vec2<f32>, p: vec3<f32>, n: vec3<f32>) -> f32 {
     let radius = ssao.shape.x;
-    let slices = u32(ssao.method.y);
-    let steps = u32(ssao.method.z);
+    let slices = unspecialised_u32(u32(ssao.method.y), p.z);
+    let steps = unspecialised_u32(u32(ssao.method.z), p.z);
     let v = normalize(-p);
     let radius_px = radius * ssao.shape.w / max(-p.z, 1e-3);
     if radius_px < 1.0 {
@@ -189,7 +189,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let n_world = textureLoad(gbuf_normal, vec2<i32>(pixel), 0).xyz;
     let n = normalize((view.view_from_world * vec4<f32>(n_world, 0.0)).xyz + vec3<f32>(0.0, 0.0, 1e-6));
     var vis = 1.0;
-    if ssao.method.x < 0.5 {
+    if unspecialised_bool(ssao.method.x < 0.5, depth) {
         let world = world_from_pixel(view, pixel, depth);
         vis = hemisphere(pixel, world, normalize(n_world));
     } else {

@@ -2,7 +2,7 @@
 // the noise rotation's pattern without blurring occlusion across depth edges.
 // Reads: ssao.raw, gbuffer.depth. Writes: ssao.blurred. Taps: ssao.blurred.
 #import pavilion::view::{View, world_from_pixel}
-#import pavilion::math::fullscreen_position
+#import pavilion::math::{fullscreen_position, unspecialised_i32}
 
 struct BlurParams {
     // x radius in pixels (0 copies), y relative depth tolerance, zw unused.
@@ -28,7 +28,7 @@ fn linear_depth(q: vec2<i32>) -> f32 {
 @fragment
 fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let c = vec2<i32>(frag.xy);
-    let r = i32(blur.params.x);
+    let r = unspecialised_i32(i32(blur.params.x), frag.x);
     let centre = textureLoad(raw, c, 0).r;
     if r <= 0 || textureLoad(gbuf_depth, c, 0) <= 0.0 {
         return vec4<f32>(centre, centre, centre, 1.0);
