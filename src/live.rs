@@ -34,6 +34,9 @@ pub struct Reload {
     /// The preview's size as a fraction of the output's, each way.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub preview_scale: Option<f32>,
+    /// Of `pipelines_rebuilt`, those no frame had used lately, built after the preview.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub pipelines_after_preview: usize,
     /// The settings the budget lowered for the preview.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub preview_lowered: Vec<crate::render::budget::Lowered>,
@@ -46,9 +49,13 @@ pub struct Reload {
     pub diff: Option<crate::capture::diff::FrameDiff>,
 }
 
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
 impl Reload {
     pub fn new(file: String, ok: bool, errors: Vec<ErrorLoc>, pipelines_rebuilt: usize) -> Reload {
-        Reload { file, ok, errors, pipelines_rebuilt, latency_ms: 0.0, refined_latency_ms: None, preview_scale: None, preview_lowered: Vec::new(), preset_errors: Vec::new(), diff: None }
+        Reload { file, ok, errors, pipelines_rebuilt, pipelines_after_preview: 0, latency_ms: 0.0, refined_latency_ms: None, preview_scale: None, preview_lowered: Vec::new(), preset_errors: Vec::new(), diff: None }
     }
 }
 
@@ -82,6 +89,9 @@ pub struct Live {
     /// Per shader file reloaded: the source its running pipelines were last built from (a
     /// broken edit leaves them on the one before), for a new device's pipelines.
     good: std::collections::HashMap<String, String>,
+    /// The file whose reload left pipelines waiting, and its last good source before it: what
+    /// `good` goes back to if one of them fails.
+    unconfirmed: Option<(String, Option<String>)>,
 }
 
 impl Live {
@@ -99,7 +109,7 @@ impl Live {
         }
         let assets = scene::load_assets(&preset).map_err(|e| e.to_string())?;
         let scene = renderer.upload_scene(&assets, &preset.preset);
-        Ok(Live { renderer, preset, scene, view: View::new(), preset_path: preset_path.to_path_buf(), good: Default::default() })
+        Ok(Live { renderer, preset, scene, view: View::new(), preset_path: preset_path.to_path_buf(), good: Default::default(), unconfirmed: None })
     }
 
     /// The file preset reloads read from (after the workbench opened another one).
@@ -128,11 +138,15 @@ impl Live {
 
     /// Re-reads one shader file and rebuilds the pipelines that depend on it.
     pub fn reload_shader(&mut self, rel: &str) -> Reload {
+        self.reload_with(rel, |cache| cache.reload(rel))
+    }
+
+    fn reload_with(&mut self, rel: &str, reload: impl FnOnce(&mut crate::render::pipelines::PipelineCache) -> (usize, Vec<crate::shader::ShaderError>)) -> Reload {
         let source = |r: &Renderer| r.cache.library().file(rel).map(|f| f.source.clone());
         if let Some(running) = source(&self.renderer) {
             self.good.entry(rel.to_owned()).or_insert(running);
         }
-        let (rebuilt, errors) = self.renderer.cache.reload(rel);
+        let (rebuilt, errors) = reload(&mut self.renderer.cache);
         if errors.is_empty()
             && let Some(new) = source(&self.renderer)
         {
@@ -144,6 +158,39 @@ impl Live {
         let mut r = Reload::new(file, errors.is_empty(), errors, rebuilt);
         r.preset_errors = located(self.renderer.shader_param_errors(&self.preset));
         r
+    }
+
+    /// [`Live::reload_shader`], building first only the pipelines the last frame used: a frame
+    /// can follow at once, and [`Live::finish_reload`] builds the others after it.
+    pub fn reload_shader_needed_first(&mut self, rel: &str) -> Reload {
+        let previous_good = self.good.get(rel).cloned();
+        let mut r = self.reload_with(rel, |cache| cache.reload_needed_first(rel));
+        r.pipelines_after_preview = self.renderer.cache.pending();
+        if self.renderer.cache.has_pending() {
+            self.unconfirmed = Some((rel.to_owned(), previous_good));
+        }
+        r
+    }
+
+    /// Builds the pipelines [`Live::reload_shader_needed_first`] left waiting; their errors
+    /// make `report` fail (the file's last good version is then the one before the edit).
+    pub fn finish_reload(&mut self, report: &mut Reload) {
+        if !self.renderer.cache.has_pending() {
+            return;
+        }
+        let errors = self.renderer.cache.build_pending();
+        let unconfirmed = self.unconfirmed.take();
+        if errors.is_empty() {
+            return;
+        }
+        if let Some((rel, previous)) = unconfirmed {
+            match previous {
+                Some(p) => self.good.insert(rel, p),
+                None => self.good.remove(&rel),
+            };
+        }
+        report.ok = false;
+        report.errors.extend(errors.into_iter().map(|e| ErrorLoc { path: e.path, line: e.line, col: e.col, message: e.message }));
     }
 
     /// Runs `source` for shader file `rel` (in memory; the file is not touched): the version
@@ -170,6 +217,7 @@ impl Live {
         self.scene = renderer.upload_scene(&assets, &self.preset.preset);
         self.renderer = renderer;
         self.view = View::new();
+        self.unconfirmed = None;
         Ok(())
     }
 

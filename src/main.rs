@@ -675,6 +675,9 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
         let changes = watcher.poll(std::time::Duration::from_millis(50)).map_err(|e| anyhow!(e))?;
         for c in changes {
             let mut report = match &c.change {
+                // With a budget the pipelines the frame runs are built first, the preview
+                // rendered with them, then the others built before the full-size frame.
+                Change::Shader(rel) if budget_ms > 0.0 => live.reload_shader_needed_first(rel),
                 Change::Shader(rel) => live.reload_shader(rel),
                 Change::Preset => live.reload_preset(),
             };
@@ -691,6 +694,9 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                         Err(e) => eprintln!("the budget's preview frame failed: {e}"),
                     }
                 }
+            }
+            live.finish_reload(&mut report);
+            if report.ok {
                 match write(&mut live, &mut budget, &Choice::none()) {
                     Ok(snap) => {
                         report.diff = pavilion::capture::diff::diff(&last_good, &snap);

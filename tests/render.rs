@@ -299,6 +299,50 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     assert!(r.pipeline_errors().is_empty());
 }
 
+#[test]
+fn a_module_edit_builds_what_the_frame_ran_first_and_the_rest_after() {
+    let dir = common::shader_copy();
+    let mut r = Renderer::new(common::gpu(), dir.path()).expect("renderer");
+    let mut v = pavilion::render::View::new();
+    let lp = preset("scenes/tests/sky_only.ron");
+    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
+    r.render_frame(&mut v, &s, &lp.preset, 64, 36);
+    let before = r.final_image().expect("final").rgba;
+
+    // A harmless edit of a module every pass imports: what the frame ran is rebuilt at once,
+    // the rest (the water, the particles, ... which this preset does not run) waits.
+    let path = dir.path().join("lib/view.wgsl");
+    let good = std::fs::read_to_string(&path).expect("read");
+    std::fs::write(&path, format!("{good}\n// an edit\n")).expect("write");
+    let (rebuilt, errors) = r.cache.reload_needed_first("lib/view.wgsl");
+    assert!(errors.is_empty(), "{errors:?}");
+    let waiting = r.cache.pending();
+    assert!(waiting > 0 && waiting < rebuilt, "{waiting} of {rebuilt} wait");
+    let report = r.render_frame(&mut v, &s, &lp.preset, 64, 36);
+    assert!(report.ran().contains(&"sky") && report.ran().contains(&"tonemap"), "{:?}", report.ran());
+    assert_eq!(r.final_image().expect("final").rgba, before, "a comment changes no pixel");
+    assert!(r.cache.build_pending().is_empty());
+    assert!(!r.cache.has_pending());
+
+    // A module only unused passes import: nothing is built before the frame, and its error
+    // comes from the build after it, the last good pipeline kept.
+    let path = dir.path().join("lib/particles.wgsl");
+    let good = std::fs::read_to_string(&path).expect("read");
+    std::fs::write(&path, good.replace("fn particle_random(", "fn particle_random_renamed(")).expect("write");
+    let (rebuilt, errors) = r.cache.reload_needed_first("lib/particles.wgsl");
+    assert!(rebuilt >= 1 && errors.is_empty(), "{rebuilt} {errors:?}");
+    assert_eq!(r.cache.pending(), rebuilt, "the particles do not run in this preset");
+    r.render_frame(&mut v, &s, &lp.preset, 64, 36);
+    assert_eq!(r.final_image().expect("final").rgba, before);
+    let errors = r.cache.build_pending();
+    assert!(errors.iter().any(|e| e.message.contains("particle_random")), "{errors:?}");
+    assert!(!r.pipeline_errors().is_empty(), "recorded on the pipelines, which keep their last good build");
+    // A full reload of the fixed file clears both.
+    std::fs::write(&path, good).expect("restore");
+    let (_, errors) = r.cache.reload("lib/particles.wgsl");
+    assert!(errors.is_empty() && r.pipeline_errors().is_empty(), "{errors:?}");
+}
+
 /// Every numeric setting at both ends of its documented range (and the special points of the
 /// sun's path) gives finite values in every tap.
 #[test]

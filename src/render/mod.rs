@@ -183,6 +183,7 @@ impl Renderer {
     /// every pass in order, each with the condition it runs on and the typed outputs it reads.
     pub fn render_frame(&mut self, view: &mut View, scene: &GpuScene, preset: &Preset, width: u32, height: u32) -> FrameReport {
         let t0 = std::time::Instant::now();
+        self.cache.begin_frame();
         // The shaders' own parameters are pipeline constants: a changed value rebuilds only
         // the pipelines that declare it (a failed rebuild keeps the last good one).
         self.cache.set_param_values(&pipelines::param_values(preset));

@@ -55,6 +55,9 @@ struct Entry {
     constants: Vec<(String, f64)>,
     /// The cache's build count when this pipeline was last built (0: never).
     built: u64,
+    /// Asked for (`get_render`/`get_compute`) since the frame began, and in the frame before.
+    used: std::sync::atomic::AtomicBool,
+    used_last: bool,
 }
 
 /// One build's outcome and why the probe could not be applied to it.
@@ -74,6 +77,9 @@ pub struct PipelineCache {
     probe_error: Option<String>,
     /// Registered pipelines wait for [`Self::build_deferred`] instead of building one by one.
     deferred: bool,
+    /// Pipelines whose shader changed while no frame used them, waiting for
+    /// [`Self::build_pending`] (see [`Self::reload_needed_first`]).
+    pending: Vec<PipelineId>,
 }
 
 /// The stride and attributes of [`crate::scene::mesh::Vertex`].
@@ -83,7 +89,7 @@ pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_arra
 
 impl PipelineCache {
     pub fn new(device: wgpu::Device, library: ShaderLibrary) -> Self {
-        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_error: None, deferred: false }
+        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_error: None, deferred: false, pending: Vec::new() }
     }
 
     pub fn library(&self) -> &ShaderLibrary {
@@ -93,7 +99,18 @@ impl PipelineCache {
     /// Registers a pipeline and tries to build it. The ID is valid even if the build failed.
     pub fn register(&mut self, decl: &'static PipelineDecl, kind: PipelineKind) -> PipelineId {
         let layouts = decl.bind_group_layouts(&self.device);
-        self.entries.push(Entry { decl, kind, layouts, pipeline: None, error: None, params: Vec::new(), constants: Vec::new(), built: 0 });
+        self.entries.push(Entry {
+            decl,
+            kind,
+            layouts,
+            pipeline: None,
+            error: None,
+            params: Vec::new(),
+            constants: Vec::new(),
+            built: 0,
+            used: Default::default(),
+            used_last: false,
+        });
         let id = PipelineId(self.entries.len() - 1);
         // A failed build is recorded on the entry; the ID stays valid.
         if !self.deferred {
@@ -116,16 +133,31 @@ impl PipelineCache {
     }
 
     pub fn get_render(&self, id: PipelineId) -> Option<&wgpu::RenderPipeline> {
-        match self.entries.get(id.0)?.pipeline.as_ref()? {
+        match self.used(id)?.pipeline.as_ref()? {
             Pipeline::Render(p) => Some(p),
             Pipeline::Compute(_) => None,
         }
     }
 
     pub fn get_compute(&self, id: PipelineId) -> Option<&wgpu::ComputePipeline> {
-        match self.entries.get(id.0)?.pipeline.as_ref()? {
+        match self.used(id)?.pipeline.as_ref()? {
             Pipeline::Compute(p) => Some(p),
             Pipeline::Render(_) => None,
+        }
+    }
+
+    /// The entry of `id`, noted as used by the frame being recorded.
+    fn used(&self, id: PipelineId) -> Option<&Entry> {
+        let e = self.entries.get(id.0)?;
+        e.used.store(true, std::sync::atomic::Ordering::Relaxed);
+        Some(e)
+    }
+
+    /// A frame begins: what the one before it used is what [`Self::reload_needed_first`]
+    /// builds first.
+    pub fn begin_frame(&mut self) {
+        for e in &mut self.entries {
+            e.used_last = std::mem::take(e.used.get_mut());
         }
     }
 
@@ -156,6 +188,45 @@ impl PipelineCache {
             return (0, vec![e]);
         }
         self.rebuild_dependents(rel)
+    }
+
+    /// [`Self::reload`], building first only the pipelines the last frame used (a module many
+    /// pipelines import is often imported by passes the scene does not run): the others wait
+    /// for [`Self::build_pending`], keeping their last pipeline until then (a frame that runs
+    /// one before that runs its previous version). Returns (rebuilt now and pending, errors of
+    /// those built now).
+    pub fn reload_needed_first(&mut self, rel: &str) -> (usize, Vec<ShaderError>) {
+        if let Err(e) = self.library.reload(rel) {
+            return (0, vec![e]);
+        }
+        let ids = self.dependents(rel);
+        let (now, later): (Vec<PipelineId>, Vec<PipelineId>) = ids.iter().partition(|id| {
+            let e = &self.entries[id.0];
+            e.used_last || e.used.load(std::sync::atomic::Ordering::Relaxed)
+        });
+        let errors = self.build_all(&now);
+        for id in later {
+            if !self.pending.contains(&id) {
+                self.pending.push(id);
+            }
+        }
+        (ids.len(), errors)
+    }
+
+    /// Builds the pipelines [`Self::reload_needed_first`] left waiting; their errors.
+    pub fn build_pending(&mut self) -> Vec<ShaderError> {
+        let ids = std::mem::take(&mut self.pending);
+        self.build_all(&ids)
+    }
+
+    /// Whether pipelines wait for [`Self::build_pending`].
+    pub fn has_pending(&self) -> bool {
+        !self.pending.is_empty()
+    }
+
+    /// How many pipelines wait for [`Self::build_pending`].
+    pub fn pending(&self) -> usize {
+        self.pending.len()
     }
 
     /// Probes `spec` (None: no probe): the pipelines of its shader are rebuilt to write the
@@ -225,18 +296,21 @@ impl PipelineCache {
     }
 
     fn rebuild_dependents(&mut self, rel: &str) -> (usize, Vec<ShaderError>) {
-        let affected = self.library.dependents(rel);
-        let ids: Vec<PipelineId> = (0..self.entries.len())
-            .filter(|&i| affected.iter().any(|a| a == self.entries[i].decl.shader))
-            .map(PipelineId)
-            .collect();
+        let ids = self.dependents(rel);
         (ids.len(), self.build_all(&ids))
+    }
+
+    /// The pipelines whose shaders depend on `rel`.
+    fn dependents(&self, rel: &str) -> Vec<PipelineId> {
+        let affected = self.library.dependents(rel);
+        (0..self.entries.len()).filter(|&i| affected.iter().any(|a| a == self.entries[i].decl.shader)).map(PipelineId).collect()
     }
 
     /// Builds each of `ids`; the errors of those that failed (they keep their last good one).
     /// Each is composed, validated and compiled on its own (a software adapter compiles every
     /// pipeline with LLVM), so they are built on every core at once.
     fn build_all(&mut self, ids: &[PipelineId]) -> Vec<ShaderError> {
+        self.pending.retain(|p| !ids.contains(p));
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(ids.len());
         let built: Vec<(PipelineId, Attempt)> = if threads <= 1 {
             ids.iter().map(|&id| (id, self.try_build(id))).collect()
