@@ -7,23 +7,22 @@
 // particle's distance, so a flake in front of distant fog is not fogged like the distance.
 // Out of focus (with the depth of field on, which runs before and cannot see them), a sprite
 // grows to its circle of confusion with its light spread over it: a bokeh disc.
-// Reads: the particle buffer, gbuffer.depth, volumetrics' march, shadows.map. Writes: lighting.hdr.
-#import pavilion::view::{View, world_from_pixel, lens_focus}
+// The light at each particle and the lens's focus come from particles_light.wgsl.
+// Reads: the particle buffer and its light, gbuffer.depth, volumetrics' march. Writes: lighting.hdr.
+#import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, saturate, finite_rgb}
 #import pavilion::particles::{Particle, ParticleSim, particle_random}
 #import pavilion::lanterns::{Lanterns, point_falloff, spot_cone}
-#import pavilion::shadow::{Cascades, shadow_visibility}
 
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<uniform> sim: ParticleSim;
 @group(0) @binding(2) var<storage, read> particles: array<Particle>;
 @group(0) @binding(3) var<uniform> lanterns: Lanterns;
-@group(0) @binding(4) var<uniform> cascades: Cascades;
+// Per particle: x the directional light's visibility, y the lens's focus distance (m).
+@group(0) @binding(4) var<storage, read> lit: array<vec2<f32>>;
 @group(1) @binding(0) var scene_depth: texture_depth_2d;
 @group(1) @binding(1) var fog: texture_2d<f32>;
 @group(1) @binding(2) var fog_sampler: sampler;
-@group(1) @binding(3) var shadow_map: texture_depth_2d_array;
-@group(1) @binding(4) var shadow_sampler: sampler_comparison;
 
 struct VsOut {
     @builtin(position) clip: vec4<f32>,
@@ -39,15 +38,10 @@ fn flame_color(x: f32) -> vec3<f32> {
     return mix(a, vec3<f32>(0.55, 0.08, 0.01), saturate(x * 2.0 - 1.0));
 }
 
-// The directional light's visibility at a particle, through the cascaded shadow map.
-fn sun_at(pos: vec3<f32>) -> f32 {
-    let view_dist = -(view.view_from_world * vec4<f32>(pos, 1.0)).z;
-    return shadow_visibility(cascades, shadow_map, shadow_sampler, pos, view.light_dir.xyz, 1.0, view_dist);
-}
-
 @vertex
 fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> VsOut {
     let p = particles[ii];
+    let sun = lit[ii].x;
     let corner = array<vec2<f32>, 6>(vec2(-1.0, -1.0), vec2(1.0, -1.0), vec2(1.0, 1.0), vec2(-1.0, -1.0), vec2(1.0, 1.0), vec2(-1.0, 1.0))[vi];
     let right = vec3<f32>(view.view_from_world[0].x, view.view_from_world[1].x, view.view_from_world[2].x);
     let up = vec3<f32>(view.view_from_world[0].y, view.view_from_world[1].y, view.view_from_world[2].y);
@@ -65,7 +59,6 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
         }
         size = sim.spray_drop.y;
         streak = p.vel.xyz * (0.5 / 60.0);
-        let sun = sun_at(p.pos.xyz);
         // A puff of drops scatters the light and the sky about evenly, white (albedo near 1),
         // and thins as it spreads.
         let e = view.light_illuminance.rgb * sun + vec3<f32>(PI * sim.wind.w);
@@ -73,7 +66,6 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
     } else if p.info.y == 2u {
         size = sim.snow.y;
         streak = p.vel.xyz * (0.5 / 60.0);
-        let sun = sun_at(p.pos.xyz);
         // A drop refracts the sky around it into the eye and glints: about the sky's own
         // radiance, a little of the light's, mostly clear.
         let e = view.light_illuminance.rgb * sun * 0.15 + vec3<f32>(PI * sim.wind.w);
@@ -82,7 +74,6 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
         size = sim.snow.y * mix(0.6, 1.4, particle_random(sim.counts.w, ii, 0u, 9u));
         // The directional light through the cascaded shadow map (flakes under the roof are in
         // its shadow), the sky, and the lanterns.
-        let sun = sun_at(p.pos.xyz);
         var e = view.light_illuminance.rgb * sun + vec3<f32>(PI * sim.wind.w);
         for (var i = 0u; i < u32(lanterns.params.x); i++) {
             let to_flake = p.pos.xyz - lanterns.lights[i].xyz;
@@ -105,7 +96,7 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> 
     if sim.blur.y > 0.5 {
         // Out of focus: a disc of the thin lens's circle of confusion (radius in pixels).
         let f = sim.lens.x;
-        let s = max(lens_focus(sim.lens.z, scene_depth, view.world_from_clip, view.view_from_world, view.near_far.y), f * 1.001);
+        let s = max(lit[ii].y, f * 1.001);
         let coc = abs(sim.lens.y * f * (dist - s) / (dist * (s - f))) * 0.5 * sim.lens.w;
         min_px = max(min_px, min(coc, sim.blur.x));
     }

@@ -76,18 +76,39 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
             BindingDecl::uniform(1, &crate::render::passes::particles::ParticleSimGpu::LAYOUT, VF),
             BindingDecl::new(2, BindingKind::Storage { read_only: true }, wgpu::ShaderStages::VERTEX),
             BindingDecl::uniform(3, &crate::render::passes::lanterns::LanternsGpu::LAYOUT, VF),
-            BindingDecl::uniform(4, &crate::render::passes::shadows::CascadesGpu::LAYOUT, VF),
+            BindingDecl::new(4, BindingKind::Storage { read_only: true }, wgpu::ShaderStages::VERTEX),
         ],
         &[
-            // The vertex stage reads the centre's depth for the lens's autofocus.
-            BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, VF),
+            BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F),
             BindingDecl::new(1, BindingKind::Texture { dim: TexDim::D2 }, F),
             BindingDecl::new(2, BindingKind::Sampler, F),
-            BindingDecl::new(3, BindingKind::DepthTexture { dim: TexDim::D2Array }, wgpu::ShaderStages::VERTEX),
-            BindingDecl::new(4, BindingKind::ComparisonSampler, wgpu::ShaderStages::VERTEX),
         ],
     ],
 };
+
+/// What a particle's vertices share, once per particle: the light's visibility and the focus.
+pub const LIGHT_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "particles::light",
+    shader: "passes/particles_light.wgsl",
+    entries: &[EntryDecl { name: "cs_main", stage: Stage::Compute }],
+    groups: &[
+        &[
+            BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, C),
+            BindingDecl::uniform(1, &crate::render::passes::particles::ParticleSimGpu::LAYOUT, C),
+            BindingDecl::new(2, BindingKind::Storage { read_only: true }, C),
+            BindingDecl::uniform(3, &crate::render::passes::shadows::CascadesGpu::LAYOUT, C),
+            BindingDecl::new(4, BindingKind::Storage { read_only: false }, C),
+        ],
+        &[
+            BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, C),
+            BindingDecl::new(1, BindingKind::DepthTexture { dim: TexDim::D2Array }, C),
+            BindingDecl::new(2, BindingKind::ComparisonSampler, C),
+        ],
+    ],
+};
+
+/// Bytes per particle of the light buffer (two floats).
+const LIGHT_BYTES: u64 = 8;
 
 /// What the simulation must start again for: counts (the spray's too: the buffer is laid out by
 /// them), seed and emitters.
@@ -130,7 +151,10 @@ pub struct ParticleInputs<'a> {
 
 pub struct ParticlesPass {
     sim_pipeline: PipelineId,
+    light_pipeline: PipelineId,
     pipeline: PipelineId,
+    /// Per particle, what its vertices share (see [`LIGHT_PIPELINE`]); grown as needed.
+    lit: Option<wgpu::Buffer>,
     uniform: wgpu::Buffer,
     no_fog: Target,
     /// Stands in for the ocean's textures when there is none.
@@ -198,6 +222,8 @@ impl ParticlesPass {
         let draw = super::blended(HDR_FORMAT, wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING);
         ParticlesPass {
             sim_pipeline: cache.register(&SIM_PIPELINE, PipelineKind::Compute),
+            light_pipeline: cache.register(&LIGHT_PIPELINE, PipelineKind::Compute),
+            lit: None,
             pipeline: cache.register(&PIPELINE, draw),
             uniform: super::uniform_buffer::<ParticleSimGpu>(device, "particles::sim"),
             no_fog: Target::new(device, "particles::no_fog", 1, 1, 1, HDR_FORMAT),
@@ -224,7 +250,18 @@ impl ParticlesPass {
         if count == 0 {
             return Err(Skip("nothing to simulate: snow, rain and spray (or the ocean it needs) are off and no flame burns (fire off or no lantern lit)".into()));
         }
-        let (Some(sim), Some(draw)) = (f.cache.get_compute(self.sim_pipeline), f.cache.get_render(self.pipeline)) else { return Err(Skip::NOT_COMPILED) };
+        let (Some(sim), Some(light), Some(draw)) = (f.cache.get_compute(self.sim_pipeline), f.cache.get_compute(self.light_pipeline), f.cache.get_render(self.pipeline)) else {
+            return Err(Skip::NOT_COMPILED);
+        };
+        if self.lit.as_ref().is_none_or(|b| b.size() < count as u64 * LIGHT_BYTES) {
+            self.lit = Some(f.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("particles::lit"),
+                size: count as u64 * LIGHT_BYTES,
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            }));
+        }
+        let Some(lit) = self.lit.as_ref() else { return Err(Skip::NOT_COMPILED) };
         if !self.cleared {
             let _ = super::fullscreen_pass(&mut f.enc, "particles::no_fog", &self.no_fog.view, wgpu::LoadOp::Clear(wgpu::Color { r: 0.0, g: 0.0, b: 0.0, a: 1.0 }), None);
             self.cleared = true;
@@ -264,24 +301,48 @@ impl ParticlesPass {
             pass.set_bind_group(0, &bind, &[]);
             pass.dispatch_workgroups(count.div_ceil(64), 1, 1);
         }
+        // Bound to this frame's count: the buffers may be larger.
+        let (state_now, lit_now) = (
+            wgpu::BufferBinding { buffer, offset: 0, size: std::num::NonZeroU64::new(count as u64 * PARTICLE_BYTES) },
+            wgpu::BufferBinding { buffer: lit, offset: 0, size: std::num::NonZeroU64::new(count as u64 * LIGHT_BYTES) },
+        );
+        let l0 = super::bind_group(
+            f.device,
+            "particles::light",
+            f.cache.layout(self.light_pipeline, 0),
+            &[
+                f.view.as_entire_binding(),
+                self.uniform.as_entire_binding(),
+                wgpu::BindingResource::Buffer(state_now.clone()),
+                shadows.uniform.as_entire_binding(),
+                wgpu::BindingResource::Buffer(lit_now.clone()),
+            ],
+        );
+        let l1 = super::bind_group(
+            f.device,
+            "particles::light_maps",
+            f.cache.layout(self.light_pipeline, 1),
+            &[tex(&targets.depth.view), tex(&shadows.map), wgpu::BindingResource::Sampler(&shadows.sampler)],
+        );
+        {
+            let mut pass = f.enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("particles::light"), timestamp_writes: f.timer.compute_pass("particles") });
+            pass.set_pipeline(light);
+            pass.set_bind_group(0, &l0, &[]);
+            pass.set_bind_group(1, &l1, &[]);
+            pass.dispatch_workgroups(count.div_ceil(64), 1, 1);
+        }
         let g0 = super::bind_group(
             f.device,
             "particles::draw",
             f.cache.layout(self.pipeline, 0),
-            &[f.view.as_entire_binding(), self.uniform.as_entire_binding(), buffer.as_entire_binding(), lanterns.uniform.as_entire_binding(), shadows.uniform.as_entire_binding()],
+            &[f.view.as_entire_binding(), self.uniform.as_entire_binding(), buffer.as_entire_binding(), lanterns.uniform.as_entire_binding(), wgpu::BindingResource::Buffer(lit_now)],
         );
         let fog_view = fog.map_or(&self.no_fog.view, |t| &t.inscatter);
         let g1 = super::bind_group(
             f.device,
             "particles::scene",
             f.cache.layout(self.pipeline, 1),
-            &[
-                tex(&targets.depth.view),
-                tex(fog_view),
-                wgpu::BindingResource::Sampler(&self.fog_sampler),
-                tex(&shadows.map),
-                wgpu::BindingResource::Sampler(&shadows.sampler),
-            ],
+            &[tex(&targets.depth.view), tex(fog_view), wgpu::BindingResource::Sampler(&self.fog_sampler)],
         );
         let mut pass = f.fullscreen_pass("particles", &targets.hdr.view, wgpu::LoadOp::Load);
         pass.set_pipeline(draw);
@@ -293,7 +354,7 @@ impl ParticlesPass {
 }
 
 impl Pass for ParticlesPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&SIM_PIPELINE, &PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&SIM_PIPELINE, &LIGHT_PIPELINE, &PIPELINE];
 
     fn new(init: &mut PassInit) -> Self {
         ParticlesPass::new(init.device, init.cache)
