@@ -175,7 +175,7 @@ fn the_lakeside_renders_a_varied_image() {
 }
 
 #[test]
-fn the_meshes_levels_of_detail_stay_close_and_culling_changes_no_shadow() {
+fn the_meshes_levels_of_detail_stay_close_and_culling_changes_no_pixel() {
     let mut r = renderer();
     let mut v = pavilion::render::View::new();
     let mut lp = preset("scenes/lakeside.ron");
@@ -185,14 +185,16 @@ fn the_meshes_levels_of_detail_stay_close_and_culling_changes_no_shadow() {
     let (w, h) = (160, 90);
     r.passes.shadows.reuse = false;
     let cascades = |r: &Renderer| (0..3).map(|i| r.read_tap(&format!("shadows.cascade{i}")).expect("cascade").rgba).collect::<Vec<_>>();
-    r.passes.shadows.cull = false;
+    (r.passes.shadows.cull, r.passes.gbuffer.cull) = (false, false);
     r.render_frame(&mut v, &s, &lp.preset, w, h);
     let whole = cascades(&r);
-    r.passes.shadows.cull = true;
+    let whole_frame = r.final_image().expect("final").to_rgba8();
+    (r.passes.shadows.cull, r.passes.gbuffer.cull) = (true, true);
     v.restart();
     r.render_frame(&mut v, &s, &lp.preset, w, h);
     let full = r.final_image().expect("final").to_rgba8();
     assert!(whole == cascades(&r), "a cascade's culled casters change nothing in its map");
+    assert!(whole_frame == full, "the meshes' clusters out of view, left out, change no pixel");
     let depth_full = r.read_tap("gbuffer.depth").expect("depth").rgba;
     // Simplified levels within a pixel (and a shadow-map texel) stay close to the full frame.
     let mut p = lp.preset.clone();

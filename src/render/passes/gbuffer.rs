@@ -80,6 +80,9 @@ pub struct GBufferPass {
     single_sided: PipelineId,
     /// The material switches (normal, roughness and occlusion maps), read by the transparent pass too.
     pub options: wgpu::Buffer,
+    /// Leave out what the camera cannot see (default true; off draws every mesh whole at
+    /// `lod_error_px` 0, which gives the same image).
+    pub cull: bool,
 }
 
 impl GBufferPass {
@@ -97,7 +100,7 @@ impl GBufferPass {
         let pipeline = cache.register(&PIPELINE, state(None));
         let single_sided = cache.register(&PIPELINE, state(Some(wgpu::Face::Back)));
         let options = super::uniform_buffer::<GBufferOptionsGpu>(device, "gbuffer::options");
-        GBufferPass { pipeline, single_sided, options }
+        GBufferPass { pipeline, single_sided, options, cull: true }
     }
 
     pub fn record(&self, f: &mut Frame, scene: &GpuScene, targets: &Targets, camera: &crate::scene::camera::Camera, p: &GBufferParams) -> Outcome<GBuffer> {
@@ -130,7 +133,7 @@ impl GBufferPass {
         pass.set_bind_group(0, &bind, &[]);
         // Blended materials are drawn forward by the transparent pass, not here.
         let opaque = |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend;
-        let pick = lod_pick(camera, targets.height, p.lod_error_px);
+        let pick = lod_pick(camera, targets.height, if self.cull || p.lod_error_px > 0.0 { p.lod_error_px } else { -1.0 });
         let pick = pick.as_ref().map(|p| p as crate::render::scene_gpu::Pick);
         fn draw<'a>(pass: &mut wgpu::RenderPass<'a>, scene: &'a GpuScene, pick: Option<crate::render::scene_gpu::Pick>, single_sided: bool) {
             let keep = |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend && d.double_sided != single_sided;
@@ -153,9 +156,10 @@ impl GBufferPass {
 
 /// How the camera picks the meshes' levels: the coarsest whose error, at the nearest point
 /// of a cluster's bounds, is at most `error_px` pixels of a frame `height` pixels high; what
-/// is outside the frustum is not drawn. `None` (every mesh whole) when `error_px` is 0.
+/// is outside the frustum is not drawn. At 0 every cluster in view is drawn at full detail
+/// (culling alone changes no pixel); `None` (every mesh whole) only for a bound below 0.
 pub fn lod_pick(camera: &crate::scene::camera::Camera, height: u32, error_px: f32) -> Option<impl Fn(glam::Vec3, f32, &[f32]) -> Option<usize> + use<>> {
-    if !(error_px > 0.0) {
+    if !(error_px >= 0.0) {
         return None;
     }
     // The G-buffer's projection is jittered by under a pixel: the spheres are grown for it.

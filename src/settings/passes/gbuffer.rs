@@ -13,9 +13,9 @@ settings! {
         /// Apply the materials' occlusion maps (default true).
         occlusion_maps: bool = true,
         /// Largest error of the meshes' simplified levels, in pixels of the frame (default 0:
-        /// every mesh at full detail; range 0-64). Above 0 each cluster of a large mesh is drawn
-        /// at its coarsest level whose error, seen from the camera at the cluster's nearest
-        /// point, is under this, and clusters out of view are not drawn.
+        /// every mesh at full detail; range 0-64). Each cluster of a large mesh is drawn at its
+        /// coarsest level whose error, seen from the camera at the cluster's nearest point, is
+        /// under this; clusters (and small meshes) out of view are not drawn at any value.
         lod_error_px: f32 = 0.0 => 0.0..=64.0,
     }
 }
