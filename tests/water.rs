@@ -98,6 +98,23 @@ fn still_water_mirrors_a_board_with_fresnel_strength() {
 }
 
 #[test]
+fn the_mirror_leaves_out_what_it_cannot_see_without_a_pixel_changing() {
+    let mut r = Renderer::new(common::gpu(), &common::shaders()).expect("renderer");
+    let p = Preset::load(common::repo().join("scenes/tests/mirror_still.ron")).expect("preset").preset;
+    let mirror = |r: &mut Renderer| {
+        let (_, ran) = render(r, &p, true);
+        assert!(ran.contains(&"reflection"), "{ran:?}");
+        (r.read_tap("reflection.color").expect("tap").rgba, r.final_image().expect("final").rgba)
+    };
+    r.passes.reflection.cull = false;
+    let whole = mirror(&mut r);
+    r.passes.reflection.cull = true;
+    let culled = mirror(&mut r);
+    assert!(whole.0.iter().any(|x| *x > 0.0), "the mirror holds the board");
+    assert!(whole == culled, "the clusters out of the mirrored view or under the water draw nothing");
+}
+
+#[test]
 fn the_mirror_runs_only_on_a_calm_sea() {
     let mut r = Renderer::new(common::gpu(), &common::shaders()).expect("renderer");
     let mut p = Preset::load(common::repo().join("scenes/tests/mirror_still.ron")).expect("preset").preset;

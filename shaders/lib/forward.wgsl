@@ -14,6 +14,7 @@
 #import pavilion::shadow::{Cascades, shadow_visibility_filtered}
 #import pavilion::lighting::LightingParams
 #import pavilion::lanterns::{Lanterns, lantern_shadow, lantern_shadow_layer, point_falloff, spot_cone}
+#import pavilion::math::{unspecialised_bool, unspecialised_u32}
 
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<storage, read> objects: array<Object>;
@@ -44,9 +45,11 @@ fn shade_forward(m: MaterialSample, pos: vec3<f32>) -> vec3<f32> {
     let l = view.light_dir.xyz;
     let n_dot_l = dot(n, l);
     let e = view.light_illuminance.rgb;
-    if n_dot_l > 0.0 && max(max(e.r, e.g), e.b) > 0.0 {
+    // Conditions on the uniforms alone are read with a per-fragment value: lavapipe would
+    // compile the shader again for every material drawn (lib/math.wgsl, "Branches on uniforms").
+    if (n_dot_l > 0.0) & (max(max(e.r, e.g), e.b) > 0.0) {
         var vis = 1.0;
-        if lighting.params.z > 0.5 {
+        if unspecialised_bool(lighting.params.z > 0.5, n_dot_l) {
             let view_dist = -(view.view_from_world * vec4<f32>(pos, 1.0)).z;
             vis = shadow_visibility_filtered(cascades, shadow_map, shadow_sampler, shadow_moments, pos, n, n_dot_l, view_dist);
         }
@@ -64,7 +67,7 @@ fn shade_forward(m: MaterialSample, pos: vec3<f32>) -> vec3<f32> {
     color += (diffuse * lighting.params.x + reflected * spec_weight * lighting.params.y) * m.ao;
 
     // The lanterns and the files' point and spot lights, through their cube shadows.
-    for (var i = 0u; i < u32(lanterns.params.x); i++) {
+    for (var i = 0u; i < unspecialised_u32(u32(lanterns.params.x), n_dot_l); i++) {
         let to_light = lanterns.lights[i].xyz - pos;
         let dist = length(to_light);
         let li = to_light / max(dist, 1e-4);

@@ -88,6 +88,12 @@ impl Frustum {
         Frustum { planes }
     }
 
+    /// The frustum cut by one more plane (`n · p + d ≥ 0` kept).
+    pub fn with_plane(mut self, plane: glam::Vec4) -> Frustum {
+        self.planes.push(plane);
+        self
+    }
+
     /// Whether any of the sphere may be inside.
     pub fn sees(&self, center: Vec3, radius: f32) -> bool {
         self.planes.iter().all(|p| p.truncate().dot(center) + p.w >= -radius * p.truncate().length())

@@ -48,6 +48,9 @@ pub struct ReflectionPass {
     view: wgpu::Buffer,
     /// Colour (alpha the path length) and depth, at the quality's fraction of the frame.
     targets: Option<(Target, Target)>,
+    /// Leave out what the mirrored eye cannot see and what lies wholly below the water (the
+    /// shader cuts it): default true; off draws every mesh whole, which gives the same image.
+    pub cull: bool,
 }
 
 /// Whether the reflection runs: `Ok`, or why not.
@@ -71,6 +74,7 @@ impl ReflectionPass {
             pipeline: cache.register(&PIPELINE, state),
             view: super::uniform_buffer::<ViewGpu>(device, "reflection::view"),
             targets: None,
+            cull: true,
         }
     }
 
@@ -81,7 +85,8 @@ impl ReflectionPass {
             self.targets = Some((Target::new(f.device, "reflection::color", w, h, 1, HDR_FORMAT), Target::new(f.device, "reflection::depth", w, h, 1, DEPTH_FORMAT)));
         }
         let (Some(pipeline), Some((color, depth))) = (f.cache.get_render(self.pipeline), self.targets.as_ref()) else { return Err(Skip::NOT_COMPILED) };
-        f.queue.write_buffer(&self.view, 0, bytemuck::bytes_of(&view.mirrored(MIRROR_LEVEL_M, w, h)));
+        let mirrored = view.mirrored(MIRROR_LEVEL_M, w, h);
+        f.queue.write_buffer(&self.view, 0, bytemuck::bytes_of(&mirrored));
         let (g0, g2) = forward_groups(f, self.pipeline, &self.view, scene, &inputs);
         let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("reflection"),
@@ -104,7 +109,16 @@ impl ReflectionPass {
         pass.set_bind_group(0, &g0, &[]);
         pass.set_bind_group(2, &g2, &[]);
         // Blended surfaces are left out: they are drawn over the frame, not into the G-buffer either.
-        scene.draw(&mut pass, Some(1), |d| d.alpha != AlphaMode::Blend);
+        let keep = |d: &crate::render::scene_gpu::Draw| d.alpha != AlphaMode::Blend;
+        if self.cull {
+            // Every cluster at full detail; the spheres grown for the projection's jitter.
+            let frustum = crate::render::scene_gpu::Frustum::new(glam::Mat4::from_cols_array_2d(&mirrored.clip_from_world), false)
+                .with_plane(glam::Vec4::new(0.0, 1.0, 0.0, -MIRROR_LEVEL_M));
+            let pick = move |c: glam::Vec3, r: f32, _: &[f32]| frustum.sees(c, r * 1.01 + 0.01).then_some(0);
+            scene.draw_picked(&mut pass, Some(1), keep, &pick);
+        } else {
+            scene.draw(&mut pass, Some(1), keep);
+        }
         drop(pass);
         ran(Reflection { color: color.view.clone(), depth: depth.view.clone() }, "the sea is calm enough to mirror the scene")
     }
