@@ -258,8 +258,9 @@ fn a_zero_sized_frame_renders_as_one_pixel() {
     assert_eq!(r.final_image().expect("final").rgba.len(), 4);
 }
 
-#[test]
-fn a_broken_shader_keeps_the_last_good_pipeline() {
+/// A renderer on a copy of the shaders (to edit), the sky-only test preset's scene and view,
+/// and the image of its first frame at 64 × 36.
+fn sky_only_on_a_shader_copy() -> (tempfile::TempDir, Renderer, pavilion::render::View, scene::LoadedPreset, pavilion::render::scene_gpu::GpuScene, Vec<f32>) {
     let dir = common::shader_copy();
     let mut r = Renderer::new(common::gpu(), dir.path()).expect("renderer");
     let mut v = pavilion::render::View::new();
@@ -267,6 +268,12 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     r.render_frame(&mut v, &s, &lp.preset, 64, 36);
     let before = r.final_image().expect("final").rgba;
+    (dir, r, v, lp, s, before)
+}
+
+#[test]
+fn a_broken_shader_keeps_the_last_good_pipeline() {
+    let (dir, mut r, mut v, lp, s, before) = sky_only_on_a_shader_copy();
 
     let path = dir.path().join("passes/tonemap.wgsl");
     let good = std::fs::read_to_string(&path).expect("read");
@@ -303,13 +310,7 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
 
 #[test]
 fn a_module_edit_builds_what_the_frame_ran_first_and_the_rest_after() {
-    let dir = common::shader_copy();
-    let mut r = Renderer::new(common::gpu(), dir.path()).expect("renderer");
-    let mut v = pavilion::render::View::new();
-    let lp = preset("scenes/tests/sky_only.ron");
-    let s = r.upload_scene(&assets_of(&lp), &lp.preset);
-    r.render_frame(&mut v, &s, &lp.preset, 64, 36);
-    let before = r.final_image().expect("final").rgba;
+    let (dir, mut r, mut v, lp, s, before) = sky_only_on_a_shader_copy();
 
     // A harmless edit of a module every pass imports: what the frame ran is rebuilt at once,
     // the rest (the water, the particles, ... which this preset does not run) waits.
