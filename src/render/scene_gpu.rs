@@ -94,6 +94,12 @@ impl Frustum {
         self
     }
 
+    /// [`Self::sees`] through a projection jittered by under a pixel (the frame's): the
+    /// sphere grown by 1 % and 1 cm for it.
+    pub fn sees_jittered(&self, center: Vec3, radius: f32) -> bool {
+        self.sees(center, radius * 1.01 + 0.01)
+    }
+
     /// Whether any of the sphere may be inside.
     pub fn sees(&self, center: Vec3, radius: f32) -> bool {
         self.planes.iter().all(|p| p.truncate().dot(center) + p.w >= -radius * p.truncate().length())

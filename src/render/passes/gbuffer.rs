@@ -133,7 +133,7 @@ impl GBufferPass {
         pass.set_bind_group(0, &bind, &[]);
         // Blended materials are drawn forward by the transparent pass, not here.
         let opaque = |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend;
-        let pick = lod_pick(camera, targets.height, if self.cull || p.lod_error_px > 0.0 { p.lod_error_px } else { -1.0 });
+        let pick = (self.cull || p.lod_error_px > 0.0).then(|| lod_pick(camera, targets.height, p.lod_error_px)).flatten();
         let pick = pick.as_ref().map(|p| p as crate::render::scene_gpu::Pick);
         fn draw<'a>(pass: &mut wgpu::RenderPass<'a>, scene: &'a GpuScene, pick: Option<crate::render::scene_gpu::Pick>, single_sided: bool) {
             let keep = |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend && d.double_sided != single_sided;
@@ -162,12 +162,11 @@ pub fn lod_pick(camera: &crate::scene::camera::Camera, height: u32, error_px: f3
     if !(error_px >= 0.0) {
         return None;
     }
-    // The G-buffer's projection is jittered by under a pixel: the spheres are grown for it.
     let frustum = crate::render::scene_gpu::Frustum::new(camera.clip_from_world(), false);
     let pixels_per_radian = height.max(1) as f32 / (2.0 * (camera.fov_y_rad * 0.5).tan());
     let (eye, near) = (camera.position, camera.near_m);
     Some(move |center: glam::Vec3, radius: f32, errors: &[f32]| {
-        if !frustum.sees(center, radius * 1.01 + 0.01) {
+        if !frustum.sees_jittered(center, radius) {
             return None;
         }
         let distance = (center.distance(eye) - radius).max(near);

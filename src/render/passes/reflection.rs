@@ -111,10 +111,10 @@ impl ReflectionPass {
         // Blended surfaces are left out: they are drawn over the frame, not into the G-buffer either.
         let keep = |d: &crate::render::scene_gpu::Draw| d.alpha != AlphaMode::Blend;
         if self.cull {
-            // Every cluster at full detail; the spheres grown for the projection's jitter.
+            // Every cluster at full detail.
             let frustum = crate::render::scene_gpu::Frustum::new(glam::Mat4::from_cols_array_2d(&mirrored.clip_from_world), false)
                 .with_plane(glam::Vec4::new(0.0, 1.0, 0.0, -MIRROR_LEVEL_M));
-            let pick = move |c: glam::Vec3, r: f32, _: &[f32]| frustum.sees(c, r * 1.01 + 0.01).then_some(0);
+            let pick = move |c: glam::Vec3, r: f32, _: &[f32]| frustum.sees_jittered(c, r).then_some(0);
             scene.draw_picked(&mut pass, Some(1), keep, &pick);
         } else {
             scene.draw(&mut pass, Some(1), keep);
