@@ -10,7 +10,7 @@ fn saturate(x: f32) -> f32 {
 // Branches on uniforms: `n` in a form a driver cannot specialise the shader on. `guard` is any
 // per-invocation value below 1e30 (a depth, a view-space z, a pixel coordinate). Mesa's
 // lavapipe (before 23.1) rewrites a shader with the values of the uniforms that a loop bound
-// or a branch reads alone, and compiles it again on every bind without a cache: 5-20 ms a
+// or a branch reads alone, and compiles it again on every bind without a cache: 5-35 ms a
 // pass at any frame size. A bound that also depends on `guard` is left alone; elsewhere the
 // select costs one compare.
 fn unspecialised_u32(n: u32, guard: f32) -> u32 {
