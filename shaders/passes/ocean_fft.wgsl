@@ -1,11 +1,16 @@
-// ocean (FFT): one radix-2 Stockham stage of the inverse FFT (e^{+i}, unnormalised) along the
+// ocean (FFT): radix-2 Stockham stages of the inverse FFT (e^{+i}, unnormalised) along the
 // rows or the columns of every cascade's work buffers; log2(N) stages per direction, ping-pong
-// between two buffer pairs, natural order out (Govindaraju et al. 2008). Each invocation does
-// one butterfly of both packed buffers. Reads and writes: ocean.work.
+// between two buffer pairs, natural order out (Govindaraju et al. 2008). A dispatch does one
+// stage (`cs_main`, an invocation one butterfly of both packed buffers), two (`cs_pair`) or
+// three (`cs_triple`): an invocation keeps the 4 or 8 values that only its own butterflies of
+// those stages read and write, so a line crosses memory once for up to three stages (on
+// lavapipe the 128² sea's FFT costs half as much; four stages spill). The fused butterflies
+// are the single stages' own, with the same twiddles: the results are the same to the bit.
+// Reads and writes: ocean.work.
 #import pavilion::ocean::cmul
 
 struct Stage {
-    // x N, y sub-transform size Ns (1, 2, 4, ... N/2), z 1 = columns, w unused.
+    // x N, y sub-transform size Ns of the (first) stage (1, 2, 4, ... N/2), z 1 = columns, w unused.
     params: vec4<u32>,
 };
 
@@ -27,6 +32,13 @@ fn twiddle2(v: vec4<f32>, w: vec2<f32>) -> vec4<f32> {
     return vec4<f32>(cmul(v.xy, w), cmul(v.zw, w));
 }
 
+// The butterfly of a stage of span ns for twiddle index k: (a0 + w a1, a0 - w a1).
+fn butterfly(a0: vec4<f32>, a1: vec4<f32>, k: u32, ns: u32) -> array<vec4<f32>, 2> {
+    let angle = TAU * f32(k) / f32(2u * ns);
+    let t = twiddle2(a1, vec2<f32>(cos(angle), sin(angle)));
+    return array<vec4<f32>, 2>(a0 + t, a0 - t);
+}
+
 @compute @workgroup_size(64, 1, 1)
 fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = stage.params.x;
@@ -38,19 +50,102 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let base = id.z * n * n;
     let line = id.y;
     let k = j % ns;
-    let angle = TAU * f32(k) / f32(2u * ns);
-    let w = vec2<f32>(cos(angle), sin(angle));
     let i0 = element(line, j, n, base);
     let i1 = element(line, j + n / 2u, n, base);
     let out0 = (j / ns) * ns * 2u + k;
     let o0 = element(line, out0, n, base);
     let o1 = element(line, out0 + ns, n, base);
-    let a0 = src_a[i0];
-    let a1 = twiddle2(src_a[i1], w);
-    dst_a[o0] = a0 + a1;
-    dst_a[o1] = a0 - a1;
-    let b0 = src_b[i0];
-    let b1 = twiddle2(src_b[i1], w);
-    dst_b[o0] = b0 + b1;
-    dst_b[o1] = b0 - b1;
+    let a = butterfly(src_a[i0], src_a[i1], k, ns);
+    dst_a[o0] = a[0];
+    dst_a[o1] = a[1];
+    let b = butterfly(src_b[i0], src_b[i1], k, ns);
+    dst_b[o0] = b[0];
+    dst_b[o1] = b[1];
+}
+
+// Stages of span ns and 2 ns for the values at t + i N/4: the first stage's butterflies t and
+// t + N/4 (twiddle index r = t mod ns) write the inputs of the second's g 2ns + r and
+// g 2ns + r + ns (indices r and r + ns), which end at g 4ns + r + i ns (g = t / ns).
+fn stage_pair(x: array<vec4<f32>, 4>, r: u32, ns: u32) -> array<vec4<f32>, 4> {
+    let a = butterfly(x[0], x[2], r, ns);
+    let b = butterfly(x[1], x[3], r, ns);
+    let c = butterfly(a[0], b[0], r, 2u * ns);
+    let d = butterfly(a[1], b[1], r + ns, 2u * ns);
+    return array<vec4<f32>, 4>(c[0], d[0], c[1], d[1]);
+}
+
+@compute @workgroup_size(64, 1, 1)
+fn cs_pair(@builtin(global_invocation_id) id: vec3<u32>) {
+    let n = stage.params.x;
+    let ns = stage.params.y;
+    let t = id.x;
+    if t >= n / 4u || id.y >= n {
+        return;
+    }
+    let base = id.z * n * n;
+    let line = id.y;
+    let r = t % ns;
+    let out0 = (t / ns) * ns * 4u + r;
+    var i: array<u32, 4>;
+    var o: array<u32, 4>;
+    for (var q = 0u; q < 4u; q++) {
+        i[q] = element(line, t + q * (n / 4u), n, base);
+        o[q] = element(line, out0 + q * ns, n, base);
+    }
+    let a = stage_pair(array<vec4<f32>, 4>(src_a[i[0]], src_a[i[1]], src_a[i[2]], src_a[i[3]]), r, ns);
+    let b = stage_pair(array<vec4<f32>, 4>(src_b[i[0]], src_b[i[1]], src_b[i[2]], src_b[i[3]]), r, ns);
+    for (var q = 0u; q < 4u; q++) {
+        dst_a[o[q]] = a[q];
+        dst_b[o[q]] = b[q];
+    }
+}
+
+// Stages of span ns, 2 ns and 4 ns for the values at t + i N/8: within them the Stockham
+// stages again, on eight values (the local butterfly j of local span m is the global one of
+// twiddle index r + (j mod m) ns), which end at g 8ns + r + i ns.
+fn stage_triple(x: array<vec4<f32>, 8>, r: u32, ns: u32) -> array<vec4<f32>, 8> {
+    var v = x;
+    var w: array<vec4<f32>, 8>;
+    for (var q = 0u; q < 3u; q++) {
+        let m = 1u << q;
+        for (var j = 0u; j < 4u; j++) {
+            let k = j & (m - 1u);
+            let o = ((j - k) << 1u) + k;
+            let b = butterfly(v[j], v[j + 4u], r + k * ns, ns * m);
+            w[o] = b[0];
+            w[o + m] = b[1];
+        }
+        v = w;
+    }
+    return v;
+}
+
+@compute @workgroup_size(64, 1, 1)
+fn cs_triple(@builtin(global_invocation_id) id: vec3<u32>) {
+    let n = stage.params.x;
+    let ns = stage.params.y;
+    let t = id.x;
+    if t >= n / 8u || id.y >= n {
+        return;
+    }
+    let base = id.z * n * n;
+    let line = id.y;
+    let r = t % ns;
+    let out0 = (t / ns) * ns * 8u + r;
+    var i: array<u32, 8>;
+    var o: array<u32, 8>;
+    var xa: array<vec4<f32>, 8>;
+    var xb: array<vec4<f32>, 8>;
+    for (var q = 0u; q < 8u; q++) {
+        i[q] = element(line, t + q * (n / 8u), n, base);
+        o[q] = element(line, out0 + q * ns, n, base);
+        xa[q] = src_a[i[q]];
+        xb[q] = src_b[i[q]];
+    }
+    let a = stage_triple(xa, r, ns);
+    let b = stage_triple(xb, r, ns);
+    for (var q = 0u; q < 8u; q++) {
+        dst_a[o[q]] = a[q];
+        dst_b[o[q]] = b[q];
+    }
 }

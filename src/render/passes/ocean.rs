@@ -1,7 +1,8 @@
 //! ocean: the FFT ocean (Tessendorf 2001) on the GPU. The CPU samples each cascade's initial
 //! spectrum h0(k) from the preset (src/scene/ocean.rs) and uploads it when the spectrum's
 //! parameters change; each frame a compute pass evolves it to time t and packs eight fields
-//! into four complex spectra, 2·log2(N) radix-2 Stockham stages invert them, and a resolve pass
+//! into four complex spectra, 2·log2(N) radix-2 Stockham stages invert them (up to three a
+//! dispatch), and a resolve pass
 //! writes displacement, slopes, the Jacobian and decaying foam for the water to sample.
 //! Three cascades with non-commensurate patch lengths (233, 37.3, 5.9 m) split the band.
 //! Reads: nothing of the frame. Writes: ocean.displacement, ocean.derivatives.
@@ -61,6 +62,12 @@ pub const FFT_PIPELINE: PipelineDecl = PipelineDecl {
     groups: &[&[BindingDecl::uniform(0, &crate::render::passes::ocean::FftStageGpu::LAYOUT, C), BindingDecl::new(1, RO, C), BindingDecl::new(2, RO, C), BindingDecl::new(3, RW, C), BindingDecl::new(4, RW, C)]],
 };
 
+/// Two stages in one dispatch (`cs_pair`), the same shader and bindings.
+pub const FFT_PAIR_PIPELINE: PipelineDecl = PipelineDecl { label: "ocean::fft_pair", entries: &[EntryDecl { name: "cs_pair", stage: Stage::Compute }], ..FFT_PIPELINE };
+
+/// Three stages in one dispatch (`cs_triple`).
+pub const FFT_TRIPLE_PIPELINE: PipelineDecl = PipelineDecl { label: "ocean::fft_triple", entries: &[EntryDecl { name: "cs_triple", stage: Stage::Compute }], ..FFT_PIPELINE };
+
 pub const RESOLVE_PIPELINE: PipelineDecl = PipelineDecl {
     label: "ocean::resolve",
     shader: "passes/ocean_resolve.wgsl",
@@ -88,7 +95,7 @@ crate::uniform! {
 crate::uniform! {
     /// Mirrors `Stage` in shaders/passes/ocean_fft.wgsl.
     pub struct FftStageGpu {
-        /// N, butterfly span (1 << stage), columns (1) or rows (0), unused.
+        /// N, butterfly span of the (first) stage (1 << stage), columns (1) or rows (0), unused.
         pub params: [u32; 4],
     }
 }
@@ -131,7 +138,8 @@ struct Sized {
     n: usize,
     h0: wgpu::Buffer,
     work: [wgpu::Buffer; 4],
-    stages: Vec<wgpu::Buffer>,
+    /// Each dispatch's parameters and how many stages it does (1-3), rows then columns.
+    stages: Vec<(wgpu::Buffer, u32)>,
     spectrum: CascadeTexture,
     displacement: CascadeTexture,
 }
@@ -173,6 +181,8 @@ impl OceanHistory {
 pub struct OceanPass {
     evolve: PipelineId,
     fft: PipelineId,
+    fft_pair: PipelineId,
+    fft_triple: PipelineId,
     resolve: PipelineId,
     uniform: wgpu::Buffer,
     sized: Option<Sized>,
@@ -192,6 +202,8 @@ impl OceanPass {
         OceanPass {
             evolve: cache.register(&EVOLVE_PIPELINE, PipelineKind::Compute),
             fft: cache.register(&FFT_PIPELINE, PipelineKind::Compute),
+            fft_pair: cache.register(&FFT_PAIR_PIPELINE, PipelineKind::Compute),
+            fft_triple: cache.register(&FFT_TRIPLE_PIPELINE, PipelineKind::Compute),
             resolve: cache.register(&RESOLVE_PIPELINE, PipelineKind::Compute),
             uniform: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("ocean::frame"),
@@ -213,22 +225,27 @@ impl OceanPass {
         let buffer = |label, size: u64, usage| device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false });
         let work_usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
         let log = n.trailing_zeros();
-        // One uniform per stage: the stage table is fixed for a size.
-        let stage_buffers = [0u32, 1]
-            .iter()
-            .flat_map(|&columns| (0..log).map(move |s| FftStageGpu { params: [n as u32, 1u32 << s, columns, 0u32] }))
-            .map(|data| {
-                wgpu::util::DeviceExt::create_buffer_init(
+        // One uniform per dispatch: the table is fixed for a size. Stages go three at a time
+        // while three are left in a direction.
+        let mut stages = Vec::new();
+        for columns in [0u32, 1] {
+            let mut s = 0;
+            while s < log {
+                let count = (log - s).min(3);
+                let data = FftStageGpu { params: [n as u32, 1u32 << s, columns, 0u32] };
+                let buffer = wgpu::util::DeviceExt::create_buffer_init(
                     device,
                     &wgpu::util::BufferInitDescriptor { label: Some("ocean::stage"), contents: bytemuck::bytes_of(&data), usage: wgpu::BufferUsages::UNIFORM },
-                )
-            })
-            .collect();
+                );
+                stages.push((buffer, count));
+                s += count;
+            }
+        }
         Sized {
             n,
             h0: buffer("ocean::h0", count * 8, wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST),
             work: std::array::from_fn(|_| buffer("ocean::work", count * 16, work_usage)),
-            stages: stage_buffers,
+            stages,
             spectrum: CascadeTexture::new(device, "ocean::spectrum", n as u32),
             displacement: CascadeTexture::new(device, "ocean::displacement", n as u32),
         }
@@ -246,7 +263,8 @@ impl OceanPass {
             history.derivatives = Some((n, [make("ocean::derivatives0"), make("ocean::derivatives1")]));
             (history.current, history.last_time) = (0, None);
         }
-        let (Some(evolve), Some(fft), Some(resolve)) = (f.cache.get_compute(self.evolve), f.cache.get_compute(self.fft), f.cache.get_compute(self.resolve)) else {
+        let fft = [self.fft, self.fft_pair, self.fft_triple].map(|id| f.cache.get_compute(id));
+        let (Some(evolve), [Some(fft1), Some(fft2), Some(fft3)], Some(resolve)) = (f.cache.get_compute(self.evolve), fft, f.cache.get_compute(self.resolve)) else {
             return Err(Skip::NOT_COMPILED);
         };
         let (Some(sized), Some((_, derivatives))) = (self.sized.as_ref(), history.derivatives.as_ref()) else { return Err(Skip::NOT_COMPILED) };
@@ -299,7 +317,7 @@ impl OceanPass {
             .stages
             .iter()
             .enumerate()
-            .map(|(s, u)| {
+            .map(|(s, (u, _))| {
                 let (src, dst) = if s % 2 == 0 { (0, 2) } else { (2, 0) };
                 super::bind_group(
                     f.device,
@@ -329,10 +347,11 @@ impl OceanPass {
         pass.set_pipeline(evolve);
         pass.set_bind_group(0, &e_bind, &[]);
         pass.dispatch_workgroups(g, g, CASCADES as u32);
-        pass.set_pipeline(fft);
-        for b in &stage_binds {
+        for (b, &(_, count)) in stage_binds.iter().zip(&sized.stages) {
+            // An invocation per butterfly of the first stage, per two or per four.
+            pass.set_pipeline([fft1, fft2, fft3][count as usize - 1]);
             pass.set_bind_group(0, b, &[]);
-            pass.dispatch_workgroups((n as u32 / 2).div_ceil(64), n as u32, CASCADES as u32);
+            pass.dispatch_workgroups((n as u32 >> count).div_ceil(64), n as u32, CASCADES as u32);
         }
         pass.set_pipeline(resolve);
         pass.set_bind_group(0, &r_bind, &[]);
@@ -371,7 +390,7 @@ impl OceanPass {
 }
 
 impl Pass for OceanPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&EVOLVE_PIPELINE, &FFT_PIPELINE, &RESOLVE_PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&EVOLVE_PIPELINE, &FFT_PIPELINE, &FFT_PAIR_PIPELINE, &FFT_TRIPLE_PIPELINE, &RESOLVE_PIPELINE];
     const TAPS: &'static [&'static str] = &[
         "ocean.spectrum",
         "ocean.cascade0.displacement",
