@@ -175,14 +175,21 @@ fn screen_reflection(origin: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
         return vec4<f32>(0.0);
     }
     let max_d = water.misc.z;
+    // The ray in clip space: projection is linear in homogeneous coordinates, so a point t
+    // along the ray is clip0 + t dclip, with no matrix product per step.
+    let clip0 = view.clip_from_world * vec4<f32>(origin, 1.0);
+    let dclip = view.clip_from_world * vec4<f32>(dir, 0.0);
+    // Steps grow with the square of their index: fine near the water, coarse far out.
+    let step = 1.0 / f32(steps);
     for (var i = 1u; i <= steps; i++) {
-        let t = max_d * pow(f32(i) / f32(steps), 2.0);
+        let s = f32(i) * step;
+        let t = max_d * s * s;
         let p = origin + dir * t;
-        let clip = view.clip_from_world * vec4<f32>(p, 1.0);
+        let clip = clip0 + dclip * t;
         if clip.w <= 0.0 {
             break;
         }
-        let ndc = clip.xyz / clip.w;
+        let ndc = clip.xyz * (1.0 / clip.w);
         let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
         if any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) {
             break;
