@@ -83,7 +83,7 @@ enum Command {
         #[arg(long)]
         layers: bool,
         /// Render the frame an interactive budget of MS GPU milliseconds chooses (cheaper
-        /// settings, then a smaller size, found by rendering) instead of the preset's own.
+        /// settings and a smaller size, found by rendering) instead of the preset's own.
         #[arg(long, value_name = "MS", conflicts_with_all = ["timelapse", "from_pack"])]
         budget: Option<f64>,
         /// Also write a repro pack of the frame into DIR: every tap as EXR, the final PNG, the
@@ -114,7 +114,7 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
         /// Also find the frame an interactive budget of MS GPU milliseconds chooses (cheaper
-        /// levels, then a smaller size), time it and give its FLIP against this frame.
+        /// levels and a smaller size), time it and give its FLIP against this frame.
         #[arg(long, value_name = "MS")]
         budget: Option<f64>,
     },
@@ -615,8 +615,13 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
     // A second frame shows the budget what a still frame costs: the sun's shadow maps are
     // kept while the light, the camera and the casters hold, so lowering them would only cost
     // the refined frame a redraw.
+    // The scale's error as this scene shows it, measured again when the preset changes.
+    let scale_errors = |budget: &mut FrameBudget, snap: &pavilion::capture::diff::Snapshot| {
+        budget.set_scale_errors(pavilion::render::budget::scale_errors(&snap.rgba, (snap.width, snap.height), 1.0));
+    };
     if budget_ms > 0.0 {
         last_good = write(&mut live, &mut budget, &Choice::none())?;
+        scale_errors(&mut budget, &last_good);
     }
     let watcher = Watcher::new(shaders, Some(scene)).map_err(|e| anyhow!(e))?;
     eprintln!("watching {} and {}; writing {} (Ctrl-C or end of input stops)", shaders.display(), scene.display(), out.display());
@@ -654,7 +659,11 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 live.rebuild(&g)?;
                 gpu = g;
                 budget = FrameBudget::default();
-                write(&mut live, &mut budget, &Choice::none()).map_err(|e| e.to_string())
+                let snap = write(&mut live, &mut budget, &Choice::none()).map_err(|e| e.to_string())?;
+                if budget_ms > 0.0 {
+                    scale_errors(&mut budget, &snap);
+                }
+                Ok(snap)
             });
             let line = match recovered {
                 Ok(snap) => {
@@ -714,6 +723,11 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
             let mut lock = stdout.lock();
             writeln!(lock, "{}", serde_json::to_string(&report)?)?;
             lock.flush()?;
+            drop(lock);
+            // After the line: the new preset's scale errors delay no latency.
+            if report.ok && budget_ms > 0.0 && matches!(c.change, Change::Preset) {
+                scale_errors(&mut budget, &last_good);
+            }
         }
     }
     // Whoever reads our stderr may be gone already; that is no reason to fail.

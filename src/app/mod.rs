@@ -330,9 +330,10 @@ pub struct Workbench {
     /// follows when you stop). 0.1–1, default 0.5.
     render_scale: f32,
     /// `interactive_budget_ms`: the GPU time a preview frame may take (ms, 0 = off: always the
-    /// render scale at the preset's own settings). The budget lowers the settings that cost
-    /// least error per millisecond by the tradeoff tables, then the scale, between 0.1 and the
-    /// render scale, from the frames' measured times on this machine. 0–5000, default 250.
+    /// render scale at the preset's own settings). The budget lowers what costs least error per
+    /// millisecond saved: the settings by the tradeoff tables, the scale (between 0.1 and the
+    /// render scale) by its error measured on the refined frames, with the frames' measured
+    /// times on this machine. 0–5000, default 250.
     interactive_budget_ms: f32,
     /// The frames' measured GPU times per pass and setting the budget chooses from (the same
     /// model as `watch --budget`).
@@ -342,6 +343,8 @@ pub struct Workbench {
     sent: std::collections::VecDeque<(u64, Preset, f32, crate::render::budget::Choice)>,
     /// What the budget chose for the last preview shown.
     budget_choice: crate::render::budget::Choice,
+    /// The frame the budget's scale errors were measured on (a later one replaces them).
+    scale_errors_of: u64,
     /// FLIP of the last budget preview against the refined frame that followed it.
     budget_flip: Option<f64>,
     /// Whether an autosave is being written (on a thread of its own: it syncs to disk).
@@ -467,6 +470,7 @@ impl Workbench {
             budget: Default::default(),
             sent: std::collections::VecDeque::new(),
             budget_choice: crate::render::budget::Choice::none(),
+            scale_errors_of: 0,
             budget_flip: None,
             autosave_busy: Default::default(),
             autosave_errors: Default::default(),
@@ -653,10 +657,10 @@ impl Workbench {
             if !self.autosave_busy.swap(true, Ordering::AcqRel) {
                 let (busy, errors) = (self.autosave_busy.clone(), self.autosave_errors.clone());
                 std::thread::spawn(move || {
-                    if let Err(e) = crate::util::write_atomic(&path, text.as_bytes()) {
-                        if let Ok(mut v) = errors.lock() {
-                            v.push(format!("autosave {}: {e}", path.display()));
-                        }
+                    if let Err(e) = crate::util::write_atomic(&path, text.as_bytes())
+                        && let Ok(mut v) = errors.lock()
+                    {
+                        v.push(format!("autosave {}: {e}", path.display()));
                     }
                     busy.store(false, Ordering::Release);
                 });
@@ -830,6 +834,12 @@ impl Workbench {
                 Reply::Probed(Err(e)) => self.console.push(format!("probe: {e}")),
                 Reply::Packed(Ok(again)) => self.console.push(format!("wrote a repro pack; render it again with: {again}")),
                 Reply::Packed(Err(e)) => self.console.push(format!("repro pack: {e}")),
+                Reply::ScaleErrors { generation, errors } => {
+                    if generation >= self.scale_errors_of {
+                        self.scale_errors_of = generation;
+                        self.budget.set_scale_errors(errors);
+                    }
+                }
             }
         }
     }
@@ -1020,7 +1030,10 @@ impl Workbench {
         let preset = choice.apply(&self.preset.preset);
         // A budget's preview is compared with the refined frame that follows it.
         let budget_base = (!full && self.interactive_budget_ms > 0.0).then(|| Box::new(self.preset.preset.clone()));
-        let request = Request { generation: self.generation, preset: preset.clone(), budget_base, b, width: w, height: h, full, tap: self.selected, side, anim_steps };
+        // The scale's errors from the refined frames that follow previews (the view changed),
+        // and from the first.
+        let scale_errors = full && self.interactive_budget_ms > 0.0 && (!self.shown_full || !self.budget.knows_scale_errors());
+        let request = Request { generation: self.generation, preset: preset.clone(), budget_base, b, width: w, height: h, full, tap: self.selected, side, anim_steps, scale_errors };
         if self.thread.send(Command::Render(Box::new(request))) {
             self.sent.push_back((self.generation, preset, w as f32 / full_size.0 as f32, choice));
             self.in_flight = Some((self.generation, Instant::now(), full));
@@ -1448,14 +1461,15 @@ impl Workbench {
             ui.add(egui::Slider::new(&mut self.render_scale, 0.1..=1.0).text("render scale"))
                 .on_hover_text("Largest fraction of the viewport's resolution rendered while you interact; the full resolution follows when you stop.");
             ui.add(egui::Slider::new(&mut self.interactive_budget_ms, 0.0..=5000.0).logarithmic(true).suffix(" ms").text("budget"))
-                .on_hover_text("interactive_budget_ms: the GPU time a preview frame may take (0: off). The passes' settings that cost least error by the tradeoff tables are lowered first, then the scale (between 0.1 and the render scale), by the frame times measured here.");
+                .on_hover_text("interactive_budget_ms: the GPU time a preview frame may take (0: off). Whatever costs least error per ms saved is lowered first: the passes' settings by the tradeoff tables, and the scale (between 0.1 and the render scale) by its error measured on the refined frame; the times are the frames' measured here.");
             if self.interactive_budget_ms > 0.0 {
                 let (choice, flip) = self.budget_shown();
                 let lowered = if choice.lowered.is_empty() { String::new() } else { format!(", {} lowered", choice.lowered.len()) };
                 let flip = flip.map_or(String::new(), |f| format!(", FLIP {f:.3} vs refined"));
                 ui.label(format!("preview {:.2}{lowered}{flip}", choice.scale)).on_hover_text(format!(
-                    "What the budget chose for the last preview: {}. Settings are lowered first where the tradeoff tables give least error per ms saved, then the scale. The FLIP is the preview's, scaled up, against the refined frame that followed it.",
-                    choice.describe()
+                    "What the budget chose for the last preview: {}. Settings (by the tradeoff tables) and the scale (by its error measured on the refined frame: {:.3} here) are lowered where they cost least error per ms saved. The FLIP is the preview's, scaled up, against the refined frame that followed it.",
+                    choice.describe(),
+                    choice.scale_flip
                 ));
             }
         });
@@ -1651,10 +1665,10 @@ impl Workbench {
                 shown.header_response.on_hover_text(doc);
             }
             // A typed HDRI path that names no file yet says so here (the scene keeps its map).
-            if key == "passes.sky" {
-                if let Some(h) = preset.passes.sky.hdri.as_ref().filter(|h| !base_dir.join(&h.path).is_file()) {
-                    ui.colored_label(egui::Color32::from_rgb(230, 90, 80), format!("HDRI: no file {}", base_dir.join(&h.path).display()));
-                }
+            if key == "passes.sky"
+                && let Some(h) = preset.passes.sky.hdri.as_ref().filter(|h| !base_dir.join(&h.path).is_file())
+            {
+                ui.colored_label(egui::Color32::from_rgb(230, 90, 80), format!("HDRI: no file {}", base_dir.join(&h.path).display()));
             }
         }
         let library: Vec<&ShaderParam> = self.shader_params.iter().filter(|sp| shader_pass(&sp.file).is_none()).collect();

@@ -36,6 +36,9 @@ pub struct Request {
     pub side: Option<Option<&'static str>>,
     /// Particle and flicker steps since the last frame.
     pub anim_steps: u32,
+    /// A refined frame under a budget: also measure what showing it at the budget's scales
+    /// costs in FLIP (answered later by [`Reply::ScaleErrors`], off this thread).
+    pub scale_errors: bool,
 }
 
 /// A rendered frame: the shown tap of A (and B), copied to textures of their own.
@@ -106,6 +109,9 @@ pub enum Reply {
     Probed(Result<Option<crate::shader::probe::ProbeSpec>, String>),
     /// A repro pack was written (the command that renders it again) or why not.
     Packed(Result<String, String>),
+    /// What showing the refined frame of `generation` at each of the budget's scales costs in
+    /// FLIP ([`crate::render::budget::scale_errors`]).
+    ScaleErrors { generation: u64, errors: Vec<(f32, f64)> },
 }
 
 /// The UI's end of the render thread.
@@ -332,6 +338,9 @@ impl Worker {
             last.0 = self.live.preset.preset.clone();
         }
         let budget_flip = self.budget_compare(&r);
+        if r.full && r.scale_errors {
+            self.measure_scale_errors(r.generation, (r.width, r.height));
+        }
         let renderer = &self.live.renderer;
         let a = renderer.tap_texture(name);
         let side = r.side.map(|t| renderer.tap_texture(t.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" })));
@@ -345,6 +354,26 @@ impl Worker {
             tap
         });
         Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, side, taps, ms: t.elapsed().as_secs_f64() * 1e3, budget_flip }))
+    }
+
+    /// Measures the scale's errors on the final image, shrunk as the budget's FLIP is judged,
+    /// on a thread of its own (about a second of CPU at 640×360): the next frame need not wait.
+    fn measure_scale_errors(&self, generation: u64, size: (u32, u32)) {
+        let Ok(image) = self.live.renderer.final_image() else { return };
+        let shrink = (COMPARE_MAX_SIDE as f32 / size.0.max(size.1) as f32).min(1.0);
+        let small = ((size.0 as f32 * shrink).round().max(1.0) as u32, (size.1 as f32 * shrink).round().max(1.0) as u32);
+        let rgba = crate::capture::diff::scale_rgba8(&image.to_rgba8(), size, small);
+        let (outbox, repaint) = (self.outbox.clone(), self.repaint.clone());
+        let spawned = std::thread::Builder::new().name("scale errors".into()).spawn(move || {
+            let errors = crate::render::budget::scale_errors(&rgba, small, shrink);
+            if outbox.send(Reply::ScaleErrors { generation, errors }).is_ok()
+                && let Some(ctx) = repaint
+            {
+                ctx.request_repaint();
+            }
+        });
+        // Without a thread the budget keeps the errors it had.
+        drop(spawned);
     }
 
     /// Keeps a budget preview's final image; for the refined frame of the same preset after

@@ -70,6 +70,10 @@ pub fn find_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, s
         let r = renderer.render_frame(&mut view, scene, preset, size.0, size.1);
         budget.measured(preset, 1.0, &r);
     }
+    // The scale's error as this scene shows it.
+    if let Ok(refined) = renderer.final_image() {
+        budget.set_scale_errors(crate::render::budget::scale_errors(&refined.to_rgba8(), size, 1.0));
+    }
     let mut choice = budget.choose(preset, budget_ms, 1.0);
     for _ in 0..3 {
         if choice.is_full() {
@@ -214,7 +218,10 @@ impl BenchReport {
             let own = times(self.gpu_total_ms, self.gpu_total_ms.zip(self.floor_ms.filter(|f| *f > 0.0)).map(|(t, f)| t / f));
             s.push_str(&format!("budget {:.0} ms: {} ({}x{})\n", b.budget_ms, b.choice.describe(), b.width, b.height));
             s.push_str(&format!("  GPU {} a frame, predicted {:.1} ms; the preset's own levels {}\n", times(b.gpu_total_ms, b.floor_multiple), b.choice.predicted_ms, own));
-            s.push_str(&format!("  FLIP {:.4} mean, {:.3} max against the refined frame (the tables give the levels {:.4})\n", b.flip_mean, b.flip_max, b.choice.table_flip));
+            s.push_str(&format!(
+                "  FLIP {:.4} mean, {:.3} max against the refined frame (the tables give the levels {:.4}, the scale's measured error {:.4})\n",
+                b.flip_mean, b.flip_max, b.choice.table_flip, b.choice.scale_flip
+            ));
         }
         s
     }

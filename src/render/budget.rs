@@ -1,4 +1,4 @@
-//! The frame budget: the cheaper settings, then the render scale, that bring a frame under a
+//! The frame budget: the cheaper settings and render scale that bring a frame under a
 //! GPU-time budget while the user interacts (the workbench's `interactive_budget_ms`,
 //! `watch --budget`, `bench --budget`).
 //!
@@ -10,8 +10,10 @@
 //! The knobs are a pass's `quality` and its numeric knobs that name a setting (the shadows'
 //! `cascades`, `resolution` and `lod_error_texels`, the G-buffer's `lod_error_px`, the water
 //! grid's `rings` and `segments`). Settings are lowered one step at a time, the step that adds
-//! least error per millisecond saved first, until the frame fits; then the scale shrinks for
-//! what is left.
+//! least error per millisecond saved first, until the frame fits. The render scale is one more
+//! such knob once its error has been measured on the scene itself ([`scale_errors`]: the
+//! refined frame shown at each step of [`SCALE_STEPS`]); until then it shrinks last, for what
+//! the settings leave.
 
 use std::collections::HashMap;
 
@@ -160,12 +162,14 @@ pub struct Choice {
     pub predicted_ms: f64,
     /// The FLIP the tradeoff tables add for the lowered settings, summed.
     pub table_flip: f64,
+    /// The FLIP the scale costs by its measured error ([`scale_errors`]; 0 before it is known).
+    pub scale_flip: f64,
 }
 
 impl Choice {
     /// The full frame: nothing lowered.
     pub fn none() -> Choice {
-        Choice { lowered: Vec::new(), scale: 1.0, predicted_ms: 0.0, table_flip: 0.0 }
+        Choice { lowered: Vec::new(), scale: 1.0, predicted_ms: 0.0, table_flip: 0.0, scale_flip: 0.0 }
     }
 
     /// Whether the frame is the preset's own (nothing lowered, full size).
@@ -216,6 +220,48 @@ pub struct FrameBudget {
     /// The passes the last full-size frame ran, in frame order.
     ran: Vec<&'static str>,
     table: Table,
+    /// The FLIP of the refined frame shown at each scale, largest scale first ([`scale_errors`]);
+    /// empty until measured.
+    scale_errors: Vec<(f32, f64)>,
+}
+
+/// The render scales the budget steps the size through (each way; it ends at the largest that
+/// fits, between steps).
+pub const SCALE_STEPS: [f32; 10] = [1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1];
+
+/// What showing the refined frame at each of [`SCALE_STEPS`] costs in FLIP. `rgba` (sRGB
+/// RGBA8 at `size`) is the frame, or the frame shrunk by `shrink` where errors are judged on a
+/// smaller copy (the workbench's): scale s is then s / `shrink` of it, and none where that is
+/// the whole. It is sampled at the small frame's pixel centres, as a render at that size samples
+/// the scene, then scaled up as a preview is shown: a model of the scale's error measured on the
+/// scene in view, not taken from a table. On the lakeside at 640×360 it was 5-25 % under the
+/// FLIP of frames really rendered at 0.5, 0.7 and 0.9 of the size (their noise and jitter
+/// fall elsewhere too).
+pub fn scale_errors(rgba: &[u8], size: (u32, u32), shrink: f32) -> Vec<(f32, f64)> {
+    let (w, h) = (size.0.max(1) as usize, size.1.max(1) as usize);
+    SCALE_STEPS
+        .iter()
+        .map(|&s| {
+            let of_this = s / shrink.clamp(1e-3, 1.0);
+            if of_this >= 1.0 {
+                return (s, 0.0);
+            }
+            let (sw, sh) = scaled(size, of_this);
+            let (sw, sh) = (sw as usize, sh as usize);
+            let mut small = vec![0u8; sw * sh * 4];
+            for (y, row) in small.chunks_exact_mut(sw * 4).enumerate() {
+                let from_y = (((y as f32 + 0.5) * h as f32 / sh as f32) as usize).min(h - 1);
+                for (x, px) in row.chunks_exact_mut(4).enumerate() {
+                    let from_x = (((x as f32 + 0.5) * w as f32 / sw as f32) as usize).min(w - 1);
+                    let at = (from_y * w + from_x) * 4;
+                    px.copy_from_slice(rgba.get(at..at + 4).unwrap_or(&[0; 4]));
+                }
+            }
+            let shown = crate::capture::diff::scale_rgba8(&small, (sw as u32, sh as u32), size);
+            let (cmp, _) = crate::capture::golden::flip_compare(size.0, size.1, rgba, &shown, crate::capture::golden::Tolerance::default());
+            (s, cmp.mean as f64)
+        })
+        .collect()
 }
 
 impl Default for FrameBudget {
@@ -226,7 +272,31 @@ impl Default for FrameBudget {
 
 impl FrameBudget {
     pub fn with_table(table: Table) -> FrameBudget {
-        FrameBudget { costs: HashMap::new(), ran: Vec::new(), table }
+        FrameBudget { costs: HashMap::new(), ran: Vec::new(), table, scale_errors: Vec::new() }
+    }
+
+    /// Takes the scale's error from now on ([`scale_errors`] of a refined frame); empty: the
+    /// scale shrinks last again.
+    pub fn set_scale_errors(&mut self, errors: Vec<(f32, f64)>) {
+        self.scale_errors = errors;
+    }
+
+    /// Whether the scale's error has been measured.
+    pub fn knows_scale_errors(&self) -> bool {
+        !self.scale_errors.is_empty()
+    }
+
+    /// The scale's error at `s`, linear between the measured scales.
+    fn scale_error(&self, s: f32) -> f64 {
+        let e = &self.scale_errors;
+        for w in e.windows(2) {
+            let ((a, ea), (b, eb)) = (w[0], w[1]);
+            if s <= a && s >= b {
+                let t = ((a - s) / (a - b).max(1e-6)) as f64;
+                return ea + (eb - ea) * t;
+            }
+        }
+        e.iter().find(|(x, _)| *x <= s).or(e.last()).map_or(0.0, |(_, v)| *v)
     }
 
     /// The settings of `pass` in `preset` that the tables know.
@@ -237,8 +307,9 @@ impl FrameBudget {
     }
 
     /// Learns from a finished frame of `preset` rendered at `scale` (1: full size). Passes that
-    /// recorded nothing (reused shadow maps) keep their last cost; without timestamps the whole
-    /// frame's CPU time counts as one pass.
+    /// recorded nothing (reused shadow maps), and passes that ran a pipeline for the first time
+    /// (a reloaded shader, whose time then includes compiling it on lavapipe), keep their last
+    /// cost; without timestamps the whole frame's CPU time counts as one pass.
     pub fn measured(&mut self, preset: &Preset, scale: f32, report: &FrameReport) {
         if report.cancelled {
             return;
@@ -252,7 +323,9 @@ impl FrameBudget {
             }
         }
         for (name, ms) in samples {
-            if !(ms > 0.0) {
+            // The whole frame's time (no timestamps) holds any pass's compiling.
+            let compiling = if name == "frame" { !report.first_use.is_empty() } else { report.first_use.contains(&name) };
+            if !(ms > 0.0) || compiling {
                 continue;
             }
             let key = self.setting(preset, name);
@@ -331,9 +404,11 @@ impl FrameBudget {
         if !(budget_ms > 0.0) || settings.is_empty() || choice.predicted_ms <= budget_ms {
             return choice;
         }
-        // Lower settings while the frame is over the budget: least table error per ms first.
-        while total(&settings, max_scale) > budget_ms {
-            let now = total(&settings, max_scale);
+        // Lower settings while the frame is over the budget: least error per ms first, the
+        // scale among them once its error is known.
+        let mut scale = max_scale;
+        while total(&settings, scale) > budget_ms {
+            let now = total(&settings, scale);
             let mut best: Option<(usize, usize, f64, f64, f64)> = None;
             for (i, (pass, setting)) in settings.iter().enumerate() {
                 let Some(knobs) = self.table.get(*pass) else { continue };
@@ -344,10 +419,19 @@ impl FrameBudget {
                     let added = (m.flip - values[at].1.flip).max(1e-5);
                     let mut next = settings.clone();
                     next[i].1[j].1 = *lower;
-                    let saved = now - total(&next, max_scale);
+                    let saved = now - total(&next, scale);
                     if saved > 0.0 && best.is_none_or(|b| added / saved < b.4) {
                         best = Some((i, j, *lower, added, added / saved));
                     }
+                }
+            }
+            let smaller = SCALE_STEPS.iter().copied().find(|&x| x < scale - 1e-4).filter(|_| self.knows_scale_errors());
+            if let Some(next) = smaller {
+                let added = (self.scale_error(next) - self.scale_error(scale)).max(1e-5);
+                let saved = now - total(&settings, next);
+                if saved > 0.0 && best.is_none_or(|b| added / saved < b.4) {
+                    scale = next;
+                    continue;
                 }
             }
             let Some((i, j, lower, added, _)) = best else { break };
@@ -360,13 +444,21 @@ impl FrameBudget {
             choice.table_flip += added;
             settings[i].1[j].1 = lower;
         }
-        // Then the scale for what is left; the pixels keep at least a tenth of the fixed part
-        // (smaller would blur for next to no time), even where that is over the budget.
         let (fixed, pixels) = self.frame_parts(&settings);
-        if total(&settings, max_scale) > budget_ms && pixels > 0.0 {
-            let room = (budget_ms - fixed).max(0.1 * fixed);
-            choice.scale = ((room / pixels).sqrt() as f32).clamp(0.1, max_scale);
+        choice.scale = scale;
+        if pixels > 0.0 {
+            if total(&settings, scale) > budget_ms {
+                // Nothing left to lower: the scale for what is left; the pixels keep at least a
+                // tenth of the fixed part (smaller would blur for next to no time), even where
+                // that is over the budget.
+                let room = (budget_ms - fixed).max(0.1 * fixed);
+                choice.scale = ((room / pixels).sqrt() as f32).clamp(0.1, scale);
+            } else if scale < max_scale {
+                // The last step of the scale went past the budget: back up to the largest fit.
+                choice.scale = (((budget_ms - fixed).max(0.0) / pixels).sqrt() as f32).clamp(scale, max_scale);
+            }
         }
+        choice.scale_flip = if self.knows_scale_errors() { self.scale_error(choice.scale) } else { 0.0 };
         choice.predicted_ms = total(&settings, choice.scale);
         choice
     }
@@ -388,6 +480,7 @@ mod tests {
             cpu_ms: 1.0,
             cancelled: false,
             health: None,
+            first_use: Vec::new(),
         }
     }
 
@@ -456,6 +549,54 @@ mod tests {
         b.measured(&p, 1.0, &report(&[("ocean", 50.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]));
         assert!((b.full_at("ocean", &b.setting(&lowered, "ocean")).unwrap_or(0.0) - 5.0).abs() < 1e-9);
         assert!(b.choose(&p, 0.0, 1.0).is_full(), "no budget");
+        // A pass's first frame with a new pipeline times its compiling too: not learned.
+        let mut first = report(&[("ocean", 500.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]);
+        first.first_use = vec!["ocean"];
+        b.measured(&p, 1.0, &first);
+        assert!((b.full_at("ocean", &b.setting(&p, "ocean")).unwrap_or(0.0) - 50.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_scale_is_a_knob_once_its_error_is_measured() {
+        let mut p = Preset::default();
+        set_knob(&mut p, "ocean", "quality", 2.0);
+        set_knob(&mut p, "ssao", "quality", 2.0);
+        set_knob(&mut p, "shadows", "cascades", 3.0);
+        let mut b = FrameBudget::with_table(table());
+        b.measured(&p, 1.0, &report(&[("ocean", 50.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]));
+        let before = b.choose(&p, 150.0, 1.0);
+        assert!(before.describe().contains("ocean"), "without the scale's error the settings go first: {before:?}");
+        // 0.001 of FLIP per step of the scale: after ssao (2e-5 per ms, then the cheaper of its
+        // steps) two steps of the scale (2.2e-5 and 2.6e-5 per ms) are cheaper than the
+        // ocean's (2.7e-4), and the last overshoots: the scale backs up to the largest fit,
+        // all per pixel, so sqrt(150 / 230).
+        b.set_scale_errors(SCALE_STEPS.iter().enumerate().map(|(i, &s)| (s, i as f64 * 0.001)).collect());
+        let c = b.choose(&p, 150.0, 1.0);
+        assert_eq!(c.describe(), "ssao quality High → Low, scale 0.81", "{c:?}");
+        assert!((c.scale - (150.0f32 / 230.0).sqrt()).abs() < 1e-4, "{c:?}");
+        assert!((c.predicted_ms - 150.0).abs() < 1e-3, "{c:?}");
+        assert!((c.scale_flip - (0.002 - (c.scale - 0.8) as f64 / 0.1 * 0.001)).abs() < 1e-6, "{c:?}");
+        assert!((c.table_flip - 0.0002).abs() < 1e-9, "{c:?}");
+        // A scale that costs much keeps the settings first.
+        b.set_scale_errors(SCALE_STEPS.iter().enumerate().map(|(i, &s)| (s, i as f64 * 0.05)).collect());
+        assert!(b.choose(&p, 150.0, 1.0).describe().starts_with("ssao quality High → Low, ocean quality High → Low"));
+    }
+
+    #[test]
+    fn the_scale_errors_grow_as_the_frame_shrinks() {
+        // Fine stripes: everything a smaller frame cannot hold.
+        let (w, h) = (96u32, 54u32);
+        let rgba: Vec<u8> = (0..w * h).flat_map(|i| if (i % w) % 3 == 0 { [230, 230, 230, 255] } else { [20, 20, 20, 255] }).collect();
+        let e = scale_errors(&rgba, (w, h), 1.0);
+        assert_eq!(e.len(), SCALE_STEPS.len());
+        assert_eq!(e[0], (1.0, 0.0));
+        assert!(e[1..].iter().all(|&(_, v)| v > 0.01), "{e:?}");
+        // Judged on a copy shrunk by half: the scales down to a half are the whole copy.
+        let half = scale_errors(&rgba, (w, h), 0.5);
+        assert!(half.iter().filter(|(s, _)| *s >= 0.5).all(|&(_, v)| v == 0.0), "{half:?}");
+        assert!(half.iter().filter(|(s, _)| *s < 0.5).all(|&(_, v)| v > 0.01), "{half:?}");
+        let flat = vec![128u8; (w * h * 4) as usize];
+        assert!(scale_errors(&flat, (w, h), 1.0).iter().all(|&(_, v)| v < 1e-6));
     }
 
     #[test]

@@ -65,6 +65,10 @@ pub struct FrameReport {
     /// NaN/Inf, clipped and crushed pixels and the luminance histogram of the finished frame.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub health: Option<health::ImageHealth>,
+    /// The passes that ran a pipeline for the first time since it was built (their times
+    /// include compiling it where the driver compiles on first use).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub first_use: Vec<&'static str>,
 }
 
 impl FrameReport {
@@ -79,6 +83,7 @@ impl FrameReport {
             cpu_ms: started.elapsed().as_secs_f64() * 1e3,
             cancelled: false,
             health: None,
+            first_use: Vec::new(),
         }
     }
 
@@ -306,6 +311,7 @@ impl Renderer {
         let cancelled = f.cancelled;
         let mut report = FrameReport::new(&frame, f.finish(), t0);
         report.cancelled = cancelled;
+        report.first_use = self.cache.first_used();
         let particles = view.particles.buffer.clone().map(|b| (b, view.particles.count));
         self.last = Some(LastRendered { frame: Some(frame.clone()), ran: report.ran(), environment: captured, ocean, particles });
         view.end(frame);

@@ -58,6 +58,9 @@ struct Entry {
     /// Asked for (`get_render`/`get_compute`) since the frame began, and in the frame before.
     used: std::sync::atomic::AtomicBool,
     used_last: bool,
+    /// Built since a frame last used it: its next frame is its first, which on drivers that
+    /// compile on first use (lavapipe) times the compiler too.
+    fresh: bool,
 }
 
 /// One build's outcome and why the probe could not be applied to it.
@@ -110,6 +113,7 @@ impl PipelineCache {
             built: 0,
             used: Default::default(),
             used_last: false,
+            fresh: false,
         });
         let id = PipelineId(self.entries.len() - 1);
         // A failed build is recorded on the entry; the ID stays valid.
@@ -158,7 +162,23 @@ impl PipelineCache {
     pub fn begin_frame(&mut self) {
         for e in &mut self.entries {
             e.used_last = std::mem::take(e.used.get_mut());
+            e.fresh &= !e.used_last;
         }
+    }
+
+    /// The passes (a pipeline's label up to `::`) whose pipelines the frame being recorded is
+    /// the first to use since they were built: their times include compiling them where the
+    /// driver compiles on first use, so the frame budget does not learn from them.
+    pub fn first_used(&self) -> Vec<&'static str> {
+        let mut passes: Vec<&'static str> = self
+            .entries
+            .iter()
+            .filter(|e| e.fresh && e.used.load(std::sync::atomic::Ordering::Relaxed))
+            .map(|e| e.decl.label.split("::").next().unwrap_or(e.decl.label))
+            .collect();
+        passes.sort_unstable();
+        passes.dedup();
+        passes
     }
 
     /// Bind-group layout `group` of a pipeline (from the Rust declaration, stable across builds).
@@ -402,6 +422,10 @@ impl PipelineCache {
             Ok((p, reflected, constants)) => {
                 self.builds += 1;
                 entry.built = self.builds;
+                // Its first use is still to come: the frame that last used the old build
+                // does not count (it would clear `fresh` at the next frame's beginning).
+                entry.fresh = true;
+                *entry.used.get_mut() = false;
                 entry.pipeline = Some(p);
                 entry.error = None;
                 entry.params = reflected;
