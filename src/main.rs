@@ -617,7 +617,7 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
     // the refined frame a redraw.
     // The scale's error as this scene shows it, measured again when the preset changes.
     let scale_errors = |budget: &mut FrameBudget, snap: &pavilion::capture::diff::Snapshot| {
-        budget.set_scale_errors(pavilion::render::budget::scale_errors(&snap.rgba, (snap.width, snap.height), 1.0));
+        budget.set_scale_errors(pavilion::capture::diff::scale_errors(&snap.rgba, (snap.width, snap.height), 1.0));
     };
     if budget_ms > 0.0 {
         last_good = write(&mut live, &mut budget, &Choice::none())?;

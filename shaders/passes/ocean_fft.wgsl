@@ -1,16 +1,19 @@
 // ocean (FFT): radix-2 Stockham stages of the inverse FFT (e^{+i}, unnormalised) along the
 // rows or the columns of every cascade's work buffers; log2(N) stages per direction, ping-pong
 // between two buffer pairs, natural order out (Govindaraju et al. 2008). A dispatch does one
-// stage (`cs_main`, an invocation one butterfly of both packed buffers), two (`cs_pair`) or
-// three (`cs_triple`): an invocation keeps the 4 or 8 values that only its own butterflies of
-// those stages read and write, so a line crosses memory once for up to three stages (on
+// stage (`cs_main`, an invocation one butterfly of both packed buffers), or two or three
+// (`cs_fused`): an invocation keeps the eight values that only its own butterflies of
+// those stages read and write (two pairs' four, or a triple's eight), so a line crosses memory
+// once for up to three stages (on
 // lavapipe the 128² sea's FFT costs half as much; four stages spill). The fused butterflies
 // are the single stages' own, with the same twiddles: the results are the same to the bit.
 // Reads and writes: ocean.work.
 #import pavilion::ocean::cmul
+#import pavilion::math::unspecialised_bool
 
 struct Stage {
-    // x N, y sub-transform size Ns of the (first) stage (1, 2, 4, ... N/2), z 1 = columns, w unused.
+    // x N, y sub-transform size Ns of the (first) stage (1, 2, 4, ... N/2), z 1 = columns, w the
+    // stages `cs_fused` does (2 or 3).
     params: vec4<u32>,
 };
 
@@ -74,30 +77,46 @@ fn stage_pair(x: array<vec4<f32>, 4>, r: u32, ns: u32) -> array<vec4<f32>, 4> {
     return array<vec4<f32>, 4>(c[0], d[0], c[1], d[1]);
 }
 
-@compute @workgroup_size(64, 1, 1)
-fn cs_pair(@builtin(global_invocation_id) id: vec3<u32>) {
-    let n = stage.params.x;
-    let ns = stage.params.y;
-    let t = id.x;
-    if t >= n / 4u || id.y >= n {
-        return;
+// The eight values at t + q N/8 of both packed buffers of a line.
+struct Eighths {
+    a: array<vec4<f32>, 8>,
+    b: array<vec4<f32>, 8>,
+};
+
+fn load_eighths(line: u32, t: u32, n: u32, base: u32) -> Eighths {
+    var v: Eighths;
+    for (var q = 0u; q < 8u; q++) {
+        let i = element(line, t + q * (n / 8u), n, base);
+        v.a[q] = src_a[i];
+        v.b[q] = src_b[i];
     }
-    let base = id.z * n * n;
-    let line = id.y;
-    let r = t % ns;
-    let out0 = (t / ns) * ns * 4u + r;
-    var i: array<u32, 4>;
-    var o: array<u32, 4>;
-    for (var q = 0u; q < 4u; q++) {
-        i[q] = element(line, t + q * (n / 4u), n, base);
-        o[q] = element(line, out0 + q * ns, n, base);
+    return v;
+}
+
+// Writes value q at first.x + q ns (q < 4), and at first.y + (q - 4) ns.
+fn store_fours(line: u32, first: vec2<u32>, ns: u32, n: u32, base: u32, v: Eighths) {
+    for (var q = 0u; q < 8u; q++) {
+        let o = element(line, select(first.y, first.x, q < 4u) + (q % 4u) * ns, n, base);
+        dst_a[o] = v.a[q];
+        dst_b[o] = v.b[q];
     }
-    let a = stage_pair(array<vec4<f32>, 4>(src_a[i[0]], src_a[i[1]], src_a[i[2]], src_a[i[3]]), r, ns);
-    let b = stage_pair(array<vec4<f32>, 4>(src_b[i[0]], src_b[i[1]], src_b[i[2]], src_b[i[3]]), r, ns);
-    for (var q = 0u; q < 4u; q++) {
-        dst_a[o[q]] = a[q];
-        dst_b[o[q]] = b[q];
-    }
+}
+
+// Where the values of invocation t of a dispatch of `count` stages from span ns begin.
+fn first_out(t: u32, ns: u32, count: u32) -> u32 {
+    return (t / ns) * (ns << count) + t % ns;
+}
+
+// Two pairs of stages: t's (its quarters are the even eighths) and t + N/8's (the odd ones).
+fn two_pairs(x: Eighths, t: u32, u: u32, ns: u32) -> Eighths {
+    let a0 = stage_pair(array<vec4<f32>, 4>(x.a[0], x.a[2], x.a[4], x.a[6]), t % ns, ns);
+    let a1 = stage_pair(array<vec4<f32>, 4>(x.a[1], x.a[3], x.a[5], x.a[7]), u % ns, ns);
+    let b0 = stage_pair(array<vec4<f32>, 4>(x.b[0], x.b[2], x.b[4], x.b[6]), t % ns, ns);
+    let b1 = stage_pair(array<vec4<f32>, 4>(x.b[1], x.b[3], x.b[5], x.b[7]), u % ns, ns);
+    return Eighths(
+        array<vec4<f32>, 8>(a0[0], a0[1], a0[2], a0[3], a1[0], a1[1], a1[2], a1[3]),
+        array<vec4<f32>, 8>(b0[0], b0[1], b0[2], b0[3], b1[0], b1[1], b1[2], b1[3]),
+    );
 }
 
 // Stages of span ns, 2 ns and 4 ns for the values at t + i N/8: within them the Stockham
@@ -120,8 +139,10 @@ fn stage_triple(x: array<vec4<f32>, 8>, r: u32, ns: u32) -> array<vec4<f32>, 8> 
     return v;
 }
 
+// Two stages (stage.params.w = 2: two pairs, t's and t + N/8's) or three (a triple) of
+// eight values.
 @compute @workgroup_size(64, 1, 1)
-fn cs_triple(@builtin(global_invocation_id) id: vec3<u32>) {
+fn cs_fused(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = stage.params.x;
     let ns = stage.params.y;
     let t = id.x;
@@ -129,23 +150,14 @@ fn cs_triple(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let base = id.z * n * n;
-    let line = id.y;
-    let r = t % ns;
-    let out0 = (t / ns) * ns * 8u + r;
-    var i: array<u32, 8>;
-    var o: array<u32, 8>;
-    var xa: array<vec4<f32>, 8>;
-    var xb: array<vec4<f32>, 8>;
-    for (var q = 0u; q < 8u; q++) {
-        i[q] = element(line, t + q * (n / 8u), n, base);
-        o[q] = element(line, out0 + q * ns, n, base);
-        xa[q] = src_a[i[q]];
-        xb[q] = src_b[i[q]];
-    }
-    let a = stage_triple(xa, r, ns);
-    let b = stage_triple(xb, r, ns);
-    for (var q = 0u; q < 8u; q++) {
-        dst_a[o[q]] = a[q];
-        dst_b[o[q]] = b[q];
+    let x = load_eighths(id.y, t, n, base);
+    // Per invocation, so lavapipe does not specialise on the count (lib/math.wgsl).
+    if unspecialised_bool(stage.params.w == 3u, f32(t)) {
+        let first = first_out(t, ns, 3u);
+        let out = Eighths(stage_triple(x.a, t % ns, ns), stage_triple(x.b, t % ns, ns));
+        store_fours(id.y, vec2<u32>(first, first + 4u * ns), ns, n, base, out);
+    } else {
+        let u = t + n / 8u;
+        store_fours(id.y, vec2<u32>(first_out(t, ns, 2u), first_out(u, ns, 2u)), ns, n, base, two_pairs(x, t, u, ns));
     }
 }

@@ -110,7 +110,7 @@ pub enum Reply {
     /// A repro pack was written (the command that renders it again) or why not.
     Packed(Result<String, String>),
     /// What showing the refined frame of `generation` at each of the budget's scales costs in
-    /// FLIP ([`crate::render::budget::scale_errors`]).
+    /// FLIP ([`crate::capture::diff::scale_errors`]).
     ScaleErrors { generation: u64, errors: Vec<(f32, f64)> },
 }
 
@@ -365,7 +365,7 @@ impl Worker {
         let rgba = crate::capture::diff::scale_rgba8(&image.to_rgba8(), size, small);
         let (outbox, repaint) = (self.outbox.clone(), self.repaint.clone());
         let spawned = std::thread::Builder::new().name("scale errors".into()).spawn(move || {
-            let errors = crate::render::budget::scale_errors(&rgba, small, shrink);
+            let errors = crate::capture::diff::scale_errors(&rgba, small, shrink);
             if outbox.send(Reply::ScaleErrors { generation, errors }).is_ok()
                 && let Some(ctx) = repaint
             {

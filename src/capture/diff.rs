@@ -62,6 +62,42 @@ pub fn scale_rgba8(rgba: &[u8], from: (u32, u32), to: (u32, u32)) -> Vec<u8> {
     out
 }
 
+/// What showing the refined frame at each of the frame budget's scales
+/// ([`crate::render::budget::SCALE_STEPS`]) costs in FLIP, the budget's model of the scale's error. `rgba` (sRGB
+/// RGBA8 at `size`) is the frame, or the frame shrunk by `shrink` where errors are judged on a
+/// smaller copy (the workbench's): scale s is then s / `shrink` of it, and none where that is
+/// the whole. It is sampled at the small frame's pixel centres, as a render at that size samples
+/// the scene, then scaled up as a preview is shown: a model of the scale's error measured on the
+/// scene in view, not taken from a table. On the lakeside at 640×360 it was 5-25 % under the
+/// FLIP of frames really rendered at 0.5, 0.7 and 0.9 of the size (their noise and jitter
+/// fall elsewhere too).
+pub fn scale_errors(rgba: &[u8], size: (u32, u32), shrink: f32) -> Vec<(f32, f64)> {
+    let (w, h) = (size.0.max(1) as usize, size.1.max(1) as usize);
+    crate::render::budget::SCALE_STEPS
+        .iter()
+        .map(|&s| {
+            let of_this = s / shrink.clamp(1e-3, 1.0);
+            if of_this >= 1.0 {
+                return (s, 0.0);
+            }
+            let (sw, sh) = crate::render::budget::scaled(size, of_this);
+            let (sw, sh) = (sw as usize, sh as usize);
+            let mut small = vec![0u8; sw * sh * 4];
+            for (y, row) in small.chunks_exact_mut(sw * 4).enumerate() {
+                let from_y = (((y as f32 + 0.5) * h as f32 / sh as f32) as usize).min(h - 1);
+                for (x, px) in row.chunks_exact_mut(4).enumerate() {
+                    let from_x = (((x as f32 + 0.5) * w as f32 / sw as f32) as usize).min(w - 1);
+                    let at = (from_y * w + from_x) * 4;
+                    px.copy_from_slice(rgba.get(at..at + 4).unwrap_or(&[0; 4]));
+                }
+            }
+            let shown = scale_rgba8(&small, (sw as u32, sh as u32), size);
+            let (cmp, _) = crate::capture::golden::flip_compare(size.0, size.1, rgba, &shown, crate::capture::golden::Tolerance::default());
+            (s, cmp.mean as f64)
+        })
+        .collect()
+}
+
 /// The difference of `after` against `before`; None when their sizes differ.
 pub fn diff(before: &Snapshot, after: &Snapshot) -> Option<FrameDiff> {
     if (before.width, before.height) != (after.width, after.height) {
@@ -85,6 +121,23 @@ pub fn diff(before: &Snapshot, after: &Snapshot) -> Option<FrameDiff> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_scale_errors_grow_as_the_frame_shrinks() {
+        // Fine stripes: everything a smaller frame cannot hold.
+        let (w, h) = (96u32, 54u32);
+        let rgba: Vec<u8> = (0..w * h).flat_map(|i| if (i % w) % 3 == 0 { [230, 230, 230, 255] } else { [20, 20, 20, 255] }).collect();
+        let e = super::scale_errors(&rgba, (w, h), 1.0);
+        assert_eq!(e.len(), crate::render::budget::SCALE_STEPS.len());
+        assert_eq!(e[0], (1.0, 0.0));
+        assert!(e[1..].iter().all(|&(_, v)| v > 0.01), "{e:?}");
+        // Judged on a copy shrunk by half: the scales down to a half are the whole copy.
+        let half = super::scale_errors(&rgba, (w, h), 0.5);
+        assert!(half.iter().filter(|(s, _)| *s >= 0.5).all(|&(_, v)| v == 0.0), "{half:?}");
+        assert!(half.iter().filter(|(s, _)| *s < 0.5).all(|&(_, v)| v > 0.01), "{half:?}");
+        let flat = vec![128u8; (w * h * 4) as usize];
+        assert!(super::scale_errors(&flat, (w, h), 1.0).iter().all(|&(_, v)| v < 1e-6));
+    }
+
     #[test]
     fn scaling_up_interpolates_between_texel_centres() {
         // Two texels, black and white, to four: the outer ones keep their texel's value (edges

@@ -72,7 +72,7 @@ pub fn find_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, s
     }
     // The scale's error as this scene shows it.
     if let Ok(refined) = renderer.final_image() {
-        budget.set_scale_errors(crate::render::budget::scale_errors(&refined.to_rgba8(), size, 1.0));
+        budget.set_scale_errors(crate::capture::diff::scale_errors(&refined.to_rgba8(), size, 1.0));
     }
     let mut choice = budget.choose(preset, budget_ms, 1.0);
     for _ in 0..3 {

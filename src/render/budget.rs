@@ -11,9 +11,9 @@
 //! `cascades`, `resolution` and `lod_error_texels`, the G-buffer's `lod_error_px`, the water
 //! grid's `rings` and `segments`). Settings are lowered one step at a time, the step that adds
 //! least error per millisecond saved first, until the frame fits. The render scale is one more
-//! such knob once its error has been measured on the scene itself ([`scale_errors`]: the
-//! refined frame shown at each step of [`SCALE_STEPS`]); until then it shrinks last, for what
-//! the settings leave.
+//! such knob once its error has been measured on the scene itself
+//! (`capture::diff::scale_errors`: the refined frame shown at each step of [`SCALE_STEPS`]);
+//! until then it shrinks last, for what the settings leave.
 
 use std::collections::HashMap;
 
@@ -162,7 +162,8 @@ pub struct Choice {
     pub predicted_ms: f64,
     /// The FLIP the tradeoff tables add for the lowered settings, summed.
     pub table_flip: f64,
-    /// The FLIP the scale costs by its measured error ([`scale_errors`]; 0 before it is known).
+    /// The FLIP the scale costs by its measured error (`capture::diff::scale_errors`; 0 before
+    /// it is known).
     pub scale_flip: f64,
 }
 
@@ -220,7 +221,8 @@ pub struct FrameBudget {
     /// The passes the last full-size frame ran, in frame order.
     ran: Vec<&'static str>,
     table: Table,
-    /// The FLIP of the refined frame shown at each scale, largest scale first ([`scale_errors`]);
+    /// The FLIP of the refined frame shown at each scale, largest scale first
+    /// (`capture::diff::scale_errors`);
     /// empty until measured.
     scale_errors: Vec<(f32, f64)>,
 }
@@ -228,41 +230,6 @@ pub struct FrameBudget {
 /// The render scales the budget steps the size through (each way; it ends at the largest that
 /// fits, between steps).
 pub const SCALE_STEPS: [f32; 10] = [1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1];
-
-/// What showing the refined frame at each of [`SCALE_STEPS`] costs in FLIP. `rgba` (sRGB
-/// RGBA8 at `size`) is the frame, or the frame shrunk by `shrink` where errors are judged on a
-/// smaller copy (the workbench's): scale s is then s / `shrink` of it, and none where that is
-/// the whole. It is sampled at the small frame's pixel centres, as a render at that size samples
-/// the scene, then scaled up as a preview is shown: a model of the scale's error measured on the
-/// scene in view, not taken from a table. On the lakeside at 640×360 it was 5-25 % under the
-/// FLIP of frames really rendered at 0.5, 0.7 and 0.9 of the size (their noise and jitter
-/// fall elsewhere too).
-pub fn scale_errors(rgba: &[u8], size: (u32, u32), shrink: f32) -> Vec<(f32, f64)> {
-    let (w, h) = (size.0.max(1) as usize, size.1.max(1) as usize);
-    SCALE_STEPS
-        .iter()
-        .map(|&s| {
-            let of_this = s / shrink.clamp(1e-3, 1.0);
-            if of_this >= 1.0 {
-                return (s, 0.0);
-            }
-            let (sw, sh) = scaled(size, of_this);
-            let (sw, sh) = (sw as usize, sh as usize);
-            let mut small = vec![0u8; sw * sh * 4];
-            for (y, row) in small.chunks_exact_mut(sw * 4).enumerate() {
-                let from_y = (((y as f32 + 0.5) * h as f32 / sh as f32) as usize).min(h - 1);
-                for (x, px) in row.chunks_exact_mut(4).enumerate() {
-                    let from_x = (((x as f32 + 0.5) * w as f32 / sw as f32) as usize).min(w - 1);
-                    let at = (from_y * w + from_x) * 4;
-                    px.copy_from_slice(rgba.get(at..at + 4).unwrap_or(&[0; 4]));
-                }
-            }
-            let shown = crate::capture::diff::scale_rgba8(&small, (sw as u32, sh as u32), size);
-            let (cmp, _) = crate::capture::golden::flip_compare(size.0, size.1, rgba, &shown, crate::capture::golden::Tolerance::default());
-            (s, cmp.mean as f64)
-        })
-        .collect()
-}
 
 impl Default for FrameBudget {
     fn default() -> Self {
@@ -275,8 +242,8 @@ impl FrameBudget {
         FrameBudget { costs: HashMap::new(), ran: Vec::new(), table, scale_errors: Vec::new() }
     }
 
-    /// Takes the scale's error from now on ([`scale_errors`] of a refined frame); empty: the
-    /// scale shrinks last again.
+    /// Takes the scale's error from now on (`capture::diff::scale_errors` of a refined frame);
+    /// empty: the scale shrinks last again.
     pub fn set_scale_errors(&mut self, errors: Vec<(f32, f64)>) {
         self.scale_errors = errors;
     }
@@ -580,23 +547,6 @@ mod tests {
         // A scale that costs much keeps the settings first.
         b.set_scale_errors(SCALE_STEPS.iter().enumerate().map(|(i, &s)| (s, i as f64 * 0.05)).collect());
         assert!(b.choose(&p, 150.0, 1.0).describe().starts_with("ssao quality High → Low, ocean quality High → Low"));
-    }
-
-    #[test]
-    fn the_scale_errors_grow_as_the_frame_shrinks() {
-        // Fine stripes: everything a smaller frame cannot hold.
-        let (w, h) = (96u32, 54u32);
-        let rgba: Vec<u8> = (0..w * h).flat_map(|i| if (i % w) % 3 == 0 { [230, 230, 230, 255] } else { [20, 20, 20, 255] }).collect();
-        let e = scale_errors(&rgba, (w, h), 1.0);
-        assert_eq!(e.len(), SCALE_STEPS.len());
-        assert_eq!(e[0], (1.0, 0.0));
-        assert!(e[1..].iter().all(|&(_, v)| v > 0.01), "{e:?}");
-        // Judged on a copy shrunk by half: the scales down to a half are the whole copy.
-        let half = scale_errors(&rgba, (w, h), 0.5);
-        assert!(half.iter().filter(|(s, _)| *s >= 0.5).all(|&(_, v)| v == 0.0), "{half:?}");
-        assert!(half.iter().filter(|(s, _)| *s < 0.5).all(|&(_, v)| v > 0.01), "{half:?}");
-        let flat = vec![128u8; (w * h * 4) as usize];
-        assert!(scale_errors(&flat, (w, h), 1.0).iter().all(|&(_, v)| v < 1e-6));
     }
 
     #[test]

@@ -62,11 +62,8 @@ pub const FFT_PIPELINE: PipelineDecl = PipelineDecl {
     groups: &[&[BindingDecl::uniform(0, &crate::render::passes::ocean::FftStageGpu::LAYOUT, C), BindingDecl::new(1, RO, C), BindingDecl::new(2, RO, C), BindingDecl::new(3, RW, C), BindingDecl::new(4, RW, C)]],
 };
 
-/// Two stages in one dispatch (`cs_pair`), the same shader and bindings.
-pub const FFT_PAIR_PIPELINE: PipelineDecl = PipelineDecl { label: "ocean::fft_pair", entries: &[EntryDecl { name: "cs_pair", stage: Stage::Compute }], ..FFT_PIPELINE };
-
-/// Three stages in one dispatch (`cs_triple`).
-pub const FFT_TRIPLE_PIPELINE: PipelineDecl = PipelineDecl { label: "ocean::fft_triple", entries: &[EntryDecl { name: "cs_triple", stage: Stage::Compute }], ..FFT_PIPELINE };
+/// Two or three stages in one dispatch (`cs_fused`), the same shader and bindings.
+pub const FFT_FUSED_PIPELINE: PipelineDecl = PipelineDecl { label: "ocean::fft_fused", entries: &[EntryDecl { name: "cs_fused", stage: Stage::Compute }], ..FFT_PIPELINE };
 
 pub const RESOLVE_PIPELINE: PipelineDecl = PipelineDecl {
     label: "ocean::resolve",
@@ -95,7 +92,8 @@ crate::uniform! {
 crate::uniform! {
     /// Mirrors `Stage` in shaders/passes/ocean_fft.wgsl.
     pub struct FftStageGpu {
-        /// N, butterfly span of the (first) stage (1 << stage), columns (1) or rows (0), unused.
+        /// N, butterfly span of the (first) stage (1 << stage), columns (1) or rows (0), stages
+        /// of a fused dispatch (2 or 3; 1 for a single stage).
         pub params: [u32; 4],
     }
 }
@@ -181,8 +179,7 @@ impl OceanHistory {
 pub struct OceanPass {
     evolve: PipelineId,
     fft: PipelineId,
-    fft_pair: PipelineId,
-    fft_triple: PipelineId,
+    fft_fused: PipelineId,
     resolve: PipelineId,
     uniform: wgpu::Buffer,
     sized: Option<Sized>,
@@ -202,8 +199,7 @@ impl OceanPass {
         OceanPass {
             evolve: cache.register(&EVOLVE_PIPELINE, PipelineKind::Compute),
             fft: cache.register(&FFT_PIPELINE, PipelineKind::Compute),
-            fft_pair: cache.register(&FFT_PAIR_PIPELINE, PipelineKind::Compute),
-            fft_triple: cache.register(&FFT_TRIPLE_PIPELINE, PipelineKind::Compute),
+            fft_fused: cache.register(&FFT_FUSED_PIPELINE, PipelineKind::Compute),
             resolve: cache.register(&RESOLVE_PIPELINE, PipelineKind::Compute),
             uniform: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("ocean::frame"),
@@ -232,7 +228,7 @@ impl OceanPass {
             let mut s = 0;
             while s < log {
                 let count = (log - s).min(3);
-                let data = FftStageGpu { params: [n as u32, 1u32 << s, columns, 0u32] };
+                let data = FftStageGpu { params: [n as u32, 1u32 << s, columns, count] };
                 let buffer = wgpu::util::DeviceExt::create_buffer_init(
                     device,
                     &wgpu::util::BufferInitDescriptor { label: Some("ocean::stage"), contents: bytemuck::bytes_of(&data), usage: wgpu::BufferUsages::UNIFORM },
@@ -263,8 +259,9 @@ impl OceanPass {
             history.derivatives = Some((n, [make("ocean::derivatives0"), make("ocean::derivatives1")]));
             (history.current, history.last_time) = (0, None);
         }
-        let fft = [self.fft, self.fft_pair, self.fft_triple].map(|id| f.cache.get_compute(id));
-        let (Some(evolve), [Some(fft1), Some(fft2), Some(fft3)], Some(resolve)) = (f.cache.get_compute(self.evolve), fft, f.cache.get_compute(self.resolve)) else {
+        let (Some(evolve), Some(fft), Some(fused), Some(resolve)) =
+            (f.cache.get_compute(self.evolve), f.cache.get_compute(self.fft), f.cache.get_compute(self.fft_fused), f.cache.get_compute(self.resolve))
+        else {
             return Err(Skip::NOT_COMPILED);
         };
         let (Some(sized), Some((_, derivatives))) = (self.sized.as_ref(), history.derivatives.as_ref()) else { return Err(Skip::NOT_COMPILED) };
@@ -348,10 +345,11 @@ impl OceanPass {
         pass.set_bind_group(0, &e_bind, &[]);
         pass.dispatch_workgroups(g, g, CASCADES as u32);
         for (b, &(_, count)) in stage_binds.iter().zip(&sized.stages) {
-            // An invocation per butterfly of the first stage, per two or per four.
-            pass.set_pipeline([fft1, fft2, fft3][count as usize - 1]);
+            // An invocation per butterfly of the first stage, else per four of them.
+            pass.set_pipeline(if count == 1 { fft } else { fused });
             pass.set_bind_group(0, b, &[]);
-            pass.dispatch_workgroups((n as u32 >> count).div_ceil(64), n as u32, CASCADES as u32);
+            let per_line = if count == 1 { n / 2 } else { n / 8 };
+            pass.dispatch_workgroups((per_line as u32).div_ceil(64), n as u32, CASCADES as u32);
         }
         pass.set_pipeline(resolve);
         pass.set_bind_group(0, &r_bind, &[]);
@@ -390,7 +388,7 @@ impl OceanPass {
 }
 
 impl Pass for OceanPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&EVOLVE_PIPELINE, &FFT_PIPELINE, &FFT_PAIR_PIPELINE, &FFT_TRIPLE_PIPELINE, &RESOLVE_PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&EVOLVE_PIPELINE, &FFT_PIPELINE, &FFT_FUSED_PIPELINE, &RESOLVE_PIPELINE];
     const TAPS: &'static [&'static str] = &[
         "ocean.spectrum",
         "ocean.cascade0.displacement",
