@@ -19,33 +19,59 @@ pub fn compose(lib: &ShaderLibrary, entry_rel: &str) -> Result<naga::Module, Sha
     })
 }
 
+thread_local! {
+    /// This thread's composer between compositions, emptied of modules before each: making one
+    /// compiles naga_oil's two dozen regular expressions, which was most of the time a
+    /// composition took (a module edit composes every pipeline that imports it).
+    static COMPOSER: std::cell::RefCell<Option<Composer>> = const { std::cell::RefCell::new(None) };
+}
+
 fn compose_inner(lib: &ShaderLibrary, entry_rel: &str) -> Result<naga::Module, ShaderError> {
     let entry = lib
         .file(entry_rel)
         .ok_or_else(|| ShaderError::unlocated(lib.root().join(entry_rel).display().to_string(), "shader file not found"))?;
-    let mut composer = Composer::default().with_capabilities(naga::valid::Capabilities::all());
-    for module in lib.import_closure(entry)? {
+    let modules = lib.import_closure(entry)?;
+    // naga_oil numbers automatic bindings across a composer's life: a fresh one for those.
+    let auto = std::iter::once(&entry.source).chain(modules.iter().map(|m| &m.source)).any(|s| s.contains("binding(auto"));
+    let kept = if auto { None } else { COMPOSER.with(|c| c.borrow_mut().take()) };
+    let mut composer = kept.unwrap_or_else(|| {
+        let mut c = Composer::default();
+        c.capabilities = naga::valid::Capabilities::all();
+        c
+    });
+    composer.module_sets.clear();
+    composer.module_index.clear();
+    let made = compose_with(&mut composer, entry, &modules);
+    // Put back only after a composition that returned: one that panicked may have left it half-way.
+    if !auto {
+        COMPOSER.with(|c| *c.borrow_mut() = Some(composer));
+    }
+    made
+}
+
+fn compose_with(composer: &mut Composer, entry: &super::library::ShaderFile, modules: &[&super::library::ShaderFile]) -> Result<naga::Module, ShaderError> {
+    for module in modules.iter().copied() {
         let added = composer.add_composable_module(ComposableModuleDescriptor {
             source: &module.source,
             file_path: &module.display,
             ..Default::default()
         });
         if let Err(e) = added {
-            return Err(locate(&composer, &e));
+            return Err(locate(composer, &e));
         }
     }
     if entry.module_name.is_some() {
         // An import-only module checked on its own: naga_oil builds imported items lazily, so
         // compose the module's own text as a top-level shader to parse and validate all of it.
         let made = composer.make_naga_module(NagaModuleDescriptor { source: &entry.source, file_path: &entry.display, ..Default::default() });
-        return made.map(|_| naga::Module::default()).map_err(|e| locate(&composer, &e));
+        return made.map(|_| naga::Module::default()).map_err(|e| locate(composer, &e));
     }
     let made = composer.make_naga_module(NagaModuleDescriptor {
         source: &entry.source,
         file_path: &entry.display,
         ..Default::default()
     });
-    made.map_err(|e| locate(&composer, &e))
+    made.map_err(|e| locate(composer, &e))
 }
 
 /// Maps a naga_oil error to the file and line it points at.
