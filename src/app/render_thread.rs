@@ -77,6 +77,29 @@ pub struct EditCompare {
 /// The largest side of the frames a reload is compared on (ms of the CPU rasteriser count).
 const COMPARE_MAX_SIDE: u32 = 640;
 
+/// The size a frame of `w`×`h` is compared at (at most [`COMPARE_MAX_SIDE`] a side) and the
+/// factor that gives it.
+fn compare_size(w: u32, h: u32) -> ((u32, u32), f32) {
+    let shrink = (COMPARE_MAX_SIDE as f32 / w.max(h) as f32).min(1.0);
+    (((w as f32 * shrink).round().max(1.0) as u32, (h as f32 * shrink).round().max(1.0) as u32), shrink)
+}
+
+/// Measures the scale's errors on a refined frame already shrunk by `shrink` to `size` (as the
+/// budget's FLIP is judged), on a thread of its own (about a second of CPU at 640×360) so the
+/// next frame need not wait, and sends them as [`Reply::ScaleErrors`].
+fn measure_scale_errors(outbox: Sender<Reply>, repaint: Option<egui::Context>, generation: u64, rgba: Vec<u8>, size: (u32, u32), shrink: f32) {
+    let spawned = std::thread::Builder::new().name("scale errors".into()).spawn(move || {
+        let errors = crate::capture::diff::scale_errors(&rgba, size, shrink);
+        if outbox.send(Reply::ScaleErrors { generation, errors }).is_ok()
+            && let Some(ctx) = repaint
+        {
+            ctx.request_repaint();
+        }
+    });
+    // Without a thread the budget keeps the errors it had.
+    drop(spawned);
+}
+
 pub enum Command {
     Render(Box<Request>),
     /// Re-read a shader file (relative to the shader root) that changed at `at`.
@@ -327,8 +350,7 @@ impl Worker {
         let taps = Renderer::tap_names().into_iter().filter(|t| renderer.tap_exists(t)).collect();
         let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
         let name = r.tap.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" });
-        let shrink = (COMPARE_MAX_SIDE as f32 / r.width.max(r.height) as f32).min(1.0);
-        let small = ((r.width as f32 * shrink).round().max(1.0) as u32, (r.height as f32 * shrink).round().max(1.0) as u32);
+        let (small, shrink) = compare_size(r.width, r.height);
         if r.full || self.full_size.is_none() {
             self.full_size = Some((r.width, r.height));
         }
@@ -337,9 +359,14 @@ impl Worker {
         } else if let Some(last) = &mut self.last {
             last.0 = self.live.preset.preset.clone();
         }
-        let budget_flip = self.budget_compare(&r);
-        if r.full && r.scale_errors {
-            self.measure_scale_errors(r.generation, (r.width, r.height));
+        // A refined frame is read back once, at the size comparisons judge it, for the
+        // preview's FLIP and the scale's errors.
+        let refined = (r.full && (r.scale_errors || self.preview.is_some()))
+            .then(|| self.live.renderer.final_image().ok().map(|i| crate::capture::diff::scale_rgba8(&i.to_rgba8(), (r.width, r.height), small)))
+            .flatten();
+        let budget_flip = self.budget_compare(&r, refined.as_deref(), small);
+        if let (true, Some(rgba)) = (r.scale_errors, refined) {
+            measure_scale_errors(self.outbox.clone(), self.repaint.clone(), r.generation, rgba, small, shrink);
         }
         let renderer = &self.live.renderer;
         let a = renderer.tap_texture(name);
@@ -356,46 +383,21 @@ impl Worker {
         Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, side, taps, ms: t.elapsed().as_secs_f64() * 1e3, budget_flip }))
     }
 
-    /// Measures the scale's errors on the final image, shrunk as the budget's FLIP is judged,
-    /// on a thread of its own (about a second of CPU at 640×360): the next frame need not wait.
-    fn measure_scale_errors(&self, generation: u64, size: (u32, u32)) {
-        let Ok(image) = self.live.renderer.final_image() else { return };
-        let shrink = (COMPARE_MAX_SIDE as f32 / size.0.max(size.1) as f32).min(1.0);
-        let small = ((size.0 as f32 * shrink).round().max(1.0) as u32, (size.1 as f32 * shrink).round().max(1.0) as u32);
-        let rgba = crate::capture::diff::scale_rgba8(&image.to_rgba8(), size, small);
-        let (outbox, repaint) = (self.outbox.clone(), self.repaint.clone());
-        let spawned = std::thread::Builder::new().name("scale errors".into()).spawn(move || {
-            let errors = crate::capture::diff::scale_errors(&rgba, small, shrink);
-            if outbox.send(Reply::ScaleErrors { generation, errors }).is_ok()
-                && let Some(ctx) = repaint
-            {
-                ctx.request_repaint();
-            }
-        });
-        // Without a thread the budget keeps the errors it had.
-        drop(spawned);
-    }
-
     /// Keeps a budget preview's final image; for the refined frame of the same preset after
-    /// it, the preview's FLIP against it.
-    fn budget_compare(&mut self, r: &Request) -> Option<f64> {
-        let small = |w: u32, h: u32| {
-            let shrink = (COMPARE_MAX_SIDE as f32 / w.max(h) as f32).min(1.0);
-            ((w as f32 * shrink).round().max(1.0) as u32, (h as f32 * shrink).round().max(1.0) as u32)
-        };
-        let image = || self.live.renderer.final_image().ok().map(|i| i.to_rgba8());
+    /// it (`refined`, already at the comparison's size `(w, h)`), the preview's FLIP against it.
+    fn budget_compare(&mut self, r: &Request, refined: Option<&[u8]>, (w, h): (u32, u32)) -> Option<f64> {
         if !r.full {
-            self.preview = r.budget_base.as_ref().and_then(|base| Some(((**base).clone(), r.width, r.height, image()?)));
+            let image = self.live.renderer.final_image().ok().map(|i| i.to_rgba8());
+            self.preview = r.budget_base.as_ref().and_then(|base| Some(((**base).clone(), r.width, r.height, image?)));
             return None;
         }
         let (base, pw, ph, rgba) = self.preview.take()?;
         if base != r.preset {
             return None;
         }
-        let (w, h) = small(r.width, r.height);
-        let refined = crate::capture::diff::scale_rgba8(&image()?, (r.width, r.height), (w, h));
+        let refined = refined?;
         let preview = crate::capture::diff::scale_rgba8(&rgba, (pw, ph), (w, h));
-        let (cmp, _) = crate::capture::golden::flip_compare(w, h, &refined, &preview, crate::capture::golden::Tolerance::default());
+        let (cmp, _) = crate::capture::golden::flip_compare(w, h, refined, &preview, crate::capture::golden::Tolerance::default());
         Some(cmp.mean as f64)
     }
 

@@ -2,8 +2,8 @@
 //! spectrum h0(k) from the preset (src/scene/ocean.rs) and uploads it when the spectrum's
 //! parameters change; each frame a compute pass evolves it to time t and packs eight fields
 //! into four complex spectra, 2·log2(N) radix-2 Stockham stages invert them (up to three a
-//! dispatch), and a resolve pass
-//! writes displacement, slopes, the Jacobian and decaying foam for the water to sample.
+//! dispatch), and a resolve pass writes displacement, slopes, the Jacobian and decaying foam
+//! for the water to sample.
 //! Three cascades with non-commensurate patch lengths (233, 37.3, 5.9 m) split the band.
 //! Reads: nothing of the frame. Writes: ocean.displacement, ocean.derivatives.
 //! Taps: ocean.spectrum, ocean.cascade{0,1,2}.{displacement,slope,jacobian,foam}.
