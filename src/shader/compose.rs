@@ -20,10 +20,67 @@ pub fn compose(lib: &ShaderLibrary, entry_rel: &str) -> Result<naga::Module, Sha
 }
 
 thread_local! {
-    /// This thread's composer between compositions, emptied of modules before each: making one
-    /// compiles naga_oil's two dozen regular expressions, which was most of the time a
-    /// composition took (a module edit composes every pipeline that imports it).
-    static COMPOSER: std::cell::RefCell<Option<Composer>> = const { std::cell::RefCell::new(None) };
+    /// This thread's composer between compositions, with the modules it was given: making a
+    /// composer compiles naga_oil's two dozen regular expressions, and adding a module parses
+    /// it, most of what a composition took (a module edit composes every pipeline that
+    /// imports it, each importing half a dozen modules).
+    static COMPOSER: std::cell::RefCell<Option<Kept>> = const { std::cell::RefCell::new(None) };
+}
+
+/// A composer and, by module name, the (display path, source) of each module added to it.
+struct Kept {
+    composer: Composer,
+    added: std::collections::HashMap<String, (String, String)>,
+}
+
+impl Kept {
+    fn new() -> Kept {
+        let mut composer = Composer::default();
+        composer.capabilities = naga::valid::Capabilities::all();
+        Kept { composer, added: Default::default() }
+    }
+
+    fn clear(&mut self) {
+        self.composer.module_sets.clear();
+        self.composer.module_index.clear();
+        self.added.clear();
+    }
+
+    /// Makes the composer hold exactly these versions of `modules` (and perhaps others no
+    /// import reaches). naga_oil numbers modules by how many it holds and would reuse a number
+    /// after a removal (its spans locate errors by that number), so a changed module empties
+    /// the composer instead of being replaced in it.
+    fn hold(&mut self, modules: &[&super::library::ShaderFile]) -> Result<(), ShaderError> {
+        let same = |k: &Kept, m: &super::library::ShaderFile| {
+            m.module_name.as_ref().and_then(|n| k.added.get(n)).is_some_and(|(d, s)| *d == m.display && *s == m.source)
+        };
+        let stale = modules.iter().any(|m| m.module_name.as_ref().is_some_and(|n| self.added.contains_key(n)) && !same(self, m));
+        if stale || self.added.keys().any(|n| !self.composer.contains_module(n)) {
+            self.clear();
+        }
+        for module in modules.iter().copied() {
+            if same(self, module) {
+                continue;
+            }
+            let added = self.composer.add_composable_module(ComposableModuleDescriptor {
+                source: &module.source,
+                file_path: &module.display,
+                ..Default::default()
+            });
+            match added {
+                Ok(def) => {
+                    let name = def.name.clone();
+                    self.added.insert(name, (module.display.clone(), module.source.clone()));
+                }
+                Err(e) => {
+                    let error = locate(&self.composer, &e);
+                    self.clear();
+                    return Err(error);
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 fn compose_inner(lib: &ShaderLibrary, entry_rel: &str) -> Result<naga::Module, ShaderError> {
@@ -34,32 +91,24 @@ fn compose_inner(lib: &ShaderLibrary, entry_rel: &str) -> Result<naga::Module, S
     // naga_oil numbers automatic bindings across a composer's life: a fresh one for those.
     let auto = std::iter::once(&entry.source).chain(modules.iter().map(|m| &m.source)).any(|s| s.contains("binding(auto"));
     let kept = if auto { None } else { COMPOSER.with(|c| c.borrow_mut().take()) };
-    let mut composer = kept.unwrap_or_else(|| {
-        let mut c = Composer::default();
-        c.capabilities = naga::valid::Capabilities::all();
-        c
-    });
-    composer.module_sets.clear();
-    composer.module_index.clear();
-    let made = compose_with(&mut composer, entry, &modules);
+    let mut kept = kept.unwrap_or_else(Kept::new);
+    // A module checked on its own is composed as a top-level shader: with no earlier version
+    // of itself beside it.
+    if entry.module_name.is_some() {
+        kept.clear();
+    }
+    let made = kept.hold(&modules).and_then(|()| compose_with(&mut kept.composer, entry));
+    if entry.module_name.is_some() {
+        kept.clear();
+    }
     // Put back only after a composition that returned: one that panicked may have left it half-way.
     if !auto {
-        COMPOSER.with(|c| *c.borrow_mut() = Some(composer));
+        COMPOSER.with(|c| *c.borrow_mut() = Some(kept));
     }
     made
 }
 
-fn compose_with(composer: &mut Composer, entry: &super::library::ShaderFile, modules: &[&super::library::ShaderFile]) -> Result<naga::Module, ShaderError> {
-    for module in modules.iter().copied() {
-        let added = composer.add_composable_module(ComposableModuleDescriptor {
-            source: &module.source,
-            file_path: &module.display,
-            ..Default::default()
-        });
-        if let Err(e) = added {
-            return Err(locate(composer, &e));
-        }
-    }
+fn compose_with(composer: &mut Composer, entry: &super::library::ShaderFile) -> Result<naga::Module, ShaderError> {
     if entry.module_name.is_some() {
         // An import-only module checked on its own: naga_oil builds imported items lazily, so
         // compose the module's own text as a top-level shader to parse and validate all of it.
