@@ -25,6 +25,11 @@ pub struct Reload {
     pub ok: bool,
     pub errors: Vec<ErrorLoc>,
     pub pipelines_rebuilt: usize,
+    /// The pipelines that depend on the file but whose code came out the same (a comment
+    /// edited, a function they do not call): composed and validated, and kept running, with
+    /// what was computed with them.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub pipelines_unchanged: usize,
     /// From the file event to the first new pixels written (or to the error being known): the
     /// budget's preview where one was rendered, else the full-size frame.
     pub latency_ms: f64,
@@ -55,7 +60,7 @@ fn is_zero(n: &usize) -> bool {
 
 impl Reload {
     pub fn new(file: String, ok: bool, errors: Vec<ErrorLoc>, pipelines_rebuilt: usize) -> Reload {
-        Reload { file, ok, errors, pipelines_rebuilt, pipelines_after_preview: 0, latency_ms: 0.0, refined_latency_ms: None, preview_scale: None, preview_lowered: Vec::new(), preset_errors: Vec::new(), diff: None }
+        Reload { file, ok, errors, pipelines_rebuilt, pipelines_unchanged: 0, pipelines_after_preview: 0, latency_ms: 0.0, refined_latency_ms: None, preview_scale: None, preview_lowered: Vec::new(), preset_errors: Vec::new(), diff: None }
     }
 }
 
@@ -156,6 +161,7 @@ impl Live {
         let errors: Vec<ErrorLoc> =
             errors.into_iter().map(|e| ErrorLoc { path: e.path, line: e.line, col: e.col, message: e.message }).collect();
         let mut r = Reload::new(file, errors.is_empty(), errors, rebuilt);
+        r.pipelines_unchanged = self.renderer.cache.unchanged();
         r.preset_errors = located(self.renderer.shader_param_errors(&self.preset));
         r
     }
@@ -179,6 +185,9 @@ impl Live {
             return;
         }
         let errors = self.renderer.cache.build_pending();
+        let unchanged = self.renderer.cache.unchanged();
+        report.pipelines_rebuilt -= unchanged.min(report.pipelines_rebuilt);
+        report.pipelines_unchanged += unchanged;
         let unconfirmed = self.unconfirmed.take();
         if errors.is_empty() {
             return;

@@ -285,15 +285,34 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     assert!(report.ran().contains(&"tonemap"), "the last good tonemap pipeline still runs");
     assert_eq!(r.final_image().expect("final").rgba, before, "same image with the last good pipeline");
 
-    // Editing a shared module rebuilds exactly its dependents.
-    let (rebuilt, errors) = r.cache.reload("lib/view.wgsl");
-    assert!(errors.is_empty(), "{errors:?}");
-    // (Counted per built pipeline: a shader can be built with two states, as the G-buffer's
-    // double- and single-sided pipelines are.)
+    // Editing a shared module composes exactly its dependents, and rebuilds those whose code
+    // changed. (Counted per built pipeline: a shader can be built with two states, as the
+    // G-buffer's double- and single-sided pipelines are.)
     let dependents = r.cache.library().dependents("lib/view.wgsl");
     let importers = r.cache.composed_wgsl().iter().filter(|(_, shader, _)| dependents.iter().any(|x| x == shader)).count();
-    assert_eq!(rebuilt, importers, "view.wgsl feeds exactly the pipelines whose shaders import it");
-    assert!(rebuilt >= 8, "gbuffer, lighting, the sky's LUTs and main pass, environment, clouds, volumetrics: {rebuilt}");
+    assert!(importers >= 8, "gbuffer, lighting, the sky's LUTs and main pass, environment, clouds, volumetrics: {importers}");
+    let view_path = dir.path().join("lib/view.wgsl");
+    let view = std::fs::read_to_string(&view_path).expect("read");
+    // A comment changes no pipeline's code: each keeps its pipeline.
+    std::fs::write(&view_path, format!("// a note\n{view}")).expect("write");
+    let builds = r.cache.builds();
+    let (rebuilt, errors) = r.cache.reload("lib/view.wgsl");
+    assert!(errors.is_empty(), "{errors:?}");
+    assert_eq!((rebuilt, r.cache.unchanged(), r.cache.builds()), (0, importers, builds), "view.wgsl feeds exactly the pipelines whose shaders import it");
+    // A function changed: the pipelines that call it are rebuilt, the others keep theirs.
+    let changed = view.replace("return normalize(world_from_pixel(view, pixel, 0.5)", "return normalize(world_from_pixel(view, pixel, 0.25)");
+    assert_ne!(changed, view);
+    std::fs::write(&view_path, &changed).expect("write");
+    let (rebuilt, errors) = r.cache.reload("lib/view.wgsl");
+    assert!(errors.is_empty(), "{errors:?}");
+    let composed = r.cache.composed_wgsl();
+    let callers = composed.iter().filter(|(_, shader, text)| dependents.iter().any(|x| x == shader) && text.as_ref().is_ok_and(|t| t.contains("ray_from_pixel"))).count();
+    assert!(callers >= 2 && callers < importers, "the sky and the clouds call ray_from_pixel, the G-buffer does not: {callers} of {importers}");
+    assert_eq!((rebuilt, r.cache.unchanged()), (callers, importers - callers));
+    assert_eq!(r.cache.builds(), builds + callers as u64);
+    std::fs::write(&view_path, &view).expect("restore");
+    let (rebuilt, errors) = r.cache.reload("lib/view.wgsl");
+    assert!(errors.is_empty() && rebuilt == callers, "{errors:?}");
 
     // A uniform struct edited out of step with the Rust struct is refused the same way.
     std::fs::write(&path, good.replace("struct TonemapParams {", "struct TonemapParams {\n    extra: vec4<f32>,")).expect("write");
@@ -319,13 +338,15 @@ fn a_module_edit_builds_what_the_frame_ran_first_and_the_rest_after() {
     std::fs::write(&path, format!("{good}\n// an edit\n")).expect("write");
     let (rebuilt, errors) = r.cache.reload_needed_first("lib/view.wgsl");
     assert!(errors.is_empty(), "{errors:?}");
-    let waiting = r.cache.pending();
-    assert!(waiting > 0 && waiting < rebuilt, "{waiting} of {rebuilt} wait");
+    // Those composed at once have the code they had (a comment), so they keep their pipelines.
+    let (now, waiting) = (r.cache.unchanged(), r.cache.pending());
+    assert!(now > 0 && waiting > 0 && rebuilt == waiting, "{now} composed now and kept, {waiting} of {rebuilt} wait");
     let report = r.render_frame(&mut v, &s, &lp.preset, 64, 36);
     assert!(report.ran().contains(&"sky") && report.ran().contains(&"tonemap"), "{:?}", report.ran());
     assert_eq!(r.final_image().expect("final").rgba, before, "a comment changes no pixel");
     assert!(r.cache.build_pending().is_empty());
     assert!(!r.cache.has_pending());
+    assert_eq!(r.cache.unchanged(), waiting, "nor the code of those that waited");
 
     // A module only unused passes import: nothing is built before the frame, and its error
     // comes from the build after it, the last good pipeline kept.

@@ -143,7 +143,7 @@ fn values_reach_the_gpu_and_survive_a_reload() {
     frame(&mut r, &half.preset);
     let tonemap = dir.path().join("passes/tonemap.wgsl");
     let src = std::fs::read_to_string(&tonemap).expect("tonemap");
-    std::fs::write(&tonemap, format!("{src}\n// an edit\n")).expect("write");
+    std::fs::write(&tonemap, format!("{src}\nfn edited() -> f32 {{ return 1.0; }}\n")).expect("write");
     let (rebuilt, errors) = r.cache.reload("passes/tonemap.wgsl");
     assert!(rebuilt >= 1 && errors.is_empty(), "{errors:?}");
     assert_eq!(frame(&mut r, &half.preset), dimmed);

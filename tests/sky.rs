@@ -166,11 +166,18 @@ fn luts_and_environment_recompute_only_when_their_inputs_change() {
     let read = |rel: &str| std::fs::read_to_string(common::shaders().join(rel)).expect("shader");
     r.render_frame(&mut v, &s, &p, 32, 18);
     let captures = r.passes.environment.captures;
-    let (rebuilt, errors) = r.cache.set_source("passes/tonemap.wgsl", read("passes/tonemap.wgsl") + "\n// edited\n");
+    // (A function no entry point calls is still new code: the pipeline is built again.)
+    let edited = |rel: &str| read(rel) + "\nfn edited() -> f32 { return 1.0; }\n";
+    let (rebuilt, errors) = r.cache.set_source("passes/tonemap.wgsl", edited("passes/tonemap.wgsl"));
     assert!(rebuilt > 0 && errors.is_empty(), "{errors:?}");
     r.render_frame(&mut v, &s, &p, 32, 18);
     assert_eq!((r.passes.sky.bakes, r.passes.environment.captures), (2, captures), "the tone mapper's reload keeps the LUTs and the capture");
-    let (rebuilt, errors) = r.cache.set_source("passes/sky_transmittance.wgsl", read("passes/sky_transmittance.wgsl") + "\n// edited\n");
+    // A comment in a LUT's shader leaves its code, its pipeline and what it computed as they were.
+    let (rebuilt, errors) = r.cache.set_source("passes/sky_transmittance.wgsl", read("passes/sky_transmittance.wgsl") + "\n// a note\n");
+    assert!(rebuilt == 0 && r.cache.unchanged() > 0 && errors.is_empty(), "{errors:?}");
+    r.render_frame(&mut v, &s, &p, 32, 18);
+    assert_eq!((r.passes.sky.bakes, r.passes.environment.captures), (2, captures), "a comment rebakes nothing");
+    let (rebuilt, errors) = r.cache.set_source("passes/sky_transmittance.wgsl", edited("passes/sky_transmittance.wgsl"));
     assert!(rebuilt > 0 && errors.is_empty(), "{errors:?}");
     r.render_frame(&mut v, &s, &p, 32, 18);
     assert_eq!((r.passes.sky.bakes, r.passes.environment.captures), (3, captures + 1), "the transmittance LUT's reload rebakes and captures anew");

@@ -185,7 +185,8 @@ fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
     let renderer = pavilion::render::Renderer::new(common::gpu(), shaders.path()).expect("renderer");
     let dependents = renderer.cache.library().dependents("lib/view.wgsl");
     let importers = renderer.cache.composed_wgsl().iter().filter(|(_, shader, _)| dependents.iter().any(|x| x == shader)).count();
-    assert_eq!((r["ok"].clone(), r["pipelines_rebuilt"].clone()), (true.into(), importers.into()), "exactly the pipelines that import view.wgsl: {r}");
+    // A comment: each of them composed and validated, none with new code to build.
+    assert_eq!((r["ok"].clone(), r["pipelines_rebuilt"].clone(), r["pipelines_unchanged"].clone()), (true.into(), 0.into(), importers.into()), "exactly the pipelines that import view.wgsl: {r}");
 
     // 4. The preset: a valid edit changes the image, an invalid one is located and ignored.
     save_by_rename(&preset, &preset_text.replace("hour: 7.0", "hour: 10.0"));

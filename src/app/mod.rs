@@ -720,7 +720,11 @@ impl Workbench {
     fn log_reload(&mut self, r: &Reload, at: Instant) {
         let ms = at.elapsed().as_secs_f64() * 1e3;
         if r.ok {
-            self.console.push(format!("reloaded {} ({} pipelines) in {ms:.0} ms", r.file, r.pipelines_rebuilt));
+            let same = match r.pipelines_unchanged {
+                0 => String::new(),
+                n => format!(", {n} with their code unchanged kept"),
+            };
+            self.console.push(format!("reloaded {} ({} pipelines rebuilt{same}) in {ms:.0} ms", r.file, r.pipelines_rebuilt));
         }
         for e in r.errors.iter().chain(&r.preset_errors) {
             self.console.push(format!("{}:{}:{}: {}", e.path, e.line, e.col, e.message));

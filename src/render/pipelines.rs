@@ -9,8 +9,14 @@ use crate::shader::params::{self, ShaderParam};
 use crate::shader::probe::ProbeSpec;
 use crate::shader::{compose, PipelineDecl, ShaderError, ShaderLibrary};
 
-/// A built pipeline with the parameters its module declares and the constants it was given.
-type Built = (Pipeline, Vec<ShaderParam>, Vec<(String, f64)>);
+/// A build's outcome: the parameters its module declares, the constants it was given, the
+/// fingerprint of its code and the new pipeline (None: the code is the running pipeline's).
+struct Built {
+    pipeline: Option<Pipeline>,
+    params: Vec<ShaderParam>,
+    constants: Vec<(String, f64)>,
+    code: u64,
+}
 
 /// Values of shader parameters: shader file to `override` name to value.
 pub type ParamValues = BTreeMap<String, BTreeMap<String, f64>>;
@@ -55,6 +61,8 @@ struct Entry {
     constants: Vec<(String, f64)>,
     /// The cache's build count when this pipeline was last built (0: never).
     built: u64,
+    /// The fingerprint of the running pipeline's code (see [`code_fingerprint`]).
+    code: Option<u64>,
     /// Asked for (`get_render`/`get_compute`) since the frame began, and in the frame before.
     used: std::sync::atomic::AtomicBool,
     used_last: bool,
@@ -83,6 +91,9 @@ pub struct PipelineCache {
     /// Pipelines whose shader changed while no frame used them, waiting for
     /// [`Self::build_pending`] (see [`Self::reload_needed_first`]).
     pending: Vec<PipelineId>,
+    /// Of the pipelines the last [`Self::build_all`] built, those whose code came out the same
+    /// as the running pipeline's, which they kept.
+    unchanged: usize,
 }
 
 /// The stride and attributes of [`crate::scene::mesh::Vertex`].
@@ -92,7 +103,7 @@ pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_arra
 
 impl PipelineCache {
     pub fn new(device: wgpu::Device, library: ShaderLibrary) -> Self {
-        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_error: None, deferred: false, pending: Vec::new() }
+        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_error: None, deferred: false, pending: Vec::new(), unchanged: 0 }
     }
 
     pub fn library(&self) -> &ShaderLibrary {
@@ -111,6 +122,7 @@ impl PipelineCache {
             params: Vec::new(),
             constants: Vec::new(),
             built: 0,
+            code: None,
             used: Default::default(),
             used_last: false,
             fresh: false,
@@ -202,7 +214,9 @@ impl PipelineCache {
     }
 
     /// Re-reads `rel` from disk and rebuilds the pipelines whose shaders depend on it.
-    /// Returns (rebuilt, errors of those that failed).
+    /// Returns (rebuilt, errors of those that failed): a pipeline whose code comes out the same
+    /// (a comment edited, a function it does not call) is composed and validated but keeps
+    /// its running pipeline, and is counted in [`Self::unchanged`] instead.
     pub fn reload(&mut self, rel: &str) -> (usize, Vec<ShaderError>) {
         if let Err(e) = self.library.reload(rel) {
             return (0, vec![e]);
@@ -214,7 +228,8 @@ impl PipelineCache {
     /// pipelines import is often imported by passes the scene does not run): the others wait
     /// for [`Self::build_pending`], keeping their last pipeline until then (a frame that runs
     /// one before that runs its previous version). Returns (rebuilt now and pending, errors of
-    /// those built now).
+    /// those built now); those built now whose code is unchanged are counted in
+    /// [`Self::unchanged`] instead.
     pub fn reload_needed_first(&mut self, rel: &str) -> (usize, Vec<ShaderError>) {
         if let Err(e) = self.library.reload(rel) {
             return (0, vec![e]);
@@ -230,10 +245,11 @@ impl PipelineCache {
                 self.pending.push(id);
             }
         }
-        (ids.len(), errors)
+        (ids.len() - self.unchanged, errors)
     }
 
-    /// Builds the pipelines [`Self::reload_needed_first`] left waiting; their errors.
+    /// Builds the pipelines [`Self::reload_needed_first`] left waiting; their errors (and in
+    /// [`Self::unchanged`], how many of them kept their running pipeline).
     pub fn build_pending(&mut self) -> Vec<ShaderError> {
         let ids = std::mem::take(&mut self.pending);
         self.build_all(&ids)
@@ -247,6 +263,12 @@ impl PipelineCache {
     /// How many pipelines wait for [`Self::build_pending`].
     pub fn pending(&self) -> usize {
         self.pending.len()
+    }
+
+    /// Of the pipelines the last reload, rebuild or [`Self::build_pending`] built, how many
+    /// came out with the running pipeline's code and kept it.
+    pub fn unchanged(&self) -> usize {
+        self.unchanged
     }
 
     /// Probes `spec` (None: no probe): the pipelines of its shader are rebuilt to write the
@@ -317,7 +339,8 @@ impl PipelineCache {
 
     fn rebuild_dependents(&mut self, rel: &str) -> (usize, Vec<ShaderError>) {
         let ids = self.dependents(rel);
-        (ids.len(), self.build_all(&ids))
+        let errors = self.build_all(&ids);
+        (ids.len() - self.unchanged, errors)
     }
 
     /// The pipelines whose shaders depend on `rel`.
@@ -331,6 +354,7 @@ impl PipelineCache {
     /// pipeline with LLVM), so they are built on every core at once.
     fn build_all(&mut self, ids: &[PipelineId]) -> Vec<ShaderError> {
         self.pending.retain(|p| !ids.contains(p));
+        self.unchanged = 0;
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(ids.len());
         let built: Vec<(PipelineId, Attempt)> = if threads <= 1 {
             ids.iter().map(|&id| (id, self.try_build(id))).collect()
@@ -402,11 +426,13 @@ impl PipelineCache {
             })
             .map(PipelineId)
             .collect();
-        (stale.len(), self.build_all(&stale))
+        let errors = self.build_all(&stale);
+        (stale.len() - self.unchanged, errors)
     }
 
     /// Builds (or rebuilds) one pipeline; on failure the previous pipeline stays in place.
     pub fn build(&mut self, id: PipelineId) -> Result<(), Vec<ShaderError>> {
+        self.unchanged = 0;
         let attempt = self.try_build(id);
         self.finish(id, attempt)
     }
@@ -419,17 +445,24 @@ impl PipelineCache {
         let entry = &mut self.entries[id.0];
         self.params_version += 1;
         match result {
-            Ok((p, reflected, constants)) => {
-                self.builds += 1;
-                entry.built = self.builds;
-                // Its first use is still to come: the frame that last used the old build
-                // does not count (it would clear `fresh` at the next frame's beginning).
-                entry.fresh = true;
-                *entry.used.get_mut() = false;
-                entry.pipeline = Some(p);
+            Ok(built) => {
+                // Code the same as the running pipeline's keeps it, and what was computed
+                // with it (`built` unchanged): nothing for the driver to compile again.
+                if let Some(p) = built.pipeline {
+                    self.builds += 1;
+                    entry.built = self.builds;
+                    // Its first use is still to come: the frame that last used the old build
+                    // does not count (it would clear `fresh` at the next frame's beginning).
+                    entry.fresh = true;
+                    *entry.used.get_mut() = false;
+                    entry.pipeline = Some(p);
+                    entry.code = Some(built.code);
+                } else {
+                    self.unchanged += 1;
+                }
                 entry.error = None;
-                entry.params = reflected;
-                entry.constants = constants;
+                entry.params = built.params;
+                entry.constants = built.constants;
                 Ok(())
             }
             Err(e) => {
@@ -467,6 +500,10 @@ impl PipelineCache {
                 Ok(()) => module = probed,
                 Err(e) => *probe_error = Some(format!("probe {spec}: {e}")),
             }
+        }
+        let code = code_fingerprint(&module, &constants);
+        if entry.pipeline.is_some() && code.is_some() && entry.code == code {
+            return Ok(Built { pipeline: None, params: reflected, constants, code: code.unwrap_or_default() });
         }
         let constant_refs: Vec<(&str, f64)> = constants.iter().map(|(k, v)| (k.as_str(), *v)).collect();
         let options = || wgpu::PipelineCompilationOptions { constants: &constant_refs, ..Default::default() };
@@ -527,8 +564,25 @@ impl PipelineCache {
             let path = self.library.file(decl.shader).map_or_else(|| decl.shader.to_owned(), |f| f.display.clone());
             return Err(vec![ShaderError::unlocated(path, format!("wgpu rejected pipeline '{}': {err}", decl.label))]);
         }
-        Ok((pipeline, reflected, constants))
+        Ok(Built { pipeline: Some(pipeline), params: reflected, constants, code: code.unwrap_or_default() })
     }
+}
+
+/// A fingerprint of what the driver is given for a module with these constants: the module
+/// written back as WGSL (no comments, spans or line numbers; SPIR-V would need the overrides
+/// resolved first) and the constants' values. None where the module cannot be written (it is
+/// then always built).
+fn code_fingerprint(module: &naga::Module, constants: &[(String, f64)]) -> Option<u64> {
+    use std::hash::{Hash, Hasher};
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all()).validate(module).ok()?;
+    let text = naga::back::wgsl::write_string(module, &info, naga::back::wgsl::WriterFlags::EXPLICIT_TYPES).ok()?;
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    text.hash(&mut h);
+    for (name, value) in constants {
+        name.hash(&mut h);
+        value.to_bits().hash(&mut h);
+    }
+    Some(h.finish())
 }
 
 /// A preset's shader parameter values as the pipeline cache takes them.
