@@ -206,6 +206,29 @@ type Setting = Vec<(String, f64)>;
 struct PassCosts {
     full: Vec<(Setting, f64)>,
     small: Vec<(Setting, (f32, f64))>,
+    /// A time far above the one kept for the same setting and size, not yet seen twice in a
+    /// row (see [`SPIKE`]).
+    spike: Option<(Setting, f32)>,
+}
+
+/// A pass's time this many times the last one at the same setting and size is taken for a
+/// one-off (a driver that compiles a shader again for a new texture size or state, inside
+/// the pass's time) until the next frame shows it too.
+const SPIKE: f64 = 3.0;
+
+impl PassCosts {
+    /// Whether `ms` at `key` and `scale` is to be learned: not a first spike.
+    fn believe(&mut self, key: &Setting, scale: f32, ms: f64) -> bool {
+        let last = if scale >= 1.0 {
+            self.full.iter().find(|(k, _)| k == key).map(|(_, m)| *m)
+        } else {
+            self.small.iter().find(|(k, (s, _))| k == key && (s - scale).abs() < 0.02).map(|(_, (_, m))| *m)
+        };
+        let spiked = last.is_some_and(|last| ms > SPIKE * last);
+        let again = self.spike.as_ref().is_some_and(|(k, s)| k == key && (s - scale).abs() < 0.02);
+        self.spike = (spiked && !again).then(|| (key.clone(), scale));
+        !spiked || again
+    }
 }
 
 fn put<T>(list: &mut Vec<(Setting, T)>, key: Setting, v: T) {
@@ -297,6 +320,9 @@ impl FrameBudget {
             }
             let key = self.setting(preset, name);
             let c = self.costs.entry(name).or_default();
+            if !c.believe(&key, scale, ms) {
+                continue;
+            }
             if scale >= 1.0 {
                 put(&mut c.full, key, ms);
             } else {
@@ -521,6 +547,17 @@ mod tests {
         first.first_use = vec!["ocean"];
         b.measured(&p, 1.0, &first);
         assert!((b.full_at("ocean", &b.setting(&p, "ocean")).unwrap_or(0.0) - 50.0).abs() < 1e-9);
+        // Nor a spike no pipeline's first use explains (a driver compiling again for a new
+        // texture size), until the next frame shows the same.
+        let ocean = |b: &FrameBudget| b.full_at("ocean", &b.setting(&p, "ocean")).unwrap_or(0.0);
+        let spike = report(&[("ocean", 400.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]);
+        b.measured(&p, 1.0, &spike);
+        assert!((ocean(&b) - 50.0).abs() < 1e-9);
+        b.measured(&p, 1.0, &report(&[("ocean", 60.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]));
+        assert!((ocean(&b) - 60.0).abs() < 1e-9, "a time within the bound is learned at once");
+        b.measured(&p, 1.0, &spike);
+        b.measured(&p, 1.0, &spike);
+        assert!((ocean(&b) - 400.0).abs() < 1e-9, "twice in a row: the pass does cost that now");
     }
 
     #[test]
