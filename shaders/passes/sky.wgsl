@@ -12,7 +12,8 @@
 #import pavilion::sky_model::{sun_disc, moon_disc, stars}
 
 struct SkyParams {
-    // x 1 = draw the sun disc, y intensity multiplier, z 1 = draw the moon, w 1 = reference march.
+    // x 1 = draw the sun disc, y intensity multiplier, z 1 = draw the moon, w 1 = reference march
+    // (what fs_reference does; the pipeline is chosen by it).
     params: vec4<f32>,
     // x reference steps, y 1 = aerial perspective, z 1 = draw the background, w unused.
     more: vec4<f32>,
@@ -52,6 +53,17 @@ fn aerial(uv: vec2<f32>, distance_m: f32) -> vec4<f32> {
 
 @fragment
 fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return shade(frag, false);
+}
+
+// The Reference level's pipeline: the same pass with the sky marched per pixel. An entry point
+// of its own, so the other levels' pipeline holds none of the march's code.
+@fragment
+fn fs_reference(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return shade(frag, true);
+}
+
+fn shade(frag: vec4<f32>, reference: bool) -> vec4<f32> {
     let depth = textureLoad(gbuf_depth, vec2<i32>(frag.xy), 0);
     let uv = frag.xy * view.viewport.zw;
     if depth > 0.0 {
@@ -69,7 +81,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let origin = atmosphere_origin(atmosphere, view.camera_pos.xyz);
     let r = length(origin);
     var l: vec3<f32>;
-    if sky.params.w > 0.5 {
+    if reference {
         let lights = lights_of(view.dir_to_sun.xyz, view.sun_top.rgb, view.dir_to_moon.xyz, view.moon_top.rgb);
         let s = integrate_scattering(atmosphere, transmittance_lut, multiscatter_lut, clamp_sampler, origin, dir,
             1e9, u32(sky.more.x), lights, true, true);

@@ -97,6 +97,15 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     ],
 };
 
+/// The per-pixel reference march (`passes.sky.quality: Reference`): the main pass's shader
+/// at another entry point, so the pipeline the other levels run holds none of the march's
+/// code (a driver that compiles on first use compiles it only for those who ask for it).
+pub const REFERENCE_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "sky::reference",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_reference", stage: Stage::Fragment }],
+    ..PIPELINE
+};
+
 pub const HDRI_PIPELINE: PipelineDecl = PipelineDecl {
     label: "sky::hdri",
     shader: "passes/sky_hdri.wgsl",
@@ -188,6 +197,7 @@ pub struct SkyPass {
     view_pipeline: PipelineId,
     aerial_pipeline: PipelineId,
     pipeline: PipelineId,
+    reference_pipeline: PipelineId,
     hdri_pipeline: PipelineId,
     pub atmosphere_buffer: wgpu::Buffer,
     lut_uniform: wgpu::Buffer,
@@ -228,6 +238,7 @@ impl SkyPass {
             view_pipeline: cache.register(&VIEW_PIPELINE, PipelineKind::Compute),
             aerial_pipeline: cache.register(&AERIAL_PIPELINE, PipelineKind::Compute),
             pipeline: cache.register(&PIPELINE, state.clone()),
+            reference_pipeline: cache.register(&REFERENCE_PIPELINE, state.clone()),
             hdri_pipeline: cache.register(&HDRI_PIPELINE, state),
             atmosphere_buffer: uniform("sky::atmosphere", std::mem::size_of::<AtmosphereGpu>()),
             lut_uniform: uniform("sky::view_params", 16),
@@ -352,10 +363,11 @@ impl SkyPass {
             more: [REFERENCE_STEPS as f32, b(p.aerial_perspective), b(p.enabled), 0.0],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
+        let id = if p.quality == Quality::Reference { self.reference_pipeline } else { self.pipeline };
         let g0 = super::bind_group(
             f.device,
             "sky::frame",
-            f.cache.layout(self.pipeline, 0),
+            f.cache.layout(id, 0),
             &[f.view.as_entire_binding(), self.atmosphere_buffer.as_entire_binding(), self.uniform.as_entire_binding()],
         );
         let tex = wgpu::BindingResource::TextureView;
@@ -368,8 +380,8 @@ impl SkyPass {
             wgpu::BindingResource::Sampler(&self.clamp_sampler),
             wgpu::BindingResource::Sampler(&self.wrap_sampler),
         ];
-        let g1 = super::bind_group(f.device, "sky::inputs", f.cache.layout(self.pipeline, 1), &inputs);
-        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return Err(Skip::NOT_COMPILED) };
+        let g1 = super::bind_group(f.device, "sky::inputs", f.cache.layout(id, 1), &inputs);
+        let Some(pipeline) = f.cache.get_render(id) else { return Err(Skip::NOT_COMPILED) };
         let mut pass = f.fullscreen_pass("sky", &targets.hdr.view, wgpu::LoadOp::Load);
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &g0, &[]);
@@ -402,7 +414,7 @@ impl SkyPass {
 }
 
 impl Pass for SkyPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&TRANSMITTANCE_PIPELINE, &MULTISCATTER_PIPELINE, &VIEW_PIPELINE, &AERIAL_PIPELINE, &PIPELINE, &HDRI_PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&TRANSMITTANCE_PIPELINE, &MULTISCATTER_PIPELINE, &VIEW_PIPELINE, &AERIAL_PIPELINE, &PIPELINE, &REFERENCE_PIPELINE, &HDRI_PIPELINE];
     const TAPS: &'static [&'static str] = &["sky.transmittance", "sky.multiscatter", "sky.view", "sky.aerial"];
 
     fn new(init: &mut PassInit) -> Self {
