@@ -1999,7 +1999,11 @@ fn describe_diff(d: &crate::capture::diff::FrameDiff) -> String {
     deltas.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
     let gpu: Vec<String> = deltas.iter().take(3).map(|(n, ms)| format!("{n} {ms:+.1} ms")).collect();
     let gpu = if gpu.is_empty() { "no GPU time change over 0.05 ms".to_owned() } else { gpu.join(", ") };
-    format!("edit: FLIP mean {:.4} (max {:.3}), {:.1}% of pixels changed; {gpu}", d.flip_mean, d.flip_max, d.changed_fraction * 100.0)
+    let compiled = match d.compiled.as_slice() {
+        [] => String::new(),
+        passes => format!(" (not timed: {}, whose new pipelines the driver compiled in the frame)", passes.join(", ")),
+    };
+    format!("edit: FLIP mean {:.4} (max {:.3}), {:.1}% of pixels changed; {gpu}{compiled}", d.flip_mean, d.flip_max, d.changed_fraction * 100.0)
 }
 
 /// The control of one shader-declared parameter: a slider within its `@range`, a drag value

@@ -13,6 +13,9 @@ pub struct Snapshot {
     pub height: u32,
     pub rgba: Vec<u8>,
     pub gpu_ms: BTreeMap<String, f64>,
+    /// The passes whose time in this frame includes compiling a pipeline it used first
+    /// ([`FrameReport::first_use`]).
+    pub compiled: Vec<String>,
 }
 
 impl Snapshot {
@@ -20,7 +23,8 @@ impl Snapshot {
     pub fn of(renderer: &Renderer, report: &FrameReport) -> Result<Snapshot, String> {
         let img = renderer.final_image()?;
         let gpu_ms = report.passes.iter().filter(|p| p.ran).filter_map(|p| p.gpu_ms.map(|ms| (p.name.to_owned(), ms))).collect();
-        Ok(Snapshot { width: img.width, height: img.height, rgba: img.to_rgba8(), gpu_ms })
+        let compiled = report.first_use.iter().map(|p| (*p).to_owned()).collect();
+        Ok(Snapshot { width: img.width, height: img.height, rgba: img.to_rgba8(), gpu_ms, compiled })
     }
 }
 
@@ -33,8 +37,12 @@ pub struct FrameDiff {
     /// Fraction of pixels whose displayed value changed at all.
     pub changed_fraction: f64,
     /// Each pass's GPU time after minus before (ms); a pass that stopped or started running
-    /// counts as 0 on the side it did not run.
+    /// counts as 0 on the side it did not run. Passes in `compiled` are left out.
     pub gpu_ms_delta: BTreeMap<String, f64>,
+    /// The passes whose time on either side included compiling a new pipeline (a driver that
+    /// compiles on first use, as lavapipe does): their difference would be the compiler's.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub compiled: Vec<String>,
 }
 
 /// An RGBA8 image of size `from` resampled bilinearly to `to` (texel centres aligned, edges
@@ -111,16 +119,34 @@ pub fn diff(before: &Snapshot, after: &Snapshot) -> Option<FrameDiff> {
         let (c, _) = super::golden::flip_compare(before.width, before.height, &before.rgba, &after.rgba, Default::default());
         (c.mean, c.max)
     };
+    let mut compiled: Vec<String> = before.compiled.iter().chain(&after.compiled).cloned().collect();
+    compiled.sort_unstable();
+    compiled.dedup();
     let mut gpu_ms_delta = BTreeMap::new();
-    for name in before.gpu_ms.keys().chain(after.gpu_ms.keys()) {
+    for name in before.gpu_ms.keys().chain(after.gpu_ms.keys()).filter(|n| !compiled.contains(n)) {
         let (b, a) = (before.gpu_ms.get(name).copied().unwrap_or(0.0), after.gpu_ms.get(name).copied().unwrap_or(0.0));
         gpu_ms_delta.insert(name.clone(), a - b);
     }
-    Some(FrameDiff { flip_mean, flip_max, changed_fraction: changed as f64 / pixels as f64, gpu_ms_delta })
+    Some(FrameDiff { flip_mean, flip_max, changed_fraction: changed as f64 / pixels as f64, gpu_ms_delta, compiled })
 }
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_pass_that_compiled_is_not_timed_against_one_that_did_not() {
+        let snap = |ms: &[(&str, f64)], compiled: &[&str]| super::Snapshot {
+            width: 2,
+            height: 1,
+            rgba: vec![9; 8],
+            gpu_ms: ms.iter().map(|(n, m)| ((*n).to_owned(), *m)).collect(),
+            compiled: compiled.iter().map(|n| (*n).to_owned()).collect(),
+        };
+        let d = super::diff(&snap(&[("sky", 10.0), ("clouds", 20.0)], &[]), &snap(&[("sky", 400.0), ("clouds", 25.0)], &["sky"])).expect("same size");
+        assert_eq!(d.compiled, ["sky"]);
+        assert_eq!(d.gpu_ms_delta.keys().collect::<Vec<_>>(), ["clouds"]);
+        assert!((d.gpu_ms_delta["clouds"] - 5.0).abs() < 1e-12);
+    }
+
     #[test]
     fn the_scale_errors_grow_as_the_frame_shrinks() {
         // Fine stripes: everything a smaller frame cannot hold.
