@@ -804,21 +804,21 @@ impl Workbench {
                         self.in_flight = None;
                     }
                 }
-                Reply::Reloaded { reload, at, errors, previous, compare } => {
+                Reply::Reloaded { reload, at, errors, previous } => {
                     let sent = self.reloads.pop_front().map_or(self.generation + 1, |(_, g)| g);
                     self.log_reload(&reload, at);
-                    if let (Some(d), Some(c)) = (&reload.diff, compare) {
-                        self.console.push(describe_diff(d));
-                        self.edit_diff = Some(d.clone());
-                        self.view_before.set(c.before);
-                        self.view_after.set(c.after);
-                    }
                     if reload.ok {
                         self.pending_edit.get_or_insert((at, sent));
                     }
                     self.pipeline_errors = errors;
                     self.previous_shader = previous;
                     self.dirty_frame = true;
+                }
+                Reply::Compared { file, diff, compare } => {
+                    self.console.push(format!("{} ({file})", describe_diff(&diff)));
+                    self.edit_diff = Some(diff);
+                    self.view_before.set(compare.before);
+                    self.view_after.set(compare.after);
                 }
                 Reply::Scene { materials, cameras } => {
                     self.materials = materials;

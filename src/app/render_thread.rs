@@ -67,8 +67,8 @@ pub struct MaterialInfo {
     pub metalness: f32,
 }
 
-/// The frame before and after a good reload, rendered alike (a restarted view at the last
-/// preview's size), and what changed.
+/// The frame before and after a good reload, rendered alike (a restarted view at the refined
+/// frame's size, at most [`COMPARE_MAX_SIDE`] a side).
 pub struct EditCompare {
     pub before: TapTexture,
     pub after: TapTexture,
@@ -123,7 +123,11 @@ pub enum Reply {
     /// The frame was cancelled part way (see [`RenderThread::cancel`]); nothing to show.
     Cancelled { generation: u64 },
     /// A shader reload (or a return to the previous version) and every pipeline's errors after it.
-    Reloaded { reload: Reload, at: Instant, errors: Vec<String>, previous: Option<String>, compare: Option<Box<EditCompare>> },
+    Reloaded { reload: Reload, at: Instant, errors: Vec<String>, previous: Option<String> },
+    /// A good reload's frame before it against the frame after it, rendered alike once the
+    /// first frame with the new pipelines has been answered (so the comparison does not delay
+    /// the edit's first pixels).
+    Compared { file: String, diff: crate::capture::diff::FrameDiff, compare: Box<EditCompare> },
     /// A new scene is on the GPU: its materials and its files' cameras.
     Scene { materials: Vec<MaterialInfo>, cameras: Vec<crate::scene::mesh::CameraData> },
     /// The `override` constants the pipelines declare changed (after a reload or a rebuild).
@@ -261,7 +265,13 @@ struct Worker {
     compared: Option<(CompareKey, TapTexture, crate::capture::diff::Snapshot)>,
     /// The last budget preview's final image (at most 640 a side) and the preset it stood for.
     preview: Option<(Preset, u32, u32, Vec<u8>)>,
+    /// A good reload's file and the frame before it, waiting to be compared with the frame
+    /// after it once the next frame is answered.
+    compare_due: Option<(String, CompareWhat, TapTexture, crate::capture::diff::Snapshot)>,
 }
+
+/// What a comparison frame shows: the preset, its size and the tap.
+type CompareWhat = (Preset, u32, u32, &'static str);
 
 /// What a comparison frame was rendered from: the request and the pipelines' build count.
 type CompareKey = (Preset, u32, u32, &'static str, u64);
@@ -271,7 +281,7 @@ impl Worker {
         live.renderer.slice_submissions = true;
         let applied = live.preset.preset.materials.clone();
         let params_version = live.renderer.cache.params_version();
-        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None, full_size: None, preview: None }
+        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None, full_size: None, preview: None, compare_due: None }
     }
 
     fn run(mut self, inbox: Receiver<Command>) -> Carried {
@@ -315,7 +325,12 @@ impl Worker {
                     self.params_version = version;
                     Reply::ShaderParams(self.live.renderer.cache.shader_params())
                 });
-                for r in params.into_iter().chain(reply) {
+                // A comparison waits for the first frame after its reload to be answered.
+                let compared = match reply {
+                    Some(Reply::Frame(_)) => self.compare_due.take().and_then(|due| self.compare_after(due)),
+                    _ => None,
+                };
+                for r in params.into_iter().chain(reply).chain(compared) {
                     if self.outbox.send(r).is_err() {
                         return;
                     }
@@ -354,11 +369,11 @@ impl Worker {
         if r.full || self.full_size.is_none() {
             self.full_size = Some((r.width, r.height));
         }
-        if !r.full || self.last.is_none() {
-            self.last = Some((self.live.preset.preset.clone(), small.0, small.1, r.tap.unwrap_or("")));
-        } else if let Some(last) = &mut self.last {
-            last.0 = self.live.preset.preset.clone();
-        }
+        // Comparisons are at the refined frame's size (at most 640 a side) whatever the
+        // preview's: the frame after one edit is then the frame before the next while nothing
+        // else changed, and is not rendered again.
+        let compared = self.full_size.map_or(small, |(w, h)| compare_size(w, h).0);
+        self.last = Some((self.live.preset.preset.clone(), compared.0, compared.1, r.tap.unwrap_or("")));
         // A refined frame is read back once, at the size comparisons judge it, for the
         // preview's FLIP and the scale's errors.
         let refined = (r.full && (r.scale_errors || self.preview.is_some()))
@@ -418,8 +433,7 @@ impl Worker {
     }
 
     /// The last frame asked for, rendered from a restarted view: its shown tap and its final image.
-    fn compare_frame(&mut self) -> Option<(TapTexture, crate::capture::diff::Snapshot)> {
-        let (preset, w, h, tap) = self.last.clone()?;
+    fn compare_frame_of(&mut self, (preset, w, h, tap): CompareWhat) -> Option<(TapTexture, crate::capture::diff::Snapshot)> {
         let key = (preset.clone(), w, h, tap, self.live.renderer.cache.builds());
         if let Some((k, texture, snap)) = &self.compared
             && *k == key
@@ -444,15 +458,17 @@ impl Worker {
             self.good.entry(rel.to_owned()).or_insert(running);
         }
         // A broken edit is reported at once; only one that composes is worth a frame before it.
-        let before = if self.live.renderer.cache.would_compose(rel) { self.compare_frame() } else { None };
-        let mut reload = self.live.reload_shader(rel);
-        let mut compare = None;
-        if reload.ok
-            && let (Some((before, a)), Some((after, b))) = (before, self.compare_frame())
-        {
-            reload.diff = crate::capture::diff::diff(&a, &b);
-            compare = Some(Box::new(EditCompare { before, after }));
-        }
+        let what = self.last.clone();
+        let before = match &what {
+            Some(w) if self.live.renderer.cache.would_compose(rel) => self.compare_frame_of(w.clone()),
+            _ => None,
+        };
+        let reload = self.live.reload_shader(rel);
+        // The frame after it is rendered once the next frame is answered (`Reply::Compared`).
+        self.compare_due = match (reload.ok, what, before) {
+            (true, Some(what), Some((texture, snap))) => Some((reload.file.clone(), what, texture, snap)),
+            _ => None,
+        };
         if let (true, Some(old), Some(new)) = (reload.ok, self.good.get(rel).cloned(), self.source(rel)) {
             if old != new {
                 self.before.insert(rel.to_owned(), old);
@@ -460,7 +476,14 @@ impl Worker {
             self.good.insert(rel.to_owned(), new);
         }
         let previous = self.before.contains_key(rel).then(|| rel.to_owned());
-        Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous, compare }
+        Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous }
+    }
+
+    /// The frame after a reload, rendered as the one before it was, and the two compared.
+    fn compare_after(&mut self, (file, what, before, a): (String, CompareWhat, TapTexture, crate::capture::diff::Snapshot)) -> Option<Reply> {
+        let (after, b) = self.compare_frame_of(what)?;
+        let diff = crate::capture::diff::diff(&a, &b)?;
+        Some(Reply::Compared { file, diff, compare: Box::new(EditCompare { before, after }) })
     }
 
     fn previous(&mut self, rel: &str) -> Option<Reply> {
@@ -474,6 +497,6 @@ impl Worker {
         let errors_loc = errors.into_iter().map(|e| crate::live::ErrorLoc { path: e.path, line: e.line, col: e.col, message: e.message }).collect();
         let file = format!("{rel} (the version before the last reload; the file on disk is unchanged)");
         let reload = Reload::new(file, ok, errors_loc, rebuilt);
-        Some(Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous: None, compare: None })
+        Some(Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous: None })
     }
 }
