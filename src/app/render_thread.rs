@@ -489,6 +489,8 @@ impl Worker {
     fn previous(&mut self, rel: &str) -> Option<Reply> {
         let at = Instant::now();
         let source = self.before.remove(rel)?;
+        // A comparison still waiting would show this version as the edit's.
+        self.compare_due = None;
         let (rebuilt, errors) = self.live.set_shader_source(rel, source.clone());
         let ok = errors.is_empty();
         if ok {
