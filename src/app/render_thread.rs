@@ -432,14 +432,20 @@ impl Worker {
         self.live.renderer.cache.library().file(rel).map(|f| f.source.clone())
     }
 
+    /// The comparison frame of `what` already rendered with the running pipelines, if it was.
+    fn compared_frame(&self, (preset, w, h, tap): &CompareWhat) -> Option<(TapTexture, crate::capture::diff::Snapshot)> {
+        let (k, texture, snap) = self.compared.as_ref()?;
+        let key = (preset.clone(), *w, *h, *tap, self.live.renderer.cache.builds());
+        (*k == key).then(|| (texture.clone(), snap.clone()))
+    }
+
     /// The last frame asked for, rendered from a restarted view: its shown tap and its final image.
-    fn compare_frame_of(&mut self, (preset, w, h, tap): CompareWhat) -> Option<(TapTexture, crate::capture::diff::Snapshot)> {
-        let key = (preset.clone(), w, h, tap, self.live.renderer.cache.builds());
-        if let Some((k, texture, snap)) = &self.compared
-            && *k == key
-        {
-            return Some((texture.clone(), snap.clone()));
+    fn compare_frame_of(&mut self, what: CompareWhat) -> Option<(TapTexture, crate::capture::diff::Snapshot)> {
+        if let Some(done) = self.compared_frame(&what) {
+            return Some(done);
         }
+        let (preset, w, h, tap) = what;
+        let key = (preset.clone(), w, h, tap, self.live.renderer.cache.builds());
         self.compare_view.restart();
         let report = self.live.renderer.render_frame(&mut self.compare_view, &self.live.scene, &preset, w, h);
         if report.cancelled {
@@ -457,11 +463,12 @@ impl Worker {
         if let Some(running) = self.source(rel) {
             self.good.entry(rel.to_owned()).or_insert(running);
         }
-        // A broken edit is reported at once; only one that composes is worth a frame before it.
+        // A broken edit is reported at once; only one that composes is worth rendering a frame
+        // before it for (one already rendered needs no trial composition to decide).
         let what = self.last.clone();
         let before = match &what {
-            Some(w) if self.live.renderer.cache.would_compose(rel) => self.compare_frame_of(w.clone()),
-            _ => None,
+            Some(w) => self.compared_frame(w).or_else(|| self.live.renderer.cache.would_compose(rel).then(|| self.compare_frame_of(w.clone())).flatten()),
+            None => None,
         };
         let reload = self.live.reload_shader(rel);
         // The frame after it is rendered once the next frame is answered (`Reply::Compared`).
