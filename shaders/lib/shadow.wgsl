@@ -81,10 +81,16 @@ fn shadow_visibility(c: Cascades, map: texture_depth_2d_array, samp: sampler_com
     if i >= count {
         return 1.0;
     }
-    var vis = pcf(c, map, samp, i, world_pos, normal, n_dot_l);
+    // One call site for the cascade and the next it blends into: a driver that inlines each
+    // call compiles the filter's samples once, not twice.
+    let last = select(i, i + 1u, b.y > 0.0 && i + 1u < count);
+    var lit = vec2<f32>(1.0);
+    for (var k = i; k <= last; k++) {
+        lit[k - i] = pcf(c, map, samp, k, world_pos, normal, n_dot_l);
+    }
+    var vis = lit.x;
     if b.y > 0.0 {
-        let next = select(1.0, pcf(c, map, samp, i + 1u, world_pos, normal, n_dot_l), i + 1u < count);
-        vis = mix(vis, next, b.y);
+        vis = mix(vis, lit.y, b.y);
     }
     return vis;
 }
@@ -160,10 +166,14 @@ fn shadow_visibility_filtered(c: Cascades, map: texture_depth_2d_array, samp: sa
     if i >= count {
         return 1.0;
     }
-    var vis = variance_lookup(c, moments, i, world_pos, normal);
+    let last = select(i, i + 1u, b.y > 0.0 && i + 1u < count);
+    var lit = vec2<f32>(1.0);
+    for (var k = i; k <= last; k++) {
+        lit[k - i] = variance_lookup(c, moments, k, world_pos, normal);
+    }
+    var vis = lit.x;
     if b.y > 0.0 {
-        let next = select(1.0, variance_lookup(c, moments, i + 1u, world_pos, normal), i + 1u < count);
-        vis = mix(vis, next, b.y);
+        vis = mix(vis, lit.y, b.y);
     }
     return vis;
 }

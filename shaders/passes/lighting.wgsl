@@ -8,7 +8,7 @@
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, finite_rgb, fullscreen_position}
 #import pavilion::brdf::{Surface, brdf_cos, f0_of, with_snow, with_wet}
-#import pavilion::shadow::{Cascades, shadow_visibility_filtered}
+#import pavilion::shadow::{Cascades, shadow_visibility, shadow_visibility_filtered}
 #import pavilion::clouds::{CloudParams, cloud_shadow}
 #import pavilion::lighting::LightingParams
 
@@ -42,6 +42,18 @@ fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
 
 @fragment
 fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return shade(frag, false);
+}
+
+// The variance filters' pipeline (passes.shadows.filter Vsm or Evsm): the same pass reading
+// the blurred moments. An entry point of its own, so the PCF pipeline holds none of their code
+// (on a driver that compiles on first use, about half of this shader's compile time).
+@fragment
+fn fs_variance(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
+    return shade(frag, true);
+}
+
+fn shade(frag: vec4<f32>, variance: bool) -> vec4<f32> {
     let pixel = vec2<i32>(frag.xy);
     let depth = textureLoad(gbuf_depth, pixel, 0);
     if depth <= 0.0 {
@@ -65,7 +77,11 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     if n_dot_l > 0.0 && max(max(e.r, e.g), e.b) > 0.0 {
         var vis = 1.0;
         if lighting.params.z > 0.5 {
-            vis = shadow_visibility_filtered(cascades, shadow_map, shadow_sampler, shadow_moments, pos, n, n_dot_l, view_dist);
+            if variance {
+                vis = shadow_visibility_filtered(cascades, shadow_map, shadow_sampler, shadow_moments, pos, n, n_dot_l, view_dist);
+            } else {
+                vis = shadow_visibility(cascades, shadow_map, shadow_sampler, pos, n, n_dot_l, view_dist);
+            }
         }
         vis *= cloud_shadow(clouds, cloud_weather, weather_sampler, pos, l);
         color += brdf_cos(s, n, v, l) * e * vis * view.camera_pos.w;

@@ -55,6 +55,15 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     ],
 };
 
+/// The variance filters' pipeline (`passes.shadows.filter` Vsm or Evsm): the main pass's
+/// shader at another entry point, so the PCF pipeline holds none of the moments' code (a driver
+/// that compiles on first use compiles it only for the presets that filter by variance).
+pub const VARIANCE_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "lighting::variance",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_variance", stage: Stage::Fragment }],
+    ..PIPELINE
+};
+
 pub const BRDF_LUT_SIZE: u32 = 64;
 
 pub const BRDF_LUT_PIPELINE: PipelineDecl = PipelineDecl {
@@ -102,6 +111,7 @@ crate::uniform! {
 
 pub struct LightingPass {
     pipeline: PipelineId,
+    variance_pipeline: PipelineId,
     lut_pipeline: PipelineId,
     uniform: wgpu::Buffer,
     /// The split-sum table (r: scale A, g: bias B on F0) by N·V and roughness.
@@ -112,10 +122,8 @@ pub struct LightingPass {
 
 impl LightingPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
-        let pipeline = cache.register(
-            &PIPELINE,
-            super::fullscreen(HDR_FORMAT),
-        );
+        let pipeline = cache.register(&PIPELINE, super::fullscreen(HDR_FORMAT));
+        let variance_pipeline = cache.register(&VARIANCE_PIPELINE, super::fullscreen(HDR_FORMAT));
         let uniform = super::uniform_buffer::<LightingGpu>(device, "lighting::params");
         let brdf_lut = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("lighting::brdf_lut"),
@@ -129,7 +137,7 @@ impl LightingPass {
         });
         let brdf_lut_view = brdf_lut.create_view(&Default::default());
         let lut_pipeline = cache.register(&BRDF_LUT_PIPELINE, crate::render::pipelines::PipelineKind::Compute);
-        LightingPass { pipeline, lut_pipeline, uniform, brdf_lut, brdf_lut_view, lut_ready: false }
+        LightingPass { pipeline, variance_pipeline, lut_pipeline, uniform, brdf_lut, brdf_lut_view, lut_ready: false }
     }
 
     /// Computes the split-sum table on first use.
@@ -157,8 +165,9 @@ impl LightingPass {
             snow: [snow_cover, wet_to_m, 0.0, 0.0],
         };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
+        let id = if shadows.variance { self.variance_pipeline } else { self.pipeline };
         let frame = [f.view.as_entire_binding(), shadows.uniform.as_entire_binding(), self.uniform.as_entire_binding(), clouds.uniform.as_entire_binding()];
-        let g0 = super::bind_group(f.device, "lighting::frame", f.cache.layout(self.pipeline, 0), &frame);
+        let g0 = super::bind_group(f.device, "lighting::frame", f.cache.layout(id, 0), &frame);
         let tex = wgpu::BindingResource::TextureView;
         let inputs = [
             tex(&gbuf.albedo),
@@ -170,7 +179,7 @@ impl LightingPass {
             wgpu::BindingResource::Sampler(&shadows.sampler),
             tex(&shadows.moments),
         ];
-        let g1 = super::bind_group(f.device, "lighting::gbuffer", f.cache.layout(self.pipeline, 1), &inputs);
+        let g1 = super::bind_group(f.device, "lighting::gbuffer", f.cache.layout(id, 1), &inputs);
         let ibl = [
             tex(&env.irradiance.view),
             tex(&env.specular.view),
@@ -180,8 +189,8 @@ impl LightingPass {
             wgpu::BindingResource::Sampler(&clouds.sampler),
             tex(&occlusion.ao),
         ];
-        let g2 = super::bind_group(f.device, "lighting::environment", f.cache.layout(self.pipeline, 2), &ibl);
-        let Some(pipeline) = f.cache.get_render(self.pipeline) else { return Err(Skip::NOT_COMPILED) };
+        let g2 = super::bind_group(f.device, "lighting::environment", f.cache.layout(id, 2), &ibl);
+        let Some(pipeline) = f.cache.get_render(id) else { return Err(Skip::NOT_COMPILED) };
         let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
         let mut pass = f.fullscreen_pass("lighting", &targets.hdr.view, clear);
         pass.set_pipeline(pipeline);
@@ -194,7 +203,7 @@ impl LightingPass {
 }
 
 impl Pass for LightingPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &BRDF_LUT_PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &VARIANCE_PIPELINE, &BRDF_LUT_PIPELINE];
     const TAPS: &'static [&'static str] = &["lighting.hdr", "lighting.brdf_lut"];
 
     fn new(init: &mut PassInit) -> Self {

@@ -136,6 +136,9 @@ pub struct ShadowMaps {
     pub sampler: wgpu::Sampler,
     /// Whether the maps hold this frame's shadows.
     pub on: bool,
+    /// Whether the passes that read them filter by variance (VSM or EVSM: the moments are
+    /// this frame's) rather than by PCF.
+    pub variance: bool,
 }
 
 /// How to render scene depth from a light: the lanterns' cube faces use the same pipelines.
@@ -259,7 +262,7 @@ impl ShadowsPass {
 
     /// What the shadowed passes read; `on` says whether it holds this frame's shadows.
     fn maps(&self, on: bool) -> ShadowMaps {
-        ShadowMaps { uniform: self.uniform.clone(), map: self.map_view().clone(), moments: self.moments_view().clone(), sampler: self.sampler.clone(), on }
+        ShadowMaps { uniform: self.uniform.clone(), map: self.map_view().clone(), moments: self.moments_view().clone(), sampler: self.sampler.clone(), on, variance: on && self.last.variance[0] > 0.5 }
     }
 
     /// The depth pipeline, for other lights' shadow maps.
