@@ -11,7 +11,7 @@
 #import pavilion::gbuffer::GBufferOptions
 #import pavilion::material::MaterialSample
 #import pavilion::brdf::{Surface, brdf_cos, f0_of, with_wet}
-#import pavilion::shadow::{Cascades, shadow_visibility_filtered}
+#import pavilion::shadow::{Cascades, shadow_visibility, shadow_visibility_filtered}
 #import pavilion::lighting::LightingParams
 #import pavilion::lanterns::{Lanterns, lantern_shadow, lantern_shadow_layer, point_falloff, spot_cone}
 #import pavilion::math::{unspecialised_bool, unspecialised_u32}
@@ -33,8 +33,10 @@
 @group(2) @binding(7) var env_sampler: sampler;
 
 // The light leaving the surface point `pos` with material `m` towards the view's camera
-// (pre-exposed, as the lighting pass writes it).
-fn shade_forward(m: MaterialSample, pos: vec3<f32>) -> vec3<f32> {
+// (pre-exposed, as the lighting pass writes it). `variance` (a constant at each entry point)
+// filters the sun's shadow by the moments (VSM / EVSM) instead of PCF: the pipelines without it
+// hold none of that code for the driver to compile.
+fn shade_forward(m: MaterialSample, pos: vec3<f32>, variance: bool) -> vec3<f32> {
     let n = m.n;
     let v = normalize(view.camera_pos.xyz - pos);
     let s = with_wet(Surface(m.base.rgb, m.roughness, m.metalness), pos.y, lighting.snow.y);
@@ -51,7 +53,11 @@ fn shade_forward(m: MaterialSample, pos: vec3<f32>) -> vec3<f32> {
         var vis = 1.0;
         if unspecialised_bool(lighting.params.z > 0.5, n_dot_l) {
             let view_dist = -(view.view_from_world * vec4<f32>(pos, 1.0)).z;
-            vis = shadow_visibility_filtered(cascades, shadow_map, shadow_sampler, shadow_moments, pos, n, n_dot_l, view_dist);
+            if variance {
+                vis = shadow_visibility_filtered(cascades, shadow_map, shadow_sampler, shadow_moments, pos, n, n_dot_l, view_dist);
+            } else {
+                vis = shadow_visibility(cascades, shadow_map, shadow_sampler, pos, n, n_dot_l, view_dist);
+            }
         }
         color += brdf_cos(s, n, v, l) * e * vis * exposure;
     }

@@ -24,11 +24,21 @@ fn vs_main(v: VertexIn, @builtin(instance_index) instance: u32) -> SurfaceVertex
 
 @fragment
 fn fs_main(in: SurfaceVertex, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return shade(in, front, false);
+}
+
+// The variance shadow filters' pipeline (see pavilion::forward's shade_forward).
+@fragment
+fn fs_variance(in: SurfaceVertex, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return shade(in, front, true);
+}
+
+fn shade(in: SurfaceVertex, front: bool, variance: bool) -> vec4<f32> {
     // Mirroring reverses the winding: a face the real eye sees front-on is back-facing here.
     let m = sample_material(options.flags, in, !front);
     if alpha_cut(m.base.a) || in.world_pos.y < MIRROR_LEVEL_M {
         discard;
     }
-    let color = shade_forward(m, in.world_pos);
+    let color = shade_forward(m, in.world_pos, variance);
     return vec4<f32>(finite_rgb(color), 1.0);
 }

@@ -17,9 +17,19 @@ fn vs_main(v: VertexIn, @builtin(instance_index) instance: u32) -> SurfaceVertex
 
 @fragment
 fn fs_main(in: SurfaceVertex, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return shade(in, front, false);
+}
+
+// The variance shadow filters' pipeline (see pavilion::forward's shade_forward).
+@fragment
+fn fs_variance(in: SurfaceVertex, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return shade(in, front, true);
+}
+
+fn shade(in: SurfaceVertex, front: bool, variance: bool) -> vec4<f32> {
     let m = sample_material(options.flags, in, front);
     let alpha = clamp(m.base.a, 0.0, 1.0);
-    let color = shade_forward(m, in.world_pos);
+    let color = shade_forward(m, in.world_pos, variance);
     // Alpha is coverage: the surface's light over what is behind it, premultiplied.
     return vec4<f32>(finite_rgb(color) * alpha, alpha);
 }

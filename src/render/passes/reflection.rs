@@ -33,6 +33,14 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     groups: FORWARD_GROUPS,
 };
 
+/// The variance shadow filters' pipeline (`passes.shadows.filter` Vsm or Evsm): the same
+/// shader at another entry point, so the PCF pipeline holds none of the moments' code.
+pub const VARIANCE_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "reflection::variance",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_variance", stage: Stage::Fragment }],
+    ..PIPELINE
+};
+
 /// The water's mean level, the mirror plane (shaders/passes/reflection.wgsl cuts below it).
 pub const MIRROR_LEVEL_M: f32 = 0.0;
 
@@ -44,7 +52,8 @@ pub struct Reflection {
 }
 
 pub struct ReflectionPass {
-    pipeline: PipelineId,
+    /// PCF then variance-filtered shadows.
+    pipeline: [PipelineId; 2],
     view: wgpu::Buffer,
     /// Colour (alpha the path length) and depth, at the quality's fraction of the frame.
     targets: Option<(Target, Target)>,
@@ -71,7 +80,7 @@ impl ReflectionPass {
             cull: None,
         });
         ReflectionPass {
-            pipeline: cache.register(&PIPELINE, state),
+            pipeline: [&PIPELINE, &VARIANCE_PIPELINE].map(|decl| cache.register(decl, state.clone())),
             view: super::uniform_buffer::<ViewGpu>(device, "reflection::view"),
             targets: None,
             cull: true,
@@ -84,10 +93,11 @@ impl ReflectionPass {
         if self.targets.as_ref().is_none_or(|(c, _)| c.texture.width() != w || c.texture.height() != h) {
             self.targets = Some((Target::new(f.device, "reflection::color", w, h, 1, HDR_FORMAT), Target::new(f.device, "reflection::depth", w, h, 1, DEPTH_FORMAT)));
         }
-        let (Some(pipeline), Some((color, depth))) = (f.cache.get_render(self.pipeline), self.targets.as_ref()) else { return Err(Skip::NOT_COMPILED) };
+        let id = self.pipeline[inputs.shadows.variance as usize];
+        let (Some(pipeline), Some((color, depth))) = (f.cache.get_render(id), self.targets.as_ref()) else { return Err(Skip::NOT_COMPILED) };
         let mirrored = view.mirrored(MIRROR_LEVEL_M, w, h);
         f.queue.write_buffer(&self.view, 0, bytemuck::bytes_of(&mirrored));
-        let (g0, g2) = forward_groups(f, self.pipeline, &self.view, scene, &inputs);
+        let (g0, g2) = forward_groups(f, id, &self.view, scene, &inputs);
         let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("reflection"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -125,7 +135,7 @@ impl ReflectionPass {
 }
 
 impl Pass for ReflectionPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &VARIANCE_PIPELINE];
     const TAPS: &'static [&'static str] = &["reflection.color"];
 
     fn new(init: &mut PassInit) -> Self {

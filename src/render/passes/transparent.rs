@@ -55,6 +55,14 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     ],
 };
 
+/// The variance shadow filters' pipeline (`passes.shadows.filter` Vsm or Evsm): the same
+/// shader at another entry point, so the PCF pipeline holds none of the moments' code.
+pub const VARIANCE_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "transparent::variance",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_variance", stage: Stage::Fragment }],
+    ..PIPELINE
+};
+
 /// What the blended surfaces (and the mirrored scene) are lit by: every light of the frame.
 #[derive(Clone, Copy)]
 pub struct TransparentInputs<'a> {
@@ -107,10 +115,10 @@ pub fn forward_groups(f: &Frame, pipeline: PipelineId, view: &wgpu::Buffer, scen
 }
 
 pub struct TransparentPass {
-    /// Double-sided materials, both faces.
-    both: PipelineId,
-    /// Single-sided materials, back faces culled.
-    front: PipelineId,
+    /// Double-sided materials, both faces; PCF then variance-filtered shadows.
+    both: [PipelineId; 2],
+    /// Single-sided materials, back faces culled; PCF then variance-filtered shadows.
+    front: [PipelineId; 2],
 }
 
 /// Whether the pass has anything to draw: `Ok`, or why not.
@@ -134,13 +142,15 @@ impl TransparentPass {
                 cull,
             })
         };
-        TransparentPass { both: cache.register(&PIPELINE, state(None)), front: cache.register(&PIPELINE, state(Some(wgpu::Face::Back))) }
+        let mut pair = |cull| [&PIPELINE, &VARIANCE_PIPELINE].map(|decl| cache.register(decl, state(cull)));
+        TransparentPass { both: pair(None), front: pair(Some(wgpu::Face::Back)) }
     }
 
     /// Draws the blended surfaces over the HDR target, farthest first.
     pub fn record(&mut self, f: &mut Frame, scene: &GpuScene, targets: &Targets, eye: glam::Vec3, inputs: TransparentInputs) -> Outcome<()> {
-        let (Some(both), Some(front)) = (f.cache.get_render(self.both), f.cache.get_render(self.front)) else { return Err(Skip::NOT_COMPILED) };
-        let (g0, g2) = forward_groups(f, self.both, f.view, scene, &inputs);
+        let filter = inputs.shadows.variance as usize;
+        let (Some(both), Some(front)) = (f.cache.get_render(self.both[filter]), f.cache.get_render(self.front[filter])) else { return Err(Skip::NOT_COMPILED) };
+        let (g0, g2) = forward_groups(f, self.both[filter], f.view, scene, &inputs);
         let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("transparent"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -172,7 +182,7 @@ impl TransparentPass {
 }
 
 impl Pass for TransparentPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &VARIANCE_PIPELINE];
 
     fn new(init: &mut PassInit) -> Self {
         TransparentPass::new(init.cache)
