@@ -230,7 +230,9 @@ fn lanterns_light_the_night_and_reuse_their_shadows() {
 }
 
 /// VSM and EVSM shade the material spheres' ground like PCF does on average (within 15 % of
-/// the frame's mean), stay finite, and do not leave the spheres' shadows lit.
+/// the frame's mean), stay finite, and do not leave the spheres' shadows lit. They are drawn by
+/// the lighting's variance pipeline (the PCF one holds no moments' code), so their frames
+/// differ from PCF's, and going back to PCF gives its frame again.
 #[test]
 fn variance_shadows_shade_like_pcf() {
     let mut r = renderer();
@@ -239,7 +241,8 @@ fn variance_shadows_shade_like_pcf() {
     let s = upload(&r, &lp);
     let mut p = lp.preset.clone();
     r.render_frame(&mut v, &s, &p, 128, 72);
-    let pcf = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
+    let pcf_hdr = r.read_tap("lighting.hdr").expect("hdr");
+    let pcf = channel_mean(&pcf_hdr, 1);
     p.passes.shadows.enabled = false;
     r.render_frame(&mut v, &s, &p, 128, 72);
     let unshadowed = channel_mean(&r.read_tap("lighting.hdr").expect("hdr"), 1);
@@ -252,7 +255,13 @@ fn variance_shadows_shade_like_pcf() {
         let m = channel_mean(&hdr, 1);
         assert!((m - pcf).abs() / pcf < 0.15, "{filter:?}: mean {m} vs PCF {pcf}");
         assert!(m < unshadowed * 0.99, "{filter:?}: as bright as without shadows ({m} vs {unshadowed})");
+        assert!(hdr.rgba != pcf_hdr.rgba, "{filter:?}: the frame is PCF's");
     }
+    p.passes.shadows.filter = pavilion::render::passes::ShadowFilter::Pcf;
+    v.restart();
+    r.render_frame(&mut v, &s, &p, 128, 72);
+    let again = r.read_tap("lighting.hdr").expect("hdr");
+    assert!(again.rgba == pcf_hdr.rgba, "PCF after the variance filters differs from PCF before");
 }
 
 /// The flare adds light only when its source is visible: with the sun behind the camera, or
