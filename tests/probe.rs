@@ -58,9 +58,14 @@ fn n_dot_l_matches_the_cpu_from_the_gbuffer_and_the_sun() {
     let src = std::fs::read_to_string(common::shaders().join("passes/lighting.wgsl")).expect("lighting");
     let line = src.lines().position(|l| l.contains("let n_dot_l")).expect("declared") + 1;
     assert_eq!(probed(&mut r, &lp, &format!("passes/lighting.wgsl:{line}")).rgba, by_name.rgba);
-    assert_eq!(probed(&mut r, &lp, "passes/lighting.wgsl:fs_main/n_dot_l").rgba, by_name.rgba);
+    assert_eq!(probed(&mut r, &lp, "passes/lighting.wgsl:shade/n_dot_l").rgba, by_name.rgba);
+    // A preset that filters its shadows by variance is lit through the shader's other entry
+    // point (`fs_variance`); the probe shows through that one as well.
+    let mut vsm = lp.clone();
+    vsm.preset.passes.shadows.filter = pavilion::render::passes::ShadowFilter::Vsm;
+    assert_eq!(probed(&mut r, &vsm, "passes/lighting.wgsl:n_dot_l").rgba, by_name.rgba);
     // A vector keeps its components: the normal the lighting used.
-    let n_tap = probed(&mut r, &lp, "passes/lighting.wgsl:fs_main/n");
+    let n_tap = probed(&mut r, &lp, "passes/lighting.wgsl:shade/n");
     for (i, n) in ns.iter().enumerate() {
         if let Some(n) = n {
             let g = Vec3::new(n_tap.rgba[i * 4], n_tap.rgba[i * 4 + 1], n_tap.rgba[i * 4 + 2]);

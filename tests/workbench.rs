@@ -373,7 +373,7 @@ fn an_expression_picked_from_the_outline_is_shown_over_the_screen() {
     steps(&mut h, 2);
     h.get_by_label("passes/lighting.wgsl").click();
     steps(&mut h, 2);
-    h.get_by_label("fs_main").click();
+    h.get_by_label("shade").click();
     steps(&mut h, 2);
     h.get_by_label("n_dot_l").click();
     assert!(step_until(&mut h, |w| w.probe().is_some()), "{:?}", h.state().console());

@@ -83,9 +83,10 @@ pub struct PipelineCache {
     params_version: u64,
     /// Successful builds so far: what was rendered with older pipelines may be stale.
     builds: u64,
-    /// The expression probe, applied to the pipelines of its shader, and why it last failed.
+    /// The expression probe, applied to the pipelines of its shader, and why it failed at each
+    /// one's last build (by pipeline, in the order they were registered).
     probe: Option<ProbeSpec>,
-    probe_error: Option<String>,
+    probe_errors: std::collections::BTreeMap<usize, String>,
     /// Registered pipelines wait for [`Self::build_deferred`] instead of building one by one.
     deferred: bool,
     /// Pipelines whose shader changed while no frame used them, waiting for
@@ -103,7 +104,7 @@ pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_arra
 
 impl PipelineCache {
     pub fn new(device: wgpu::Device, library: ShaderLibrary) -> Self {
-        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_error: None, deferred: false, pending: Vec::new(), unchanged: 0 }
+        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_errors: Default::default(), deferred: false, pending: Vec::new(), unchanged: 0 }
     }
 
     pub fn library(&self) -> &ShaderLibrary {
@@ -276,7 +277,7 @@ impl PipelineCache {
     /// pipelines as they are and is the error returned (and [`Self::probe_error`]).
     pub fn set_probe(&mut self, spec: Option<ProbeSpec>) -> Result<(), String> {
         if spec == self.probe {
-            return self.probe_error.clone().map_or(Ok(()), Err);
+            return self.probe_error().map_or(Ok(()), |e| Err(e.to_owned()));
         }
         let shaders: Vec<String> = self.probe.iter().chain(spec.iter()).map(|p| p.shader.clone()).collect();
         if let Some(p) = &spec
@@ -286,13 +287,13 @@ impl PipelineCache {
             return Err(format!("no pipeline runs '{}' (pass shaders: {})", p.shader, known.join(", ")));
         }
         self.probe = spec;
-        self.probe_error = None;
+        self.probe_errors.clear();
         for i in 0..self.entries.len() {
             if shaders.iter().any(|s| s == self.entries[i].decl.shader) {
                 let _ = self.build(PipelineId(i));
             }
         }
-        self.probe_error.clone().map_or(Ok(()), Err)
+        self.probe_error().map_or(Ok(()), |e| Err(e.to_owned()))
     }
 
     /// The probe being shown, if any.
@@ -301,8 +302,10 @@ impl PipelineCache {
     }
 
     /// Why the probe could not be applied at its pipelines' last build.
+    /// (The first of its shader's pipelines to fail: a shader with several entry points, as the
+    /// lighting's PCF and variance ones, fails alike at each.)
     pub fn probe_error(&self) -> Option<&str> {
-        self.probe_error.as_deref()
+        self.probe_errors.values().next().map(String::as_str)
     }
 
     /// Each pipeline's label, shader and composed WGSL as naga writes it back (what the
@@ -440,7 +443,10 @@ impl PipelineCache {
     /// Puts a build's result in place (or keeps the last good pipeline and records why not).
     fn finish(&mut self, id: PipelineId, (result, probe_error): Attempt) -> Result<(), Vec<ShaderError>> {
         if self.probe.as_ref().is_some_and(|p| p.shader == self.entries[id.0].decl.shader) {
-            self.probe_error = probe_error;
+            match probe_error {
+                Some(e) => self.probe_errors.insert(id.0, e),
+                None => self.probe_errors.remove(&id.0),
+            };
         }
         let entry = &mut self.entries[id.0];
         self.params_version += 1;
@@ -491,7 +497,9 @@ impl PipelineCache {
         let constants = params::constants(&reflected, &self.values, &self.library)?;
         if let Some(spec) = self.probe.as_ref().filter(|p| p.shader == decl.shader) {
             let mut probed = module.clone();
-            match crate::shader::probe::apply(&mut probed, &self.library, spec).and_then(|()| {
+            // Through this pipeline's own entry point: a shader may hold several.
+            let drawn = decl.entries.iter().find(|e| e.stage == crate::shader::Stage::Fragment).or_else(|| decl.entries.iter().find(|e| e.stage == crate::shader::Stage::Compute));
+            match crate::shader::probe::apply(&mut probed, &self.library, spec, drawn.map(|e| e.name)).and_then(|()| {
                 naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
                     .validate(&probed)
                     .map(|_| ())

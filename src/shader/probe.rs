@@ -95,8 +95,14 @@ fn function_name(module: &Module, f: FnRef) -> String {
     }
 }
 
-/// The entry point a probe writes through: the fragment shader, else the compute shader.
-fn probed_entry(module: &Module) -> Result<usize, String> {
+/// The entry point a probe writes through: `named` (a pipeline's own, where a shader has
+/// several: the sky's Reference, the lighting's variance filters), else the fragment shader,
+/// else the compute shader.
+fn probed_entry(module: &Module, named: Option<&str>) -> Result<usize, String> {
+    let drawn = |e: &naga::EntryPoint| matches!(e.stage, naga::ShaderStage::Fragment | naga::ShaderStage::Compute);
+    if let Some(i) = named.and_then(|n| module.entry_points.iter().position(|e| e.name == n && drawn(e))) {
+        return Ok(i);
+    }
     let find = |stage| module.entry_points.iter().position(|e| e.stage == stage);
     find(naga::ShaderStage::Fragment).or_else(|| find(naga::ShaderStage::Compute)).ok_or_else(|| "the shader has no fragment or compute entry point to write a probe through".into())
 }
@@ -148,7 +154,7 @@ fn names_in(f: &Function) -> Vec<String> {
 
 /// The functions the probed entry point runs and their names, for the workbench's outline.
 pub fn outline(module: &Module) -> Result<Vec<FunctionOutline>, String> {
-    let entry = probed_entry(module)?;
+    let entry = probed_entry(module, None)?;
     Ok(reachable(module, entry)
         .into_iter()
         .map(|f| FunctionOutline { function: function_name(module, f), names: names_in(function(module, f)) })
@@ -170,8 +176,9 @@ fn name_on_line(source: &str, line: usize) -> Result<(Option<String>, String), S
     Ok((function, name))
 }
 
-/// Rewrites `module` so that its fragment (or compute) entry point outputs the probed value.
-pub fn apply(module: &mut Module, lib: &ShaderLibrary, spec: &ProbeSpec) -> Result<(), String> {
+/// Rewrites `module` so that its entry point `entry` (by default its fragment, else compute,
+/// entry point) outputs the probed value.
+pub fn apply(module: &mut Module, lib: &ShaderLibrary, spec: &ProbeSpec, entry: Option<&str>) -> Result<(), String> {
     let (function_filter, name) = match &spec.target {
         ProbeTarget::Name { function, name } => (function.clone(), name.clone()),
         ProbeTarget::Line(line) => {
@@ -179,7 +186,7 @@ pub fn apply(module: &mut Module, lib: &ShaderLibrary, spec: &ProbeSpec) -> Resu
             name_on_line(&file.source, *line)?
         }
     };
-    let entry = probed_entry(module)?;
+    let entry = probed_entry(module, entry)?;
     let runs = reachable(module, entry);
     let matches_fn = |f: FnRef| {
         function_filter.as_ref().is_none_or(|want| {
@@ -476,7 +483,7 @@ fn write_through_entry(module: &mut Module, entry: usize, runs: &[FnRef], probe:
 /// Composes `spec.shader`, probes it and validates the result.
 pub fn probed_module(lib: &ShaderLibrary, spec: &ProbeSpec) -> Result<Module, String> {
     let mut module = super::compose(lib, &spec.shader).map_err(|e| e.to_string())?;
-    apply(&mut module, lib, spec)?;
+    apply(&mut module, lib, spec, None)?;
     naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
         .validate(&module)
         .map_err(|e| format!("the probed shader did not validate (a bug of the probe): {}", e.into_inner()))?;
