@@ -325,21 +325,33 @@ impl Worker {
                     self.params_version = version;
                     Reply::ShaderParams(self.live.renderer.cache.shader_params())
                 });
-                // A comparison waits for the first frame after its reload to be answered.
-                let compared = match reply {
-                    Some(Reply::Frame(_)) => self.compare_due.take().and_then(|due| self.compare_after(due)),
-                    _ => None,
-                };
-                for r in params.into_iter().chain(reply).chain(compared) {
-                    if self.outbox.send(r).is_err() {
+                let framed = matches!(reply, Some(Reply::Frame(_)));
+                if !self.send(params.into_iter().chain(reply)) {
+                    return;
+                }
+                // A comparison waits for the first frame after its reload to be answered, and
+                // is rendered once that frame is on its way to the screen, not before it.
+                if framed {
+                    let compared = self.compare_due.take().and_then(|due| self.compare_after(due));
+                    if !self.send(compared) {
                         return;
-                    }
-                    if let Some(ctx) = &self.repaint {
-                        ctx.request_repaint();
                     }
                 }
             }
         }
+    }
+
+    /// Sends `replies` to the UI and wakes it; false once the UI has gone.
+    fn send(&self, replies: impl IntoIterator<Item = Reply>) -> bool {
+        for r in replies {
+            if self.outbox.send(r).is_err() {
+                return false;
+            }
+            if let Some(ctx) = &self.repaint {
+                ctx.request_repaint();
+            }
+        }
+        true
     }
 
     fn apply(&mut self, materials: &BTreeMap<String, MaterialOverride>) {
