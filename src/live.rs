@@ -141,6 +141,14 @@ impl Live {
         Ok((report, snap))
     }
 
+    /// The last frame with only its display passes run again, when that is the frame
+    /// [`Live::render_snapshot`] would render now (a tone-map edit: see
+    /// [`Renderer::rerender_display`]), kept to compare the next one with. None: render it.
+    pub fn rerender_display_snapshot(&mut self, width: u32, height: u32) -> Option<Result<(FrameReport, crate::capture::diff::Snapshot), String>> {
+        let report = self.renderer.rerender_display(&self.scene, &self.preset.preset, width, height)?;
+        Some(crate::capture::diff::Snapshot::of(&self.renderer, &report).map(|snap| (report, snap)))
+    }
+
     /// Re-reads one shader file and rebuilds the pipelines that depend on it.
     pub fn reload_shader(&mut self, rel: &str) -> Reload {
         self.reload_with(rel, |cache| cache.reload(rel))

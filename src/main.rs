@@ -691,7 +691,20 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 Change::Preset => live.reload_preset(),
             };
             let mut first_pixels = None;
-            if report.ok {
+            // A tone-map or FXAA edit runs those passes again over the last frame's HDR image:
+            // the frame a whole render would give, so no preview comes first.
+            let mut shown = None;
+            if report.ok && matches!(c.change, Change::Shader(_)) {
+                match live.rerender_display_snapshot(w, h) {
+                    Some(Ok((_, snap))) => match capture::write_png(out, w, h, &snap.rgba) {
+                        Ok(()) => shown = Some(snap),
+                        Err(e) => eprintln!("the display passes' frame could not be written: {e}"),
+                    },
+                    Some(Err(e)) => eprintln!("the display passes' frame failed: {e}"),
+                    None => {}
+                }
+            }
+            if report.ok && shown.is_none() {
                 let choice = budget.choose(&live.preset.preset, budget_ms, 1.0);
                 if !choice.is_full() {
                     match write(&mut live, &mut budget, &choice) {
@@ -705,7 +718,10 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 }
             }
             live.finish_reload(&mut report);
-            if report.ok {
+            if let Some(snap) = shown.take().filter(|_| report.ok) {
+                report.diff = pavilion::capture::diff::diff(&last_good, &snap);
+                last_good = snap;
+            } else if report.ok {
                 match write(&mut live, &mut budget, &Choice::none()) {
                     Ok(snap) => {
                         report.diff = pavilion::capture::diff::diff(&last_good, &snap);

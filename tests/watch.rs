@@ -240,3 +240,44 @@ fn watch_survives_losing_the_device() {
     drop(stdin);
     assert!(child.wait().expect("wait").success());
 }
+
+/// A tone-map edit runs only the display passes again over the last frame's HDR image, and
+/// that is the frame a whole render gives with the edit; an edit of an earlier pass, another
+/// preset or another scene renders the frame.
+#[test]
+fn a_display_pass_edit_reruns_only_the_display_passes() {
+    let shaders = common::shader_copy();
+    let preset_path = common::repo().join("scenes/tests/spheres_noon.ron");
+    let mut live = pavilion::live::Live::new(common::gpu(), shaders.path(), &preset_path).expect("live");
+    let (w, h) = (96, 54);
+    let (_, before) = live.render_snapshot(w, h).expect("frame");
+    // Nothing was built since: a whole frame is needed to know.
+    assert!(live.rerender_display_snapshot(w, h).is_none());
+    let edit = |rel: &str, from: &str, to: &str| {
+        let path = shaders.path().join(rel);
+        let src = std::fs::read_to_string(&path).expect("read");
+        assert!(src.contains(from), "{rel} holds {from}");
+        std::fs::write(&path, src.replacen(from, to, 1)).expect("write");
+    };
+    edit("passes/tonemap.wgsl", "    return vec4<f32>(m, 1.0);", "    return vec4<f32>(m * 0.5, 1.0);");
+    assert!(live.reload_shader("passes/tonemap.wgsl").ok);
+    let (report, display) = live.rerender_display_snapshot(w, h).expect("only the display passes").expect("frame");
+    assert!(report.passes.iter().any(|p| p.name == "lighting" && p.ran), "the report keeps the frame's other passes");
+    assert!(display.rgba != before.rgba, "the edit shows");
+    let (_, whole) = live.render_snapshot(w, h).expect("frame");
+    assert!(display.rgba == whole.rgba, "the display passes alone give the whole frame's image");
+    // An edit of a pass before them renders the whole frame.
+    edit("passes/lighting.wgsl", "let n_dot_v = max(dot(n, v), 1e-4);", "let n_dot_v = max(dot(n, v), 2e-4);");
+    assert!(live.reload_shader("passes/lighting.wgsl").ok);
+    assert!(live.rerender_display_snapshot(w, h).is_none());
+    // As does another preset, after a tone-map edit.
+    live.render_snapshot(w, h).expect("frame");
+    edit("passes/tonemap.wgsl", "    return vec4<f32>(m * 0.5, 1.0);", "    return vec4<f32>(m * 0.25, 1.0);");
+    assert!(live.reload_shader("passes/tonemap.wgsl").ok);
+    live.preset.preset.exposure.compensation_ev += 1.0;
+    assert!(live.rerender_display_snapshot(w, h).is_none());
+    // And another size.
+    live.preset.preset.exposure.compensation_ev -= 1.0;
+    assert!(live.rerender_display_snapshot(w + 2, h).is_none());
+    assert!(live.rerender_display_snapshot(w, h).is_some());
+}

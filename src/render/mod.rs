@@ -123,11 +123,29 @@ pub struct Renderer {
 /// The last frame's setup, the passes it ran and the view-owned outputs its taps read.
 struct LastRendered {
     frame: Option<FrameSetup>,
+    /// What the display passes need to run again over this frame's HDR image (see
+    /// [`Renderer::rerender_display`]); None for a frame cut short.
+    display: Option<Box<DisplayInputs>>,
     ran: Vec<&'static str>,
     environment: Option<passes::environment::Environment>,
     ocean: Option<passes::ocean::OceanFields>,
     particles: Option<(wgpu::Buffer, u32)>,
 }
+
+/// The last frame as the display passes (tone map, FXAA) saw it.
+struct DisplayInputs {
+    preset: Preset,
+    /// The scene's object buffer: another scene uploaded since is another image.
+    scene: wgpu::Buffer,
+    bloom: passes::bloom::Bloom,
+    report: FrameReport,
+    /// The pipeline cache's build count when the frame ended.
+    builds: u64,
+}
+
+/// The passes after which nothing writes the HDR image or anything earlier passes read: they
+/// can run again over the last frame's image alone.
+const DISPLAY_PASSES: [&str; 2] = ["tonemap", "fxaa"];
 
 impl Renderer {
     /// Loads the shader library from `shader_root` and builds every pipeline. Pipelines that
@@ -313,12 +331,57 @@ impl Renderer {
         report.cancelled = cancelled;
         report.first_use = self.cache.first_used();
         let particles = view.particles.buffer.clone().map(|b| (b, view.particles.count));
-        self.last = Some(LastRendered { frame: Some(frame.clone()), ran: report.ran(), environment: captured, ocean, particles });
+        let whole = !cancelled && stop.is_none();
+        let display = whole.then(|| Box::new(DisplayInputs { preset: preset.clone(), scene: scene.objects.clone(), bloom, report: report.clone(), builds: self.cache.builds() }));
+        self.last = Some(LastRendered { frame: Some(frame.clone()), display, ran: report.ran(), environment: captured, ocean, particles });
         view.end(frame);
         if self.measure_health && !cancelled {
             report.health = self.measure_health_of_last().ok();
         }
         report
+    }
+
+    /// Runs only the display passes (tone map, FXAA) again over the last frame's HDR image and
+    /// gives that frame's report with their new times: the frame `render_frame` would render
+    /// now, for a fraction of it, when nothing before them can have changed. That holds when
+    /// the last frame was whole, was `preset` on `scene` (and the same `width` × `height`), and every
+    /// pipeline built since belongs to a display pass (a tone-map edit). None otherwise: render
+    /// the frame.
+    pub fn rerender_display(&mut self, scene: &GpuScene, preset: &Preset, width: u32, height: u32) -> Option<FrameReport> {
+        let last = self.last.as_ref()?;
+        let (frame, d) = (last.frame.clone()?, last.display.as_ref()?);
+        let display_only = |label: &str| DISPLAY_PASSES.iter().any(|p| label.strip_prefix(p).is_some_and(|rest| rest.starts_with("::")));
+        let built = self.cache.built_since(d.builds);
+        if d.preset != *preset || d.scene != scene.objects || (frame.width, frame.height) != (width, height) || built.is_empty() || !built.iter().all(|l| display_only(l)) || self.expression_probe.is_some() {
+            return None;
+        }
+        let targets = self.targets.as_ref().filter(|t| (t.width, t.height) == (width, height))?;
+        let (mut report, bloom) = (d.report.clone(), d.bloom.clone());
+        let t0 = std::time::Instant::now();
+        self.cache.begin_frame();
+        let p = &preset.passes;
+        let ps = &mut self.passes;
+        let mut f = Frame::begin(&self.device, &self.queue, &self.cache, &self.view_buffer, &mut self.timer).sliced(self.slice_submissions).cancelled_by(self.cancel.as_deref());
+        f.pass("tonemap", Ok(()), |f, ()| ps.tonemap.record(f, targets, &p.tonemap, &bloom));
+        f.pass("fxaa", enabled(p.fxaa.enabled, "fxaa"), |f, ()| ps.fxaa.record(f, targets, &p.fxaa));
+        let cancelled = f.cancelled;
+        let again = FrameReport::new(&frame, f.finish(), t0);
+        for run in again.passes {
+            if let Some(slot) = report.passes.iter_mut().find(|r| r.name == run.name) {
+                *slot = run;
+            }
+        }
+        report.cpu_ms = again.cpu_ms;
+        report.cancelled = cancelled;
+        report.first_use = self.cache.first_used();
+        if self.measure_health && !cancelled {
+            report.health = self.measure_health_of_last().ok();
+        }
+        if let Some(d) = self.last.as_mut().and_then(|l| l.display.as_mut()) {
+            d.report = report.clone();
+            d.builds = self.cache.builds();
+        }
+        Some(report)
     }
 
     /// The image health of the last frame (its HDR image and the image it displays).
@@ -338,7 +401,7 @@ impl Renderer {
         let mut f = Frame::begin(&self.device, &self.queue, &self.cache, &self.view_buffer, &mut self.timer);
         let fields = self.passes.ocean.record(&mut f, &mut view.ocean, p, t).map_err(|s| format!("the ocean did not run: {}", s.0))?;
         let timings = f.finish_timings();
-        let last = self.last.get_or_insert_with(|| LastRendered { frame: None, ran: Vec::new(), environment: None, ocean: None, particles: None });
+        let last = self.last.get_or_insert_with(|| LastRendered { frame: None, display: None, ran: Vec::new(), environment: None, ocean: None, particles: None });
         last.ocean = Some(fields.out);
         Ok(timings.iter().find(|t| t.name == "ocean").and_then(|t| t.gpu_ms))
     }

@@ -400,6 +400,12 @@ impl PipelineCache {
     }
 
     /// Successful builds so far; a cache of GPU results keyed on it is redone after a reload.
+    /// The labels of the pipelines built after the cache's build count was `stamp`
+    /// ([`Self::builds`]).
+    pub fn built_since(&self, stamp: u64) -> Vec<&'static str> {
+        self.entries.iter().filter(|e| e.built > stamp).map(|e| e.decl.label).collect()
+    }
+
     pub fn builds(&self) -> u64 {
         self.builds
     }
