@@ -350,7 +350,7 @@ impl Renderer {
     pub fn rerender_display(&mut self, scene: &GpuScene, preset: &Preset, width: u32, height: u32) -> Option<FrameReport> {
         let last = self.last.as_ref()?;
         let (frame, d) = (last.frame.clone()?, last.display.as_ref()?);
-        let display_only = |label: &str| DISPLAY_PASSES.iter().any(|p| label.strip_prefix(p).is_some_and(|rest| rest.starts_with("::")));
+        let display_only = |label: &str| label.split_once("::").is_some_and(|(pass, _)| DISPLAY_PASSES.contains(&pass));
         let built = self.cache.built_since(d.builds);
         if d.preset != *preset || d.scene != scene.objects || (frame.width, frame.height) != (width, height) || built.is_empty() || !built.iter().all(|l| display_only(l)) || self.expression_probe.is_some() {
             return None;

@@ -399,13 +399,13 @@ impl PipelineCache {
         seen.into_values().cloned().collect()
     }
 
-    /// Successful builds so far; a cache of GPU results keyed on it is redone after a reload.
     /// The labels of the pipelines built after the cache's build count was `stamp`
     /// ([`Self::builds`]).
     pub fn built_since(&self, stamp: u64) -> Vec<&'static str> {
         self.entries.iter().filter(|e| e.built > stamp).map(|e| e.decl.label).collect()
     }
 
+    /// Successful builds so far; a cache of GPU results keyed on it is redone after a reload.
     pub fn builds(&self) -> u64 {
         self.builds
     }
@@ -501,11 +501,12 @@ impl PipelineCache {
         }
         let reflected = params::reflect(&module, &self.library, decl.shader);
         let constants = params::constants(&reflected, &self.values, &self.library)?;
+        let entry_of = |stage: crate::shader::Stage| decl.entries.iter().find(|e| e.stage == stage).map(|e| e.name);
         if let Some(spec) = self.probe.as_ref().filter(|p| p.shader == decl.shader) {
             let mut probed = module.clone();
             // Through this pipeline's own entry point: a shader may hold several.
-            let drawn = decl.entries.iter().find(|e| e.stage == crate::shader::Stage::Fragment).or_else(|| decl.entries.iter().find(|e| e.stage == crate::shader::Stage::Compute));
-            match crate::shader::probe::apply(&mut probed, &self.library, spec, drawn.map(|e| e.name)).and_then(|()| {
+            let drawn = entry_of(crate::shader::Stage::Fragment).or_else(|| entry_of(crate::shader::Stage::Compute));
+            match crate::shader::probe::apply(&mut probed, &self.library, spec, drawn).and_then(|()| {
                 naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
                     .validate(&probed)
                     .map(|_| ())
@@ -533,7 +534,6 @@ impl PipelineCache {
             bind_group_layouts: &layout_refs,
             immediate_size: 0,
         });
-        let entry_of = |stage: crate::shader::Stage| decl.entries.iter().find(|e| e.stage == stage).map(|e| e.name);
         let pipeline = match &entry.kind {
             PipelineKind::Render(state) => {
                 let attrs: &[wgpu::VertexAttribute] = if state.position_only { &VERTEX_ATTRIBUTES[..1] } else { &VERTEX_ATTRIBUTES };
