@@ -97,6 +97,9 @@ pub struct Live {
     /// The file whose reload left pipelines waiting, and its last good source before it: what
     /// `good` goes back to if one of them fails.
     unconfirmed: Option<(String, Option<String>)>,
+    /// The waiting pipelines' errors and how many kept their code, when a frame needed one of
+    /// them before [`Live::finish_reload`] and they were built then.
+    settled: Option<(Vec<crate::shader::ShaderError>, usize)>,
 }
 
 impl Live {
@@ -114,7 +117,7 @@ impl Live {
         }
         let assets = scene::load_assets(&preset).map_err(|e| e.to_string())?;
         let scene = renderer.upload_scene(&assets, &preset.preset);
-        Ok(Live { renderer, preset, scene, view: View::new(), preset_path: preset_path.to_path_buf(), good: Default::default(), unconfirmed: None })
+        Ok(Live { renderer, preset, scene, view: View::new(), preset_path: preset_path.to_path_buf(), good: Default::default(), unconfirmed: None, settled: None })
     }
 
     /// The file preset reloads read from (after the workbench opened another one).
@@ -122,8 +125,26 @@ impl Live {
         self.preset_path = path.to_path_buf();
     }
 
+    /// Renders the preset in its view (its history goes on). A frame that ran a pipeline still
+    /// waiting after [`Live::reload_shader_needed_first`] showed the version before the edit:
+    /// the waiting ones are built and the frame rendered again (the view steps twice).
     pub fn render(&mut self, width: u32, height: u32) -> FrameReport {
-        self.renderer.render_frame(&mut self.view, &self.scene, &self.preset.preset, width, height)
+        let report = self.renderer.render_frame(&mut self.view, &self.scene, &self.preset.preset, width, height);
+        match self.settle_pending() {
+            true => self.renderer.render_frame(&mut self.view, &self.scene, &self.preset.preset, width, height),
+            false => report,
+        }
+    }
+
+    /// Builds the pipelines a needed-first reload left waiting if the frame just rendered ran
+    /// one of them; true when it did (render the frame again).
+    fn settle_pending(&mut self) -> bool {
+        if !self.renderer.cache.used_pending() {
+            return false;
+        }
+        let errors = self.renderer.cache.build_pending();
+        self.settled = Some((errors, self.renderer.cache.unchanged()));
+        true
     }
 
     /// Renders the frame from a restarted view (frame 0: the same jitter, particle time and
@@ -136,7 +157,11 @@ impl Live {
     /// [`Live::render_snapshot`] of another preset on the same scene (the budget's lowered one).
     pub fn render_snapshot_of(&mut self, preset: &Preset, width: u32, height: u32) -> Result<(FrameReport, crate::capture::diff::Snapshot), String> {
         self.view.restart();
-        let report = self.renderer.render_frame(&mut self.view, &self.scene, preset, width, height);
+        let mut report = self.renderer.render_frame(&mut self.view, &self.scene, preset, width, height);
+        if self.settle_pending() {
+            self.view.restart();
+            report = self.renderer.render_frame(&mut self.view, &self.scene, preset, width, height);
+        }
         let snap = crate::capture::diff::Snapshot::of(&self.renderer, &report)?;
         Ok((report, snap))
     }
@@ -178,6 +203,7 @@ impl Live {
     /// can follow at once, and [`Live::finish_reload`] builds the others after it.
     pub fn reload_shader_needed_first(&mut self, rel: &str) -> Reload {
         let previous_good = self.good.get(rel).cloned();
+        self.settled = None;
         let mut r = self.reload_with(rel, |cache| cache.reload_needed_first(rel));
         r.pipelines_after_preview = self.renderer.cache.pending();
         if self.renderer.cache.has_pending() {
@@ -189,11 +215,11 @@ impl Live {
     /// Builds the pipelines [`Live::reload_shader_needed_first`] left waiting; their errors
     /// make `report` fail (the file's last good version is then the one before the edit).
     pub fn finish_reload(&mut self, report: &mut Reload) {
-        if !self.renderer.cache.has_pending() {
-            return;
-        }
-        let errors = self.renderer.cache.build_pending();
-        let unchanged = self.renderer.cache.unchanged();
+        let (errors, unchanged) = match self.settled.take() {
+            Some(settled) => settled,
+            None if self.renderer.cache.has_pending() => (self.renderer.cache.build_pending(), self.renderer.cache.unchanged()),
+            None => return,
+        };
         report.pipelines_rebuilt -= unchanged.min(report.pipelines_rebuilt);
         report.pipelines_unchanged += unchanged;
         let unconfirmed = self.unconfirmed.take();
@@ -235,6 +261,7 @@ impl Live {
         self.renderer = renderer;
         self.view = View::new();
         self.unconfirmed = None;
+        self.settled = None;
         Ok(())
     }
 

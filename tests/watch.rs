@@ -281,3 +281,36 @@ fn a_display_pass_edit_reruns_only_the_display_passes() {
     assert!(live.rerender_display_snapshot(w + 2, h).is_none());
     assert!(live.rerender_display_snapshot(w, h).is_some());
 }
+
+/// After an edit whose pipelines no frame had used wait (a needed-first reload), a frame that
+/// needs one of them does not run its version from before the edit: they are built and the
+/// frame rendered again, and the reload's report counts them.
+#[test]
+fn a_frame_that_needs_a_waiting_pipeline_runs_the_edit() {
+    let shaders = common::shader_copy();
+    let preset_path = common::repo().join("scenes/tests/spheres_noon.ron");
+    let mut live = pavilion::live::Live::new(common::gpu(), shaders.path(), &preset_path).expect("live");
+    let (w, h) = (96, 54);
+    assert_eq!(live.preset.preset.passes.shadows.filter, pavilion::settings::passes::shadows::ShadowFilter::Pcf);
+    live.render_snapshot(w, h).expect("frame");
+    // Darken what the lighting returns: both its entry points call `shade`.
+    let path = shaders.path().join("passes/lighting.wgsl");
+    let src = std::fs::read_to_string(&path).expect("read");
+    let from = "    return shade(frag, true);";
+    assert!(src.contains(from));
+    std::fs::write(&path, src.replace(from, "    return shade(frag, true) * vec4<f32>(0.5, 0.5, 0.5, 1.0);")).expect("write");
+    let mut report = live.reload_shader_needed_first("passes/lighting.wgsl");
+    assert!(report.ok, "{:?}", report.errors);
+    assert!(report.pipelines_after_preview >= 1, "the variance pipeline waits: no frame used it");
+    // The VSM pipeline is what this frame needs.
+    let mut vsm = live.preset.preset.clone();
+    vsm.passes.shadows.filter = pavilion::settings::passes::shadows::ShadowFilter::Vsm;
+    let (_, shown) = live.render_snapshot_of(&vsm, w, h).expect("frame");
+    assert!(!live.renderer.cache.has_pending(), "built for the frame that needed it");
+    live.finish_reload(&mut report);
+    assert!(report.ok && report.errors.is_empty(), "{:?}", report.errors);
+    // The same frame from a renderer that never ran the old version.
+    let mut fresh = pavilion::live::Live::new(common::gpu(), shaders.path(), &preset_path).expect("live");
+    let (_, expected) = fresh.render_snapshot_of(&vsm, w, h).expect("frame");
+    assert!(shown.rgba == expected.rgba, "the frame shows the edit");
+}

@@ -334,6 +334,54 @@ fn a_constant_added_to_a_shader_becomes_a_control_that_saves() {
     assert_eq!(saved.preset.shader_params, h.state().preset().shader_params);
 }
 
+/// Under a budget, a tone-map edit's first frame is already the refined one (the display
+/// passes run again over the last frame, no preview); a module edit builds what the frame ran,
+/// shows it, then builds the other pipelines that import it, and an error among those is
+/// reported with its file.
+#[test]
+fn edits_reach_the_screen_by_the_shortest_way_and_the_rest_builds_after() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/sky_only.ron", dir.path(), shaders.path());
+    h.state_mut().set_interactive_budget(0.01);
+    steps(&mut h, 3);
+    let before = h.state().shown().1.to_vec();
+    assert!(!h.state().shown_display_rerun());
+    let edit = |rel: &str, from: &str, to: &str| {
+        let path = shaders.path().join(rel);
+        let src = std::fs::read_to_string(&path).expect("read");
+        assert!(src.contains(from), "{rel} holds {from}");
+        std::fs::write(&path, src.replacen(from, to, 1)).expect("write");
+    };
+    edit("passes/tonemap.wgsl", "    return vec4<f32>(m, 1.0);", "    return vec4<f32>(m * 0.5, 1.0);");
+    assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.starts_with("reloaded"))), "{:?}", h.state().console());
+    settle(&mut h);
+    assert!(h.state().shown_display_rerun(), "the edit's frame is the refined one, no preview first");
+    let rerun = h.state().shown().1.to_vec();
+    assert!(rerun != before, "the edit shows");
+    // The next frame renders whole, and gives the same picture.
+    h.state_mut().set_interactive_budget(0.0);
+    h.state_mut().request_frame();
+    steps(&mut h, 2);
+    assert!(!h.state().shown_display_rerun());
+    assert!(h.state().shown().1 == rerun, "the display passes alone gave the whole frame's image");
+
+    // A change to a function the sky calls: the sky's pipelines first, the others after.
+    h.state_mut().set_interactive_budget(0.01);
+    edit("lib/view.wgsl", "return normalize(world_from_pixel(view, pixel, 0.5)", "return normalize(world_from_pixel(view, pixel, 0.25)");
+    assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.contains("other pipelines of") && l.contains("view.wgsl"))), "{:?}", h.state().console());
+    settle(&mut h);
+    assert!(h.state().console().iter().rev().take(4).all(|l| !l.contains(": error")), "{:?}", h.state().console());
+
+    // A module only passes this preset does not run import: nothing to build before the frame;
+    // its error comes after it, with its file and line.
+    edit("lib/particles.wgsl", "fn particle_random(", "fn particle_random_renamed(");
+    let failed = |w: &Workbench| w.console().iter().any(|l| l.contains("no frame had used, some failed"));
+    assert!(step_until(&mut h, failed), "{:?}", h.state().console());
+    assert!(h.state().console().iter().any(|l| l.contains("lib/particles.wgsl:") || l.contains("particle_random")), "{:?}", h.state().console());
+    settle(&mut h);
+}
+
 #[test]
 fn each_good_reload_is_compared_with_the_frame_before_it() {
     let shaders = common::shader_copy();

@@ -362,6 +362,9 @@ pub struct Workbench {
     in_flight: Option<(u64, Instant, bool)>,
     /// Whether the frame on screen is the full-resolution one.
     shown_full: bool,
+    /// The frame shown is the last refined one with only its display passes run again (after
+    /// a tone-map or FXAA edit).
+    shown_rerun: bool,
     /// The viewport's size in physical pixels when the last frame was asked for.
     asked_size: (u32, u32),
     /// Shader reloads sent and not answered: when the file changed, the first frame to show it.
@@ -482,6 +485,7 @@ impl Workbench {
             generation: 0,
             in_flight: None,
             shown_full: false,
+            shown_rerun: false,
             asked_size: (0, 0),
             reloads: Default::default(),
             previous_shader: None,
@@ -685,12 +689,18 @@ impl Workbench {
         &self.preset.preset
     }
 
-    /// Lines of the shader console, oldest first.
     /// What the last good shader reload changed in the frame.
     pub fn edit_diff(&self) -> Option<&crate::capture::diff::FrameDiff> {
         self.edit_diff.as_ref()
     }
 
+    /// Whether the frame on screen is the last refined one with only its display passes run
+    /// again (a tone-map or FXAA edit's first frame).
+    pub fn shown_display_rerun(&self) -> bool {
+        self.shown_rerun
+    }
+
+    /// Lines of the shader console, oldest first.
     pub fn console(&self) -> &[String] {
         &self.console
     }
@@ -814,6 +824,17 @@ impl Workbench {
                     self.previous_shader = previous;
                     self.dirty_frame = true;
                 }
+                Reply::Finished { file, built, failed, errors, previous } => {
+                    match failed.is_empty() {
+                        true => self.console.push(format!("built the {built} other pipelines of {file} (no frame had used them)")),
+                        false => self.console.push(format!("{file}: of the {built} pipelines no frame had used, some failed (they keep their last good version):")),
+                    }
+                    for e in &failed {
+                        self.console.push(format!("{}:{}:{}: {}", e.path, e.line, e.col, e.message));
+                    }
+                    self.pipeline_errors = errors;
+                    self.previous_shader = previous;
+                }
                 Reply::Compared { file, diff, compare } => {
                     self.console.push(format!("{} ({file})", describe_diff(&diff)));
                     self.edit_diff = Some(diff);
@@ -877,12 +898,15 @@ impl Workbench {
             None => {}
         }
         self.shown_full = f.full;
+        self.shown_rerun = f.display_rerun;
         // The frame's GPU time per pass (the whole frame's where the adapter has no
         // timestamps): waits behind the window's own painting are not the renderer's to shrink.
         while self.sent.front().is_some_and(|s| s.0 < f.generation) {
             self.sent.pop_front();
         }
-        if let (Some((_, preset, scale, choice)), Some(report)) = (self.sent.pop_front(), self.last_report.as_ref()) {
+        // A display-pass re-run's report holds the last refined frame's times: nothing to learn.
+        let measured = self.last_report.as_ref().filter(|_| !f.display_rerun);
+        if let (Some((_, preset, scale, choice)), Some(report)) = (self.sent.pop_front(), measured) {
             self.budget.measured(&preset, scale, report);
             if !f.full {
                 self.budget_choice = choice;
@@ -1037,7 +1061,7 @@ impl Workbench {
         // The scale's errors from the refined frames that follow previews (the view changed),
         // and from the first.
         let scale_errors = full && self.interactive_budget_ms > 0.0 && (!self.shown_full || !self.budget.knows_scale_errors());
-        let request = Request { generation: self.generation, preset: preset.clone(), budget_base, b, width: w, height: h, full, tap: self.selected, side, anim_steps, scale_errors };
+        let request = Request { generation: self.generation, preset: preset.clone(), budget_base, b, width: w, height: h, refined_size: full_size, full, tap: self.selected, side, anim_steps, scale_errors };
         if self.thread.send(Command::Render(Box::new(request))) {
             self.sent.push_back((self.generation, preset, w as f32 / full_size.0 as f32, choice));
             self.in_flight = Some((self.generation, Instant::now(), full));

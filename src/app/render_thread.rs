@@ -6,7 +6,7 @@
 
 use std::collections::{BTreeMap, HashMap};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{channel, Receiver, Sender, TryRecvError};
+use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender, TryRecvError};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -28,6 +28,8 @@ pub struct Request {
     pub b: Option<Preset>,
     pub width: u32,
     pub height: u32,
+    /// The refined frame's size (`width` × `height` scaled down for a preview).
+    pub refined_size: (u32, u32),
     /// The full-resolution refinement (not the interactive preview).
     pub full: bool,
     /// The tap to show; None for the final image.
@@ -57,6 +59,9 @@ pub struct Rendered {
     /// For a refined frame after a budget's preview of the same preset: the preview's FLIP
     /// mean against it (the preview scaled up; both at most 640 pixels a side).
     pub budget_flip: Option<f64>,
+    /// Only the display passes ran again, over the last refined frame (a tone-map or FXAA
+    /// edit): the report's other times are that frame's, nothing for the budget to learn.
+    pub display_rerun: bool,
 }
 
 /// A material's name and the values its file gives (the sliders start from them).
@@ -124,6 +129,10 @@ pub enum Reply {
     Cancelled { generation: u64 },
     /// A shader reload (or a return to the previous version) and every pipeline's errors after it.
     Reloaded { reload: Reload, at: Instant, errors: Vec<String>, previous: Option<String> },
+    /// The pipelines a reload left for after the next frame (no frame had used them) are
+    /// built: how many, the reload's file and its errors among them (the reload failed if
+    /// any), and then every pipeline's errors.
+    Finished { file: String, built: usize, failed: Vec<crate::live::ErrorLoc>, errors: Vec<String>, previous: Option<String> },
     /// A good reload's frame before it against the frame after it, rendered alike once the
     /// first frame with the new pipelines has been answered (so the comparison does not delay
     /// the edit's first pixels).
@@ -267,11 +276,58 @@ struct Worker {
     preview: Option<(Preset, u32, u32, Vec<u8>)>,
     /// A good reload's file and the frame before it, waiting to be compared with the frame
     /// after it once the next frame is answered.
-    compare_due: Option<(String, CompareWhat, TapTexture, crate::capture::diff::Snapshot)>,
+    compare_due: Option<CompareDue>,
+    /// When the renderer's last frame is the refined frame of A at [`Worker::full_size`]: its
+    /// preset and report (a display pass's edit is compared on it).
+    last_refined: Option<(Preset, FrameReport)>,
+    /// The frame answered last ran only the display passes again.
+    rerun_answered: bool,
+    /// A reload whose pipelines no frame had used wait to be built once the next frame is
+    /// answered (or before any other command, or after [`FINISH_WAIT`] without one).
+    finish_due: Option<FinishDue>,
 }
+
+/// A reload with pipelines left to build, and the file's history before it (restored if one
+/// of them fails).
+struct FinishDue {
+    rel: String,
+    reload: Reload,
+    good: Option<String>,
+    before: Option<String>,
+}
+
+/// How long a reload's remaining pipelines wait for the frame the UI asks for after it.
+const FINISH_WAIT: std::time::Duration = std::time::Duration::from_millis(1000);
 
 /// What a comparison frame shows: the preset, its size and the tap.
 type CompareWhat = (Preset, u32, u32, &'static str);
+
+/// A good reload's frame before it, waiting for the frame after it.
+struct CompareDue {
+    file: String,
+    what: CompareWhat,
+    before: TapTexture,
+    snap: Shot,
+    after: After,
+}
+
+/// A comparison frame's final image: read back, or left on the GPU until the edit's frame has
+/// been answered (a copy of the refined frame on screen).
+enum Shot {
+    Read(crate::capture::diff::Snapshot),
+    OnGpu(TapTexture, FrameReport),
+}
+
+/// Where the frame after a reload comes from.
+enum After {
+    /// Rendered alike from a restarted view ([`Worker::compare_frame_of`]).
+    Render,
+    /// The frame answered, when it ran only the display passes again over the refined frame
+    /// that is the before (a tone-map or FXAA edit): the same HDR image, only the edit differs.
+    Rerun,
+    /// The before itself: no pipeline came out different.
+    Same,
+}
 
 /// What a comparison frame was rendered from: the request and the pipelines' build count.
 type CompareKey = (Preset, u32, u32, &'static str, u64);
@@ -281,7 +337,7 @@ impl Worker {
         live.renderer.slice_submissions = true;
         let applied = live.preset.preset.materials.clone();
         let params_version = live.renderer.cache.params_version();
-        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None, full_size: None, preview: None, compare_due: None }
+        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None, full_size: None, preview: None, compare_due: None, finish_due: None, last_refined: None, rerun_answered: false }
     }
 
     fn run(mut self, inbox: Receiver<Command>) -> Carried {
@@ -290,11 +346,33 @@ impl Worker {
     }
 
     fn serve(&mut self, inbox: Receiver<Command>) {
-        while let Ok(first) = inbox.recv() {
+        loop {
+            let first = match self.finish_due.is_some() {
+                false => inbox.recv().map_err(|_| RecvTimeoutError::Disconnected),
+                true => inbox.recv_timeout(FINISH_WAIT),
+            };
+            let first = match first {
+                Ok(c) => c,
+                Err(RecvTimeoutError::Timeout) => {
+                    let finished = self.finish();
+                    if !self.send(finished) {
+                        return;
+                    }
+                    continue;
+                }
+                Err(RecvTimeoutError::Disconnected) => return,
+            };
             // Of the frames asked for meanwhile only the newest is drawn; the rest runs in order.
             let batch: Vec<Command> = std::iter::once(first).chain(inbox.try_iter()).collect();
             let newest = batch.iter().rposition(|c| matches!(c, Command::Render(_)));
             for (i, c) in batch.into_iter().enumerate() {
+                // Only a frame goes ahead of a reload's remaining pipelines.
+                if !matches!(c, Command::Render(_) | Command::Repaint(_) | Command::RestartViews) {
+                    let finished = self.finish();
+                    if !self.send(finished) {
+                        return;
+                    }
+                }
                 let reply = match c {
                     Command::Render(r) if Some(i) == newest => Some(self.render(*r)),
                     Command::Render(_) => None,
@@ -332,6 +410,10 @@ impl Worker {
                 // A comparison waits for the first frame after its reload to be answered, and
                 // is rendered once that frame is on its way to the screen, not before it.
                 if framed {
+                    let finished = self.finish();
+                    if !self.send(finished) {
+                        return;
+                    }
                     let compared = self.compare_due.take().and_then(|due| self.compare_after(due));
                     if !self.send(compared) {
                         return;
@@ -366,12 +448,20 @@ impl Worker {
         if let Some(c) = &self.live.renderer.cancel {
             c.store(false, Ordering::Relaxed);
         }
+        if let Some(rerun) = self.display_rerun(&r, t) {
+            return rerun;
+        }
+        self.rerun_answered = false;
+        self.last_refined = None;
         self.apply(&r.preset.materials);
         self.live.preset.preset = r.preset.clone();
         self.live.view.anim_steps = r.anim_steps;
         let report = self.live.render(r.width, r.height);
         if report.cancelled {
             return Reply::Cancelled { generation: r.generation };
+        }
+        if r.full && r.b.is_none() {
+            self.last_refined = Some((r.preset.clone(), report.clone()));
         }
         let renderer = &self.live.renderer;
         let taps = Renderer::tap_names().into_iter().filter(|t| renderer.tap_exists(t)).collect();
@@ -398,6 +488,11 @@ impl Worker {
         let renderer = &self.live.renderer;
         let a = renderer.tap_texture(name);
         let side = r.side.map(|t| renderer.tap_texture(t.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" })));
+        if r.b.is_some() {
+            // B's preset may run what A's frame did not: every pipeline is built first.
+            let finished = self.finish();
+            self.send(finished);
+        }
         let b = r.b.and_then(|b| {
             let a_materials = self.live.preset.preset.materials.clone();
             self.apply(&b.materials);
@@ -407,7 +502,63 @@ impl Worker {
             self.apply(&a_materials);
             tap
         });
-        Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, side, taps, ms: t.elapsed().as_secs_f64() * 1e3, budget_flip }))
+        Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, side, taps, ms: t.elapsed().as_secs_f64() * 1e3, budget_flip, display_rerun: false }))
+    }
+
+    /// After a tone-map or FXAA edit: the refined frame the request stands for, with only the
+    /// display passes run again over the last one ([`Renderer::rerender_display`]), in place of
+    /// rendering a preview and then the frame. None when that is not the frame now (anything
+    /// else changed, another size, A/B).
+    fn display_rerun(&mut self, r: &Request, t: Instant) -> Option<Reply> {
+        let preset = if r.full { &r.preset } else { r.budget_base.as_deref()? };
+        let (w, h) = r.refined_size;
+        if r.b.is_some() || self.full_size != Some((w, h)) {
+            return None;
+        }
+        let report = self.live.renderer.rerender_display(&self.live.scene, preset, w, h)?;
+        if report.cancelled {
+            return Some(Reply::Cancelled { generation: r.generation });
+        }
+        let renderer = &self.live.renderer;
+        let taps = Renderer::tap_names().into_iter().filter(|t| renderer.tap_exists(t)).collect();
+        let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
+        let shown = if fxaa { "fxaa.ldr" } else { "tonemap.ldr" };
+        let a = renderer.tap_texture(r.tap.unwrap_or(shown));
+        let side = r.side.map(|t| renderer.tap_texture(t.unwrap_or(shown)));
+        self.live.preset.preset = preset.clone();
+        let ((cw, ch), _) = compare_size(w, h);
+        self.last = Some((preset.clone(), cw, ch, r.tap.unwrap_or("")));
+        self.last_refined = Some((preset.clone(), report.clone()));
+        self.rerun_answered = true;
+        // The preview this request would have been is not compared with anything.
+        self.preview = None;
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        Some(Reply::Frame(Box::new(Rendered { generation: r.generation, full: true, report, a, b: None, side, taps, ms, budget_flip: None, display_rerun: true })))
+    }
+
+    /// Builds what a reload left for after the next frame ([`Command::ReloadShader`]); its
+    /// answer, when one was waiting. A pipeline that fails makes the reload fail: the file's
+    /// history goes back to what it was before it.
+    fn finish(&mut self) -> Option<Reply> {
+        let FinishDue { rel, mut reload, good, before } = self.finish_due.take()?;
+        let (known, was_ok) = (reload.errors.len(), reload.ok);
+        self.live.finish_reload(&mut reload);
+        let failed = reload.errors.split_off(known.min(reload.errors.len()));
+        if was_ok && !failed.is_empty() {
+            match good {
+                Some(g) => self.good.insert(rel.clone(), g),
+                None => self.good.remove(&rel),
+            };
+            match before {
+                Some(b) => self.before.insert(rel.clone(), b),
+                None => self.before.remove(&rel),
+            };
+            // The comparison would show a version that is not the one running everywhere.
+            self.compare_due = None;
+        }
+        let previous = self.before.contains_key(&rel).then(|| rel.clone());
+        let built = reload.pipelines_after_preview;
+        Some(Reply::Finished { file: reload.file, built, failed, errors: pipeline_errors(&self.live.renderer), previous })
     }
 
     /// Keeps a budget preview's final image; for the refined frame of the same preset after
@@ -433,6 +584,7 @@ impl Worker {
         let (w, h) = self.full_size.ok_or("no frame has been rendered yet")?;
         let preset = self.live.preset.preset.clone();
         let mut view = View::new();
+        self.last_refined = None;
         let report = self.live.renderer.render_frame(&mut view, &self.live.scene, &preset, w, h);
         let command = format!("pavilion render {} --size {w}x{h}", self.live.preset.path.display());
         let input = crate::capture::pack::PackInput { renderer: &self.live.renderer, loaded: &self.live.preset, preset: &preset, report: &report, frames: 1, command };
@@ -459,6 +611,7 @@ impl Worker {
         let (preset, w, h, tap) = what;
         let key = (preset.clone(), w, h, tap, self.live.renderer.cache.builds());
         self.compare_view.restart();
+        self.last_refined = None;
         let report = self.live.renderer.render_frame(&mut self.compare_view, &self.live.scene, &preset, w, h);
         if report.cancelled {
             return None;
@@ -478,14 +631,34 @@ impl Worker {
         // A broken edit is reported at once; only one that composes is worth rendering a frame
         // before it for (one already rendered needs no trial composition to decide).
         let what = self.last.clone();
+        // A display pass's edit is compared on the refined frame on screen, and the display
+        // passes run again over it after the edit: no frame is rendered for the comparison.
+        let on_screen = self.live.renderer.display_only(rel) && self.last_refined.is_some();
+        // Nor for an edit that leaves every pipeline's code as it is (a comment): the frame is
+        // the same after it.
+        let cached = what.as_ref().is_some_and(|w| self.compared_frame(w).is_some());
+        let same = !on_screen && !cached && self.last_refined.is_some() && !self.live.renderer.cache.would_change(rel);
         let before = match &what {
-            Some(w) => self.compared_frame(w).or_else(|| self.live.renderer.cache.would_compose(rel).then(|| self.compare_frame_of(w.clone())).flatten()),
+            Some(w) if on_screen || same => self.shown_frame(w.3),
+            Some(w) => {
+                let rendered = self.compared_frame(w).or_else(|| self.live.renderer.cache.would_compose(rel).then(|| self.compare_frame_of(w.clone())).flatten());
+                rendered.map(|(texture, snap)| (texture, Shot::Read(snap)))
+            }
             None => None,
         };
-        let reload = self.live.reload_shader(rel);
+        let history = (self.good.get(rel).cloned(), self.before.get(rel).cloned());
+        // The pipelines the last frame used are built now; the others after the next frame.
+        let reload = self.live.reload_shader_needed_first(rel);
         // The frame after it is rendered once the next frame is answered (`Reply::Compared`).
-        self.compare_due = match (reload.ok, what, before) {
-            (true, Some(what), Some((texture, snap))) => Some((reload.file.clone(), what, texture, snap)),
+        let after = match (reload.pipelines_rebuilt, on_screen, same) {
+            (0, _, _) => Some(After::Same),
+            (_, true, _) => Some(After::Rerun),
+            // The file changed again since it was judged unchanged: no before frame like the after.
+            (_, false, true) => None,
+            (_, false, false) => Some(After::Render),
+        };
+        self.compare_due = match (reload.ok, what, before, after) {
+            (true, Some(what), Some((before, snap)), Some(after)) => Some(CompareDue { file: reload.file.clone(), what, before, snap, after }),
             _ => None,
         };
         if let (true, Some(old), Some(new)) = (reload.ok, self.good.get(rel).cloned(), self.source(rel)) {
@@ -494,15 +667,56 @@ impl Worker {
             }
             self.good.insert(rel.to_owned(), new);
         }
+        if self.live.renderer.cache.has_pending() {
+            self.finish_due = Some(FinishDue { rel: rel.to_owned(), reload: reload.clone(), good: history.0, before: history.1 });
+        }
         let previous = self.before.contains_key(rel).then(|| rel.to_owned());
         Reply::Reloaded { reload, at, errors: pipeline_errors(&self.live.renderer), previous }
     }
 
-    /// The frame after a reload, rendered as the one before it was, and the two compared.
-    fn compare_after(&mut self, (file, what, before, a): (String, CompareWhat, TapTexture, crate::capture::diff::Snapshot)) -> Option<Reply> {
-        let (after, b) = self.compare_frame_of(what)?;
+    /// The frame after a reload, made as the one before it was, and the two compared.
+    fn compare_after(&mut self, due: CompareDue) -> Option<Reply> {
+        let CompareDue { file, what, before, snap, after } = due;
+        let a = self.read_shot(snap)?;
+        let (after, b) = match after {
+            After::Render => self.compare_frame_of(what)?,
+            After::Rerun if self.rerun_answered => {
+                let (texture, shot) = self.shown_frame(what.3)?;
+                (texture, self.read_shot(shot)?)
+            }
+            // The frame after it was rendered otherwise: not alike.
+            After::Rerun => return None,
+            After::Same => (before.clone(), a.clone()),
+        };
         let diff = crate::capture::diff::diff(&a, &b)?;
         Some(Reply::Compared { file, diff, compare: Box::new(EditCompare { before, after }) })
+    }
+
+    /// The refined frame the renderer rendered last, as a comparison frame: the tap `tap` (""
+    /// for the final image) and its final image, both copied on the GPU (nothing read back).
+    fn shown_frame(&self, tap: &'static str) -> Option<(TapTexture, Shot)> {
+        let (_, report) = self.last_refined.as_ref()?;
+        let renderer = &self.live.renderer;
+        let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
+        let image = renderer.tap_texture(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" }).ok()?;
+        let shown = if tap.is_empty() { image.clone() } else { renderer.tap_texture(tap).ok()? };
+        Some((shown, Shot::OnGpu(image, report.clone())))
+    }
+
+    /// A comparison frame's final image read back, at the comparison size.
+    fn read_shot(&self, shot: Shot) -> Option<crate::capture::diff::Snapshot> {
+        let (image, report) = match shot {
+            Shot::Read(snap) => return Some(snap),
+            Shot::OnGpu(image, report) => (image, report),
+        };
+        let image = self.live.renderer.read_tap_texture(&image).ok()?;
+        let mut snap = crate::capture::diff::Snapshot::of_image(&image, &report);
+        let (size, _) = compare_size(snap.width, snap.height);
+        if size != (snap.width, snap.height) {
+            snap.rgba = crate::capture::diff::scale_rgba8(&snap.rgba, (snap.width, snap.height), size);
+            (snap.width, snap.height) = size;
+        }
+        Some(snap)
     }
 
     fn previous(&mut self, rel: &str) -> Option<Reply> {

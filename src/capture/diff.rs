@@ -21,10 +21,14 @@ pub struct Snapshot {
 impl Snapshot {
     /// The renderer's final image after the frame `report` describes.
     pub fn of(renderer: &Renderer, report: &FrameReport) -> Result<Snapshot, String> {
-        let img = renderer.final_image()?;
+        Ok(Snapshot::of_image(&renderer.final_image()?, report))
+    }
+
+    /// A frame's final image, already read back, with the report of the frame it ended.
+    pub fn of_image(img: &crate::render::taps::TapImage, report: &FrameReport) -> Snapshot {
         let gpu_ms = report.passes.iter().filter(|p| p.ran).filter_map(|p| p.gpu_ms.map(|ms| (p.name.to_owned(), ms))).collect();
         let compiled = report.first_use.iter().map(|p| (*p).to_owned()).collect();
-        Ok(Snapshot { width: img.width, height: img.height, rgba: img.to_rgba8(), gpu_ms, compiled })
+        Snapshot { width: img.width, height: img.height, rgba: img.to_rgba8(), gpu_ms, compiled }
     }
 }
 

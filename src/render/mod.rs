@@ -147,6 +147,11 @@ struct DisplayInputs {
 /// can run again over the last frame's image alone.
 const DISPLAY_PASSES: [&str; 2] = ["tonemap", "fxaa"];
 
+/// Whether a pipeline (by its label, `pass::name`) belongs to a display pass.
+fn display_label(label: &str) -> bool {
+    label.split_once("::").is_some_and(|(pass, _)| DISPLAY_PASSES.contains(&pass))
+}
+
 impl Renderer {
     /// Loads the shader library from `shader_root` and builds every pipeline. Pipelines that
     /// fail to build are reported by [`Renderer::pipeline_errors`] and their passes skip.
@@ -350,9 +355,8 @@ impl Renderer {
     pub fn rerender_display(&mut self, scene: &GpuScene, preset: &Preset, width: u32, height: u32) -> Option<FrameReport> {
         let last = self.last.as_ref()?;
         let (frame, d) = (last.frame.clone()?, last.display.as_ref()?);
-        let display_only = |label: &str| label.split_once("::").is_some_and(|(pass, _)| DISPLAY_PASSES.contains(&pass));
         let built = self.cache.built_since(d.builds);
-        if d.preset != *preset || d.scene != scene.objects || (frame.width, frame.height) != (width, height) || built.is_empty() || !built.iter().all(|l| display_only(l)) || self.expression_probe.is_some() {
+        if d.preset != *preset || d.scene != scene.objects || (frame.width, frame.height) != (width, height) || built.is_empty() || !built.iter().all(|l| display_label(l)) || self.expression_probe.is_some() {
             return None;
         }
         let targets = self.targets.as_ref().filter(|t| (t.width, t.height) == (width, height))?;
@@ -382,6 +386,13 @@ impl Renderer {
             d.builds = self.cache.builds();
         }
         Some(report)
+    }
+
+    /// Whether only display passes' pipelines depend on shader file `rel`: an edit of it can
+    /// be shown by [`Self::rerender_display`].
+    pub fn display_only(&self, rel: &str) -> bool {
+        let labels = self.cache.dependent_labels(rel);
+        !labels.is_empty() && labels.iter().all(|l| display_label(l))
     }
 
     /// The image health of the last frame (its HDR image and the image it displays).
@@ -487,6 +498,13 @@ impl Renderer {
         let (w, h) = spec.size;
         let out = self.taps.copy(&self.device, &self.queue, &self.cache, spec.source, w, h)?;
         Ok(viewport::TapTexture { name: name.to_owned(), kind: spec.kind, texture: out.texture })
+    }
+
+    /// Reads back a tap copied earlier by [`Self::tap_texture`] (whatever frames ran since).
+    pub fn read_tap_texture(&self, tap: &viewport::TapTexture) -> Result<TapImage, String> {
+        let rgba = crate::gpu::read_texture_rgba32f(&self.device, &self.queue, &tap.texture).map_err(|e| e.to_string())?;
+        let (width, height) = (tap.texture.width(), tap.texture.height());
+        Ok(TapImage { name: tap.name.clone(), kind: tap.kind, width, height, rgba })
     }
 
     fn read_spec(&self, name: &str, spec: passes::TapSpec) -> Result<TapImage, String> {

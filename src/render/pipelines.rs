@@ -266,6 +266,12 @@ impl PipelineCache {
         self.pending.len()
     }
 
+    /// Whether the frame just recorded ran a pipeline waiting for [`Self::build_pending`], that
+    /// is, its version from before the edit (a frame that needs what the last one did not).
+    pub fn used_pending(&self) -> bool {
+        self.pending.iter().any(|id| self.entries[id.0].used.load(std::sync::atomic::Ordering::Relaxed))
+    }
+
     /// Of the pipelines the last reload, rebuild or [`Self::build_pending`] built, how many
     /// came out with the running pipeline's code and kept it.
     pub fn unchanged(&self) -> usize {
@@ -332,6 +338,24 @@ impl PipelineCache {
         lib.reload(rel).is_ok() && lib.dependents(rel).iter().all(|e| compose(&lib, e).is_ok())
     }
 
+    /// Whether reloading `rel` from disk now would give any pipeline that depends on it other
+    /// code than it runs (or an error): false for a comment, or an edit of a function none of
+    /// them calls. The running pipelines and the library are left alone.
+    pub fn would_change(&self, rel: &str) -> bool {
+        let mut lib = self.library.clone();
+        if lib.reload(rel).is_err() {
+            return true;
+        }
+        self.dependents(rel).into_iter().any(|id| {
+            let e = &self.entries[id.0];
+            let probed = self.probe.as_ref().is_some_and(|p| p.shader == e.decl.shader);
+            let Ok(module) = compose(&lib, e.decl.shader) else { return true };
+            let reflected = params::reflect(&module, &lib, e.decl.shader);
+            let Ok(constants) = params::constants(&reflected, &self.values, &lib) else { return true };
+            probed || e.pipeline.is_none() || e.code.is_none() || code_fingerprint(&module, &constants) != e.code
+        })
+    }
+
     /// Puts `source` in place of `rel` in memory (the file on disk is left as it is) and
     /// rebuilds the pipelines that depend on it: going back to an earlier version of a shader.
     pub fn set_source(&mut self, rel: &str, source: String) -> (usize, Vec<ShaderError>) {
@@ -344,6 +368,11 @@ impl PipelineCache {
         let ids = self.dependents(rel);
         let errors = self.build_all(&ids);
         (ids.len() - self.unchanged, errors)
+    }
+
+    /// The labels of the pipelines whose shaders depend on `rel`.
+    pub fn dependent_labels(&self, rel: &str) -> Vec<&'static str> {
+        self.dependents(rel).into_iter().map(|id| self.entries[id.0].decl.label).collect()
     }
 
     /// The pipelines whose shaders depend on `rel`.
