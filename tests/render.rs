@@ -490,3 +490,37 @@ fn a_pass_that_never_compiled_is_skipped_with_its_reason() {
     assert_eq!(sorted, all, "the report lists every registered pass exactly once");
     assert!(r.final_image().is_ok());
 }
+
+/// What a pass computes once and keeps (the BRDF table, the clouds' noise) is computed again
+/// when its shader is reloaded: the next frame is the one a renderer that started with the
+/// edit gives.
+#[test]
+fn a_reloaded_table_shader_computes_its_table_again() {
+    let cases = [
+        ("scenes/tests/spheres_noon.ron", "passes/lighting_brdf_lut.wgsl", "vec4<f32>(a / f32(SAMPLES), b / f32(SAMPLES), 0.0, 1.0)", "vec4<f32>(0.5 * a / f32(SAMPLES), b / f32(SAMPLES), 0.0, 1.0)"),
+        ("scenes/tests/clouds_only.ron", "passes/clouds_noise.wgsl", "vec4<f32>(coverage, kind, streaks, 1.0)", "vec4<f32>(coverage * 0.5, kind, streaks, 1.0)"),
+    ];
+    for (preset_rel, rel, from, to) in cases {
+        let dir = common::shader_copy();
+        let lp = preset(preset_rel);
+        let frame = |r: &mut Renderer, s: &pavilion::render::scene_gpu::GpuScene| {
+            let mut v = pavilion::render::View::new();
+            r.render_frame(&mut v, s, &lp.preset, 64, 36);
+            r.final_image().expect("final").rgba
+        };
+        let mut r = Renderer::new(common::gpu(), dir.path()).expect("renderer");
+        let s = r.upload_scene(&assets_of(&lp), &lp.preset);
+        let before = frame(&mut r, &s);
+        let path = dir.path().join(rel);
+        let src = std::fs::read_to_string(&path).expect("read");
+        assert!(src.contains(from), "{rel} holds {from}");
+        std::fs::write(&path, src.replace(from, to)).expect("write");
+        let (rebuilt, errors) = r.cache.reload(rel);
+        assert!(errors.is_empty() && rebuilt > 0, "{errors:?}");
+        let after = frame(&mut r, &s);
+        assert!(after != before, "{rel}: the edit shows");
+        let mut fresh = Renderer::new(common::gpu(), dir.path()).expect("renderer");
+        let fs = fresh.upload_scene(&assets_of(&lp), &lp.preset);
+        assert!(frame(&mut fresh, &fs) == after, "{rel}: the frame of a renderer that started with the edit");
+    }
+}

@@ -255,7 +255,7 @@ impl Renderer {
         });
         // A reloaded shader of the sky's LUTs or of the capture (or a module of theirs) captures
         // anew; other reloads keep the capture.
-        let built = ps.sky.luts_built(&self.cache).max(ps.environment.built(&self.cache));
+        let built = ps.sky.luts_built(&self.cache).max(ps.environment.built(&self.cache)).max(ps.clouds.noise_built(&self.cache));
         env_key.extend([built as u32, (built >> 32) as u32]);
         let captured = f.pass("environment", env_on, |f, src| ps.environment.record(f, &mut view.environment, &p.environment, src, env_key));
         // 3. the FFT ocean at this time of day.

@@ -287,7 +287,8 @@ pub struct CloudsPass {
     uniform: wgpu::Buffer,
     march_uniform: wgpu::Buffer,
     composite_uniform: wgpu::Buffer,
-    noise: Option<CloudNoise>,
+    /// The noise textures and the build of their pipelines they were generated with.
+    noise: Option<(CloudNoise, u64)>,
     blue_noise: wgpu::TextureView,
     targets: Option<CloudTargets>,
     linear: wgpu::Sampler,
@@ -349,8 +350,13 @@ impl CloudsPass {
         }
     }
 
-    /// The noise textures, generated on first use (by the clouds or the environment capture).
+    /// The noise textures, generated on first use (by the clouds or the environment capture),
+    /// and again after a reload of their shaders.
     pub fn noise(&mut self, f: &mut Frame) -> Option<&CloudNoise> {
+        let built = self.noise_built(f.cache);
+        if self.noise.as_ref().is_some_and(|(_, b)| *b != built) {
+            self.noise = None;
+        }
         if self.noise.is_none() {
             let pipes: Option<Vec<_>> = self.noise_pipelines.iter().map(|&id| f.cache.get_compute(id)).collect();
             let pipes = pipes?;
@@ -384,9 +390,14 @@ impl CloudsPass {
             }
             let [shape, detail, weather_view] = views;
             let sampler = super::linear_sampler(f.device, "clouds::noise_sampler", wgpu::AddressMode::Repeat);
-            self.noise = Some(CloudNoise { shape, detail, weather: weather_view, weather_texture: weather, sampler });
+            self.noise = Some((CloudNoise { shape, detail, weather: weather_view, weather_texture: weather, sampler }, built));
         }
-        self.noise.as_ref()
+        self.noise.as_ref().map(|(n, _)| n)
+    }
+
+    /// The latest build of the noise's pipelines (the environment captures anew when it changes).
+    pub fn noise_built(&self, cache: &crate::render::pipelines::PipelineCache) -> u64 {
+        cache.built(&self.noise_pipelines)
     }
 
     /// Writes this frame's cloud parameters (lighting reads them for the clouds' shadow before
@@ -397,7 +408,7 @@ impl CloudsPass {
             self.noise(f);
         }
         let (weather, sampler) = match &self.noise {
-            Some(n) => (&n.weather, &n.sampler),
+            Some((n, _)) => (&n.weather, &n.sampler),
             None => (&self.dummy_weather, &self.linear),
         };
         CloudShadow { uniform: self.uniform.clone(), weather: weather.clone(), sampler: sampler.clone() }
@@ -405,7 +416,7 @@ impl CloudsPass {
 
     /// The noise textures if they have been generated.
     pub fn noise_ref(&self) -> Option<&CloudNoise> {
-        self.noise.as_ref()
+        self.noise.as_ref().map(|(n, _)| n)
     }
 
     /// Marches the clouds and blends them over the scene, temporally accumulated in the view's history.
@@ -431,7 +442,7 @@ impl CloudsPass {
             history.valid = false;
         }
         let (Some(march), Some(composite)) = (f.cache.get_render(self.pipeline), f.cache.get_render(self.composite)) else { return Err(Skip::NOT_COMPILED) };
-        let (Some(noise), Some(ct), Some((_, hist))) = (self.noise.as_ref(), self.targets.as_ref(), history.targets.as_ref()) else { return Err(Skip::NOT_COMPILED) };
+        let (Some(noise), Some(ct), Some((_, hist))) = (self.noise_ref(), self.targets.as_ref(), history.targets.as_ref()) else { return Err(Skip::NOT_COMPILED) };
         let jitter = if p.quality == Quality::Reference { 0.0 } else { 1.0 };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(gpu));
         f.queue.write_buffer(&self.march_uniform, 0, bytemuck::bytes_of(&CloudMarchGpu { params: [steps as f32, light_steps as f32, scale, jitter] }));

@@ -117,7 +117,9 @@ pub struct LightingPass {
     /// The split-sum table (r: scale A, g: bias B on F0) by N·V and roughness.
     pub brdf_lut: wgpu::Texture,
     pub brdf_lut_view: wgpu::TextureView,
-    lut_ready: bool,
+    /// The LUT pipeline's build the table was computed with (None: not yet): a reload of its
+    /// shader computes it again.
+    lut_built: Option<u64>,
 }
 
 impl LightingPass {
@@ -137,12 +139,13 @@ impl LightingPass {
         });
         let brdf_lut_view = brdf_lut.create_view(&Default::default());
         let lut_pipeline = cache.register(&BRDF_LUT_PIPELINE, crate::render::pipelines::PipelineKind::Compute);
-        LightingPass { pipeline, variance_pipeline, lut_pipeline, uniform, brdf_lut, brdf_lut_view, lut_ready: false }
+        LightingPass { pipeline, variance_pipeline, lut_pipeline, uniform, brdf_lut, brdf_lut_view, lut_built: None }
     }
 
-    /// Computes the split-sum table on first use.
+    /// Computes the split-sum table on first use, and again after its shader is reloaded.
     fn ensure_lut(&mut self, f: &mut Frame) {
-        if self.lut_ready {
+        let built = f.cache.built(&[self.lut_pipeline]);
+        if self.lut_built == Some(built) {
             return;
         }
         let Some(pipeline) = f.cache.get_compute(self.lut_pipeline) else { return };
@@ -152,7 +155,7 @@ impl LightingPass {
         pass.set_bind_group(0, &bind, &[]);
         pass.dispatch_workgroups(BRDF_LUT_SIZE / 8, BRDF_LUT_SIZE / 8, 1);
         drop(pass);
-        self.lut_ready = true;
+        self.lut_built = Some(built);
     }
 
     /// Lights the G-buffer into the HDR target.
