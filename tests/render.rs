@@ -303,7 +303,6 @@ fn a_broken_shader_keeps_the_last_good_pipeline() {
     let changed = view.replace("return normalize(world_from_pixel(view, pixel, 0.5)", "return normalize(world_from_pixel(view, pixel, 0.25)");
     assert_ne!(changed, view);
     std::fs::write(&view_path, &changed).expect("write");
-    assert!(r.cache.would_change("lib/view.wgsl"), "the sky calls ray_from_pixel");
     let (rebuilt, errors) = r.cache.reload("lib/view.wgsl");
     assert!(errors.is_empty(), "{errors:?}");
     let composed = r.cache.composed_wgsl();
@@ -337,7 +336,6 @@ fn a_module_edit_builds_what_the_frame_ran_first_and_the_rest_after() {
     let path = dir.path().join("lib/view.wgsl");
     let good = std::fs::read_to_string(&path).expect("read");
     std::fs::write(&path, format!("{good}\n// an edit\n")).expect("write");
-    assert!(!r.cache.would_change("lib/view.wgsl"), "a comment changes no pipeline's code");
     let (rebuilt, errors) = r.cache.reload_needed_first("lib/view.wgsl");
     assert!(errors.is_empty(), "{errors:?}");
     // Those composed at once have the code they had (a comment), so they keep their pipelines.
@@ -355,7 +353,6 @@ fn a_module_edit_builds_what_the_frame_ran_first_and_the_rest_after() {
     let path = dir.path().join("lib/particles.wgsl");
     let good = std::fs::read_to_string(&path).expect("read");
     std::fs::write(&path, good.replace("fn particle_random(", "fn particle_random_renamed(")).expect("write");
-    assert!(r.cache.would_change("lib/particles.wgsl"), "a rename the particles call breaks them");
     let (rebuilt, errors) = r.cache.reload_needed_first("lib/particles.wgsl");
     assert!(rebuilt >= 1 && errors.is_empty(), "{rebuilt} {errors:?}");
     assert_eq!(r.cache.pending(), rebuilt, "the particles do not run in this preset");

@@ -370,6 +370,12 @@ fn edits_reach_the_screen_by_the_shortest_way_and_the_rest_builds_after() {
     h.state_mut().set_interactive_budget(0.01);
     edit("lib/view.wgsl", "return normalize(world_from_pixel(view, pixel, 0.5)", "return normalize(world_from_pixel(view, pixel, 0.25)");
     assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.contains("other pipelines of") && l.contains("view.wgsl"))), "{:?}", h.state().console());
+    // Compared with the frame before it, rendered after the edit's first frame with the
+    // pipelines the reload replaced put back.
+    let compared = |w: &Workbench| w.console().iter().any(|l| l.starts_with("edit:") && l.contains("view.wgsl"));
+    assert!(step_until(&mut h, compared), "{:?}", h.state().console());
+    let d = h.state().edit_diff().cloned().expect("diff");
+    assert!(d.changed_fraction > 0.0 && d.flip_mean > 0.0, "the sky's rays moved: {d:?}");
     settle(&mut h);
     assert!(h.state().console().iter().rev().take(4).all(|l| !l.contains(": error")), "{:?}", h.state().console());
 

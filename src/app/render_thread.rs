@@ -306,9 +306,18 @@ type CompareWhat = (Preset, u32, u32, &'static str);
 struct CompareDue {
     file: String,
     what: CompareWhat,
-    before: TapTexture,
-    snap: Shot,
+    before: Before,
     after: After,
+}
+
+/// Where the frame before a reload comes from.
+enum Before {
+    /// Made before the reload: its shown tap and its final image.
+    Ready(TapTexture, Shot),
+    /// Rendered once the edit's first frame has been answered, with the pipelines the reload
+    /// replaced put back for it ([`PipelineCache::keep_replaced`]): the reload waits for no
+    /// frame.
+    Kept,
 }
 
 /// A comparison frame's final image: read back, or left on the GPU until the edit's frame has
@@ -394,6 +403,10 @@ impl Worker {
                     }
                     Command::Pack(dir) => Some(Reply::Packed(self.pack(&dir))),
                     Command::Probe(spec) => {
+                        // Its rebuilds would mix into the pipelines a comparison kept.
+                        if self.compare_due.take().is_some() {
+                            self.live.renderer.cache.take_replaced();
+                        }
                         let result = self.live.renderer.set_probe(spec.clone()).map(|()| spec);
                         Some(Reply::Probed(result))
                     }
@@ -554,7 +567,9 @@ impl Worker {
                 None => self.before.remove(&rel),
             };
             // The comparison would show a version that is not the one running everywhere.
-            self.compare_due = None;
+            if self.compare_due.take().is_some() {
+                self.live.renderer.cache.take_replaced();
+            }
         }
         let previous = self.before.contains_key(&rel).then(|| rel.clone());
         let built = reload.pipelines_after_preview;
@@ -603,13 +618,20 @@ impl Worker {
         (*k == key).then(|| (texture.clone(), snap.clone()))
     }
 
-    /// The last frame asked for, rendered from a restarted view: its shown tap and its final image.
+    /// The last frame asked for, rendered from a restarted view (or already): its shown tap and
+    /// its final image.
     fn compare_frame_of(&mut self, what: CompareWhat) -> Option<(TapTexture, crate::capture::diff::Snapshot)> {
         if let Some(done) = self.compared_frame(&what) {
             return Some(done);
         }
-        let (preset, w, h, tap) = what;
-        let key = (preset.clone(), w, h, tap, self.live.renderer.cache.builds());
+        let key = (what.0.clone(), what.1, what.2, what.3, self.live.renderer.cache.builds());
+        let (texture, snap) = self.render_compare(what)?;
+        self.compared = Some((key, texture.clone(), snap.clone()));
+        Some((texture, snap))
+    }
+
+    /// [`Self::compare_frame_of`] rendered with the pipelines running now, and not kept.
+    fn render_compare(&mut self, (preset, w, h, tap): CompareWhat) -> Option<(TapTexture, crate::capture::diff::Snapshot)> {
         self.compare_view.restart();
         self.last_refined = None;
         let report = self.live.renderer.render_frame(&mut self.compare_view, &self.live.scene, &preset, w, h);
@@ -620,7 +642,6 @@ impl Worker {
         let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
         let name = if tap.is_empty() { if fxaa { "fxaa.ldr" } else { "tonemap.ldr" } } else { tap };
         let texture = self.live.renderer.tap_texture(name).ok()?;
-        self.compared = Some((key, texture.clone(), snap.clone()));
         Some((texture, snap))
     }
 
@@ -628,39 +649,43 @@ impl Worker {
         if let Some(running) = self.source(rel) {
             self.good.entry(rel.to_owned()).or_insert(running);
         }
-        // A broken edit is reported at once; only one that composes is worth rendering a frame
-        // before it for (one already rendered needs no trial composition to decide).
+        // No frame is rendered before the reload for its comparison. A display pass's edit is
+        // compared on the refined frame on screen, and the display passes run again over it
+        // after the edit; another edit on the comparison frame already rendered, or on one
+        // rendered after the edit's first frame with the replaced pipelines put back.
         let what = self.last.clone();
-        // A display pass's edit is compared on the refined frame on screen, and the display
-        // passes run again over it after the edit: no frame is rendered for the comparison.
         let on_screen = self.live.renderer.display_only(rel) && self.last_refined.is_some();
-        // Nor for an edit that leaves every pipeline's code as it is (a comment): the frame is
-        // the same after it.
-        let cached = what.as_ref().is_some_and(|w| self.compared_frame(w).is_some());
-        let same = !on_screen && !cached && self.last_refined.is_some() && !self.live.renderer.cache.would_change(rel);
+        // A comparison still waiting keeps what it replaced no longer.
+        if self.compare_due.take().is_some() {
+            self.live.renderer.cache.take_replaced();
+        }
         let before = match &what {
-            Some(w) if on_screen || same => self.shown_frame(w.3),
-            Some(w) => {
-                let rendered = self.compared_frame(w).or_else(|| self.live.renderer.cache.would_compose(rel).then(|| self.compare_frame_of(w.clone())).flatten());
-                rendered.map(|(texture, snap)| (texture, Shot::Read(snap)))
-            }
+            Some(w) if on_screen => self.shown_frame(w.3).map(|(t, shot)| Before::Ready(t, shot)),
+            Some(w) => match self.compared_frame(w) {
+                Some((t, snap)) => Some(Before::Ready(t, Shot::Read(snap))),
+                None => {
+                    self.live.renderer.cache.keep_replaced();
+                    Some(Before::Kept)
+                }
+            },
             None => None,
         };
         let history = (self.good.get(rel).cloned(), self.before.get(rel).cloned());
         // The pipelines the last frame used are built now; the others after the next frame.
         let reload = self.live.reload_shader_needed_first(rel);
         // The frame after it is rendered once the next frame is answered (`Reply::Compared`).
-        let after = match (reload.pipelines_rebuilt, on_screen, same) {
-            (0, _, _) => Some(After::Same),
-            (_, true, _) => Some(After::Rerun),
-            // The file changed again since it was judged unchanged: no before frame like the after.
-            (_, false, true) => None,
-            (_, false, false) => Some(After::Render),
+        let after = match (reload.pipelines_rebuilt, on_screen) {
+            (0, _) => After::Same,
+            (_, true) => After::Rerun,
+            (_, false) => After::Render,
         };
-        self.compare_due = match (reload.ok, what, before, after) {
-            (true, Some(what), Some((before, snap)), Some(after)) => Some(CompareDue { file: reload.file.clone(), what, before, snap, after }),
+        self.compare_due = match (reload.ok, what, before) {
+            (true, Some(what), Some(before)) => Some(CompareDue { file: reload.file.clone(), what, before, after }),
             _ => None,
         };
+        if self.compare_due.is_none() {
+            self.live.renderer.cache.take_replaced();
+        }
         if let (true, Some(old), Some(new)) = (reload.ok, self.good.get(rel).cloned(), self.source(rel)) {
             if old != new {
                 self.before.insert(rel.to_owned(), old);
@@ -676,8 +701,25 @@ impl Worker {
 
     /// The frame after a reload, made as the one before it was, and the two compared.
     fn compare_after(&mut self, due: CompareDue) -> Option<Reply> {
-        let CompareDue { file, what, before, snap, after } = due;
-        let a = self.read_shot(snap)?;
+        let CompareDue { file, what, before, after } = due;
+        let (before, a) = match (before, &after) {
+            (Before::Ready(texture, shot), _) => (texture, self.read_shot(shot)?),
+            // Nothing was replaced: the frame is the same on both sides.
+            (Before::Kept, After::Same) => {
+                self.live.renderer.cache.take_replaced();
+                self.compare_frame_of(what.clone())?
+            }
+            (Before::Kept, _) => {
+                let mut replaced = self.live.renderer.cache.take_replaced();
+                if replaced.is_empty() {
+                    return None;
+                }
+                self.live.renderer.cache.swap(&mut replaced);
+                let old = self.render_compare(what.clone());
+                self.live.renderer.cache.swap(&mut replaced);
+                old?
+            }
+        };
         let (after, b) = match after {
             After::Render => self.compare_frame_of(what)?,
             After::Rerun if self.rerun_answered => {
@@ -723,7 +765,9 @@ impl Worker {
         let at = Instant::now();
         let source = self.before.remove(rel)?;
         // A comparison still waiting would show this version as the edit's.
-        self.compare_due = None;
+        if self.compare_due.take().is_some() {
+            self.live.renderer.cache.take_replaced();
+        }
         let (rebuilt, errors) = self.live.set_shader_source(rel, source.clone());
         let ok = errors.is_empty();
         if ok {

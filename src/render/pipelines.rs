@@ -95,6 +95,19 @@ pub struct PipelineCache {
     /// Of the pipelines the last [`Self::build_all`] built, those whose code came out the same
     /// as the running pipeline's, which they kept.
     unchanged: usize,
+    /// While [`Self::keep_replaced`] is on: the pipelines builds replaced, the first
+    /// replacement of each (see [`Replaced`]).
+    kept: Option<Vec<(usize, Pipeline, Option<u64>)>>,
+}
+
+/// Pipelines a reload replaced, with their code: [`PipelineCache::swap`] puts them back in
+/// place (and the new ones here), so a frame before the edit can be rendered after it.
+pub struct Replaced(Vec<(usize, Pipeline, Option<u64>)>);
+
+impl Replaced {
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
 }
 
 /// The stride and attributes of [`crate::scene::mesh::Vertex`].
@@ -104,7 +117,7 @@ pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_arra
 
 impl PipelineCache {
     pub fn new(device: wgpu::Device, library: ShaderLibrary) -> Self {
-        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_errors: Default::default(), deferred: false, pending: Vec::new(), unchanged: 0 }
+        PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_errors: Default::default(), deferred: false, pending: Vec::new(), unchanged: 0, kept: None }
     }
 
     pub fn library(&self) -> &ShaderLibrary {
@@ -256,6 +269,30 @@ impl PipelineCache {
         self.build_all(&ids)
     }
 
+    /// From now on, every pipeline a build replaces is kept, until [`Self::take_replaced`].
+    pub fn keep_replaced(&mut self) {
+        self.kept = Some(Vec::new());
+    }
+
+    /// The pipelines replaced since [`Self::keep_replaced`]; keeping them stops.
+    pub fn take_replaced(&mut self) -> Replaced {
+        Replaced(self.kept.take().unwrap_or_default())
+    }
+
+    /// Swaps the pipelines in `r` with those running: once to run the versions from before a
+    /// reload, again to go back. Each swapped pipeline counts as built anew, so what was
+    /// computed with the other version is computed again ([`Self::built`]).
+    pub fn swap(&mut self, r: &mut Replaced) {
+        for (i, pipeline, code) in &mut r.0 {
+            let Some(entry) = self.entries.get_mut(*i) else { continue };
+            let Some(running) = entry.pipeline.as_mut() else { continue };
+            std::mem::swap(running, pipeline);
+            std::mem::swap(&mut entry.code, code);
+            self.builds += 1;
+            entry.built = self.builds;
+        }
+    }
+
     /// Whether pipelines wait for [`Self::build_pending`].
     pub fn has_pending(&self) -> bool {
         !self.pending.is_empty()
@@ -329,31 +366,6 @@ impl PipelineCache {
                 (e.decl.label, e.decl.shader, text)
             })
             .collect()
-    }
-
-    /// Whether every pipeline shader that depends on `rel` would compose from the file as it is
-    /// on disk now (the running pipelines and the library are left alone).
-    pub fn would_compose(&self, rel: &str) -> bool {
-        let mut lib = self.library.clone();
-        lib.reload(rel).is_ok() && lib.dependents(rel).iter().all(|e| compose(&lib, e).is_ok())
-    }
-
-    /// Whether reloading `rel` from disk now would give any pipeline that depends on it other
-    /// code than it runs (or an error): false for a comment, or an edit of a function none of
-    /// them calls. The running pipelines and the library are left alone.
-    pub fn would_change(&self, rel: &str) -> bool {
-        let mut lib = self.library.clone();
-        if lib.reload(rel).is_err() {
-            return true;
-        }
-        self.dependents(rel).into_iter().any(|id| {
-            let e = &self.entries[id.0];
-            let probed = self.probe.as_ref().is_some_and(|p| p.shader == e.decl.shader);
-            let Ok(module) = compose(&lib, e.decl.shader) else { return true };
-            let reflected = params::reflect(&module, &lib, e.decl.shader);
-            let Ok(constants) = params::constants(&reflected, &self.values, &lib) else { return true };
-            probed || e.pipeline.is_none() || e.code.is_none() || code_fingerprint(&module, &constants) != e.code
-        })
     }
 
     /// Puts `source` in place of `rel` in memory (the file on disk is left as it is) and
@@ -496,6 +508,11 @@ impl PipelineCache {
                     // does not count (it would clear `fresh` at the next frame's beginning).
                     entry.fresh = true;
                     *entry.used.get_mut() = false;
+                    if let (Some(kept), Some(old)) = (self.kept.as_mut(), entry.pipeline.take())
+                        && !kept.iter().any(|(i, ..)| *i == id.0)
+                    {
+                        kept.push((id.0, old, entry.code));
+                    }
                     entry.pipeline = Some(p);
                     entry.code = Some(built.code);
                 } else {
