@@ -253,12 +253,7 @@ fn a_display_pass_edit_reruns_only_the_display_passes() {
     let (_, before) = live.render_snapshot(w, h).expect("frame");
     // Nothing was built since: a whole frame is needed to know.
     assert!(live.rerender_display_snapshot(w, h).is_none());
-    let edit = |rel: &str, from: &str, to: &str| {
-        let path = shaders.path().join(rel);
-        let src = std::fs::read_to_string(&path).expect("read");
-        assert!(src.contains(from), "{rel} holds {from}");
-        std::fs::write(&path, src.replacen(from, to, 1)).expect("write");
-    };
+    let edit = |rel: &str, from: &str, to: &str| common::edit(shaders.path(), rel, from, to);
     edit("passes/tonemap.wgsl", "    return vec4<f32>(m, 1.0);", "    return vec4<f32>(m * 0.5, 1.0);");
     assert!(live.reload_shader("passes/tonemap.wgsl").ok);
     let (report, display) = live.rerender_display_snapshot(w, h).expect("only the display passes").expect("frame");
@@ -294,11 +289,7 @@ fn a_frame_that_needs_a_waiting_pipeline_runs_the_edit() {
     assert_eq!(live.preset.preset.passes.shadows.filter, pavilion::settings::passes::shadows::ShadowFilter::Pcf);
     live.render_snapshot(w, h).expect("frame");
     // Darken what the lighting returns: both its entry points call `shade`.
-    let path = shaders.path().join("passes/lighting.wgsl");
-    let src = std::fs::read_to_string(&path).expect("read");
-    let from = "    return shade(frag, true);";
-    assert!(src.contains(from));
-    std::fs::write(&path, src.replace(from, "    return shade(frag, true) * vec4<f32>(0.5, 0.5, 0.5, 1.0);")).expect("write");
+    common::edit(shaders.path(), "passes/lighting.wgsl", "    return shade(frag, true);", "    return shade(frag, true) * vec4<f32>(0.5, 0.5, 0.5, 1.0);");
     let mut report = live.reload_shader_needed_first("passes/lighting.wgsl");
     assert!(report.ok, "{:?}", report.errors);
     assert!(report.pipelines_after_preview >= 1, "the variance pipeline waits: no frame used it");

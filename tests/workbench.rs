@@ -347,12 +347,7 @@ fn edits_reach_the_screen_by_the_shortest_way_and_the_rest_builds_after() {
     steps(&mut h, 3);
     let before = h.state().shown().1.to_vec();
     assert!(!h.state().shown_display_rerun());
-    let edit = |rel: &str, from: &str, to: &str| {
-        let path = shaders.path().join(rel);
-        let src = std::fs::read_to_string(&path).expect("read");
-        assert!(src.contains(from), "{rel} holds {from}");
-        std::fs::write(&path, src.replacen(from, to, 1)).expect("write");
-    };
+    let edit = |rel: &str, from: &str, to: &str| common::edit(shaders.path(), rel, from, to);
     edit("passes/tonemap.wgsl", "    return vec4<f32>(m, 1.0);", "    return vec4<f32>(m * 0.5, 1.0);");
     assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.starts_with("reloaded"))), "{:?}", h.state().console());
     settle(&mut h);

@@ -313,9 +313,9 @@ struct CompareDue {
 /// Where the frame before a reload comes from.
 enum Before {
     /// Made before the reload: its shown tap and its final image.
-    Ready(TapTexture, Shot),
+    Ready(TapTexture, Box<Shot>),
     /// Rendered once the edit's first frame has been answered, with the pipelines the reload
-    /// replaced put back for it ([`PipelineCache::keep_replaced`]): the reload waits for no
+    /// replaced put back for it ([`crate::render::pipelines::PipelineCache::keep_replaced`]): the reload waits for no
     /// frame.
     Kept,
 }
@@ -660,9 +660,9 @@ impl Worker {
             self.live.renderer.cache.take_replaced();
         }
         let before = match &what {
-            Some(w) if on_screen => self.shown_frame(w.3).map(|(t, shot)| Before::Ready(t, shot)),
+            Some(w) if on_screen => self.shown_frame(w.3).map(|(t, shot)| Before::Ready(t, Box::new(shot))),
             Some(w) => match self.compared_frame(w) {
-                Some((t, snap)) => Some(Before::Ready(t, Shot::Read(snap))),
+                Some((t, snap)) => Some(Before::Ready(t, Box::new(Shot::Read(snap)))),
                 None => {
                     self.live.renderer.cache.keep_replaced();
                     Some(Before::Kept)
@@ -703,7 +703,7 @@ impl Worker {
     fn compare_after(&mut self, due: CompareDue) -> Option<Reply> {
         let CompareDue { file, what, before, after } = due;
         let (before, a) = match (before, &after) {
-            (Before::Ready(texture, shot), _) => (texture, self.read_shot(shot)?),
+            (Before::Ready(texture, shot), _) => (texture, self.read_shot(*shot)?),
             // Nothing was replaced: the frame is the same on both sides.
             (Before::Kept, After::Same) => {
                 self.live.renderer.cache.take_replaced();

@@ -38,6 +38,14 @@ pub fn shader_copy() -> tempfile::TempDir {
     dir
 }
 
+/// Replaces the first `from` in shader file `rel` under `dir` with `to` (it must be there).
+pub fn edit(dir: &std::path::Path, rel: &str, from: &str, to: &str) {
+    let path = dir.join(rel);
+    let src = std::fs::read_to_string(&path).expect("read");
+    assert!(src.contains(from), "{rel} holds {from}");
+    std::fs::write(&path, src.replacen(from, to, 1)).expect("write");
+}
+
 fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
     std::fs::create_dir_all(to).expect("mkdir");
     for e in std::fs::read_dir(from).expect("read_dir").flatten() {
