@@ -89,6 +89,11 @@ fn compare_size(w: u32, h: u32) -> ((u32, u32), f32) {
     (((w as f32 * shrink).round().max(1.0) as u32, (h as f32 * shrink).round().max(1.0) as u32), shrink)
 }
 
+/// The tap holding a frame's final image: FXAA's output when it ran, else the tone map's.
+fn shown_image(report: &FrameReport) -> &'static str {
+    if report.passes.iter().any(|p| p.ran && p.name == "fxaa") { "fxaa.ldr" } else { "tonemap.ldr" }
+}
+
 /// Measures the scale's errors on a refined frame already shrunk by `shrink` to `size` (as the
 /// budget's FLIP is judged), on a thread of its own (about a second of CPU at 640×360) so the
 /// next frame need not wait, and sends them as [`Reply::ScaleErrors`].
@@ -404,9 +409,7 @@ impl Worker {
                     Command::Pack(dir) => Some(Reply::Packed(self.pack(&dir))),
                     Command::Probe(spec) => {
                         // Its rebuilds would mix into the pipelines a comparison kept.
-                        if self.compare_due.take().is_some() {
-                            self.live.renderer.cache.take_replaced();
-                        }
+                        self.drop_comparison();
                         let result = self.live.renderer.set_probe(spec.clone()).map(|()| spec);
                         Some(Reply::Probed(result))
                     }
@@ -478,8 +481,8 @@ impl Worker {
         }
         let renderer = &self.live.renderer;
         let taps = Renderer::tap_names().into_iter().filter(|t| renderer.tap_exists(t)).collect();
-        let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
-        let name = r.tap.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" });
+        let shown = shown_image(&report);
+        let name = r.tap.unwrap_or(shown);
         let (small, shrink) = compare_size(r.width, r.height);
         if r.full || self.full_size.is_none() {
             self.full_size = Some((r.width, r.height));
@@ -500,7 +503,7 @@ impl Worker {
         }
         let renderer = &self.live.renderer;
         let a = renderer.tap_texture(name);
-        let side = r.side.map(|t| renderer.tap_texture(t.unwrap_or(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" })));
+        let side = r.side.map(|t| renderer.tap_texture(t.unwrap_or(shown)));
         if r.b.is_some() {
             // B's preset may run what A's frame did not: every pipeline is built first.
             let finished = self.finish();
@@ -534,8 +537,7 @@ impl Worker {
         }
         let renderer = &self.live.renderer;
         let taps = Renderer::tap_names().into_iter().filter(|t| renderer.tap_exists(t)).collect();
-        let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
-        let shown = if fxaa { "fxaa.ldr" } else { "tonemap.ldr" };
+        let shown = shown_image(&report);
         let a = renderer.tap_texture(r.tap.unwrap_or(shown));
         let side = r.side.map(|t| renderer.tap_texture(t.unwrap_or(shown)));
         self.live.preset.preset = preset.clone();
@@ -547,6 +549,13 @@ impl Worker {
         self.preview = None;
         let ms = t.elapsed().as_secs_f64() * 1e3;
         Some(Reply::Frame(Box::new(Rendered { generation: r.generation, full: true, report, a, b: None, side, taps, ms, budget_flip: None, display_rerun: true })))
+    }
+
+    /// Forgets a comparison still waiting, and the pipelines it kept.
+    fn drop_comparison(&mut self) {
+        if self.compare_due.take().is_some() {
+            self.live.renderer.cache.take_replaced();
+        }
     }
 
     /// Builds what a reload left for after the next frame ([`Command::ReloadShader`]); its
@@ -567,9 +576,7 @@ impl Worker {
                 None => self.before.remove(&rel),
             };
             // The comparison would show a version that is not the one running everywhere.
-            if self.compare_due.take().is_some() {
-                self.live.renderer.cache.take_replaced();
-            }
+            self.drop_comparison();
         }
         let previous = self.before.contains_key(&rel).then(|| rel.clone());
         let built = reload.pipelines_after_preview;
@@ -639,8 +646,7 @@ impl Worker {
             return None;
         }
         let snap = crate::capture::diff::Snapshot::of(&self.live.renderer, &report).ok()?;
-        let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
-        let name = if tap.is_empty() { if fxaa { "fxaa.ldr" } else { "tonemap.ldr" } } else { tap };
+        let name = if tap.is_empty() { shown_image(&report) } else { tap };
         let texture = self.live.renderer.tap_texture(name).ok()?;
         Some((texture, snap))
     }
@@ -656,9 +662,7 @@ impl Worker {
         let what = self.last.clone();
         let on_screen = self.live.renderer.display_only(rel) && self.last_refined.is_some();
         // A comparison still waiting keeps what it replaced no longer.
-        if self.compare_due.take().is_some() {
-            self.live.renderer.cache.take_replaced();
-        }
+        self.drop_comparison();
         let before = match &what {
             Some(w) if on_screen => self.shown_frame(w.3).map(|(t, shot)| Before::Ready(t, Box::new(shot))),
             Some(w) => match self.compared_frame(w) {
@@ -739,8 +743,7 @@ impl Worker {
     fn shown_frame(&self, tap: &'static str) -> Option<(TapTexture, Shot)> {
         let (_, report) = self.last_refined.as_ref()?;
         let renderer = &self.live.renderer;
-        let fxaa = report.passes.iter().any(|p| p.ran && p.name == "fxaa");
-        let image = renderer.tap_texture(if fxaa { "fxaa.ldr" } else { "tonemap.ldr" }).ok()?;
+        let image = renderer.tap_texture(shown_image(report)).ok()?;
         let shown = if tap.is_empty() { image.clone() } else { renderer.tap_texture(tap).ok()? };
         Some((shown, Shot::OnGpu(image, report.clone())))
     }
@@ -765,9 +768,7 @@ impl Worker {
         let at = Instant::now();
         let source = self.before.remove(rel)?;
         // A comparison still waiting would show this version as the edit's.
-        if self.compare_due.take().is_some() {
-            self.live.renderer.cache.take_replaced();
-        }
+        self.drop_comparison();
         let (rebuilt, errors) = self.live.set_shader_source(rel, source.clone());
         let ok = errors.is_empty();
         if ok {
