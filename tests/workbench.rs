@@ -384,6 +384,45 @@ fn edits_reach_the_screen_by_the_shortest_way_and_the_rest_builds_after() {
 }
 
 #[test]
+fn a_saved_shader_asks_for_its_frame_at_once_and_a_broken_one_renders_nothing() {
+    let shaders = common::shader_copy();
+    let dir = tempfile::tempdir().expect("tmp");
+    let (mut h, _) = workbench_on("scenes/tests/sky_only.ron", dir.path(), shaders.path());
+    h.state_mut().set_interactive_budget(0.01);
+    steps(&mut h, 3);
+    let edit = |from: &str, to: &str| common::edit(shaders.path(), "passes/tonemap.wgsl", from, to);
+    let reloaded = |w: &Workbench, from: usize| w.console()[from..].iter().any(|l| l.starts_with("reloaded"));
+
+    // A good edit: the UI frame that sends the reload asks for the edit's frame behind it,
+    // before the reload is answered (not once the answer has waited for another UI frame).
+    let ((asked, shown), lines, before) = (h.state().frame_counts(), h.state().console().len(), h.state().shown().1);
+    edit("    return vec4<f32>(m, 1.0);", "    return vec4<f32>(m * 0.5, 1.0);");
+    assert!(step_until(&mut h, |w| w.frame_counts().0 > asked), "{:?}", h.state().console());
+    assert!(!reloaded(h.state(), lines), "asked for after the reload's answer: {:?}", h.state().console());
+    settle(&mut h);
+    assert!(reloaded(h.state(), lines), "{:?}", h.state().console());
+    let edited = h.state().shown().1;
+    assert!(edited != before, "the edit shows");
+    // One frame for it (the display passes run again over the refined frame), not a second
+    // asked for when the reload's answer came.
+    assert_eq!(h.state().frame_counts(), (asked + 1, shown + 1));
+
+    // A broken save: its error is reported, and no frame is rendered (it would be the same).
+    let lines = h.state().console().len();
+    edit("    return vec4<f32>(m * 0.5, 1.0);", "    return vec4<f32>(m * 0.5, 1.0;");
+    let failed = |w: &Workbench| w.console()[lines..].iter().any(|l| l.contains("passes/tonemap.wgsl:"));
+    assert!(step_until(&mut h, failed), "{:?}", h.state().console());
+    settle(&mut h);
+    assert_eq!(h.state().frame_counts(), (asked + 2, shown + 1), "{:?}", h.state().console());
+    assert!(h.state().shown().1 == edited, "the last good frame stays on screen");
+    // Its fix renders again.
+    edit("    return vec4<f32>(m * 0.5, 1.0;", "    return vec4<f32>(m * 0.25, 1.0);");
+    assert!(step_until(&mut h, |w| w.frame_counts().1 > shown + 1), "{:?}", h.state().console());
+    settle(&mut h);
+    assert!(h.state().shown().1 != edited, "the fix shows");
+}
+
+#[test]
 fn each_good_reload_is_compared_with_the_frame_before_it() {
     let shaders = common::shader_copy();
     let dir = tempfile::tempdir().expect("tmp");

@@ -369,6 +369,8 @@ pub struct Workbench {
     asked_size: (u32, u32),
     /// Shader reloads sent and not answered: when the file changed, the first frame to show it.
     reloads: std::collections::VecDeque<(Instant, u64)>,
+    /// The next frame asked for follows a shader reload (see `Request::after_reload`).
+    reload_asked: bool,
     /// The shader file whose version before its last good reload can be gone back to.
     previous_shader: Option<String>,
     console: Vec<String>,
@@ -488,6 +490,7 @@ impl Workbench {
             shown_rerun: false,
             asked_size: (0, 0),
             reloads: Default::default(),
+            reload_asked: false,
             previous_shader: None,
             console,
             disk_changed: false,
@@ -700,6 +703,11 @@ impl Workbench {
         self.shown_rerun
     }
 
+    /// Frames asked of the render thread so far, and frames it answered that were shown.
+    pub fn frame_counts(&self) -> (u64, u64) {
+        (self.generation, self.frames_shown)
+    }
+
     /// Lines of the shader console, oldest first.
     pub fn console(&self) -> &[String] {
         &self.console
@@ -756,6 +764,10 @@ impl Workbench {
                     // ... the frame's composed, validated and built on the render thread; answered in `receive`.
                     if self.thread.send(Command::ReloadShader { rel, at: c.at }) {
                         self.reloads.push_back((c.at, self.generation + 1));
+                        // The edit's first frame is asked for right behind it, not once its answer
+                        // has waited for a UI frame (a window's present may block for its refresh).
+                        self.dirty_frame = true;
+                        self.reload_asked = true;
                     }
                 }
                 Change::Preset if self.dirty() => self.disk_changed = true,
@@ -822,7 +834,10 @@ impl Workbench {
                     }
                     self.pipeline_errors = errors;
                     self.previous_shader = previous;
-                    self.dirty_frame = true;
+                    // A frame asked for after the reload was sent shows it already.
+                    if self.generation < sent {
+                        self.dirty_frame = true;
+                    }
                 }
                 Reply::Finished { file, built, failed, errors, previous } => {
                     match failed.is_empty() {
@@ -1061,7 +1076,8 @@ impl Workbench {
         // The scale's errors from the refined frames that follow previews (the view changed),
         // and from the first.
         let scale_errors = full && self.interactive_budget_ms > 0.0 && (!self.shown_full || !self.budget.knows_scale_errors());
-        let request = Request { generation: self.generation, preset: preset.clone(), budget_base, b, width: w, height: h, refined_size: full_size, full, tap: self.selected, side, anim_steps, scale_errors };
+        let after_reload = std::mem::take(&mut self.reload_asked);
+        let request = Request { generation: self.generation, preset: preset.clone(), budget_base, b, width: w, height: h, refined_size: full_size, full, tap: self.selected, side, anim_steps, scale_errors, after_reload };
         if self.thread.send(Command::Render(Box::new(request))) {
             self.sent.push_back((self.generation, preset, w as f32 / full_size.0 as f32, choice));
             self.in_flight = Some((self.generation, Instant::now(), full));

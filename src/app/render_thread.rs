@@ -41,6 +41,27 @@ pub struct Request {
     /// A refined frame under a budget: also measure what showing it at the budget's scales
     /// costs in FLIP (answered later by [`Reply::ScaleErrors`], off this thread).
     pub scale_errors: bool,
+    /// Sent right behind a shader reload, for the edit's first frame: answered `Cancelled`
+    /// instead when that reload failed and changed no pipeline while the request asks for
+    /// what the last frame showed (the same image again).
+    pub after_reload: bool,
+}
+
+/// What a frame was asked for, beyond its animation: the same again renders the same image.
+#[derive(Clone, PartialEq)]
+struct Asked {
+    preset: Preset,
+    b: Option<Preset>,
+    size: (u32, u32),
+    full: bool,
+    tap: Option<&'static str>,
+    side: Option<Option<&'static str>>,
+}
+
+impl Asked {
+    fn of(r: &Request) -> Asked {
+        Asked { preset: r.preset.clone(), b: r.b.clone(), size: (r.width, r.height), full: r.full, tap: r.tap, side: r.side }
+    }
 }
 
 /// A rendered frame: the shown tap of A (and B), copied to textures of their own.
@@ -290,6 +311,11 @@ struct Worker {
     /// A reload whose pipelines no frame had used wait to be built once the next frame is
     /// answered (or before any other command, or after [`FINISH_WAIT`] without one).
     finish_due: Option<FinishDue>,
+    /// What the last frame answered was asked for.
+    asked: Option<Asked>,
+    /// Nothing that changes a frame has run since that one (at most reloads that failed and
+    /// changed no pipeline).
+    unchanged: bool,
 }
 
 /// A reload with pipelines left to build, and the file's history before it (restored if one
@@ -351,7 +377,7 @@ impl Worker {
         live.renderer.slice_submissions = true;
         let applied = live.preset.preset.materials.clone();
         let params_version = live.renderer.cache.params_version();
-        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None, full_size: None, preview: None, compare_due: None, finish_due: None, last_refined: None, rerun_answered: false }
+        Worker { live, view_b: View::new(), applied, good: HashMap::new(), before: HashMap::new(), outbox, repaint: None, params_version, last: None, compare_view: View::new(), compared: None, full_size: None, preview: None, compare_due: None, finish_due: None, last_refined: None, rerun_answered: false, asked: None, unchanged: false }
     }
 
     fn run(mut self, inbox: Receiver<Command>) -> Carried {
@@ -387,10 +413,32 @@ impl Worker {
                         return;
                     }
                 }
+                if !matches!(c, Command::Render(_) | Command::ReloadShader { .. } | Command::Repaint(_) | Command::Pack(_)) {
+                    self.unchanged = false;
+                }
                 let reply = match c {
-                    Command::Render(r) if Some(i) == newest => Some(self.render(*r)),
+                    // A typo's save: its frame would be the one on screen again.
+                    Command::Render(r) if Some(i) == newest && r.after_reload && self.unchanged && self.asked.as_ref() == Some(&Asked::of(&r)) => {
+                        Some(Reply::Cancelled { generation: r.generation })
+                    }
+                    Command::Render(r) if Some(i) == newest => {
+                        let asked = Asked::of(&r);
+                        let reply = self.render(*r);
+                        self.unchanged = matches!(reply, Reply::Frame(_));
+                        self.asked = self.unchanged.then_some(asked);
+                        Some(reply)
+                    }
                     Command::Render(_) => None,
-                    Command::ReloadShader { rel, at } => Some(self.reload(&rel, at)),
+                    Command::ReloadShader { rel, at } => {
+                        let builds = self.live.renderer.cache.builds();
+                        let reply = self.reload(&rel, at);
+                        // A failed reload that built nothing left every pipeline as it was.
+                        let failed = matches!(&reply, Reply::Reloaded { reload, .. } if !reload.ok);
+                        if !failed || self.live.renderer.cache.builds() != builds {
+                            self.unchanged = false;
+                        }
+                        Some(reply)
+                    }
                     Command::PreviousShader { rel } => self.previous(&rel),
                     Command::Upload(assets, preset) => {
                         self.live.scene = self.live.renderer.upload_scene(&assets, &preset);
