@@ -69,6 +69,9 @@ struct Entry {
     /// Built since a frame last used it: its next frame is its first, which on drivers that
     /// compile on first use (lavapipe) times the compiler too.
     fresh: bool,
+    /// How long its last build that created a pipeline took (composing to the driver's
+    /// pipeline), seconds; 0 before the first. The slowest go first when several build at once.
+    build_s: f32,
 }
 
 /// One build's outcome and why the probe could not be applied to it.
@@ -140,6 +143,7 @@ impl PipelineCache {
             used: Default::default(),
             used_last: false,
             fresh: false,
+            build_s: 0.0,
         });
         let id = PipelineId(self.entries.len() - 1);
         // A failed build is recorded on the entry; the ID stays valid.
@@ -400,17 +404,26 @@ impl PipelineCache {
         self.pending.retain(|p| !ids.contains(p));
         self.unchanged = 0;
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(ids.len());
-        let built: Vec<(PipelineId, Attempt)> = if threads <= 1 {
-            ids.iter().map(|&id| (id, self.try_build(id))).collect()
+        let timed = |id: PipelineId| {
+            let start = std::time::Instant::now();
+            let attempt = self.try_build(id);
+            (id, attempt, start.elapsed().as_secs_f32())
+        };
+        let built: Vec<(PipelineId, Attempt, f32)> = if threads <= 1 {
+            ids.iter().map(|&id| timed(id)).collect()
         } else {
-            let (this, next) = (&*self, std::sync::atomic::AtomicUsize::new(0));
+            // The slowest last time first: one long build started last would be the
+            // reload's tail while the other cores sit idle.
+            let mut order = ids.to_vec();
+            order.sort_by(|a, b| self.entries[b.0].build_s.total_cmp(&self.entries[a.0].build_s));
+            let next = std::sync::atomic::AtomicUsize::new(0);
             std::thread::scope(|s| {
                 let workers: Vec<_> = (0..threads)
                     .map(|_| {
                         s.spawn(|| {
                             let mut done = Vec::new();
-                            while let Some(&id) = ids.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
-                                done.push((id, this.try_build(id)));
+                            while let Some(&id) = order.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
+                                done.push(timed(id));
                             }
                             done
                         })
@@ -421,9 +434,13 @@ impl PipelineCache {
         };
         // In the order asked, so the build counts follow it whatever thread finished first.
         let mut built = built;
-        built.sort_by_key(|(id, _)| ids.iter().position(|i| i == id));
+        built.sort_by_key(|(id, ..)| ids.iter().position(|i| i == id));
         let mut errors = Vec::new();
-        for (id, attempt) in built {
+        for (id, attempt, took) in built {
+            // What creating its pipeline costs (a composed module with the same code is quicker).
+            if matches!(&attempt.0, Ok(b) if b.pipeline.is_some()) {
+                self.entries[id.0].build_s = took;
+            }
             if let Err(e) = self.finish(id, attempt) {
                 errors.extend(e);
             }
