@@ -420,6 +420,19 @@ fn a_saved_shader_asks_for_its_frame_at_once_and_a_broken_one_renders_nothing() 
     assert!(step_until(&mut h, |w| w.frame_counts().1 > shown + 1), "{:?}", h.state().console());
     settle(&mut h);
     assert!(h.state().shown().1 != edited, "the fix shows");
+
+    // A broken save while a preview is on its way: the frame it skips leaves the preview on
+    // screen, and the refined frame still follows.
+    // (Without a budget a preview is the render scale's, rendered whole: no display re-run.)
+    assert!(h.state().shown_refined());
+    h.state_mut().set_interactive_budget(0.0);
+    h.state_mut().request_frame();
+    h.step();
+    edit("    return vec4<f32>(m * 0.25, 1.0);", "    return vec4<f32>(m * 0.25, 1.0;");
+    let lines = h.state().console().len();
+    assert!(step_until(&mut h, |w| w.console()[lines..].iter().any(|l| l.contains("passes/tonemap.wgsl:"))), "{:?}", h.state().console());
+    settle(&mut h);
+    assert!(h.state().shown_refined(), "the preview was refined");
 }
 
 #[test]

@@ -703,6 +703,11 @@ impl Workbench {
         self.shown_rerun
     }
 
+    /// Whether the frame on screen is a refined one (not an interactive preview).
+    pub fn shown_refined(&self) -> bool {
+        self.shown_full
+    }
+
     /// Frames asked of the render thread so far, and frames it answered that were shown.
     pub fn frame_counts(&self) -> (u64, u64) {
         (self.generation, self.frames_shown)
@@ -824,6 +829,11 @@ impl Workbench {
                 Reply::Cancelled { generation } => {
                     if self.in_flight.is_some_and(|(g, _, _)| g <= generation) {
                         self.in_flight = None;
+                    }
+                    // A preview shown while an edit was waiting (its refinement not scheduled),
+                    // then the edit's frame skipped as the same one: the refinement is still due.
+                    if !self.shown_full && !self.dirty_frame && self.refine_at.is_none() && self.in_flight.is_none() {
+                        self.refine_at = Some(Instant::now() + Duration::from_millis(300));
                     }
                 }
                 Reply::Reloaded { reload, at, errors, previous } => {
