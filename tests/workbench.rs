@@ -275,8 +275,9 @@ fn previews_shrink_to_fit_the_interactive_budget() {
 }
 
 /// Under a budget no frame meets, previews first lower the settings that cost least error per
-/// millisecond by the tradeoff tables (the ocean's FFT size here) and the toolbar says which;
-/// once the refined frame follows, the preview's FLIP against it is known.
+/// millisecond by the tradeoff tables (the water's grid here) and the toolbar says which; the
+/// ocean, whose still clock lets every frame reuse its fields, costs nothing and is left as it
+/// is; once the refined frame follows, the preview's FLIP against it is known.
 #[test]
 fn the_budget_lowers_settings_and_measures_their_error() {
     let shaders = common::shader_copy();
@@ -289,7 +290,8 @@ fn the_budget_lowers_settings_and_measures_their_error() {
         steps(&mut h, 2);
     }
     let (choice, flip) = h.state().budget_shown();
-    assert!(choice.lowered.iter().any(|l| l.pass == "ocean" && l.knob == "quality" && l.to == "Low"), "{choice:?}");
+    assert!(choice.lowered.iter().any(|l| l.pass == "water"), "{choice:?}");
+    assert!(!choice.lowered.iter().any(|l| l.pass == "ocean"), "the reused ocean costs nothing: {choice:?}");
     assert!(choice.scale < 0.5, "then the scale: {choice:?}");
     let flip = flip.expect("the refined frame followed the preview");
     assert!(flip > 0.0 && flip < 0.5, "FLIP {flip}");

@@ -101,6 +101,7 @@ pub fn find_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, s
 /// with the refined frame.
 pub fn run_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, size: (u32, u32), budget_ms: f64, warmup: u32, frames: u32) -> Result<BudgetBench, String> {
     renderer.passes.shadows.reuse = false;
+    renderer.passes.ocean.reuse = false;
     let choice = find_budget(renderer, scene, preset, size, budget_ms);
     let lowered = choice.apply(preset);
     let (w, h) = scaled(size, choice.scale);
@@ -148,6 +149,7 @@ pub fn run(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, name: &st
     let mut view = crate::render::View::new();
     // Each frame does every pass's whole work: what is kept between still frames is not timed.
     renderer.passes.shadows.reuse = false;
+    renderer.passes.ocean.reuse = false;
     for _ in 0..warmup {
         renderer.render_frame(&mut view, scene, preset, size.0, size.1);
     }

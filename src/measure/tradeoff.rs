@@ -58,6 +58,7 @@ pub fn run(
 ) -> Result<Vec<Row>, String> {
     // Each frame does the passes' whole work, still as the frames are.
     renderer.passes.shadows.reuse = false;
+    renderer.passes.ocean.reuse = false;
     let (_, _, reference) = measure(renderer, scene, &knobs.reference, knobs.cost, size, frames)?;
     progress("reference");
     let mut rows = Vec::new();
@@ -87,6 +88,7 @@ pub fn run(
 /// it less than its levels differ from the reference.
 pub fn reference_convergence(renderer: &mut Renderer, scene: &GpuScene, knobs: &PassKnobs, size: (u32, u32), frames: u32) -> Result<(f64, f64, &'static str), String> {
     renderer.passes.shadows.reuse = false;
+    renderer.passes.ocean.reuse = false;
     let (_, _, reference) = measure(renderer, scene, &knobs.reference, knobs.cost, size, frames)?;
     if let Some((what, beyond)) = &knobs.beyond {
         let (_, _, img) = measure(renderer, scene, beyond, knobs.cost, size, frames)?;

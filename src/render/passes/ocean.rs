@@ -10,7 +10,7 @@
 //! Shaders: shaders/passes/ocean_evolve.wgsl, ocean_fft.wgsl, ocean_resolve.wgsl
 
 
-use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
+use super::{ran, reused, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
 use crate::render::taps::{TapKind, TapSource};
 use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
@@ -161,12 +161,31 @@ pub struct OceanFields {
 }
 
 /// A view's ocean history: the foam carries from frame to frame (see [`crate::render::View`]).
-#[derive(Default)]
 pub struct OceanHistory {
     /// The previous and the current derivatives (foam in w), at one FFT size.
     derivatives: Option<(usize, [CascadeTexture; 2])>,
     current: usize,
     last_time: Option<f32>,
+    /// Tells this view's history from another's (the pass's fields are shared by the views).
+    token: u64,
+}
+
+impl Default for OceanHistory {
+    fn default() -> Self {
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        OceanHistory { derivatives: None, current: 0, last_time: None, token: NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed) }
+    }
+}
+
+/// What the ocean's last run was computed from: the same again, with no time gone by and the
+/// foam carried on, computes the same fields.
+#[derive(Clone, PartialEq)]
+struct RunKey {
+    history: u64,
+    current: usize,
+    frame: [u8; std::mem::size_of::<OceanFrameGpu>()],
+    uploads: u32,
+    built: u64,
 }
 
 impl OceanHistory {
@@ -192,6 +211,10 @@ pub struct OceanPass {
     /// Expected significant wave height of the sampled sea, 4 σ of its heights (m).
     pub hs_m: f32,
     pub uploads: u32,
+    /// Reuse the last run's fields when nothing they depend on changed (default true; off
+    /// runs the ocean every frame, for timing it).
+    pub reuse: bool,
+    last_run: Option<RunKey>,
 }
 
 impl OceanPass {
@@ -213,6 +236,8 @@ impl OceanPass {
             lengths: crate::scene::ocean::PATCH_LENGTHS,
             hs_m: 0.0,
             uploads: 0,
+            reuse: true,
+            last_run: None,
         }
     }
 
@@ -300,6 +325,20 @@ impl OceanPass {
             foam: [p.foam_threshold, p.foam_gain * lasting, dt, keep],
             breaking: [sigma(0), sigma(1), sigma(2), self.slopes.unresolved.sqrt()],
         };
+        // At the same time as the last run, which carried its own foam on unchanged (no time
+        // passed: the foam keeps what it had), the fields would come out the same.
+        let run = RunKey {
+            history: history.token,
+            current: history.current,
+            frame: bytemuck::bytes_of(&frame).try_into().unwrap_or([0; std::mem::size_of::<OceanFrameGpu>()]),
+            uploads: self.uploads,
+            built: f.cache.built(&[self.evolve, self.fft, self.fft_fused, self.resolve]),
+        };
+        let still = frame.foam[2] == 0.0 && frame.foam[3] == 1.0;
+        if self.reuse && still && self.last_run.as_ref() == Some(&run) {
+            return reused(self.fields(sized, &derivatives[history.current], p), "the sea's time, settings and foam are those of the last frame; its fields are reused");
+        }
+        self.last_run = None;
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&frame));
         let tex = wgpu::BindingResource::TextureView;
         let w = &sized.work;
@@ -357,17 +396,21 @@ impl OceanPass {
         drop(pass);
         history.current = next;
         history.last_time = Some(time_s);
-        let fields = OceanFields {
-            n: n as u32,
+        self.last_run = Some(RunKey { current: next, ..run });
+        ran(self.fields(sized, &derivatives[next], p), "passes.ocean.enabled")
+    }
+
+    fn fields(&self, sized: &Sized, derivatives: &CascadeTexture, p: &OceanParams) -> OceanFields {
+        OceanFields {
+            n: sized.n as u32,
             spectrum: sized.spectrum.clone(),
             displacement: sized.displacement.clone(),
-            derivatives: derivatives[next].clone(),
+            derivatives: derivatives.clone(),
             lengths: self.lengths,
             slopes: self.slopes,
             hs_m: self.hs_m,
             wind: (crate::scene::ocean::wind_direction(p).to_array(), p.wind_speed),
-        };
-        ran(fields, "passes.ocean.enabled")
+        }
     }
 
     pub fn size(&self) -> Option<usize> {
