@@ -179,7 +179,7 @@ fn the_meshes_levels_of_detail_stay_close_and_culling_changes_no_pixel() {
     let mut r = renderer();
     let mut v = pavilion::render::View::new();
     let mut lp = preset("scenes/lakeside.ron");
-    lp.preset.passes.shadows.lod_error_texels = 0.0;
+    (lp.preset.passes.gbuffer.lod_error_px, lp.preset.passes.shadows.lod_error_texels) = (0.0, 0.0);
     let s = r.upload_scene(&assets_of(&lp), &lp.preset);
     assert!(!s.lods.is_empty(), "the island's terrain has levels of detail");
     let (w, h) = (160, 90);

@@ -593,7 +593,8 @@ mod tests {
             gbuffer,lod_error_px,0,100,0,0,0,true\n\
             gbuffer,lod_error_px,1,60,0,0.002,0,true\n"]);
         assert_eq!(t["gbuffer"]["lod_error_px"].iter().map(|v| v.0).collect::<Vec<_>>(), [4.0, 1.0, 0.0], "least accurate first");
-        let p = Preset::default();
+        let mut p = Preset::default();
+        p.passes.gbuffer.lod_error_px = 0.0;
         assert_eq!(get_knob(&p, "gbuffer", "lod_error_px"), Some(0.0));
         let mut b = FrameBudget::with_table(t);
         b.measured(&p, 1.0, &report(&[("gbuffer", 100.0)]));

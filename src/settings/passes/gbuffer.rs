@@ -12,10 +12,11 @@ settings! {
         roughness_maps: bool = true,
         /// Apply the materials' occlusion maps (default true).
         occlusion_maps: bool = true,
-        /// Largest error of the meshes' simplified levels, in pixels of the frame (default 0:
-        /// every mesh at full detail; range 0-64). Each cluster of a large mesh is drawn at its
-        /// coarsest level whose error, seen from the camera at the cluster's nearest point, is
-        /// under this; clusters (and small meshes) out of view are not drawn at any value.
-        lod_error_px: f32 = 0.0 => 0.0..=64.0,
+        /// Largest error of the meshes' simplified levels, in pixels of the frame (default 0.25:
+        /// a quarter of a pixel, under what the frame resolves; 0 draws every mesh at full
+        /// detail; range 0-64). Each cluster of a large mesh is drawn at its coarsest level whose
+        /// error, seen from the camera at the cluster's nearest point, is under this; clusters
+        /// (and small meshes) out of view are not drawn at any value.
+        lod_error_px: f32 = 0.25 => 0.0..=64.0,
     }
 }
