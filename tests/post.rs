@@ -63,6 +63,46 @@ fn ssao_keeps_open_ground_open_and_darkens_contacts() {
     assert!(r.read_tap("ssao.raw").is_err());
 }
 
+/// Traced at half resolution and brought up by the depth-aware upsample, the occlusion stays
+/// close to the one traced at every pixel; Reference traces every pixel whatever the setting;
+/// the blur's extremes stay finite and within 0-1.
+#[test]
+fn ssao_at_half_resolution_stays_close_to_every_pixel() {
+    let mut r = renderer();
+    let mut v = pavilion::render::View::new();
+    let lp = preset("scenes/tests/pavilion_afternoon.ron");
+    let s = upload(&r, &lp);
+    let mut p = lp.preset.clone();
+    (p.passes.ssao.enabled, p.passes.ssao.quality) = (true, Quality::High);
+    let (w, h) = (192usize, 108usize);
+    // (traced size, the visibility lighting reads)
+    let mut ao = |p: &Preset| {
+        r.render_frame(&mut v, &s, p, w as u32, h as u32);
+        let raw = r.read_tap("ssao.raw").expect("raw");
+        let blurred = r.read_tap("ssao.blurred").expect("blurred");
+        assert!(blurred.first_non_finite().is_none());
+        let r0 = |t: pavilion::render::taps::TapImage| t.rgba.chunks(4).map(|c| c[0]).collect::<Vec<f32>>();
+        ((raw.width as usize, raw.height as usize), r0(blurred))
+    };
+    p.passes.ssao.half_resolution = false;
+    let (full_size, full) = ao(&p);
+    p.passes.ssao.half_resolution = true;
+    let (half_size, half) = ao(&p);
+    assert_eq!((full_size, half_size), ((w, h), (w / 2, h / 2)), "the traced texels");
+    let mean_diff = full.iter().zip(&half).map(|(a, b)| (a - b).abs() as f64).sum::<f64>() / full.len() as f64;
+    assert!(mean_diff < 0.02, "half resolution differs by {mean_diff} on average");
+    let dark = |v: &[f32]| v.iter().filter(|&&a| a < 0.9).count() as f64;
+    let ratio = dark(&half) / dark(&full).max(1.0);
+    assert!(dark(&full) > 20.0 && (0.6..1.6).contains(&ratio), "occluded pixels: {} at full, {} at half", dark(&full), dark(&half));
+    for blur in [0, 1, 4] {
+        p.passes.ssao.blur_radius_px = blur;
+        let (_, v) = ao(&p);
+        assert!(v.iter().all(|a| (0.0..=1.0).contains(a)), "blur {blur}: visibility outside 0-1");
+    }
+    p.passes.ssao.quality = Quality::Reference;
+    assert_eq!(ao(&p).0, (w, h), "Reference traces every pixel");
+}
+
 /// An aperture shrunk to a pinhole blurs nothing: the frame is bit-identical to one without
 /// depth of field. A wide aperture on a long lens focused near does blur.
 #[test]

@@ -6,7 +6,12 @@
 //     horizons found by marching the depth buffer, and the cosine-weighted visible arc
 //     integrated in closed form about the normal projected into the slice. Unoccluded
 //     flat ground integrates to exactly 1.
-// Reads: gbuffer.depth, gbuffer.normal. Writes: ssao.raw (visibility, 1 = open). Taps: ssao.raw.
+// At half resolution each texel of ssao.raw traces the frame's pixel (2x, 2y) against the
+// full-resolution depth: the same radius in pixels, a quarter of the work; ssao_blur brings it
+// back up. View-space positions come from depth through the perspective's own terms, not two
+// 4x4 products per sample.
+// Reads: gbuffer.depth, gbuffer.normal. Writes: ssao.raw (r visibility, 1 = open; g the traced
+// pixel's view distance in metres, 0 for the sky). Taps: ssao.raw.
 #import pavilion::view::{View, world_from_pixel}
 #import pavilion::math::{PI, saturate, fullscreen_position, unspecialised_u32, unspecialised_bool}
 #import pavilion::noise::{hash_u32, pixel_jitter}
@@ -16,6 +21,9 @@ struct SsaoParams {
     method: vec4<f32>,
     // x radius (m), y intensity (exponent on the visibility), z depth bias (m, hemisphere), w projection scale (pixels per metre at 1 m).
     shape: vec4<f32>,
+    // x, y the half-extents of the view at 1 m (tan of the half field of view across and up),
+    // z the frame's pixels per texel of ssao.raw along each axis (1 or 2), w unused.
+    frame: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> view: View;
@@ -28,8 +36,17 @@ fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
     return fullscreen_position(index);
 }
 
+// Distance along the view axis (m) of reverse-Z device depth `depth` (near at 1, far at 0).
+fn view_distance(depth: f32) -> f32 {
+    let near = view.near_far.x;
+    let far = view.near_far.y;
+    return near * far / (depth * (far - near) + near);
+}
+
 fn view_position(pixel: vec2<f32>, depth: f32) -> vec3<f32> {
-    return (view.view_from_world * vec4<f32>(world_from_pixel(view, pixel, depth), 1.0)).xyz;
+    let z = view_distance(depth);
+    let ndc = vec2<f32>(pixel.x * view.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * view.viewport.w * 2.0);
+    return vec3<f32>(ndc * ssao.frame.xy * z, -z);
 }
 
 // Depth at the centre of the pixel containing `p` (0 outside the image: treated as sky).
@@ -46,7 +63,7 @@ fn unit_hash(i: u32) -> f32 {
     return f32(hash_u32(i)) / 4294967296.0;
 }
 
-fn hemisphere(pixel: vec2<f32>, p: vec3<f32>, n: vec3<f32>) -> f32 {
+fn hemisphere(pixel: vec2<f32>, noise_at: vec2<f32>, p: vec3<f32>, n: vec3<f32>) -> f32 {
     // World space: the kernel is oriented by the world normal; depths compare in view space.
     let pz = (view.view_from_world * vec4<f32>(p, 1.0)).z;
     let radius = ssao.shape.x;
@@ -60,8 +77,10 @@ fn hemisphere(pixel: vec2<f32>, p: vec3<f32>, n: vec3<f32>) -> f32 {
     let cos_v = abs(dot(n, normalize(view.camera_pos.xyz - p)));
     let bias = ssao.shape.z + abs(pz) * (2e-4 + 0.5 * view.sky.y / max(cos_v, 0.05));
     let count = unspecialised_u32(u32(ssao.method.y), pz);
-    // The seed's 4x4 rotation noise, tiled over the screen.
-    let cell = vec2<u32>(pixel) % vec2<u32>(4u);
+    // The seed's 4x4 rotation noise, tiled over the screen; over traced texels of 2x2 pixels
+    // a 2x2 tile, which the blur's box of whole texels still averages.
+    let tile = select(4u, 2u, ssao.frame.z > 1.5);
+    let cell = vec2<u32>(noise_at) % vec2<u32>(tile);
     let a = unit_hash(cell.x + cell.y * 4u + 101u) * 2.0 * PI * ssao.method.w;
     let random = vec3<f32>(cos(a), sin(a), 0.0);
     let t = normalize(random - n * dot(random, n) + vec3<f32>(1e-4, 0.0, 0.0) * step(0.999, abs(dot(random, n))));
@@ -101,7 +120,7 @@ fn fast_acos(x: f32) -> f32 {
     return acos(clamp(x, -1.0, 1.0));
 }
 
-fn gtao(pixel: vec2<f32>, p: vec3<f32>, n: vec3<f32>) -> f32 {
+fn gtao(pixel: vec2<f32>, noise_at: vec2<f32>, p: vec3<f32>, n: vec3<f32>) -> f32 {
     let radius = ssao.shape.x;
     let slices = unspecialised_u32(u32(ssao.method.y), p.z);
     let steps = unspecialised_u32(u32(ssao.method.z), p.z);
@@ -115,8 +134,11 @@ fn gtao(pixel: vec2<f32>, p: vec3<f32>, n: vec3<f32>) -> f32 {
     let falloff_mul = -1.0 / falloff_range;
     let falloff_add = (radius - falloff_range) / falloff_range + 1.0;
     let jitter = ssao.method.w;
-    let slice_noise = mix(0.5, pixel_jitter(pixel, 0.0), jitter);
-    let step_noise = mix(0.5, pixel_jitter(pixel + vec2<f32>(37.0, 17.0), 0.0), jitter);
+    // The slices turn by a quarter of their spacing over each 2x2 of texels (a Bayer order),
+    // which the blur's box averages whole; the steps take interleaved gradient noise.
+    let cell = vec2<u32>(noise_at) % vec2<u32>(2u);
+    let slice_noise = mix(0.5, (f32((cell.x * 2u + cell.y * 3u) % 4u) + 0.5) / 4.0, jitter);
+    let step_noise = mix(0.5, pixel_jitter(noise_at + vec2<f32>(37.0, 17.0), 0.0), jitter);
     var visibility = 0.0;
     for (var s = 0u; s < slices; s += 1u) {
         let phi = (f32(s) + slice_noise) / f32(slices) * PI;
@@ -180,21 +202,23 @@ fn gtao(pixel: vec2<f32>, p: vec3<f32>, n: vec3<f32>) -> f32 {
 
 @fragment
 fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
-    let pixel = frag.xy;
-    let depth = textureLoad(gbuf_depth, vec2<i32>(pixel), 0);
+    let size = vec2<i32>(textureDimensions(gbuf_depth));
+    let q = min(vec2<i32>(frag.xy) * i32(ssao.frame.z), size - 1);
+    let pixel = vec2<f32>(q) + 0.5;
+    let depth = textureLoad(gbuf_depth, q, 0);
     if depth <= 0.0 {
-        return vec4<f32>(1.0);
+        return vec4<f32>(1.0, 0.0, 0.0, 1.0);
     }
     let p = view_position(pixel, depth);
-    let n_world = textureLoad(gbuf_normal, vec2<i32>(pixel), 0).xyz;
+    let n_world = textureLoad(gbuf_normal, q, 0).xyz;
     let n = normalize((view.view_from_world * vec4<f32>(n_world, 0.0)).xyz + vec3<f32>(0.0, 0.0, 1e-6));
     var vis = 1.0;
     if unspecialised_bool(ssao.method.x < 0.5, depth) {
         let world = world_from_pixel(view, pixel, depth);
-        vis = hemisphere(pixel, world, normalize(n_world));
+        vis = hemisphere(pixel, frag.xy, world, normalize(n_world));
     } else {
-        vis = gtao(pixel, p, n);
+        vis = gtao(pixel, frag.xy, p, n);
     }
     vis = pow(saturate(vis), ssao.shape.y);
-    return vec4<f32>(vis, vis, vis, 1.0);
+    return vec4<f32>(vis, -p.z, 0.0, 1.0);
 }

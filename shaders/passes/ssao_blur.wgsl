@@ -1,11 +1,18 @@
-// ssao blur: a depth-aware box over (2r)^2 pixels (the seed's 4x4 at r = 2) that removes
-// the noise rotation's pattern without blurring occlusion across depth edges.
-// Reads: ssao.raw, gbuffer.depth. Writes: ssao.blurred. Taps: ssao.blurred.
-#import pavilion::view::{View, world_from_pixel}
+// ssao blur: the traced occlusion to the frame's size, averaged over a depth-aware box of
+// (2r)^2 of its texels (the seed's 4x4 at r = 2) that removes the noise's pattern without
+// blurring occlusion across depth edges. Each axis weighs a texel by how much of the box,
+// moved by the pixel's place between texels, covers it: at full resolution a box centred on
+// the pixel, at half resolution the box between the texels around it (no 2x2 blocks).
+// A pixel no texel of its own surface reaches (a thin pole at half resolution) takes the
+// texel nearest in depth.
+// Reads: ssao.raw (r visibility, g view distance), gbuffer.depth. Writes: ssao.blurred.
+// Taps: ssao.blurred.
+#import pavilion::view::View
 #import pavilion::math::{fullscreen_position, unspecialised_i32}
 
 struct BlurParams {
-    // x radius in pixels (0 copies), y relative depth tolerance, zw unused.
+    // x radius in ssao.raw's texels (0 takes the texel under the pixel), y relative depth
+    // tolerance, z the frame's pixels per texel of ssao.raw (1 or 2), w unused.
     params: vec4<f32>,
 };
 
@@ -19,35 +26,57 @@ fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
     return fullscreen_position(index);
 }
 
-fn linear_depth(q: vec2<i32>) -> f32 {
-    let d = textureLoad(gbuf_depth, q, 0);
-    let w = world_from_pixel(view, vec2<f32>(q) + 0.5, max(d, 1e-9));
-    return -(view.view_from_world * vec4<f32>(w, 1.0)).z;
+// Distance along the view axis (m) of reverse-Z device depth (as ssao.wgsl writes it).
+fn view_distance(depth: f32) -> f32 {
+    let near = view.near_far.x;
+    let far = view.near_far.y;
+    return near * far / (depth * (far - near) + near);
 }
 
 @fragment
 fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let c = vec2<i32>(frag.xy);
-    let r = unspecialised_i32(i32(blur.params.x), frag.x);
-    let centre = textureLoad(raw, c, 0).r;
-    if r <= 0 || textureLoad(gbuf_depth, c, 0) <= 0.0 {
-        return vec4<f32>(centre, centre, centre, 1.0);
+    let depth = textureLoad(gbuf_depth, c, 0);
+    if depth <= 0.0 {
+        return vec4<f32>(1.0);
     }
+    let s = max(blur.params.z, 1.0);
+    let r = unspecialised_i32(i32(blur.params.x), frag.x);
     let size = vec2<i32>(textureDimensions(raw));
-    let z = linear_depth(c);
+    // Texel i traced the frame's pixel s * i: this pixel sits at u in texel units.
+    let u = vec2<f32>(c) / s;
+    if r <= 0 {
+        let a = textureLoad(raw, clamp(vec2<i32>(round(u)), vec2<i32>(0), size - 1), 0).r;
+        return vec4<f32>(a, a, a, 1.0);
+    }
+    let z = view_distance(depth);
+    let half_width = f32(r) + 0.5;
+    let lo = vec2<i32>(floor(u - half_width)) + 1;
+    let hi = vec2<i32>(ceil(u + half_width)) - 1;
     var sum = 0.0;
     var weight = 0.0;
-    for (var y = -r; y < r; y += 1) {
-        for (var x = -r; x < r; x += 1) {
-            let q = clamp(c + vec2<i32>(x, y), vec2<i32>(0), size - 1);
-            if textureLoad(gbuf_depth, q, 0) <= 0.0 {
+    var nearest = 1.0;
+    var nearest_dz = 3.4e38;
+    for (var y = lo.y; y <= hi.y; y += 1) {
+        let wy = clamp(half_width - abs(f32(y) - u.y), 0.0, 1.0);
+        for (var x = lo.x; x <= hi.x; x += 1) {
+            let wx = clamp(half_width - abs(f32(x) - u.x), 0.0, 1.0);
+            let q = clamp(vec2<i32>(x, y), vec2<i32>(0), size - 1);
+            let t = textureLoad(raw, q, 0).rg;
+            // The sky's texels carry no occlusion of a surface.
+            if t.y <= 0.0 {
                 continue;
             }
-            let w = select(0.0, 1.0, abs(linear_depth(q) - z) <= blur.params.y * z);
-            sum += textureLoad(raw, q, 0).r * w;
+            let dz = abs(t.y - z);
+            if dz < nearest_dz {
+                nearest_dz = dz;
+                nearest = t.x;
+            }
+            let w = wx * wy * select(0.0, 1.0, dz <= blur.params.y * z);
+            sum += t.x * w;
             weight += w;
         }
     }
-    let ao = select(centre, sum / weight, weight > 0.0);
+    let ao = select(nearest, sum / weight, weight > 0.0);
     return vec4<f32>(ao, ao, ao, 1.0);
 }

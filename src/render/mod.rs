@@ -273,7 +273,7 @@ impl Renderer {
         // 6. materials into the G-buffer, then the occlusion of the sky light.
         let gbuffer = f.pass("gbuffer", Ok(()), |f, ()| ps.gbuffer.record(f, scene, targets, &frame.camera, &p.gbuffer));
         let ssao_on = enabled(p.ssao.enabled, "ssao").and(gbuffer.clone().ok_or(Skip("the G-buffer is missing".into())));
-        let occlusion = f.pass("ssao", ssao_on, |f, g| ps.ssao.record(f, &g, preset.camera.fov_deg, &p.ssao)).unwrap_or_else(|| ps.ssao.off(&mut f));
+        let occlusion = f.pass("ssao", ssao_on, |f, g| ps.ssao.record(f, &g, &frame.camera, &p.ssao)).unwrap_or_else(|| ps.ssao.off(&mut f));
         // 7. lighting: the directional light and the image-based sky light; the lanterns' light.
         let environment = captured.clone().unwrap_or_else(|| ps.environment.black());
         let snow_cover = if p.particles.enabled { p.particles.snow_cover } else { 0.0 };

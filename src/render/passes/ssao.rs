@@ -2,7 +2,9 @@
 //! hemisphere kernel (8 / 16 samples, 4×4 rotation noise, 4×4 depth-aware blur); High is
 //! GTAO (Jimenez et al. 2016: horizon search per slice, cosine-weighted arc in closed form;
 //! 3 slices × 6 steps per side, jittered, then blurred); Reference is GTAO with 32 slices ×
-//! 32 steps, no jitter and no blur — the ground truth the others are measured against.
+//! 32 steps at every pixel, no jitter and no blur — the ground truth the others are measured
+//! against. Below Reference the occlusion is traced at half resolution by default
+//! (`half_resolution`) and the blur is also the depth-aware upsample.
 //! Reads: gbuffer.depth, gbuffer.normal. Writes: ssao.raw, ssao.blurred (read by lighting,
 //! multiplying the environment light). Taps: ssao.raw, ssao.blurred.
 //! Shaders: shaders/passes/ssao.wgsl, ssao_blur.wgsl
@@ -30,7 +32,15 @@ pub fn level(p: &SsaoParams) -> (u32, u32, u32, bool, u32) {
     (method, if p.samples > 0 { p.samples } else { n }, steps, jitter, blur)
 }
 
+/// The frame's pixels per texel of the traced occlusion along each axis: 2 at half resolution.
+pub fn texel_px(p: &SsaoParams) -> u32 {
+    if p.half_resolution && p.quality != Quality::Reference { 2 } else { 1 }
+}
+
+/// The occlusion lighting reads.
 pub const AO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+/// The traced occlusion and each texel's view distance, which the upsample weighs by.
+pub const RAW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
 const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
 
 pub const PIPELINE: PipelineDecl = PipelineDecl {
@@ -67,12 +77,14 @@ crate::uniform! {
         pub method: [f32; 4],
         /// Radius (m), intensity, depth bias (m), pixels per metre at 1 m.
         pub shape: [f32; 4],
+        /// tan of the half field of view across and up, the frame's pixels per traced texel, unused.
+        pub frame: [f32; 4],
     }
 }
 crate::uniform! {
     /// Mirrors `BlurParams` in shaders/passes/ssao_blur.wgsl.
     pub struct SsaoBlurGpu {
-        /// Blur radius (px), depth tolerance (relative), unused, unused.
+        /// Blur radius (texels), depth tolerance (relative), the frame's pixels per texel, unused.
         pub params: [f32; 4],
     }
 }
@@ -82,7 +94,7 @@ pub struct SsaoPass {
     blur_pipeline: PipelineId,
     uniform: wgpu::Buffer,
     blur_uniform: wgpu::Buffer,
-    /// (raw, blurred) at the frame's size.
+    /// (raw at the traced size, blurred at the frame's size).
     pub targets: Option<(Target, Target)>,
     /// What lighting reads when the pass is off: fully open.
     white: Target,
@@ -92,7 +104,7 @@ pub struct SsaoPass {
 impl SsaoPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
         SsaoPass {
-            pipeline: cache.register(&PIPELINE, super::fullscreen(AO_FORMAT)),
+            pipeline: cache.register(&PIPELINE, super::fullscreen(RAW_FORMAT)),
             blur_pipeline: cache.register(&BLUR_PIPELINE, super::fullscreen(AO_FORMAT)),
             uniform: super::uniform_buffer::<SsaoGpu>(device, "ssao::params"),
             blur_uniform: super::uniform_buffer::<SsaoBlurGpu>(device, "ssao::blur"),
@@ -111,12 +123,17 @@ impl SsaoPass {
         Occlusion { ao: self.white.view.clone() }
     }
 
-    pub fn record(&mut self, f: &mut Frame, gbuf: &GBuffer, fov_deg: f32, p: &SsaoParams) -> Outcome<Occlusion> {
+    pub fn record(&mut self, f: &mut Frame, gbuf: &GBuffer, camera: &crate::scene::camera::Camera, p: &SsaoParams) -> Outcome<Occlusion> {
         self.off(f);
         let targets = gbuf;
-        if self.targets.as_ref().is_none_or(|(t, _)| t.texture.width() != targets.width || t.texture.height() != targets.height) {
+        let s = texel_px(p);
+        let traced = (targets.width.div_ceil(s), targets.height.div_ceil(s));
+        let stale = |(raw, blurred): &(Target, Target)| {
+            (raw.texture.width(), raw.texture.height()) != traced || (blurred.texture.width(), blurred.texture.height()) != (targets.width, targets.height)
+        };
+        if self.targets.as_ref().is_none_or(stale) {
             self.targets = Some((
-                Target::new(f.device, "ssao::raw", targets.width, targets.height, 1, AO_FORMAT),
+                Target::new(f.device, "ssao::raw", traced.0, traced.1, 1, RAW_FORMAT),
                 Target::new(f.device, "ssao::blurred", targets.width, targets.height, 1, AO_FORMAT),
             ));
         }
@@ -126,11 +143,18 @@ impl SsaoPass {
             return Err(Skip::NOT_COMPILED);
         };
         let (method, n, steps, jitter, blur) = level(p);
+        // The blur's box in traced texels: the pixels asked for, in whole texels.
+        let blur = blur.div_ceil(s);
         // Pixels per metre at 1 m distance: half the image height over tan(fov / 2).
-        let proj_scale = 0.5 * targets.height as f32 / (0.5 * fov_deg.to_radians()).tan();
-        let params = SsaoGpu { method: [method as f32, n as f32, steps as f32, if jitter { 1.0 } else { 0.0 }], shape: [p.radius_m, p.intensity, p.bias_m, proj_scale] };
+        let tan_half = (0.5 * camera.fov_y_rad).tan();
+        let proj_scale = 0.5 * targets.height as f32 / tan_half;
+        let params = SsaoGpu {
+            method: [method as f32, n as f32, steps as f32, if jitter { 1.0 } else { 0.0 }],
+            shape: [p.radius_m, p.intensity, p.bias_m, proj_scale],
+            frame: [tan_half * camera.aspect, tan_half, s as f32, 0.0],
+        };
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&params));
-        f.queue.write_buffer(&self.blur_uniform, 0, bytemuck::bytes_of(&SsaoBlurGpu { params: [blur as f32, 0.05, 0.0, 0.0] }));
+        f.queue.write_buffer(&self.blur_uniform, 0, bytemuck::bytes_of(&SsaoBlurGpu { params: [blur as f32, 0.05, s as f32, 0.0] }));
         let tex = wgpu::BindingResource::TextureView;
         let g0 = super::bind_group(f.device, "ssao::frame", f.cache.layout(self.pipeline, 0), &[f.view.as_entire_binding(), self.uniform.as_entire_binding()]);
         let g1 = super::bind_group(f.device, "ssao::gbuffer", f.cache.layout(self.pipeline, 1), &[tex(&gbuf.depth), tex(&gbuf.normal)]);
@@ -164,7 +188,7 @@ impl Pass for SsaoPass {
     fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
         last.ran("ssao")?;
         let (raw, blurred) = self.targets.as_ref().ok_or("the ssao pass has no targets yet")?;
-        Ok(last.full(&if name == "ssao.raw" { raw } else { blurred }.view, 1, TapKind::Data))
+        Ok(if name == "ssao.raw" { TapSpec::of(raw, 1, TapKind::Data) } else { last.full(&blurred.view, 1, TapKind::Data) })
     }
 
     fn knobs(base: &Preset) -> Option<PassKnobs> {

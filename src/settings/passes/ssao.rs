@@ -18,7 +18,12 @@ settings! {
         bias_m: f32 = 0.025 => 0.0..=0.5,
         /// Overrides the sample count (hemisphere) or slice count (GTAO) when non-zero (default 0, range 0-64).
         samples: u32 = 0 => 0..=64,
-        /// Blur radius in pixels, a (2r)² depth-aware box (default 2 = the seed's 4×4, range 0-4; Reference never blurs).
+        /// Blur radius in pixels, a (2r)² depth-aware box (default 2 = the seed's 4×4, range 0-4;
+        /// Reference never blurs). At half resolution the box spans whole traced texels of 2×2
+        /// pixels, so 1 blurs as 2 does.
         blur_radius_px: u32 = 2 => 0..=4,
+        /// Trace the occlusion at half the frame's size each way, a quarter of the pixels, and
+        /// bring it up with depth-aware weights (default true). Reference always traces every pixel.
+        half_resolution: bool = true,
     }
 }
