@@ -219,6 +219,12 @@ override foam_patch_m: f32 = 1.5;
 // CDF), so patches keep the cover's area on average, drawn out along the wind; where a pixel
 // spans the patches, or the cover is sparse, the fraction itself.
 fn foam_patches(xz: vec2<f32>, cover: f32, footprint: f32) -> f32 {
+    // Where the patches weigh nothing (no cover, or a pixel as wide as a patch) the fraction is
+    // all there is: the noise is not evaluated.
+    let patchy = saturate(2.0 - footprint / (0.5 * foam_patch_m)) * saturate(cover / 0.04);
+    if patchy <= 0.0 {
+        return cover;
+    }
     let along = vec2<f32>(cos(water.lengths.w), sin(water.lengths.w));
     let local = vec2<f32>(dot(xz, along) / max(water.shortest.w, 1.0), dot(xz, vec2<f32>(-along.y, along.x)));
     let q = vec3<f32>(local / foam_patch_m, 0.0);
@@ -228,7 +234,7 @@ fn foam_patches(xz: vec2<f32>, cover: f32, footprint: f32) -> f32 {
     let edge = max(min(0.25, 2.0 * min(cover, 1.0 - cover)), 1e-4);
     let white = saturate((cover - u) / edge + 0.5);
     // Sparse cover (light winds) stays a faint film rather than lone white discs; both keep the mean.
-    return mix(cover, white, saturate(2.0 - footprint / (0.5 * foam_patch_m)) * saturate(cover / 0.04));
+    return mix(cover, white, patchy);
 }
 
 @fragment
@@ -343,8 +349,11 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         let gap = length(behind - in.world);
         let seen = textureSampleLevel(scene_color, linear_sampler, uv, 0.0).rgb;
         color = mix(seen, color, smoothstep(0.0, 0.06, gap));
-        let wash = perlin3(vec3<f32>(in.base_xz * 2.5, view.near_far.z * 0.6), 0) * 0.5 + 0.5;
-        foam_line = (1.0 - smoothstep(0.0, water.shore.y, gap)) * smoothstep(0.3, 0.55, wash) * saturate(water.shore.x * 20.0);
+        // Beyond the line's width (most of the water, over a deep bed) there is no line to wash.
+        if gap < water.shore.y {
+            let wash = perlin3(vec3<f32>(in.base_xz * 2.5, view.near_far.z * 0.6), 0) * 0.5 + 0.5;
+            foam_line = (1.0 - smoothstep(0.0, water.shore.y, gap)) * smoothstep(0.3, 0.55, wash) * saturate(water.shore.x * 20.0);
+        }
     }
 
     // Foam: a rough white diffuse layer.
