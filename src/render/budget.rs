@@ -9,7 +9,7 @@
 //! (`docs/tradeoff-<pass>.csv`: FLIP against the pass's reference for each value of each knob).
 //! The knobs are a pass's `quality` and its numeric knobs that name a setting (the shadows'
 //! `cascades`, `resolution` and `lod_error_texels`, the G-buffer's `lod_error_px`, the water
-//! grid's `rings` and `segments`). Settings are lowered one step at a time, the step that adds
+//! grid's `rings` and `segments`, its reflection's `ssr_steps`). Settings are lowered one step at a time, the step that adds
 //! least error per millisecond saved first, until the frame fits. The render scale is one more
 //! such knob once its error has been measured on the scene itself
 //! (`capture::diff::scale_errors`: the refined frame shown at each step of [`SCALE_STEPS`]);

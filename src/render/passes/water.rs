@@ -199,12 +199,14 @@ impl Pass for WaterPass {
         WaterPass::new(init.device, init.cache)
     }
 
-    /// The polar grid's resolution: what the interactive budget may coarsen.
+    /// The polar grid's resolution and the reflection march's steps: what the interactive
+    /// budget may coarsen.
     fn knobs(base: &Preset) -> Option<PassKnobs> {
-        let reference = |p: &mut Preset| (p.passes.water.rings, p.passes.water.segments) = (640, 1024);
+        let reference = |p: &mut Preset| (p.passes.water.rings, p.passes.water.segments, p.passes.water.ssr_steps) = (640, 1024, 48);
         let knobs = PassKnobs::new("water", &["water"], base, |p| p.passes.ocean.enabled = true, reference)
             .knob("rings", &[40u32, 80, 160, 320, 640], |p, r| p.passes.water.rings = r)
-            .knob("segments", &[64u32, 128, 256, 512, 1024], |p, s| p.passes.water.segments = s);
+            .knob("segments", &[64u32, 128, 256, 512, 1024], |p, s| p.passes.water.segments = s)
+            .knob("ssr_steps", &[4u32, 8, 16, 24, 48], |p, s| p.passes.water.ssr_steps = s);
         Some(knobs)
     }
 }
