@@ -128,9 +128,16 @@ fn workbench_with(rel: &str, dir: &std::path::Path, shaders: &std::path::Path, e
     (h, preset_path)
 }
 
-/// Steps until `done` holds (file events arrive asynchronously), at most six seconds.
+/// Steps until `done` holds (file events arrive asynchronously), at most 200 times (six seconds
+/// and the steps' own time).
 fn step_until(h: &mut Harness<'_, Workbench>, done: impl Fn(&Workbench) -> bool) -> bool {
-    for _ in 0..200 {
+    step_within(h, 200, done)
+}
+
+/// Steps the UI (30 ms apart) until `done` holds, at most `steps` times: a wait, not a
+/// timing, so what comes at the end may take a loaded machine long.
+fn step_within(h: &mut Harness<'_, Workbench>, steps: u32, done: impl Fn(&Workbench) -> bool) -> bool {
+    for _ in 0..steps {
         std::thread::sleep(Duration::from_millis(30));
         h.step();
         if done(h.state()) {
@@ -821,7 +828,10 @@ fn the_workbench_survives_losing_the_device() {
     settle(&mut h);
 
     assert!(h.state_mut().lose_device());
-    assert!(step_until(&mut h, |w| w.console().iter().any(|l| l.starts_with("a new device"))), "{:?}", h.state().console());
+    // A new device compiles every pipeline again: under a full parallel test run on two cores
+    // that has taken longer than the other waits allow.
+    let renewed = |w: &Workbench| w.console().iter().any(|l| l.starts_with("a new device"));
+    assert!(step_within(&mut h, 2000, renewed), "{:?}", h.state().console());
     h.state_mut().request_frame();
     settle(&mut h);
     assert!(h.state().device_lost().is_none(), "the new device is not lost");
