@@ -49,6 +49,14 @@ fn world_from_pixel(view: View, pixel: vec2<f32>, depth: f32) -> vec3<f32> {
     return p.xyz / p.w;
 }
 
+// Distance along the view axis (m) of reverse-Z device depth `depth` (near at 1, far at 0)
+// under the camera's perspective: cheaper than a point through two 4x4 products.
+fn view_distance(view: View, depth: f32) -> f32 {
+    let near = view.near_far.x;
+    let far = view.near_far.y;
+    return near * far / (depth * (far - near) + near);
+}
+
 // Unit direction from the camera through a pixel centre.
 fn ray_from_pixel(view: View, pixel: vec2<f32>) -> vec3<f32> {
     return normalize(world_from_pixel(view, pixel, 0.5) - view.camera_pos.xyz);

@@ -12,7 +12,7 @@
 // 4x4 products per sample.
 // Reads: gbuffer.depth, gbuffer.normal. Writes: ssao.raw (r visibility, 1 = open; g the traced
 // pixel's view distance in metres, 0 for the sky). Taps: ssao.raw.
-#import pavilion::view::{View, world_from_pixel}
+#import pavilion::view::{View, world_from_pixel, view_distance}
 #import pavilion::math::{PI, saturate, fullscreen_position, unspecialised_u32, unspecialised_bool}
 #import pavilion::noise::{hash_u32, pixel_jitter}
 
@@ -36,15 +36,8 @@ fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
     return fullscreen_position(index);
 }
 
-// Distance along the view axis (m) of reverse-Z device depth `depth` (near at 1, far at 0).
-fn view_distance(depth: f32) -> f32 {
-    let near = view.near_far.x;
-    let far = view.near_far.y;
-    return near * far / (depth * (far - near) + near);
-}
-
 fn view_position(pixel: vec2<f32>, depth: f32) -> vec3<f32> {
-    let z = view_distance(depth);
+    let z = view_distance(view, depth);
     let ndc = vec2<f32>(pixel.x * view.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * view.viewport.w * 2.0);
     return vec3<f32>(ndc * ssao.frame.xy * z, -z);
 }

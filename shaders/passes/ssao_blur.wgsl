@@ -7,7 +7,7 @@
 // texel nearest in depth.
 // Reads: ssao.raw (r visibility, g view distance), gbuffer.depth. Writes: ssao.blurred.
 // Taps: ssao.blurred.
-#import pavilion::view::View
+#import pavilion::view::{View, view_distance}
 #import pavilion::math::{fullscreen_position, unspecialised_i32}
 
 struct BlurParams {
@@ -26,13 +26,6 @@ fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
     return fullscreen_position(index);
 }
 
-// Distance along the view axis (m) of reverse-Z device depth (as ssao.wgsl writes it).
-fn view_distance(depth: f32) -> f32 {
-    let near = view.near_far.x;
-    let far = view.near_far.y;
-    return near * far / (depth * (far - near) + near);
-}
-
 @fragment
 fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let c = vec2<i32>(frag.xy);
@@ -49,7 +42,7 @@ fn fs_main(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
         let a = textureLoad(raw, clamp(vec2<i32>(round(u)), vec2<i32>(0), size - 1), 0).r;
         return vec4<f32>(a, a, a, 1.0);
     }
-    let z = view_distance(depth);
+    let z = view_distance(view, depth);
     let half_width = f32(r) + 0.5;
     let lo = vec2<i32>(floor(u - half_width)) + 1;
     let hi = vec2<i32>(ceil(u + half_width)) - 1;
