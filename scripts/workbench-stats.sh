@@ -1,7 +1,9 @@
 #!/bin/bash
 # Drives the workbench as a user would and writes its `--stats` record: under a private Xvfb
-# display, drag across the viewport for 8 s, save an edit of one pass shader and one of a
-# module every pass imports (in a copy of shaders/), then SIGTERM.
+# display, drag across the viewport for 8 s, then save (in a copy of shaders/) a code edit of
+# one pass shader, a comment in it and a comment in a module every pass imports (the comments
+# leave every pipeline's code as it was), then SIGTERM. `edit_to_pixels_ms` lists them in
+# that order.
 # Needs Xvfb and xdotool (Debian: xvfb xdotool). Usage, from the repository root:
 #   scripts/workbench-stats.sh scenes/lakeside.ron captures/out/ui-stats.json [target/release/pavilion]
 set -eu
@@ -24,6 +26,8 @@ sleep 25
 xdotool mousemove 750 450 mousedown 1
 for _ in $(seq 1 80); do xdotool mousemove_relative -- 3 0; sleep 0.1; done
 xdotool mouseup 1
+sleep 6
+sed -i 's/return vec4<f32>(m, 1.0);/return vec4<f32>(m * 0.999, 1.0);/' "$WORK/shaders/passes/tonemap.wgsl"
 sleep 6
 echo "// edit" >> "$WORK/shaders/passes/tonemap.wgsl"
 sleep 6

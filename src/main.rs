@@ -623,6 +623,9 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
         last_good = write(&mut live, &mut budget, &Choice::none())?;
         scale_errors(&mut budget, &last_good);
     }
+    // Whether the image written is the last good frame at full size with the pipelines as
+    // they are (not a preview, nor a frame of pipelines a failed edit built).
+    let mut on_disk_current = true;
     let watcher = Watcher::new(shaders, Some(scene)).map_err(|e| anyhow!(e))?;
     eprintln!("watching {} and {}; writing {} (Ctrl-C or end of input stops)", shaders.display(), scene.display(), out.display());
 
@@ -668,9 +671,11 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
             let line = match recovered {
                 Ok(snap) => {
                     last_good = snap;
+                    on_disk_current = true;
                     serde_json::json!({"device_lost": why, "recovered": true, "pipeline_errors": live.renderer.cache.error_lines(), "latency_ms": at.elapsed().as_secs_f64() * 1e3})
                 }
                 Err(e) => {
+                    on_disk_current = false;
                     eprintln!("no new device yet: {e}");
                     std::thread::sleep(std::time::Duration::from_secs(1));
                     serde_json::json!({"device_lost": why, "recovered": false, "error": e})
@@ -683,6 +688,7 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
         }
         let changes = watcher.poll(std::time::Duration::from_millis(50)).map_err(|e| anyhow!(e))?;
         for c in changes {
+            let builds = live.renderer.cache.builds();
             let mut report = match &c.change {
                 // With a budget the pipelines the frame runs are built first, the preview
                 // rendered with them, then the others built before the full-size frame.
@@ -691,10 +697,16 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 Change::Preset => live.reload_preset(),
             };
             let mut first_pixels = None;
+            // Every pipeline the frame runs came out with its running code (a comment, a
+            // function none of them calls): the image written is the edit's already, and a
+            // render would only hold up the next edit (and show a preview of the same frame).
+            let same_frame = report.ok && on_disk_current && matches!(c.change, Change::Shader(_)) && live.renderer.cache.builds() == builds;
             // A tone-map or FXAA edit runs those passes again over the last frame's HDR image:
             // the frame a whole render would give, so no preview comes first.
             let mut shown = None;
-            if report.ok && matches!(c.change, Change::Shader(_)) {
+            if same_frame {
+                shown = Some(last_good.clone());
+            } else if report.ok && matches!(c.change, Change::Shader(_)) {
                 match live.rerender_display_snapshot(w, h) {
                     Some(Ok((_, snap))) => match capture::write_png(out, w, h, &snap.rgba) {
                         Ok(()) => shown = Some(snap),
@@ -709,6 +721,7 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 if !choice.is_full() {
                     match write(&mut live, &mut budget, &choice) {
                         Ok(_) => {
+                            on_disk_current = false;
                             report.preview_scale = Some(choice.scale);
                             report.preview_lowered = choice.lowered.clone();
                             first_pixels = Some(c.at.elapsed().as_secs_f64() * 1e3);
@@ -721,17 +734,23 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
             if let Some(snap) = shown.take().filter(|_| report.ok) {
                 report.diff = pavilion::capture::diff::diff(&last_good, &snap);
                 last_good = snap;
+                on_disk_current = true;
             } else if report.ok {
                 match write(&mut live, &mut budget, &Choice::none()) {
                     Ok(snap) => {
                         report.diff = pavilion::capture::diff::diff(&last_good, &snap);
                         last_good = snap;
+                        on_disk_current = true;
                     }
                     Err(e) => {
                         report.ok = false;
                         report.errors.push(pavilion::live::ErrorLoc { path: out.display().to_string(), line: 0, col: 0, message: e.to_string() });
                     }
                 }
+            }
+            if !report.ok && live.renderer.cache.builds() != builds {
+                // Some pipelines took the failed edit's code: the next edit's frame is new.
+                on_disk_current = false;
             }
             let done = c.at.elapsed().as_secs_f64() * 1e3;
             report.latency_ms = first_pixels.unwrap_or(done);

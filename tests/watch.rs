@@ -67,19 +67,23 @@ fn spawn_watch(preset: &std::path::Path, shaders: &std::path::Path, out: &std::p
 
 /// With a budget the frame cannot meet, the first pixels after an edit are a smaller frame
 /// scaled up to the output size; the full-size frame follows and is the one left on disk.
-/// Without one, every frame is full size.
+/// Without one, every frame is full size. An edit that leaves every pipeline's code as it was
+/// (a comment) renders nothing: the image on disk is its frame already.
 #[test]
 fn watch_shows_an_edit_first_at_the_budget_then_refines() {
     let shaders = common::shader_copy();
     let dir = tempfile::tempdir().expect("tmp");
     let preset = common::repo().join("scenes/tests/sky_only.ron");
-    let tonemap = shaders.path().join("passes/tonemap.wgsl");
-    let good = std::fs::read_to_string(&tonemap).expect("read");
+    // A pass before the display passes: a tone-map edit would only run those again.
+    let sky = shaders.path().join("passes/sky.wgsl");
+    let good = std::fs::read_to_string(&sky).expect("read");
     for (budget, previews) in [("0.001", true), ("0", false)] {
         let out = dir.path().join(format!("frame{budget}.png"));
         let (mut child, rx) = spawn_watch(&preset, shaders.path(), &out, &["--size", "96x54", "--budget", budget]);
         let full = image::open(&out).expect("first image").to_rgba8();
-        save_by_rename(&tonemap, &format!("{good}\n// budget {budget}\n"));
+        // A function nothing calls: new code to build, the same image.
+        let unused = format!("{good}\nfn unused_by_budget() -> f32 {{ return {budget}; }}\n");
+        save_by_rename(&sky, &unused);
         let r = next_line(&rx);
         assert_eq!(r["ok"], true, "{r}");
         let latency = r["latency_ms"].as_f64().expect("latency");
@@ -92,7 +96,14 @@ fn watch_shows_an_edit_first_at_the_budget_then_refines() {
         }
         let after = image::open(&out).expect("image").to_rgba8();
         assert_eq!((after.width(), after.height()), (96, 54));
-        assert_eq!(after.as_raw(), full.as_raw(), "a comment changes nothing in the refined frame");
+        assert_eq!(after.as_raw(), full.as_raw(), "a function nothing calls changes nothing in the refined frame");
+        let written = modified(&out);
+        save_by_rename(&sky, &format!("{unused}// a comment\n"));
+        let r = next_line(&rx);
+        assert_eq!((r["ok"].clone(), r["pipelines_rebuilt"].clone()), (true.into(), 0.into()), "{r}");
+        assert!(r.get("preview_scale").is_none() && r.get("refined_latency_ms").is_none(), "no preview of the same frame: {r}");
+        assert_eq!(r["diff"]["changed_fraction"], 0.0, "{r}");
+        assert_eq!(modified(&out), written, "the image is not written again");
         drop(child.stdin.take());
         assert!(child.wait().expect("wait").success());
     }
@@ -108,12 +119,13 @@ fn watch_lowers_settings_for_the_preview() {
     let preset = dir.path().join("sea.ron");
     let sea = std::fs::read_to_string(common::repo().join("scenes/tests/ocean_breeze.ron")).expect("read");
     std::fs::write(&preset, sea.replace("quality: Low", "quality: High")).expect("write");
-    let tonemap = shaders.path().join("passes/tonemap.wgsl");
-    let good = std::fs::read_to_string(&tonemap).expect("read");
+    // A pass before the display passes: a tone-map edit would only run those again.
+    let sky = shaders.path().join("passes/sky.wgsl");
+    let good = std::fs::read_to_string(&sky).expect("read");
     let out = dir.path().join("frame.png");
     let (mut child, rx) = spawn_watch(&preset, shaders.path(), &out, &["--size", "96x54", "--budget", "0.001"]);
     let full = image::open(&out).expect("first image").to_rgba8();
-    save_by_rename(&tonemap, &format!("{good}\n// lowered\n"));
+    save_by_rename(&sky, &format!("{good}\nfn unused_by_the_preview() -> f32 {{ return 0.0; }}\n"));
     let r = next_line(&rx);
     assert_eq!(r["ok"], true, "{r}");
     let lowered = r["preview_lowered"].as_array().expect("settings lowered for the preview");
@@ -151,11 +163,12 @@ fn watch_reloads_shaders_and_presets_and_keeps_the_last_good_image() {
     assert_eq!(std::fs::read(&out).expect("image"), first, "a broken shader leaves the image as it was");
     assert_eq!(modified(&out), t0);
 
-    // 2. Fix it: a new image, same pixels as before the break.
+    // 2. Fix it: the running pipeline is the good one still, so the image on disk is the
+    // fix's frame already and is not written again.
     save_by_rename(&tonemap, &good);
     let r = next_line(&rx);
     assert_eq!(r["ok"], true, "{r}");
-    assert!(modified(&out) > t0 || std::fs::read(&out).expect("image") != first, "the image was rewritten");
+    assert_eq!(modified(&out), t0, "nothing the frame runs changed");
     assert_eq!(std::fs::read(&out).expect("image"), first);
     // Against the last good frame (the one before the break) nothing changed.
     let d = &r["diff"];

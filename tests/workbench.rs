@@ -416,13 +416,22 @@ fn a_saved_shader_asks_for_its_frame_at_once_and_a_broken_one_renders_nothing() 
     // asked for when the reload's answer came.
     assert_eq!(h.state().frame_counts(), (asked + 1, shown + 1));
 
+    // A comment: every pipeline keeps its code, so the refined frame on screen is the edit's
+    // and no preview of it is rendered.
+    let lines = h.state().console().len();
+    edit("    return vec4<f32>(m * 0.5, 1.0);", "    return vec4<f32>(m * 0.5, 1.0); // halved");
+    assert!(step_until(&mut h, |w| reloaded(w, lines)), "{:?}", h.state().console());
+    settle(&mut h);
+    assert_eq!(h.state().frame_counts(), (asked + 2, shown + 1), "{:?}", h.state().console());
+    assert!(h.state().shown().1 == edited && h.state().shown_refined());
+
     // A broken save: its error is reported, and no frame is rendered (it would be the same).
     let lines = h.state().console().len();
-    edit("    return vec4<f32>(m * 0.5, 1.0);", "    return vec4<f32>(m * 0.5, 1.0;");
+    edit("    return vec4<f32>(m * 0.5, 1.0); // halved", "    return vec4<f32>(m * 0.5, 1.0;");
     let failed = |w: &Workbench| w.console()[lines..].iter().any(|l| l.contains("passes/tonemap.wgsl:"));
     assert!(step_until(&mut h, failed), "{:?}", h.state().console());
     settle(&mut h);
-    assert_eq!(h.state().frame_counts(), (asked + 2, shown + 1), "{:?}", h.state().console());
+    assert_eq!(h.state().frame_counts(), (asked + 3, shown + 1), "{:?}", h.state().console());
     assert!(h.state().shown().1 == edited, "the last good frame stays on screen");
     // Its fix renders again.
     edit("    return vec4<f32>(m * 0.5, 1.0;", "    return vec4<f32>(m * 0.25, 1.0);");

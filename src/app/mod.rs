@@ -826,9 +826,16 @@ impl Workbench {
             };
             match reply {
                 Reply::Frame(f) => self.show(*f),
-                Reply::Cancelled { generation } => {
+                Reply::Cancelled { generation } | Reply::Same { generation } => {
                     if self.in_flight.is_some_and(|(g, _, _)| g <= generation) {
                         self.in_flight = None;
+                    }
+                    // An edit that changed nothing the frame runs: its pixels are on screen.
+                    if matches!(reply, Reply::Same { .. })
+                        && let Some((at, _)) = self.pending_edit.filter(|&(_, g)| generation >= g)
+                    {
+                        self.pending_edit = None;
+                        self.record(|s| s.edit_to_pixels_ms.push(at.elapsed().as_secs_f64() * 1e3));
                     }
                     // A preview shown while an edit was waiting (its refinement not scheduled),
                     // then the edit's frame skipped as the same one: the refinement is still due.

@@ -62,6 +62,19 @@ impl Asked {
     fn of(r: &Request) -> Asked {
         Asked { preset: r.preset.clone(), b: r.b.clone(), size: (r.width, r.height), full: r.full, tap: r.tap, side: r.side }
     }
+
+    /// The refined frame a preview request stands for: the preset before the budget lowered
+    /// it, at the refined size.
+    fn refined_of(r: &Request) -> Asked {
+        let preset = r.budget_base.as_deref().unwrap_or(&r.preset).clone();
+        Asked { preset, b: r.b.clone(), size: r.refined_size, full: true, tap: r.tap, side: r.side }
+    }
+
+    /// Whether the frame on screen, rendered for `self`, answers `r` (its own frame, or the
+    /// refined frame its preview would stand in for).
+    fn answers(&self, r: &Request) -> bool {
+        *self == Asked::of(r) || (self.full && *self == Asked::refined_of(r))
+    }
 }
 
 /// A rendered frame: the shown tap of A (and B), copied to textures of their own.
@@ -153,6 +166,9 @@ pub enum Reply {
     Frame(Box<Rendered>),
     /// The frame was cancelled part way (see [`RenderThread::cancel`]); nothing to show.
     Cancelled { generation: u64 },
+    /// The frame asked for right behind a reload is the one on screen: the reload failed
+    /// before building anything, or left every pipeline's code as it was (a comment).
+    Same { generation: u64 },
     /// A shader reload (or a return to the previous version) and every pipeline's errors after it.
     Reloaded { reload: Reload, at: Instant, errors: Vec<String>, previous: Option<String> },
     /// The pipelines a reload left for after the next frame (no frame had used them) are
@@ -417,9 +433,13 @@ impl Worker {
                     self.unchanged = false;
                 }
                 let reply = match c {
-                    // A typo's save: its frame would be the one on screen again.
-                    Command::Render(r) if Some(i) == newest && r.after_reload && self.unchanged && self.asked.as_ref() == Some(&Asked::of(&r)) => {
-                        Some(Reply::Cancelled { generation: r.generation })
+                    // A typo's save, or a comment's: its frame would be the one on screen again.
+                    Command::Render(r) if Some(i) == newest && r.after_reload && self.unchanged && self.asked.as_ref().is_some_and(|a| a.answers(&r)) => {
+                        // Before and after are the same frame (compared once it is answered).
+                        if let Some(due) = self.compare_due.as_mut() {
+                            due.after = After::Same;
+                        }
+                        Some(Reply::Same { generation: r.generation })
                     }
                     Command::Render(r) if Some(i) == newest => {
                         let asked = Asked::of(&r);
@@ -432,9 +452,10 @@ impl Worker {
                     Command::ReloadShader { rel, at } => {
                         let builds = self.live.renderer.cache.builds();
                         let reply = self.reload(&rel, at);
-                        // A failed reload that built nothing left every pipeline as it was.
-                        let failed = matches!(&reply, Reply::Reloaded { reload, .. } if !reload.ok);
-                        if !failed || self.live.renderer.cache.builds() != builds {
+                        // A reload that built nothing (it failed, or every pipeline the last
+                        // frame ran kept its code; the others wait, and that frame does not run
+                        // them) left that frame as it was.
+                        if self.live.renderer.cache.builds() != builds {
                             self.unchanged = false;
                         }
                         Some(reply)
@@ -467,7 +488,7 @@ impl Worker {
                     self.params_version = version;
                     Reply::ShaderParams(self.live.renderer.cache.shader_params())
                 });
-                let framed = matches!(reply, Some(Reply::Frame(_)));
+                let framed = matches!(reply, Some(Reply::Frame(_) | Reply::Same { .. }));
                 if !self.send(params.into_iter().chain(reply)) {
                     return;
                 }
