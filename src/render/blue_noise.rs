@@ -39,8 +39,8 @@ impl Energy {
     /// The tightest cluster among set pixels, or the largest void among unset ones.
     fn extreme(&self, set: &[bool], want_set: bool) -> usize {
         let mut best = usize::MAX;
-        for i in 0..set.len() {
-            if set[i] != want_set {
+        for (i, &is_set) in set.iter().enumerate() {
+            if is_set != want_set {
                 continue;
             }
             let better = best == usize::MAX

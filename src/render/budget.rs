@@ -315,7 +315,10 @@ impl FrameBudget {
         for (name, ms) in samples {
             // The whole frame's time (no timestamps) holds any pass's compiling.
             let compiling = if name == "frame" { !report.first_use.is_empty() } else { report.first_use.contains(&name) };
-            if !(ms > 0.0) || compiling {
+            // Not `ms <= 0.0`: a NaN time is not learned either.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            let unusable = !(ms > 0.0);
+            if unusable || compiling {
                 continue;
             }
             let key = self.setting(preset, name);
@@ -394,7 +397,10 @@ impl FrameBudget {
             fixed + pixels * (s * s) as f64
         };
         let mut choice = Choice { predicted_ms: total(&settings, max_scale), scale: max_scale, ..Choice::none() };
-        if !(budget_ms > 0.0) || settings.is_empty() || choice.predicted_ms <= budget_ms {
+        // Not `budget_ms <= 0.0`: a NaN budget is no budget either.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let no_budget = !(budget_ms > 0.0);
+        if no_budget || settings.is_empty() || choice.predicted_ms <= budget_ms {
             return choice;
         }
         // Lower settings while the frame is over the budget: least error per ms first, the

@@ -15,7 +15,7 @@ pub fn to_glb(asset: &AssetData) -> Result<Vec<u8>, String> {
     let mut views: Vec<Value> = Vec::new();
     let mut accessors: Vec<Value> = Vec::new();
     let mut push_view = |bin: &mut Vec<u8>, data: &[u8], target: Option<u32>| -> usize {
-        while bin.len() % 4 != 0 {
+        while !bin.len().is_multiple_of(4) {
             bin.push(0);
         }
         let mut v = json!({ "buffer": 0, "byteOffset": bin.len(), "byteLength": data.len() });
@@ -119,7 +119,7 @@ pub fn to_glb(asset: &AssetData) -> Result<Vec<u8>, String> {
         .iter()
         .map(|n| json!({ "mesh": n.mesh, "matrix": n.world_from_local.to_cols_array() }))
         .collect();
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let doc = json!({

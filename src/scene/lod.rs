@@ -56,7 +56,7 @@ fn key(p: [f32; 3]) -> [u32; 3] {
 /// one whose indices do not form triangles of its vertices).
 pub fn build(vertices: &[Vertex], indices: &[u32]) -> Vec<Cluster> {
     let tris = indices.len() / 3;
-    if tris < MIN_TRIANGLES || indices.len() % 3 != 0 || indices.iter().any(|&i| i as usize >= vertices.len()) {
+    if tris < MIN_TRIANGLES || !indices.len().is_multiple_of(3) || indices.iter().any(|&i| i as usize >= vertices.len()) {
         return Vec::new();
     }
     let pos = |i: u32| Vec3::from(vertices[i as usize].position);

@@ -27,12 +27,11 @@ pub fn key_spans(src: &str) -> Vec<KeySpan> {
     let mut stack: Vec<Frame> = vec![Frame { prefix: String::new(), list: false, index: 0, key: None }];
     let mut i = 0;
     let close_key = |stack: &mut Vec<Frame>, open: &mut Vec<usize>, out: &mut Vec<KeySpan>, at: usize| {
-        if let Some(f) = stack.last_mut() {
-            if f.key.take().is_some() {
-                if let Some(k) = open.pop() {
-                    out[k].end_offset = at;
-                }
-            }
+        if let Some(f) = stack.last_mut()
+            && f.key.take().is_some()
+            && let Some(k) = open.pop()
+        {
+            out[k].end_offset = at;
         }
     };
     while i < b.len() {

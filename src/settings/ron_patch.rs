@@ -111,7 +111,7 @@ pub fn patch(old: &str, old_canonical: &str, new: &str) -> Option<String> {
         };
         edits.push((at, 0, node.render()));
     }
-    edits.sort_by(|a, b| b.0.cmp(&a.0));
+    edits.sort_by_key(|e| std::cmp::Reverse(e.0));
     let mut out = old.to_owned();
     for (at, len, text) in edits {
         out.replace_range(at..at + len, &text);

@@ -211,12 +211,9 @@ pub fn undecorate(text: &str) -> String {
             continue;
         };
         out.push_str(&head[..name_start]);
-        match base32_decode(&after[..end]) {
-            Some(module) => {
-                out.push_str(&module);
-                out.push_str("::");
-            }
-            None => {}
+        if let Some(module) = base32_decode(&after[..end]) {
+            out.push_str(&module);
+            out.push_str("::");
         }
         out.push_str(&head[name_start..]);
         rest = &after[end + 1..];

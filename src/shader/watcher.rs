@@ -88,10 +88,10 @@ impl Watcher {
                             continue;
                         }
                         for p in &ev.event.paths {
-                            if let Some(change) = self.classify(p) {
-                                if !out.iter().any(|c| c.change == change) {
-                                    out.push(Changed { change, at: ev.time });
-                                }
+                            if let Some(change) = self.classify(p)
+                                && !out.iter().any(|c| c.change == change)
+                            {
+                                out.push(Changed { change, at: ev.time });
                             }
                         }
                     }

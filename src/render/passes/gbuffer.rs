@@ -159,7 +159,10 @@ impl GBufferPass {
 /// is outside the frustum is not drawn. At 0 every cluster in view is drawn at full detail
 /// (culling alone changes no pixel); `None` (every mesh whole) only for a bound below 0.
 pub fn lod_pick(camera: &crate::scene::camera::Camera, height: u32, error_px: f32) -> Option<impl Fn(glam::Vec3, f32, &[f32]) -> Option<usize> + use<>> {
-    if !(error_px >= 0.0) {
+    // Not `error_px < 0.0`: a NaN bound keeps every mesh whole too.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    let whole = !(error_px >= 0.0);
+    if whole {
         return None;
     }
     let frustum = crate::render::scene_gpu::Frustum::new(camera.clip_from_world(), false);

@@ -421,8 +421,7 @@ pub fn fit_cascades(frame: &FrameSetup, casters: (Vec3, Vec3), p: &ShadowParams,
         .collect();
     let mut out: CascadesGpu = bytemuck::Zeroable::zeroed();
     let mut start = near;
-    for i in 0..count as usize {
-        let end = splits[i];
+    for (i, &end) in splits.iter().enumerate().take(count as usize) {
         let corners = cam.frustum_corners(start, end);
         let centre = corners.iter().copied().sum::<Vec3>() / 8.0;
         let radius = corners.iter().map(|c| c.distance(centre)).fold(0.0, f32::max);
