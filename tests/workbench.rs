@@ -855,4 +855,21 @@ fn the_workbench_survives_losing_the_device() {
     assert!(step_until(&mut h, |w| w.console().iter().filter(|l| l.starts_with("reloaded")).count() > reloads), "{:?}", h.state().console());
     settle(&mut h);
     assert!(warmth(&h.state().shown().1) * before.signum() > 2.0, "the file's own version on the new device");
+
+    // A save whose reload the renderer has not answered when the device goes: the new device
+    // reads the file again, whatever the old renderer did with it.
+    let reloaded = |w: &Workbench| w.console().iter().filter(|l| l.starts_with("reloaded")).count();
+    let before_loss = reloaded(h.state());
+    std::fs::write(&tonemap, &swapped).expect("write");
+    // The step that sends the reload (the workbench is busy from then on); the next, before
+    // it takes the answer, finds the device lost.
+    assert!(step_until(&mut h, |w| !w.idle()), "{:?}", h.state().console());
+    assert_eq!(reloaded(h.state()), before_loss, "not answered yet");
+    assert!(h.state_mut().lose_device());
+    let again = |w: &Workbench| w.console().iter().any(|l| l.starts_with("reloading passes/tonemap.wgsl again"));
+    assert!(step_within(&mut h, 2000, again), "{:?}", h.state().console());
+    // Answered by the new renderer (the old one's answer, if it gave one, was not taken).
+    assert!(step_within(&mut h, 2000, |w| reloaded(w) > before_loss), "{:?}", h.state().console());
+    settle(&mut h);
+    assert!(swapped_shown(&h.state().shown().1), "the save made while the device went reached the screen: {:?}", h.state().console());
 }

@@ -367,8 +367,9 @@ pub struct Workbench {
     shown_rerun: bool,
     /// The viewport's size in physical pixels when the last frame was asked for.
     asked_size: (u32, u32),
-    /// Shader reloads sent and not answered: when the file changed, the first frame to show it.
-    reloads: std::collections::VecDeque<(Instant, u64)>,
+    /// Shader reloads sent and not answered: when the file changed, the first frame to show
+    /// it, and the file (None for a return to its previous version).
+    reloads: std::collections::VecDeque<(Instant, u64, Option<String>)>,
     /// The next frame asked for follows a shader reload (see `Request::after_reload`).
     reload_asked: bool,
     /// The shader file whose version before its last good reload can be gone back to.
@@ -622,7 +623,16 @@ impl Workbench {
         self.edit_split = None;
         self.in_flight = None;
         self.sent.clear();
-        self.reloads.clear();
+        // A reload the old renderer had not answered may never have run: the new one reads
+        // the file again (one that did run finds its pipelines as they are).
+        for (at, _, rel) in std::mem::take(&mut self.reloads) {
+            let Some(rel) = rel else { continue };
+            if self.thread.send(Command::ReloadShader { rel: rel.clone(), at }) {
+                self.console.push(format!("reloading {rel} again: the device was lost before its reload was answered"));
+                self.reloads.push_back((at, self.generation + 1, Some(rel)));
+                self.reload_asked = true;
+            }
+        }
         self.refine_at = None;
         self.woken = false;
         self.dirty_frame = true;
@@ -767,8 +777,8 @@ impl Workbench {
                     // The viewport's own pipelines on its thread, when the file is theirs...
                     self.viewer.reload(&rel);
                     // ... the frame's composed, validated and built on the render thread; answered in `receive`.
-                    if self.thread.send(Command::ReloadShader { rel, at: c.at }) {
-                        self.reloads.push_back((c.at, self.generation + 1));
+                    if self.thread.send(Command::ReloadShader { rel: rel.clone(), at: c.at }) {
+                        self.reloads.push_back((c.at, self.generation + 1, Some(rel)));
                         // The edit's first frame is asked for right behind it, not once its answer
                         // has waited for a UI frame (a window's present may block for its refresh).
                         self.dirty_frame = true;
@@ -844,7 +854,7 @@ impl Workbench {
                     }
                 }
                 Reply::Reloaded { reload, at, errors, previous } => {
-                    let sent = self.reloads.pop_front().map_or(self.generation + 1, |(_, g)| g);
+                    let sent = self.reloads.pop_front().map_or(self.generation + 1, |(_, g, _)| g);
                     self.log_reload(&reload, at);
                     if reload.ok {
                         self.pending_edit.get_or_insert((at, sent));
@@ -1806,7 +1816,7 @@ impl Workbench {
             if let Some(rel) = self.previous_shader.clone() {
                 let tip = "Rebuild its pipelines from the version before the last reload (a slow or wrong edit); the file on disk is not touched.";
                 if ui.button(format!("use the previous {rel}")).on_hover_text(tip).clicked() && self.thread.send(Command::PreviousShader { rel }) {
-                    self.reloads.push_back((Instant::now(), self.generation + 1));
+                    self.reloads.push_back((Instant::now(), self.generation + 1, None));
                     self.previous_shader = None;
                 }
             }
