@@ -861,13 +861,12 @@ fn the_workbench_survives_losing_the_device() {
     let reloaded = |w: &Workbench| w.console().iter().filter(|l| l.starts_with("reloaded")).count();
     let before_loss = reloaded(h.state());
     std::fs::write(&tonemap, &swapped).expect("write");
-    // The step that sends the reload (the workbench is busy from then on); the next, before
-    // it takes the answer, finds the device lost.
-    assert!(step_until(&mut h, |w| !w.idle()), "{:?}", h.state().console());
-    assert_eq!(reloaded(h.state()), before_loss, "not answered yet");
+    // The step that sends the reload; then, before another step can take its answer, the
+    // device goes and the workbench recovers.
+    assert!(step_until(&mut h, |w| w.reloads_waiting() > 0), "{:?}", h.state().console());
     assert!(h.state_mut().lose_device());
-    let again = |w: &Workbench| w.console().iter().any(|l| l.starts_with("reloading passes/tonemap.wgsl again"));
-    assert!(step_within(&mut h, 2000, again), "{:?}", h.state().console());
+    assert!(h.state_mut().recover(), "{:?}", h.state().console());
+    assert!(h.state().console().iter().any(|l| l.starts_with("reloading passes/tonemap.wgsl again")), "{:?}", h.state().console());
     // Answered by the new renderer (the old one's answer, if it gave one, was not taken).
     assert!(step_within(&mut h, 2000, |w| reloaded(w) > before_loss), "{:?}", h.state().console());
     settle(&mut h);

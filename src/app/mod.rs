@@ -738,6 +738,11 @@ impl Workbench {
         self.dirty_frame = true;
     }
 
+    /// Shader reloads sent to the renderer and not answered yet.
+    pub fn reloads_waiting(&self) -> usize {
+        self.reloads.len()
+    }
+
     /// True when nothing is waiting: no edit to render, no frame or reload on the render
     /// thread, no refinement due (tests and screenshots wait for this).
     pub fn idle(&self) -> bool {
