@@ -847,10 +847,9 @@ impl Workbench {
                     }
                     // An edit that changed nothing the frame runs: its pixels are on screen.
                     if matches!(reply, Reply::Same { .. })
-                        && let Some((at, _)) = self.pending_edit.filter(|&(_, g)| generation >= g)
+                        && let Some(ms) = self.edit_shown(generation)
                     {
-                        self.pending_edit = None;
-                        self.record(|s| s.edit_to_pixels_ms.push(at.elapsed().as_secs_f64() * 1e3));
+                        self.record(|s| s.edit_to_pixels_ms.push(ms));
                     }
                     // A preview shown while an edit was waiting (its refinement not scheduled),
                     // then the edit's frame skipped as the same one: the refinement is still due.
@@ -967,15 +966,20 @@ impl Workbench {
             self.refine_at = Some(Instant::now() + Duration::from_millis(300));
         }
         self.frames += 1;
-        let edit = self.pending_edit.filter(|&(_, g)| f.generation >= g);
-        if edit.is_some() {
-            self.pending_edit = None;
-        }
+        let edit = self.edit_shown(f.generation);
         let render_ms = f.ms;
         self.record(|s| {
             s.render_ms.push(render_ms);
-            s.edit_to_pixels_ms.extend(edit.map(|(at, _)| at.elapsed().as_secs_f64() * 1e3));
+            s.edit_to_pixels_ms.extend(edit);
         });
+    }
+
+    /// The frame of `generation` is on screen: the time from the edit it is the first to show
+    /// to now (ms), once (None when it shows no edit waiting).
+    fn edit_shown(&mut self, generation: u64) -> Option<f64> {
+        let (at, _) = self.pending_edit.filter(|&(_, g)| generation >= g)?;
+        self.pending_edit = None;
+        Some(at.elapsed().as_secs_f64() * 1e3)
     }
 
     /// Saves the preset to `path` (Save, or Save as when `path` is another file, which then
