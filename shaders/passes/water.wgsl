@@ -1,5 +1,6 @@
 // water: the ocean surface, drawn forward over the lit scene. A polar grid around the camera
-// reaches the horizon (its far vertices are clamped to the far plane rather than clipped),
+// reaches the horizon (its far vertices are clamped to the far plane rather than clipped; the
+// CPU leaves out the chunks of its wedges wholly out of view),
 // displaced by the three FFT cascades; per pixel: normals from the cascades' slopes, each
 // cascade fading out where it is finer than the pixel and its slope variance moving into the
 // glint's roughness (no shimmer at distance); the dielectric Fresnel of water; reflection of
@@ -82,16 +83,13 @@ fn geometry_fade(c: i32, dist: f32) -> f32 {
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32) -> VertexOut {
+    // Vertex seg * (rings + 1) + ring of the grid (the index buffer names each quad's corners).
+    let rings = u32(water.grid.x);
     let segments = u32(water.grid.y);
-    let quad = index / 6u;
-    let corner = index % 6u;
-    let ring = quad / segments;
-    let seg = quad % segments;
-    // Two triangles per quad: (0,0) (1,0) (0,1) / (1,0) (1,1) (0,1).
-    var dr = array<u32, 6>(0u, 1u, 0u, 1u, 1u, 0u);
-    var ds = array<u32, 6>(0u, 0u, 1u, 0u, 1u, 1u);
-    let r = ring_radius(f32(ring + dr[corner]));
-    let a = f32(seg + ds[corner]) / f32(segments) * 2.0 * PI;
+    let ring = index % (rings + 1u);
+    let seg = index / (rings + 1u);
+    let r = ring_radius(f32(ring));
+    let a = f32(seg) / f32(segments) * 2.0 * PI;
     // Snap the grid's centre so it does not slide under the camera.
     let step = 0.25;
     let centre = floor(view.camera_pos.xz / step) * step;

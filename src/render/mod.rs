@@ -295,7 +295,7 @@ impl Renderer {
         let reflection_on = passes::reflection::when(&p.reflection, &p.ocean).and(ocean.as_ref().map(|_| ()).ok_or(Skip("the ocean did not run".into()))).and_then(|()| forward.ok_or(Skip("the scene was not lit".into())));
         let mirror = f.pass("reflection", reflection_on, |f, inputs| ps.reflection.record(f, scene, &view_gpu, (frame.width, frame.height), inputs, &p.reflection));
         let water_on = ocean.clone().ok_or(Skip(if p.ocean.enabled { "the ocean did not run" } else { "passes.ocean.enabled is false" }.into()));
-        f.pass("water", water_on, |f, o| ps.water.record(f, targets, &o, &shadows, &environment, mirror.as_ref(), &p.water));
+        f.pass("water", water_on, |f, o| ps.water.record(f, targets, &frame.camera, &o, &shadows, &environment, mirror.as_ref(), &p.water));
         // 9. the sky behind the geometry and aerial perspective over it (or only its LUTs).
         let sky_on = match hdri_background {
             Some(g) => Ok(Some(g)),

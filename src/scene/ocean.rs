@@ -401,6 +401,22 @@ impl Cascade {
         Cascade { size, length, h0, slope_variance, height_variance, filtered_slope_variance }
     }
 
+    /// The largest RMS this cascade's heights reach at any time: h(k, t) is h0(k) and the
+    /// conjugate of h0(-k), each turning with the wave's frequency, so |h(k, t)| is at most
+    /// |h0(k)| + |h0(-k)| (Parseval sums the squares over the grid).
+    pub fn height_rms_bound(&self) -> f32 {
+        let n = self.size;
+        let mut sum = 0.0f64;
+        for z in 0..n {
+            for x in 0..n {
+                let opposite = ((n - z) % n) * n + (n - x) % n;
+                let a = (self.h0[z * n + x].norm() + self.h0[opposite].norm()) as f64;
+                sum += a * a;
+            }
+        }
+        sum.sqrt() as f32
+    }
+
     fn k_of(&self, m: usize, n: usize) -> Vec2 {
         let half = self.size as i32 / 2;
         Vec2::new((m as i32 - half) as f32, (n as i32 - half) as f32) * (TAU / self.length)
@@ -664,6 +680,27 @@ mod tests {
         let mean_sq = f.height.iter().map(|h| h * h).sum::<f32>() / f.height.len() as f32;
         let sum: f32 = c.h_at(1.0).iter().map(|v| v.norm_sqr()).sum();
         assert!((mean_sq - sum).abs() / sum < 1e-3, "{mean_sq} vs {sum}");
+    }
+
+    #[test]
+    fn the_heights_stay_within_their_rms_bound_at_every_time() {
+        for cascade in 0..3 {
+            let c = Cascade::new(&params(), cascade, 64);
+            let bound = c.height_rms_bound();
+            assert!(bound > 0.0 && bound.is_finite());
+            let mut largest_rms = 0.0f32;
+            for t in [0.0, 0.7, 3.1, 11.9, 47.3] {
+                let f = reference_fields(&c, t, 1.0);
+                let rms = (f.height.iter().map(|h| h * h).sum::<f32>() / f.height.len() as f32).sqrt();
+                assert!(rms <= bound * 1.0001, "cascade {cascade} t {t}: RMS {rms} over the bound {bound}");
+                let peak = f.height.iter().map(|h| h.abs()).fold(0.0, f32::max);
+                let across = f.dx.iter().zip(&f.dz).map(|(x, z)| x.hypot(*z)).fold(0.0, f32::max);
+                assert!(peak <= 6.0 * bound && across <= 6.0 * bound, "cascade {cascade} t {t}: peak {peak}, across {across}, bound {bound}");
+                largest_rms = largest_rms.max(rms);
+            }
+            // Not so loose that it culls nothing: within twice the RMS the heights reach.
+            assert!(bound < 2.0 * largest_rms, "cascade {cascade}: bound {bound} against RMS {largest_rms}");
+        }
     }
 
     #[test]

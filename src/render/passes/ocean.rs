@@ -158,6 +158,9 @@ pub struct OceanFields {
     pub wind: ([f32; 2], f32),
     /// Expected significant wave height (m; 0 for Phillips, whose units are not metres).
     pub hs_m: f32,
+    /// How far the drawn surface can move from its grid point (the displacement's units, m
+    /// but for Phillips): across, along the vertical. See [`OceanPass::reach`].
+    pub reach: [f32; 2],
 }
 
 /// A view's ocean history: the foam carries from frame to frame (see [`crate::render::View`]).
@@ -210,6 +213,9 @@ pub struct OceanPass {
     pub lengths: [f32; CASCADES],
     /// Expected significant wave height of the sampled sea, 4 σ of its heights (m).
     pub hs_m: f32,
+    /// The largest RMS the sampled heights reach at any time, summed over the cascades (the
+    /// displacement's units): per wave vector |h(k, t)| ≤ |h0(k)| + |h0(-k)|.
+    pub height_rms_bound: f32,
     pub uploads: u32,
     /// Reuse the last run's fields when nothing they depend on changed (default true; off
     /// runs the ocean every frame, for timing it).
@@ -235,6 +241,7 @@ impl OceanPass {
             slopes: SlopeBudget::default(),
             lengths: crate::scene::ocean::PATCH_LENGTHS,
             hs_m: 0.0,
+            height_rms_bound: 0.0,
             uploads: 0,
             reuse: true,
             last_run: None,
@@ -295,10 +302,12 @@ impl OceanPass {
         if self.spectrum_of.as_ref() != Some(&key) {
             let mut h0 = Vec::with_capacity(CASCADES * n * n);
             let (mut resolved, mut heights, mut filtered_out) = ([0.0; CASCADES], 0.0, [0.0; CASCADES]);
+            let mut rms_bound = 0.0;
             for (i, r) in resolved.iter_mut().enumerate() {
                 let c = Cascade::new(p, i, n);
                 *r = c.slope_variance;
                 heights += c.height_variance;
+                rms_bound += c.height_rms_bound();
                 filtered_out[i] = (c.slope_variance - c.filtered_slope_variance).max(0.0);
                 h0.extend(c.h0.iter().map(|v| [v.re, v.im]));
             }
@@ -306,6 +315,7 @@ impl OceanPass {
             self.lengths = patch_lengths(p);
             // Phillips is in the seed's units, not metres.
             self.hs_m = if p.spectrum == crate::settings::passes::SpectrumKind::Phillips { 0.0 } else { 4.0 * heights.sqrt() };
+            self.height_rms_bound = rms_bound;
             f.queue.write_buffer(&sized.h0, 0, bytemuck::cast_slice(&h0));
             self.spectrum_of = Some(key);
             self.uploads += 1;
@@ -409,8 +419,18 @@ impl OceanPass {
             lengths: self.lengths,
             slopes: self.slopes,
             hs_m: self.hs_m,
+            reach: self.reach(p),
             wind: (crate::scene::ocean::wind_direction(p).to_array(), p.wind_speed),
         }
+    }
+
+    /// How far the drawn surface can move from its grid point: across (the choppy
+    /// displacement, λ times the heights' magnitude per wave) and up or down, each six times
+    /// the heights' largest RMS. A Gaussian sea passes six sigma at one point in 10⁹; a single
+    /// swell, a sinusoid, peaks at 1.4 times its RMS.
+    pub fn reach(&self, p: &OceanParams) -> [f32; 2] {
+        let v = 6.0 * self.height_rms_bound;
+        [v * p.choppiness.abs(), v]
     }
 
     pub fn size(&self) -> Option<usize> {
