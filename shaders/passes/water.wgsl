@@ -179,10 +179,15 @@ fn screen_reflection(origin: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
     let dclip = view.clip_from_world * vec4<f32>(dir, 0.0);
     // Steps grow with the square of their index: fine near the water, coarse far out.
     let step = 1.0 / f32(steps);
+    // The march only finds the first step behind the opaque depth; what is done with it comes
+    // after the loop (a driver that runs both sides of a branch runs that once, not per step).
+    var found = false;
+    var hit_uv = vec2<f32>(0.0);
+    var hit_depth = 0.0;
+    var hit_t = 0.0;
     for (var i = 1u; i <= steps; i++) {
         let s = f32(i) * step;
         let t = max_d * s * s;
-        let p = origin + dir * t;
         let clip = clip0 + dclip * t;
         if clip.w <= 0.0 {
             break;
@@ -195,16 +200,23 @@ fn screen_reflection(origin: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
         let scene = textureLoad(scene_depth, vec2<i32>(uv * view.viewport.xy), 0);
         // Reverse-Z: the ray is behind the opaque surface when its depth is smaller.
         if scene > 0.0 && ndc.z < scene {
-            let hit = world_from_pixel(view, uv * view.viewport.xy, scene);
-            // Reject hits far from the ray (the surface is in front of, not at, the ray).
-            if length(hit - p) < t * 0.25 + 0.5 {
-                let edge = saturate(min(min(uv.x, 1.0 - uv.x), min(uv.y, 1.0 - uv.y)) * 10.0);
-                return vec4<f32>(textureSampleLevel(scene_color, linear_sampler, uv, 0.0).rgb, edge);
-            }
+            found = true;
+            hit_uv = uv;
+            hit_depth = scene;
+            hit_t = t;
             break;
         }
     }
-    return vec4<f32>(0.0);
+    if !found {
+        return vec4<f32>(0.0);
+    }
+    let hit = world_from_pixel(view, hit_uv * view.viewport.xy, hit_depth);
+    // Reject hits far from the ray (the surface is in front of, not at, the ray).
+    if !(length(hit - (origin + dir * hit_t)) < hit_t * 0.25 + 0.5) {
+        return vec4<f32>(0.0);
+    }
+    let edge = saturate(min(min(hit_uv.x, 1.0 - hit_uv.x), min(hit_uv.y, 1.0 - hit_uv.y)) * 10.0);
+    return vec4<f32>(textureSampleLevel(scene_color, linear_sampler, hit_uv, 0.0).rgb, edge);
 }
 
 /// Width of a whitecap patch across the wind, metres (default 1.5). Along the wind patches are
