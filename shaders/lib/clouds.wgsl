@@ -123,6 +123,9 @@ fn phase_dual(c: CloudParams, cos_theta: f32, scale: f32) -> f32 {
     return mix(hg_phase(c.phase.y * scale, cos_theta), hg_phase(c.phase.x * scale, cos_theta), c.phase.z);
 }
 
+// Steps of the march whose densities are found before their light is marched.
+const CLOUD_BLOCK: u32 = 16u;
+
 // rgb in-scattered luminance (pre-exposed), a transmittance of the march.
 struct CloudSample {
     rgb: vec3<f32>,
@@ -184,45 +187,65 @@ fn march_clouds_full(view: View, atm: Atmosphere, c: CloudParams, shape_tex: tex
             var trans = 1.0;
             var weighted = 0.0;
             var wsum = 0.0;
-            for (var i = 0u; i < n; i++) {
-                let tt = t0 + (f32(i) + jitter) * dt;
-                let p = eye + dir * tt;
-                let alt = altitude_along(eye.y, dir.y, tt, planet_r);
-                let d = cloud_density(c, shape_tex, detail_tex, weather_tex, samp, tlut, lut_samp, p, alt, true);
-                if d <= 0.0 {
-                    continue;
+            // In blocks of steps: first every step's density, then the light for only those
+            // that hold cloud, in order. A driver that runs both sides of a branch (lavapipe
+            // masks its SIMD lanes) would otherwise march towards the light at every step.
+            var done = false;
+            for (var b0 = 0u; b0 < n && !done; b0 += CLOUD_BLOCK) {
+                var cloudy: array<u32, CLOUD_BLOCK>;
+                var densities: array<f32, CLOUD_BLOCK>;
+                var count = 0u;
+                for (var i = b0; i < min(b0 + CLOUD_BLOCK, n); i++) {
+                    let tt = t0 + (f32(i) + jitter) * dt;
+                    let p = eye + dir * tt;
+                    let alt = altitude_along(eye.y, dir.y, tt, planet_r);
+                    let d = cloud_density(c, shape_tex, detail_tex, weather_tex, samp, tlut, lut_samp, p, alt, true);
+                    // Not `d > 0.0`: a NaN density is lit, as it always was.
+                    if !(d <= 0.0) {
+                        cloudy[count] = i;
+                        densities[count] = d;
+                        count++;
+                    }
                 }
-                let sigma = d * c.shape.x;
-                let tau_l = light_optical_depth(c, shape_tex, detail_tex, weather_tex, samp, tlut, lut_samp, p, alt, light_steps);
-                let tl = light_transmittance(atm, tlut, lut_samp, atm.radii.x + alt * 0.001, c.light_dir.y);
-                // Multiple scattering: octaves with weaker extinction, contribution and anisotropy.
-                var ms = 0.0;
-                var a = 1.0;
-                var b = 1.0;
-                var g = 1.0;
-                for (var o = 0; o < 3; o++) {
-                    ms += b * phase_dual(c, cos_l, g) * exp(-tau_l * a);
-                    a *= 0.5;
-                    b *= 0.5;
-                    g *= 0.5;
-                }
-                // Light that diffused through a thick layer: the diffusion limit, ~1 / (1 + 0.15 tau).
-                let diffuse = 0.5 / (4.0 * PI) / (1.0 + 0.15 * tau_l) * limb;
-                let powder = mix(1.0, 1.0 - exp(-2.0 * sigma * 60.0), c.phase.w * saturate(0.5 - 0.5 * cos_l) * 2.0);
-                let h = height_fraction(c, alt);
-                let ambient = mix(c.ambient_bottom.rgb, c.ambient_top.rgb, h) * c.light.x * limb;
-                let s = sigma * (c.light_e.rgb * tl * (ms + diffuse) * powder + ambient);
-                let step_t = exp(-sigma * dt);
-                out.rgb += trans * (s - s * step_t) / max(sigma, 1e-9);
-                weighted += (trans - trans * step_t) * tt;
-                wsum += trans - trans * step_t;
-                trans *= step_t;
-                out.tau += sigma * dt;
-                if trans < 0.005 {
-                    // The rest of the ray is not marched: count it opaque, or the sun's disc
-                    // behind a thick deck would shine through the remainder.
-                    trans = 0.0;
-                    break;
+                for (var k = 0u; k < count; k++) {
+                    let i = cloudy[k];
+                    let d = densities[k];
+                    let tt = t0 + (f32(i) + jitter) * dt;
+                    let p = eye + dir * tt;
+                    let alt = altitude_along(eye.y, dir.y, tt, planet_r);
+                    let sigma = d * c.shape.x;
+                    let tau_l = light_optical_depth(c, shape_tex, detail_tex, weather_tex, samp, tlut, lut_samp, p, alt, light_steps);
+                    let tl = light_transmittance(atm, tlut, lut_samp, atm.radii.x + alt * 0.001, c.light_dir.y);
+                    // Multiple scattering: octaves with weaker extinction, contribution and anisotropy.
+                    var ms = 0.0;
+                    var a = 1.0;
+                    var b = 1.0;
+                    var g = 1.0;
+                    for (var o = 0; o < 3; o++) {
+                        ms += b * phase_dual(c, cos_l, g) * exp(-tau_l * a);
+                        a *= 0.5;
+                        b *= 0.5;
+                        g *= 0.5;
+                    }
+                    // Light that diffused through a thick layer: the diffusion limit, ~1 / (1 + 0.15 tau).
+                    let diffuse = 0.5 / (4.0 * PI) / (1.0 + 0.15 * tau_l) * limb;
+                    let powder = mix(1.0, 1.0 - exp(-2.0 * sigma * 60.0), c.phase.w * saturate(0.5 - 0.5 * cos_l) * 2.0);
+                    let h = height_fraction(c, alt);
+                    let ambient = mix(c.ambient_bottom.rgb, c.ambient_top.rgb, h) * c.light.x * limb;
+                    let s = sigma * (c.light_e.rgb * tl * (ms + diffuse) * powder + ambient);
+                    let step_t = exp(-sigma * dt);
+                    out.rgb += trans * (s - s * step_t) / max(sigma, 1e-9);
+                    weighted += (trans - trans * step_t) * tt;
+                    wsum += trans - trans * step_t;
+                    trans *= step_t;
+                    out.tau += sigma * dt;
+                    if trans < 0.005 {
+                        // The rest of the ray is not marched: count it opaque, or the sun's disc
+                        // behind a thick deck would shine through the remainder.
+                        trans = 0.0;
+                        done = true;
+                        break;
+                    }
                 }
             }
             out.a = trans;
