@@ -397,6 +397,12 @@ impl<'a> Frame<'a> {
         super::passes::fullscreen_pass(&mut self.enc, name, target, load, self.timer.render_pass(name))
     }
 
+    /// [`Self::fullscreen_pass`] shading only over the surfaces of `depth` (see
+    /// [`super::passes::fullscreen_over_surfaces`]).
+    pub fn fullscreen_pass_over(&mut self, name: &'static str, target: &wgpu::TextureView, load: wgpu::LoadOp<wgpu::Color>, depth: &wgpu::TextureView) -> wgpu::RenderPass<'_> {
+        super::passes::fullscreen_pass_with_depth(&mut self.enc, name, target, load, Some(depth), self.timer.render_pass(name))
+    }
+
     /// Submits the frame, waits for it, and returns the log with each pass's GPU time (the
     /// sum of every wgpu pass recorded under its name).
     pub fn finish(mut self) -> Vec<PassRun> {

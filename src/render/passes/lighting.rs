@@ -124,8 +124,9 @@ pub struct LightingPass {
 
 impl LightingPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
-        let pipeline = cache.register(&PIPELINE, super::fullscreen(HDR_FORMAT));
-        let variance_pipeline = cache.register(&VARIANCE_PIPELINE, super::fullscreen(HDR_FORMAT));
+        // The sky's pixels stay black: only the surfaces are lit.
+        let pipeline = cache.register(&PIPELINE, super::fullscreen_over_surfaces(HDR_FORMAT));
+        let variance_pipeline = cache.register(&VARIANCE_PIPELINE, super::fullscreen_over_surfaces(HDR_FORMAT));
         let uniform = super::uniform_buffer::<LightingGpu>(device, "lighting::params");
         let brdf_lut = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("lighting::brdf_lut"),
@@ -195,7 +196,7 @@ impl LightingPass {
         let g2 = super::bind_group(f.device, "lighting::environment", f.cache.layout(id, 2), &ibl);
         let Some(pipeline) = f.cache.get_render(id) else { return Err(Skip::NOT_COMPILED) };
         let clear = wgpu::LoadOp::Clear(wgpu::Color::BLACK);
-        let mut pass = f.fullscreen_pass("lighting", &targets.hdr.view, clear);
+        let mut pass = f.fullscreen_pass_over("lighting", &targets.hdr.view, clear, &gbuf.depth);
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &g0, &[]);
         pass.set_bind_group(1, &g1, &[]);

@@ -294,6 +294,19 @@ pub fn fullscreen_pass<'e>(
     load: wgpu::LoadOp<wgpu::Color>,
     timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) -> wgpu::RenderPass<'e> {
+    fullscreen_pass_with_depth(enc, label, target, load, None, timestamps)
+}
+
+/// [`fullscreen_pass`] with the frame's depth bound read-only, for a pipeline of
+/// [`fullscreen_over_surfaces`]; the passes may read the same depth as a texture.
+pub fn fullscreen_pass_with_depth<'e>(
+    enc: &'e mut wgpu::CommandEncoder,
+    label: &'static str,
+    target: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+    depth: Option<&wgpu::TextureView>,
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> wgpu::RenderPass<'e> {
     enc.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -302,10 +315,31 @@ pub fn fullscreen_pass<'e>(
             resolve_target: None,
             ops: wgpu::Operations { load, store: wgpu::StoreOp::Store },
         })],
-        depth_stencil_attachment: None,
+        depth_stencil_attachment: depth.map(|view| wgpu::RenderPassDepthStencilAttachment { view, depth_ops: None, stencil_ops: None }),
         timestamp_writes: timestamps,
         occlusion_query_set: None,
         multiview_mask: None,
+    })
+}
+
+/// Pipeline state of a full-screen pass that shades only the pixels where the frame's depth
+/// holds a surface: its triangle lies at depth 0 (reverse-Z: nothing), which passes the
+/// read-only test only in front of a stored depth above 0. The sky's pixels are never shaded;
+/// a branch that returned or discarded for them saved nothing on a driver that runs both of
+/// its sides (lavapipe masks its SIMD lanes), while the depth test leaves whole blocks out.
+pub fn fullscreen_over_surfaces(format: wgpu::TextureFormat) -> PipelineKind {
+    PipelineKind::Render(RenderState {
+        scene_vertices: false,
+        position_only: false,
+        targets: vec![Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+        depth: Some(wgpu::DepthStencilState {
+            format: crate::render::targets::DEPTH_FORMAT,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        cull: None,
     })
 }
 
