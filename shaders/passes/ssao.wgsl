@@ -10,6 +10,8 @@
 // full-resolution depth: the same radius in pixels, a quarter of the work; ssao_blur brings it
 // back up. View-space positions come from depth through the perspective's own terms, not two
 // 4x4 products per sample.
+// Only the texels that see a surface are traced (fs_surfaces marks them in a depth of the
+// traced size, which the trace's pass tests against).
 // Reads: gbuffer.depth, gbuffer.normal. Writes: ssao.raw (r visibility, 1 = open; g the traced
 // pixel's view distance in metres, 0 for the sky). Taps: ssao.raw.
 #import pavilion::view::{View, world_from_pixel, view_distance}
@@ -191,6 +193,14 @@ fn gtao(pixel: vec2<f32>, noise_at: vec2<f32>, p: vec3<f32>, n: vec3<f32>) -> f3
         visibility += proj_len * (arc0 + arc1);
     }
     return visibility / f32(max(slices, 1u));
+}
+
+// The traced texels that see a surface, as a depth the trace's own pass tests against: the
+// frame's depth at the pixel each texel traces, 0 where it sees the sky.
+@fragment
+fn fs_surfaces(@builtin(position) frag: vec4<f32>) -> @builtin(frag_depth) f32 {
+    let size = vec2<i32>(textureDimensions(gbuf_depth));
+    return textureLoad(gbuf_depth, min(vec2<i32>(frag.xy) * i32(ssao.frame.z), size - 1), 0);
 }
 
 @fragment

@@ -14,8 +14,8 @@ use super::{ran, LastFrame, Outcome, Pass, PassInit, PassKnobs, Skip, TapSpec};
 use crate::render::taps::{TapKind};
 use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
-use crate::render::pipelines::{PipelineCache, PipelineId};
-use crate::render::targets::Target;
+use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind, RenderState};
+use crate::render::targets::{Target, DEPTH_FORMAT};
 use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
@@ -51,6 +51,14 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
         &[BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, F), BindingDecl::uniform(1, &crate::render::passes::ssao::SsaoGpu::LAYOUT, F)],
         &[BindingDecl::new(0, BindingKind::DepthTexture { dim: TexDim::D2 }, F), BindingDecl::new(1, BindingKind::TextureUnfilterable { dim: TexDim::D2 }, F)],
     ],
+};
+
+/// Where the traced texels see a surface, as a depth the trace's pass tests against.
+pub const SURFACES_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "ssao::surfaces",
+    shader: "passes/ssao.wgsl",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_surfaces", stage: Stage::Fragment }],
+    groups: PIPELINE.groups,
 };
 
 pub const BLUR_PIPELINE: PipelineDecl = PipelineDecl {
@@ -91,11 +99,12 @@ crate::uniform! {
 
 pub struct SsaoPass {
     pipeline: PipelineId,
+    surfaces_pipeline: PipelineId,
     blur_pipeline: PipelineId,
     uniform: wgpu::Buffer,
     blur_uniform: wgpu::Buffer,
-    /// (raw at the traced size, blurred at the frame's size).
-    pub targets: Option<(Target, Target)>,
+    /// (raw at the traced size, blurred at the frame's size, the traced size's surfaces).
+    pub targets: Option<(Target, Target, Target)>,
     /// What lighting reads when the pass is off: fully open.
     white: Target,
     written_white: bool,
@@ -104,8 +113,26 @@ pub struct SsaoPass {
 impl SsaoPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
         SsaoPass {
-            pipeline: cache.register(&PIPELINE, super::fullscreen(RAW_FORMAT)),
-            blur_pipeline: cache.register(&BLUR_PIPELINE, super::fullscreen(AO_FORMAT)),
+            // Both shade only where a surface is: the sky's texels keep the clear colour, which
+            // is what the shaders return for them.
+            pipeline: cache.register(&PIPELINE, super::fullscreen_over_surfaces(RAW_FORMAT)),
+            surfaces_pipeline: cache.register(
+                &SURFACES_PIPELINE,
+                PipelineKind::Render(RenderState {
+                    scene_vertices: false,
+                    position_only: false,
+                    targets: Vec::new(),
+                    depth: Some(wgpu::DepthStencilState {
+                        format: DEPTH_FORMAT,
+                        depth_write_enabled: Some(true),
+                        depth_compare: Some(wgpu::CompareFunction::Always),
+                        stencil: Default::default(),
+                        bias: Default::default(),
+                    }),
+                    cull: None,
+                }),
+            ),
+            blur_pipeline: cache.register(&BLUR_PIPELINE, super::fullscreen_over_surfaces(AO_FORMAT)),
             uniform: super::uniform_buffer::<SsaoGpu>(device, "ssao::params"),
             blur_uniform: super::uniform_buffer::<SsaoBlurGpu>(device, "ssao::blur"),
             targets: None,
@@ -128,17 +155,18 @@ impl SsaoPass {
         let targets = gbuf;
         let s = texel_px(p);
         let traced = (targets.width.div_ceil(s), targets.height.div_ceil(s));
-        let stale = |(raw, blurred): &(Target, Target)| {
+        let stale = |(raw, blurred, _): &(Target, Target, Target)| {
             (raw.texture.width(), raw.texture.height()) != traced || (blurred.texture.width(), blurred.texture.height()) != (targets.width, targets.height)
         };
         if self.targets.as_ref().is_none_or(stale) {
             self.targets = Some((
                 Target::new(f.device, "ssao::raw", traced.0, traced.1, 1, RAW_FORMAT),
                 Target::new(f.device, "ssao::blurred", targets.width, targets.height, 1, AO_FORMAT),
+                Target::new(f.device, "ssao::surfaces", traced.0, traced.1, 1, DEPTH_FORMAT),
             ));
         }
-        let (Some(pipeline), Some(blur_pipeline), Some((raw, blurred))) =
-            (f.cache.get_render(self.pipeline), f.cache.get_render(self.blur_pipeline), self.targets.as_ref())
+        let (Some(pipeline), Some(surfaces_pipeline), Some(blur_pipeline), Some((raw, blurred, surfaces))) =
+            (f.cache.get_render(self.pipeline), f.cache.get_render(self.surfaces_pipeline), f.cache.get_render(self.blur_pipeline), self.targets.as_ref())
         else {
             return Err(Skip::NOT_COMPILED);
         };
@@ -160,14 +188,41 @@ impl SsaoPass {
         let g1 = super::bind_group(f.device, "ssao::gbuffer", f.cache.layout(self.pipeline, 1), &[tex(&gbuf.depth), tex(&gbuf.normal)]);
         let b0 = super::bind_group(f.device, "ssao::blur_frame", f.cache.layout(self.blur_pipeline, 0), &[f.view.as_entire_binding(), self.blur_uniform.as_entire_binding()]);
         let b1 = super::bind_group(f.device, "ssao::blur_in", f.cache.layout(self.blur_pipeline, 1), &[tex(&raw.view), tex(&gbuf.depth)]);
+        // At the frame's size the G-buffer's depth says where the surfaces are; smaller, the
+        // depth of the pixel each texel traces.
+        let surface_depth = if traced == (targets.width, targets.height) {
+            &gbuf.depth
+        } else {
+            let s0 = super::bind_group(f.device, "ssao::surfaces_frame", f.cache.layout(self.surfaces_pipeline, 0), &[f.view.as_entire_binding(), self.uniform.as_entire_binding()]);
+            let s1 = super::bind_group(f.device, "ssao::surfaces_gbuffer", f.cache.layout(self.surfaces_pipeline, 1), &[tex(&gbuf.depth), tex(&gbuf.normal)]);
+            let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("ssao"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &surfaces.view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(crate::render::DEPTH_CLEAR), store: wgpu::StoreOp::Store }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: f.timer.render_pass("ssao"),
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(surfaces_pipeline);
+            pass.set_bind_group(0, &s0, &[]);
+            pass.set_bind_group(1, &s1, &[]);
+            pass.draw(0..3, 0..1);
+            &surfaces.view
+        };
         {
-            let mut pass = f.fullscreen_pass("ssao", &raw.view, wgpu::LoadOp::Clear(wgpu::Color::WHITE));
+            // What the trace returns for the sky: open, at no distance.
+            let sky = wgpu::Color { r: 1.0, g: 0.0, b: 0.0, a: 1.0 };
+            let mut pass = f.fullscreen_pass_over("ssao", &raw.view, wgpu::LoadOp::Clear(sky), surface_depth);
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &g0, &[]);
             pass.set_bind_group(1, &g1, &[]);
             pass.draw(0..3, 0..1);
         }
-        let mut pass = f.fullscreen_pass("ssao", &blurred.view, wgpu::LoadOp::Clear(wgpu::Color::WHITE));
+        let mut pass = f.fullscreen_pass_over("ssao", &blurred.view, wgpu::LoadOp::Clear(wgpu::Color::WHITE), &gbuf.depth);
         pass.set_pipeline(blur_pipeline);
         pass.set_bind_group(0, &b0, &[]);
         pass.set_bind_group(1, &b1, &[]);
@@ -178,7 +233,7 @@ impl SsaoPass {
 }
 
 impl Pass for SsaoPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &BLUR_PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &SURFACES_PIPELINE, &BLUR_PIPELINE];
     const TAPS: &'static [&'static str] = &["ssao.raw", "ssao.blurred"];
 
     fn new(init: &mut PassInit) -> Self {
@@ -187,7 +242,7 @@ impl Pass for SsaoPass {
 
     fn tap(&self, name: &str, last: &LastFrame) -> Result<TapSpec, String> {
         last.ran("ssao")?;
-        let (raw, blurred) = self.targets.as_ref().ok_or("the ssao pass has no targets yet")?;
+        let (raw, blurred, _) = self.targets.as_ref().ok_or("the ssao pass has no targets yet")?;
         Ok(if name == "ssao.raw" { TapSpec::of(raw, 1, TapKind::Data) } else { last.full(&blurred.view, 1, TapKind::Data) })
     }
 
