@@ -66,7 +66,7 @@ fn moon_disc(view: View, dir: vec3<f32>) -> vec3<f32> {
 // Stars: one candidate per cell of a grid on the celestial sphere, magnitudes distributed
 // like the real sky's (N(<m) ~ 10^(m/2)), each drawn as a Gaussian about one pixel wide whose
 // integral is its illuminance (2.08e-6 lux at magnitude 0).
-fn stars(view: View, dir: vec3<f32>) -> vec3<f32> {
+fn stars(view: View, dir: vec3<f32>, search: bool) -> vec3<f32> {
     if view.sky.x <= 0.0 {
         return vec3<f32>(0.0);
     }
@@ -77,7 +77,10 @@ fn stars(view: View, dir: vec3<f32>) -> vec3<f32> {
     let base = vec3<i32>(floor(p - 0.5));
     let sigma = max(view.sky.y * 0.8, 1e-5);
     var sum = vec3<f32>(0.0);
-    for (var k = 0; k < 8; k++) {
+    // No cells searched where no star can show: the loop's count, not a branch around it,
+    // since a driver that runs both sides of a branch would search them anyway.
+    let cells_searched = select(0, 8, search);
+    for (var k = 0; k < cells_searched; k++) {
         let c = base + vec3<i32>(k & 1, (k >> 1) & 1, (k >> 2) & 1);
         let h = hash3(c);
         if (h & 7u) != 0u {

@@ -63,17 +63,22 @@ fn fs_reference(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     return shade(frag, true);
 }
 
-fn shade(frag: vec4<f32>, reference: bool) -> vec4<f32> {
+// Aerial perspective over the pixels that hold a surface (the pipeline's depth test picks
+// them; the others are the sky's entry points').
+@fragment
+fn fs_aerial(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {
     let depth = textureLoad(gbuf_depth, vec2<i32>(frag.xy), 0);
-    let uv = frag.xy * view.viewport.zw;
-    if depth > 0.0 {
-        if sky.more.y < 0.5 {
-            discard;
-        }
-        let pos = world_from_pixel(view, frag.xy, depth);
-        let ap = aerial(uv, length(pos - view.camera_pos.xyz));
-        return vec4<f32>(finite_rgb(ap.rgb), clamp(ap.a, 0.0, 1.0));
+    if depth <= 0.0 {
+        discard;
     }
+    let uv = frag.xy * view.viewport.zw;
+    let pos = world_from_pixel(view, frag.xy, depth);
+    let ap = aerial(uv, length(pos - view.camera_pos.xyz));
+    return vec4<f32>(finite_rgb(ap.rgb), clamp(ap.a, 0.0, 1.0));
+}
+
+// The sky where no surface is (the pipeline's depth test picks those pixels).
+fn shade(frag: vec4<f32>, reference: bool) -> vec4<f32> {
     if sky.more.z < 0.5 {
         return vec4<f32>(0.0, 0.0, 0.0, 0.0);
     }
@@ -96,9 +101,7 @@ fn shade(frag: vec4<f32>, reference: bool) -> vec4<f32> {
     let sigma = max(view.sky.y * 0.8, 1e-5);
     let brightest = 2.08e-6 * 3.98 / (6.2832 * sigma * sigma) * view.sky.x * view.camera_pos.w;
     var behind = vec3<f32>(0.8, 1.0, 0.9) * view.sky.w;
-    if brightest > 0.002 * dot(l, vec3<f32>(0.2126, 0.7152, 0.0722)) {
-        behind += stars(view, dir);
-    }
+    behind += stars(view, dir, brightest > 0.002 * dot(l, vec3<f32>(0.2126, 0.7152, 0.0722)));
     if sky.params.x > 0.5 {
         behind += sun_disc(view, dir);
     }

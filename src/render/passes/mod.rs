@@ -322,25 +322,41 @@ pub fn fullscreen_pass_with_depth<'e>(
     })
 }
 
-/// Pipeline state of a full-screen pass that shades only the pixels where the frame's depth
-/// holds a surface: its triangle lies at depth 0 (reverse-Z: nothing), which passes the
-/// read-only test only in front of a stored depth above 0. The sky's pixels are never shaded;
-/// a branch that returned or discarded for them saved nothing on a driver that runs both of
-/// its sides (lavapipe masks its SIMD lanes), while the depth test leaves whole blocks out.
-pub fn fullscreen_over_surfaces(format: wgpu::TextureFormat) -> PipelineKind {
+/// Which pixels of the frame a full-screen pass shades, by a read-only test of the frame's
+/// depth against its triangle's depth 0 (reverse-Z: nothing).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Where {
+    /// Those in front of which a surface was drawn (the stored depth is above 0).
+    Surfaces,
+    /// Those with nothing drawn in them: the sky.
+    Sky,
+}
+
+/// `kind` (a full-screen pass) shading only the pixels `at` selects; the pass binds the
+/// frame's depth with [`fullscreen_pass_with_depth`] and may read it as a texture too. A
+/// branch that returned or discarded for the other pixels saved nothing on a driver that runs
+/// both of its sides (lavapipe masks its SIMD lanes); the early depth test leaves whole blocks
+/// out. The pixels left out keep what the target held (its clear colour, or what was there).
+pub fn shading(kind: PipelineKind, at: Where) -> PipelineKind {
+    let PipelineKind::Render(state) = kind else { return kind };
     PipelineKind::Render(RenderState {
-        scene_vertices: false,
-        position_only: false,
-        targets: vec![Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
         depth: Some(wgpu::DepthStencilState {
             format: crate::render::targets::DEPTH_FORMAT,
             depth_write_enabled: Some(false),
-            depth_compare: Some(wgpu::CompareFunction::Less),
+            depth_compare: Some(match at {
+                Where::Surfaces => wgpu::CompareFunction::Less,
+                Where::Sky => wgpu::CompareFunction::GreaterEqual,
+            }),
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        cull: None,
+        ..state
     })
+}
+
+/// A full-screen pass of one colour target that shades only where a surface is.
+pub fn fullscreen_over_surfaces(format: wgpu::TextureFormat) -> PipelineKind {
+    shading(fullscreen(format), Where::Surfaces)
 }
 
 /// Pipeline state of a full-screen pass that writes one colour target.

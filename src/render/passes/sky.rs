@@ -106,6 +106,14 @@ pub const REFERENCE_PIPELINE: PipelineDecl = PipelineDecl {
     ..PIPELINE
 };
 
+/// Aerial perspective over the surfaces: the main pass's shader at another entry point, drawn
+/// over the pixels that hold a surface while the sky's entry point draws the others.
+pub const SURFACES_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "sky::surfaces",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_aerial", stage: Stage::Fragment }],
+    ..PIPELINE
+};
+
 pub const HDRI_PIPELINE: PipelineDecl = PipelineDecl {
     label: "sky::hdri",
     shader: "passes/sky_hdri.wgsl",
@@ -198,6 +206,7 @@ pub struct SkyPass {
     aerial_pipeline: PipelineId,
     pipeline: PipelineId,
     reference_pipeline: PipelineId,
+    surfaces_pipeline: PipelineId,
     hdri_pipeline: PipelineId,
     pub atmosphere_buffer: wgpu::Buffer,
     lut_uniform: wgpu::Buffer,
@@ -237,9 +246,10 @@ impl SkyPass {
             multiscatter_pipeline: cache.register(&MULTISCATTER_PIPELINE, PipelineKind::Compute),
             view_pipeline: cache.register(&VIEW_PIPELINE, PipelineKind::Compute),
             aerial_pipeline: cache.register(&AERIAL_PIPELINE, PipelineKind::Compute),
-            pipeline: cache.register(&PIPELINE, state.clone()),
-            reference_pipeline: cache.register(&REFERENCE_PIPELINE, state.clone()),
-            hdri_pipeline: cache.register(&HDRI_PIPELINE, state),
+            pipeline: cache.register(&PIPELINE, super::shading(state.clone(), super::Where::Sky)),
+            reference_pipeline: cache.register(&REFERENCE_PIPELINE, super::shading(state.clone(), super::Where::Sky)),
+            surfaces_pipeline: cache.register(&SURFACES_PIPELINE, super::shading(state.clone(), super::Where::Surfaces)),
+            hdri_pipeline: cache.register(&HDRI_PIPELINE, super::shading(state, super::Where::Sky)),
             atmosphere_buffer: uniform("sky::atmosphere", std::mem::size_of::<AtmosphereGpu>()),
             lut_uniform: uniform("sky::view_params", 16),
             aerial_uniform: uniform("sky::aerial_params", 16),
@@ -381,12 +391,17 @@ impl SkyPass {
             wgpu::BindingResource::Sampler(&self.wrap_sampler),
         ];
         let g1 = super::bind_group(f.device, "sky::inputs", f.cache.layout(id, 1), &inputs);
-        let Some(pipeline) = f.cache.get_render(id) else { return Err(Skip::NOT_COMPILED) };
-        let mut pass = f.fullscreen_pass("sky", &targets.hdr.view, wgpu::LoadOp::Load);
-        pass.set_pipeline(pipeline);
+        let (Some(pipeline), Some(surfaces)) = (f.cache.get_render(id), f.cache.get_render(self.surfaces_pipeline)) else { return Err(Skip::NOT_COMPILED) };
+        let mut pass = f.fullscreen_pass_over("sky", &targets.hdr.view, wgpu::LoadOp::Load, &targets.depth.view);
         pass.set_bind_group(0, &g0, &[]);
         pass.set_bind_group(1, &g1, &[]);
+        pass.set_pipeline(pipeline);
         pass.draw(0..3, 0..1);
+        // Without aerial perspective the surfaces are left as they are.
+        if p.aerial_perspective {
+            pass.set_pipeline(surfaces);
+            pass.draw(0..3, 0..1);
+        }
         ran((), if p.enabled { "sky enabled" } else { "aerial perspective only (passes.sky.enabled is false)" })
     }
 }
@@ -404,7 +419,7 @@ impl SkyPass {
             &[tex(&targets.depth.view), tex(&map.view), wgpu::BindingResource::Sampler(&hdri.sampler)],
         );
         let Some(pipeline) = f.cache.get_render(self.hdri_pipeline) else { return Err(Skip::NOT_COMPILED) };
-        let mut pass = f.fullscreen_pass("sky", &targets.hdr.view, wgpu::LoadOp::Load);
+        let mut pass = f.fullscreen_pass_over("sky", &targets.hdr.view, wgpu::LoadOp::Load, &targets.depth.view);
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &g0, &[]);
         pass.set_bind_group(1, &g1, &[]);
@@ -414,7 +429,7 @@ impl SkyPass {
 }
 
 impl Pass for SkyPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&TRANSMITTANCE_PIPELINE, &MULTISCATTER_PIPELINE, &VIEW_PIPELINE, &AERIAL_PIPELINE, &PIPELINE, &REFERENCE_PIPELINE, &HDRI_PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&TRANSMITTANCE_PIPELINE, &MULTISCATTER_PIPELINE, &VIEW_PIPELINE, &AERIAL_PIPELINE, &PIPELINE, &REFERENCE_PIPELINE, &SURFACES_PIPELINE, &HDRI_PIPELINE];
     const TAPS: &'static [&'static str] = &["sky.transmittance", "sky.multiscatter", "sky.view", "sky.aerial"];
 
     fn new(init: &mut PassInit) -> Self {
