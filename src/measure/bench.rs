@@ -58,18 +58,32 @@ pub struct BudgetBench {
     /// the first frame of a fresh view, so temporal jitter is not counted.
     pub flip_mean: f64,
     pub flip_max: f64,
+    /// Each pass that ran: its predicted GPU time and its median over the frames timed (ms).
+    pub passes: Vec<PredictedPass>,
+}
+
+/// One pass of the budget's frame: what the budget's measurements predicted it would cost and
+/// what it did.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct PredictedPass {
+    pub name: &'static str,
+    pub predicted_ms: Option<f64>,
+    pub gpu_ms: Option<f64>,
 }
 
 /// What the budget chooses for `preset` at `size`, found by rendering: the full frame's costs,
 /// then up to three rounds of choosing and rendering the choice (each teaches the budget the
 /// costs at its settings and size).
 pub fn find_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, size: (u32, u32), budget_ms: f64) -> Choice {
+    find_budget_with(renderer, scene, preset, size, budget_ms).0
+}
+
+/// [`find_budget`], with the budget that chose (what it measured).
+fn find_budget_with(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, size: (u32, u32), budget_ms: f64) -> (Choice, FrameBudget) {
     let mut budget = FrameBudget::default();
     let mut view = crate::render::View::new();
-    for _ in 0..2 {
-        let r = renderer.render_frame(&mut view, scene, preset, size.0, size.1);
-        budget.measured(preset, 1.0, &r);
-    }
+    renderer.render_frame(&mut view, scene, preset, size.0, size.1);
+    budget.measured(preset, 1.0, &median_frame(renderer, &mut view, scene, preset, size));
     // The scale's error as this scene shows it.
     if let Ok(refined) = renderer.final_image() {
         budget.set_scale_errors(crate::capture::diff::scale_errors(&refined.to_rgba8(), size, 1.0));
@@ -85,8 +99,7 @@ pub fn find_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, s
         for s in [1.0, choice.scale] {
             let (w, h) = scaled(size, s);
             renderer.render_frame(&mut view, scene, &lowered, w, h);
-            let r = renderer.render_frame(&mut view, scene, &lowered, w, h);
-            budget.measured(&lowered, w as f32 / size.0 as f32, &r);
+            budget.measured(&lowered, w as f32 / size.0 as f32, &median_frame(renderer, &mut view, scene, &lowered, (w, h)));
         }
         let next = budget.choose(preset, budget_ms, 1.0);
         if next == choice {
@@ -94,7 +107,24 @@ pub fn find_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, s
         }
         choice = next;
     }
-    choice
+    (choice, budget)
+}
+
+/// Frames rendered for each cost the budget learns: one frame's passes on a shared machine
+/// can take half again as long as the next one's.
+const BUDGET_SAMPLES: usize = 3;
+
+/// [`BUDGET_SAMPLES`] frames of `preset` at `size`: the last one's report with each pass's GPU
+/// time, and the CPU time, the median of the frames'.
+fn median_frame(renderer: &mut Renderer, view: &mut crate::render::View, scene: &GpuScene, preset: &Preset, size: (u32, u32)) -> crate::render::FrameReport {
+    let reports: Vec<_> = (0..BUDGET_SAMPLES).map(|_| renderer.render_frame(view, scene, preset, size.0, size.1)).collect();
+    let median = |xs: Vec<f64>| Stats::of(&xs).map(|s| s.median);
+    let mut out = reports[reports.len() - 1].clone();
+    for p in out.passes.iter_mut() {
+        p.gpu_ms = median(reports.iter().filter_map(|r| r.passes.iter().find(|q| q.name == p.name && q.ran).and_then(|q| q.gpu_ms)).collect());
+    }
+    out.cpu_ms = median(reports.iter().map(|r| r.cpu_ms).collect()).unwrap_or(out.cpu_ms);
+    out
 }
 
 /// Finds what the budget chooses ([`find_budget`]), times it over `frames` and compares it
@@ -102,8 +132,9 @@ pub fn find_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, s
 pub fn run_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, size: (u32, u32), budget_ms: f64, warmup: u32, frames: u32) -> Result<BudgetBench, String> {
     renderer.passes.shadows.reuse = false;
     renderer.passes.ocean.reuse = false;
-    let choice = find_budget(renderer, scene, preset, size, budget_ms);
+    let (choice, budget) = find_budget_with(renderer, scene, preset, size, budget_ms);
     let lowered = choice.apply(preset);
+    let predicted = budget.predicted_passes(&lowered, choice.scale);
     let (w, h) = scaled(size, choice.scale);
     let mut view = crate::render::View::new();
     for _ in 0..warmup.max(1) {
@@ -118,10 +149,9 @@ pub fn run_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, si
         })
         .collect();
     let names: Vec<&'static str> = reports[0].passes.iter().filter(|p| p.ran).map(|p| p.name).collect();
-    let medians: Vec<f64> = names
-        .iter()
-        .filter_map(|&n| Stats::of(&reports.iter().filter_map(|r| r.passes.iter().find(|p| p.name == n && p.ran).and_then(|p| p.gpu_ms)).collect::<Vec<_>>()).map(|s| s.median))
-        .collect();
+    let median_of = |n: &str| Stats::of(&reports.iter().filter_map(|r| r.passes.iter().find(|p| p.name == n && p.ran).and_then(|p| p.gpu_ms)).collect::<Vec<_>>()).map(|s| s.median);
+    let passes: Vec<PredictedPass> = names.iter().map(|&name| PredictedPass { name, predicted_ms: predicted.iter().find(|(p, _)| *p == name).map(|(_, ms)| *ms), gpu_ms: median_of(name) }).collect();
+    let medians: Vec<f64> = passes.iter().filter_map(|p| p.gpu_ms).collect();
     let total = (!medians.is_empty()).then(|| medians.iter().sum::<f64>());
     let floor = Stats::of(&floor).map(|s| s.median).filter(|f| *f > 0.0);
     // Both images the first frame of a fresh view.
@@ -142,6 +172,7 @@ pub fn run_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, si
         floor_multiple: total.zip(floor).map(|(t, f)| t / f),
         flip_mean: cmp.mean as f64,
         flip_max: cmp.max as f64,
+        passes,
     })
 }
 
@@ -224,6 +255,9 @@ impl BenchReport {
                 "  FLIP {:.4} mean, {:.3} max against the refined frame (the tables give the levels {:.4}, the scale's measured error {:.4})\n",
                 b.flip_mean, b.flip_max, b.choice.table_flip, b.choice.scale_flip
             ));
+            let ms = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:.1}"));
+            let each: Vec<String> = b.passes.iter().map(|p| format!("{} {} / {}", p.name, ms(p.gpu_ms), ms(p.predicted_ms))).collect();
+            s.push_str(&format!("  per pass, GPU ms / predicted: {}\n", each.join(", ")));
         }
         s
     }

@@ -386,6 +386,13 @@ impl FrameBudget {
         settings.iter().filter_map(|(p, s)| self.parts(p, s)).fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
     }
 
+    /// Each pass's predicted GPU time (ms) for a frame of `lowered` (a choice applied) at
+    /// `scale`, in frame order: what [`Self::choose`] added up.
+    pub fn predicted_passes(&self, lowered: &Preset, scale: f32) -> Vec<(&'static str, f64)> {
+        let s2 = (scale * scale) as f64;
+        self.ran.iter().filter_map(|&p| self.parts(p, &self.setting(lowered, p)).map(|(fixed, pixels)| (p, fixed + pixels * s2))).collect()
+    }
+
     /// What the next interactive frame of `preset` renders with to fit `budget_ms` of GPU time,
     /// at most `max_scale` of the full size: the full frame when it fits, when there is no
     /// budget (0 or less) or when nothing has been measured yet.
