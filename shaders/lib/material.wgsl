@@ -73,13 +73,29 @@ fn alpha_cut(alpha: f32) -> bool {
 
 // flags: x normal maps, y roughness/metalness maps, z occlusion maps (1/0 each).
 fn sample_material(flags: vec4<f32>, in: SurfaceVertex, front: bool) -> MaterialSample {
+    return sample_material_of(flags, in, front, false);
+}
+
+// `sample_material` for a material whose occlusion is the red of its metallic-roughness
+// texture (glTF's packed ORM: the same texture and sampler) and which has no emissive texture
+// (its factor times white): two samples fewer, the same values.
+fn sample_material_packed(flags: vec4<f32>, in: SurfaceVertex, front: bool) -> MaterialSample {
+    return sample_material_of(flags, in, front, true);
+}
+
+// A constant `packed` at each call: a driver that inlines the call drops the samples it skips.
+fn sample_material_of(flags: vec4<f32>, in: SurfaceVertex, front: bool, packed: bool) -> MaterialSample {
     let uv = in.uv;
     let color = vertex_color(in.has_colors, in.color);
     let base = textureSample(base_color_tex, base_color_sampler, uv);
     let mr = textureSample(metallic_roughness_tex, metallic_roughness_sampler, uv);
-    let occ = textureSample(occlusion_tex, occlusion_sampler, uv).r;
+    var occ = mr.r;
+    var em = vec3<f32>(1.0);
+    if !packed {
+        occ = textureSample(occlusion_tex, occlusion_sampler, uv).r;
+        em = textureSample(emissive_tex, emissive_sampler, uv).rgb;
+    }
     let nt = textureSample(normal_tex, normal_sampler, uv).xyz * 2.0 - 1.0;
-    let em = textureSample(emissive_tex, emissive_sampler, uv).rgb;
 
     // Double-sided: a back face shades with the flipped normal.
     let side = select(-1.0, 1.0, front);

@@ -4,7 +4,7 @@
 #import pavilion::view::View
 #import pavilion::scene::{Object, VertexIn}
 #import pavilion::gbuffer::{GBufferOut, GBufferOptions}
-#import pavilion::material::{SurfaceVertex, surface_vertex, sample_material, alpha_cut}
+#import pavilion::material::{MaterialSample, SurfaceVertex, surface_vertex, sample_material, sample_material_packed, alpha_cut}
 
 @group(0) @binding(0) var<uniform> view: View;
 @group(0) @binding(1) var<storage, read> objects: array<Object>;
@@ -17,7 +17,17 @@ fn vs_main(v: VertexIn, @builtin(instance_index) instance: u32) -> SurfaceVertex
 
 @fragment
 fn fs_main(in: SurfaceVertex, @builtin(front_facing) front: bool) -> GBufferOut {
-    let m = sample_material(options.flags, in, front);
+    return gbuffer_out(sample_material(options.flags, in, front));
+}
+
+// The materials with a packed occlusion-roughness-metalness texture and no emissive texture
+// (most glTF materials): their own pipeline, sampling three textures rather than five.
+@fragment
+fn fs_packed(in: SurfaceVertex, @builtin(front_facing) front: bool) -> GBufferOut {
+    return gbuffer_out(sample_material_packed(options.flags, in, front));
+}
+
+fn gbuffer_out(m: MaterialSample) -> GBufferOut {
     if alpha_cut(m.base.a) {
         discard;
     }

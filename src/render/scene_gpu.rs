@@ -109,6 +109,10 @@ impl Frustum {
 pub struct GpuMaterial {
     pub name: String,
     pub source: MaterialData,
+    /// Its occlusion is the red of its metallic-roughness texture (the same texture and
+    /// sampler, glTF's packed ORM, or neither) and it has no emissive texture: the G-buffer
+    /// draws it with the pipeline that samples three textures, not five.
+    pub packed: bool,
     pub uniform: wgpu::Buffer,
     pub bind_group: wgpu::BindGroup,
 }
@@ -188,7 +192,9 @@ impl GpuScene {
                         .chain(samp.iter().enumerate().map(|(i, s)| wgpu::BindGroupEntry { binding: 6 + i as u32, resource: wgpu::BindingResource::Sampler(s) }))
                         .collect::<Vec<_>>(),
                 });
-                materials.push(GpuMaterial { name: m.name.clone(), source: m.clone(), uniform, bind_group });
+                // Slots 2 and 3 (TEXTURE_SLOTS) are the metallic-roughness and the occlusion.
+                let packed = m.occlusion_tex == m.metallic_roughness_tex && m.samplers[2] == m.samplers[3] && m.emissive_tex.is_none();
+                materials.push(GpuMaterial { name: m.name.clone(), source: m.clone(), packed, uniform, bind_group });
             }
             let mut mesh_ranges = Vec::with_capacity(asset.meshes.len());
             let mut mesh_lods = Vec::with_capacity(asset.meshes.len());

@@ -73,11 +73,22 @@ pub struct GBuffer {
     pub height: u32,
 }
 
+/// The materials with a packed occlusion-roughness-metalness texture and no emissive texture
+/// (`GpuMaterial::packed`): the same pass at another entry point, sampling three textures.
+pub const PACKED_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "gbuffer::packed",
+    entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }, EntryDecl { name: "fs_packed", stage: Stage::Fragment }],
+    ..PIPELINE
+};
+
 pub struct GBufferPass {
     /// Double-sided materials (both faces drawn, the back with its normal flipped).
     pub pipeline: PipelineId,
     /// Single-sided materials: back faces culled.
     single_sided: PipelineId,
+    /// Both, for the packed materials.
+    packed: PipelineId,
+    packed_single_sided: PipelineId,
     /// The material switches (normal, roughness and occlusion maps), read by the transparent pass too.
     pub options: wgpu::Buffer,
     /// Leave out what the camera cannot see (default true; off draws every mesh whole at
@@ -99,8 +110,10 @@ impl GBufferPass {
         };
         let pipeline = cache.register(&PIPELINE, state(None));
         let single_sided = cache.register(&PIPELINE, state(Some(wgpu::Face::Back)));
+        let packed = cache.register(&PACKED_PIPELINE, state(None));
+        let packed_single_sided = cache.register(&PACKED_PIPELINE, state(Some(wgpu::Face::Back)));
         let options = super::uniform_buffer::<GBufferOptionsGpu>(device, "gbuffer::options");
-        GBufferPass { pipeline, single_sided, options, cull: true }
+        GBufferPass { pipeline, single_sided, packed, packed_single_sided, options, cull: true }
     }
 
     pub fn record(&self, f: &mut Frame, scene: &GpuScene, targets: &Targets, camera: &crate::scene::camera::Camera, p: &GBufferParams) -> Outcome<GBuffer> {
@@ -129,24 +142,27 @@ impl GBufferPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let (Some(both), Some(front)) = (f.cache.get_render(self.pipeline), f.cache.get_render(self.single_sided)) else { return Err(Skip::NOT_COMPILED) };
+        let get = |id| f.cache.get_render(id);
+        let (Some(both), Some(front), Some(packed_both), Some(packed_front)) = (get(self.pipeline), get(self.single_sided), get(self.packed), get(self.packed_single_sided)) else {
+            return Err(Skip::NOT_COMPILED);
+        };
         pass.set_bind_group(0, &bind, &[]);
-        // Blended materials are drawn forward by the transparent pass, not here.
-        let opaque = |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend;
         let pick = (self.cull || p.lod_error_px > 0.0).then(|| lod_pick(camera, targets.height, p.lod_error_px)).flatten();
         let pick = pick.as_ref().map(|p| p as crate::render::scene_gpu::Pick);
-        fn draw<'a>(pass: &mut wgpu::RenderPass<'a>, scene: &'a GpuScene, pick: Option<crate::render::scene_gpu::Pick>, single_sided: bool) {
-            let keep = |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend && d.double_sided != single_sided;
-            match pick {
-                Some(pick) => scene.draw_picked(pass, Some(1), keep, pick),
-                None => scene.draw(pass, Some(1), keep),
+        // Blended materials are drawn forward by the transparent pass, not here; the others by
+        // the pipeline of their faces and their textures.
+        let group = |single_sided: bool, packed: bool| {
+            move |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend && d.double_sided != single_sided && scene.materials[d.material].packed == packed
+        };
+        for (pipeline, single_sided, packed) in [(both, false, false), (packed_both, false, true), (front, true, false), (packed_front, true, true)] {
+            if !scene.draws.iter().any(group(single_sided, packed)) {
+                continue;
             }
-        }
-        pass.set_pipeline(both);
-        draw(&mut pass, scene, pick, false);
-        if scene.draws.iter().any(|d| opaque(d) && !d.double_sided) {
-            pass.set_pipeline(front);
-            draw(&mut pass, scene, pick, true);
+            pass.set_pipeline(pipeline);
+            match pick {
+                Some(pick) => scene.draw_picked(&mut pass, Some(1), group(single_sided, packed), pick),
+                None => scene.draw(&mut pass, Some(1), group(single_sided, packed)),
+            }
         }
         let t = targets;
         let out = GBuffer { albedo: t.albedo.view.clone(), normal: t.normal.view.clone(), material: t.material.view.clone(), emissive: t.emissive.view.clone(), depth: t.depth.view.clone(), width: t.width, height: t.height };
@@ -178,7 +194,7 @@ pub fn lod_pick(camera: &crate::scene::camera::Camera, height: u32, error_px: f3
 }
 
 impl Pass for GBufferPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &PACKED_PIPELINE];
     const TAPS: &'static [&'static str] =
         &["gbuffer.albedo", "gbuffer.normal", "gbuffer.roughness", "gbuffer.metalness", "gbuffer.ao", "gbuffer.emissive", "gbuffer.depth"];
 
