@@ -325,18 +325,7 @@ impl LanternsPass {
             let resources = [self.face_buffers[layer].as_entire_binding(), scene.objects.as_entire_binding()];
             let bind = super::bind_group(f.device, "lanterns::face", f.cache.layout(depth_pipeline, 0), &resources);
             let view = map.layer_view(layer as u32);
-            let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("lanterns"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: f.timer.span_pass("lanterns", layer == 0, layer + 1 == n * 6),
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = super::depth_pass(&mut f.enc, "lanterns", &view, 1.0, f.timer.span_pass("lanterns", layer == 0, layer + 1 == n * 6));
             // Only what the face sees (the nearest depth wins, so leaving out the rest changes nothing).
             let frustum = crate::render::scene_gpu::Frustum::new(glam::Mat4::from_cols_array_2d(&g.faces[layer]), true);
             let pick = |c: glam::Vec3, r: f32, _: &[f32]| frustum.sees(c, r).then_some(0);

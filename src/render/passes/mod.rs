@@ -297,6 +297,23 @@ pub fn fullscreen_pass<'e>(
     fullscreen_pass_with_depth(enc, label, target, load, None, timestamps)
 }
 
+/// A render pass that writes only `depth`, cleared to `clear` first: the shadow maps, the
+/// lanterns' cube faces, the SSAO's surfaces.
+pub fn depth_pass<'e>(enc: &'e mut wgpu::CommandEncoder, label: &'static str, depth: &wgpu::TextureView, clear: f32, timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>) -> wgpu::RenderPass<'e> {
+    enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: timestamps,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
 /// [`fullscreen_pass`] with the frame's depth bound read-only, for a pipeline of
 /// [`fullscreen_over_surfaces`]; the passes may read the same depth as a texture.
 pub fn fullscreen_pass_with_depth<'e>(

@@ -360,18 +360,7 @@ impl ShadowsPass {
             let resources = [self.cascade_buffers[i].as_entire_binding(), scene.objects.as_entire_binding()];
             let bind = super::bind_group(f.device, "shadows::cascade", f.cache.layout(self.pipeline, 0), &resources);
             let layer = map.layer_view(i as u32);
-            let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("shadows"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &layer,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: f.timer.span_pass("shadows", i == 0, i + 1 == count as usize),
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = super::depth_pass(&mut f.enc, "shadows", &layer, 1.0, f.timer.span_pass("shadows", i == 0, i + 1 == count as usize));
             // Only what the cascade's box holds, at the level its texels resolve.
             let frustum = Frustum::new(Mat4::from_cols_array_2d(&cascades.light_from_world[i]), true);
             let allowed = p.lod_error_texels.max(0.0) * cascades.texel_world[i];

@@ -103,8 +103,9 @@ pub struct SsaoPass {
     blur_pipeline: PipelineId,
     uniform: wgpu::Buffer,
     blur_uniform: wgpu::Buffer,
-    /// (raw at the traced size, blurred at the frame's size, the traced size's surfaces).
-    pub targets: Option<(Target, Target, Target)>,
+    /// (raw at the traced size, blurred at the frame's size, the traced size's surfaces when
+    /// that is smaller than the frame's).
+    pub targets: Option<(Target, Target, Option<Target>)>,
     /// What lighting reads when the pass is off: fully open.
     white: Target,
     written_white: bool,
@@ -155,14 +156,14 @@ impl SsaoPass {
         let targets = gbuf;
         let s = texel_px(p);
         let traced = (targets.width.div_ceil(s), targets.height.div_ceil(s));
-        let stale = |(raw, blurred, _): &(Target, Target, Target)| {
+        let stale = |(raw, blurred, _): &(Target, Target, Option<Target>)| {
             (raw.texture.width(), raw.texture.height()) != traced || (blurred.texture.width(), blurred.texture.height()) != (targets.width, targets.height)
         };
         if self.targets.as_ref().is_none_or(stale) {
             self.targets = Some((
                 Target::new(f.device, "ssao::raw", traced.0, traced.1, 1, RAW_FORMAT),
                 Target::new(f.device, "ssao::blurred", targets.width, targets.height, 1, AO_FORMAT),
-                Target::new(f.device, "ssao::surfaces", traced.0, traced.1, 1, DEPTH_FORMAT),
+                (traced != (targets.width, targets.height)).then(|| Target::new(f.device, "ssao::surfaces", traced.0, traced.1, 1, DEPTH_FORMAT)),
             ));
         }
         let (Some(pipeline), Some(surfaces_pipeline), Some(blur_pipeline), Some((raw, blurred, surfaces))) =
@@ -190,28 +191,17 @@ impl SsaoPass {
         let b1 = super::bind_group(f.device, "ssao::blur_in", f.cache.layout(self.blur_pipeline, 1), &[tex(&raw.view), tex(&gbuf.depth)]);
         // At the frame's size the G-buffer's depth says where the surfaces are; smaller, the
         // depth of the pixel each texel traces.
-        let surface_depth = if traced == (targets.width, targets.height) {
-            &gbuf.depth
-        } else {
+        let surface_depth = if let Some(surfaces) = surfaces {
             let s0 = super::bind_group(f.device, "ssao::surfaces_frame", f.cache.layout(self.surfaces_pipeline, 0), &[f.view.as_entire_binding(), self.uniform.as_entire_binding()]);
             let s1 = super::bind_group(f.device, "ssao::surfaces_gbuffer", f.cache.layout(self.surfaces_pipeline, 1), &[tex(&gbuf.depth), tex(&gbuf.normal)]);
-            let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("ssao"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &surfaces.view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(crate::render::DEPTH_CLEAR), store: wgpu::StoreOp::Store }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: f.timer.render_pass("ssao"),
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = super::depth_pass(&mut f.enc, "ssao", &surfaces.view, crate::render::DEPTH_CLEAR, f.timer.render_pass("ssao"));
             pass.set_pipeline(surfaces_pipeline);
             pass.set_bind_group(0, &s0, &[]);
             pass.set_bind_group(1, &s1, &[]);
             pass.draw(0..3, 0..1);
             &surfaces.view
+        } else {
+            &gbuf.depth
         };
         {
             // What the trace returns for the sky: open, at no distance.
