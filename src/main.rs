@@ -140,8 +140,9 @@ enum Command {
         #[arg(long)]
         converge: bool,
     },
-    /// The FFT ocean, GPU against the rustfft CPU path, at every FFT size: the inverse FFTs of
-    /// one cascade and the whole ocean step (three cascades: evolve, 4 complex 2D FFTs, resolve).
+    /// The FFT ocean, GPU against the rustfft CPU path, at every FFT size: the ocean pass with
+    /// its transform on the GPU and on the CPU, the inverse FFTs of one cascade and the whole
+    /// ocean step on the CPU (three cascades: evolve, 4 complex 2D FFTs, resolve).
     OceanBench {
         /// The preset whose `passes.ocean` is measured (default: the lakeside's).
         #[arg(default_value = "scenes/lakeside.ron")]
@@ -1061,22 +1062,31 @@ fn ocean_bench(adapter: Option<&str>, shaders: &Path, scene: &Path, frames: u32)
     let lp = load_preset(scene)?;
     let gpu = Gpu::headless(adapter)?;
     let mut renderer = Renderer::new(&gpu, shaders).map_err(|e| anyhow!("{e}"))?;
+    let default_on_cpu = renderer.passes.ocean.transform_on_cpu;
     println!("ocean on {} ({frames} steps per size, medians; CPU: rustfft on this machine's cores, one thread)", gpu.describe());
-    println!("{:>5} {:>16} {:>18} {:>16} {:>18}", "N", "GPU ocean ms", "CPU ocean ms", "CPU 1 FFT ms", "GPU/CPU speed-up");
+    println!("the ocean pass transforms on the {} on this adapter (PAVILION_OCEAN_FFT=cpu|gpu chooses)", if default_on_cpu { "CPU" } else { "GPU" });
+    println!("{:>5} {:>16} {:>22} {:>18} {:>16} {:>18}", "N", "GPU ocean ms", "pass, CPU transform", "CPU ocean ms", "CPU 1 FFT ms", "GPU/CPU speed-up");
     for q in pavilion::scene::Quality::ALL {
         let mut p = lp.preset.passes.ocean.clone();
         p.quality = q;
         p.enabled = true;
         let n = pavilion::render::passes::ocean::fft_size(q);
-        // Warm-up: uploads the spectrum and compiles the driver's shaders.
-        let mut view = pavilion::render::View::new();
-        renderer.ocean_step(&mut view, &p, 0.0).map_err(|e| anyhow!(e))?;
-        let mut gpu_ms = Vec::new();
-        for i in 0..frames {
-            if let Some(ms) = renderer.ocean_step(&mut view, &p, 0.1 * (i + 1) as f32).map_err(|e| anyhow!(e))? {
-                gpu_ms.push(ms);
+        // The pass both ways: the compute passes, then the transform on the CPU (its CPU time,
+        // the upload and the resolve pass).
+        let mut pass_ms = [Vec::new(), Vec::new()];
+        for (on_cpu, times) in [false, true].into_iter().zip(pass_ms.iter_mut()) {
+            renderer.passes.ocean.transform_on_cpu = on_cpu;
+            // Warm-up: uploads the spectrum and compiles the driver's shaders.
+            let mut view = pavilion::render::View::new();
+            renderer.ocean_step(&mut view, &p, 0.0).map_err(|e| anyhow!(e))?;
+            for i in 0..frames {
+                if let Some(ms) = renderer.ocean_step(&mut view, &p, 0.1 * (i + 1) as f32).map_err(|e| anyhow!(e))? {
+                    times.push(ms);
+                }
             }
         }
+        renderer.passes.ocean.transform_on_cpu = default_on_cpu;
+        let [gpu_ms, cpu_pass_ms] = pass_ms;
         let cascades: Vec<ocean::Cascade> = (0..ocean::PATCH_LENGTHS.len()).map(|i| ocean::Cascade::new(&p, i, n)).collect();
         let mut cpu_ms = Vec::new();
         let mut fft_ms = Vec::new();
@@ -1094,8 +1104,8 @@ fn ocean_bench(adapter: Option<&str>, shaders: &Path, scene: &Path, frames: u32)
         let med = |v: &[f64]| Stats::of(v).map_or(f64::NAN, |s| s.median);
         let g = med(&gpu_ms);
         let c = med(&cpu_ms);
-        let gs = if g.is_finite() { format!("{g:.3}") } else { "n/a".into() };
-        println!("{n:>5} {gs:>16} {c:>18.3} {:>16.3} {:>17.1}x", med(&fft_ms), c / g);
+        let shown = |v: f64| if v.is_finite() { format!("{v:.3}") } else { "n/a".into() };
+        println!("{n:>5} {:>16} {:>22} {c:>18.3} {:>16.3} {:>17.1}x", shown(g), shown(med(&cpu_pass_ms)), med(&fft_ms), c / g);
     }
     Ok(ExitCode::SUCCESS)
 }

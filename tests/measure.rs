@@ -83,7 +83,10 @@ fn ocean_bench_times_gpu_and_cpu_at_every_size() {
     for n in ["64", "128", "256", "512"] {
         let line = text.lines().find(|l| l.trim_start().starts_with(n)).unwrap_or_else(|| panic!("no row for N = {n}:\n{text}"));
         let cols: Vec<&str> = line.split_whitespace().collect();
-        let cpu: f64 = cols[2].parse().expect("CPU ms");
-        assert!(cpu.is_finite() && cpu > 0.0, "{line}");
+        // The pass with its transform on the CPU, and the CPU's reference fields.
+        for col in [2, 3] {
+            let ms: f64 = cols[col].parse().expect("ms");
+            assert!(ms.is_finite() && ms > 0.0, "{line}");
+        }
     }
 }

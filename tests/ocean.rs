@@ -20,6 +20,8 @@ fn params() -> OceanParams {
 /// Largest difference of each packed field between the GPU and rustfft, relative to the
 /// field's largest magnitude.
 fn gpu_vs_cpu(r: &mut Renderer, p: &OceanParams, t: f32) -> f32 {
+    // The compute passes' transform, whatever this adapter defaults to.
+    r.passes.ocean.transform_on_cpu = false;
     r.ocean_step(&mut pavilion::render::View::new(), p, t).expect("ocean");
     let (a, b) = r.passes.ocean.read_work(&r.device, &r.queue).expect("read");
     let n = fft_size(p.quality);
@@ -57,6 +59,47 @@ fn gpu_fft_matches_rustfft_at_every_size() {
         println!("N = {}: max relative error {e:.2e}", fft_size(q));
         // f32 butterflies: measured 4e-7 (N = 64) to 6e-7 (N = 512) on lavapipe.
         assert!(e < 1e-5, "N = {}: GPU differs from rustfft by {e}", fft_size(q));
+    }
+}
+
+/// The ocean transformed on the CPU (the default on a CPU adapter) gives the compute passes'
+/// fields: the work buffers to f32 rounding, and the resolved displacement, slopes, Jacobian
+/// and foam (half floats) over steps that carry the foam on, at every size.
+#[test]
+fn the_cpu_transform_gives_the_gpu_fields() {
+    let mut r = renderer();
+    for q in Quality::ALL {
+        let p = OceanParams { quality: q, choppiness: 1.2, wind_speed: 14.0, ..params() };
+        let mut runs = Vec::new();
+        for on_cpu in [false, true] {
+            r.passes.ocean.transform_on_cpu = on_cpu;
+            let mut v = pavilion::render::View::new();
+            for t in [2.0, 2.05, 2.1] {
+                r.ocean_step(&mut v, &p, t).expect("ocean");
+            }
+            let work = r.passes.ocean.read_work(&r.device, &r.queue).expect("read");
+            let taps: Vec<Vec<f32>> = (0..CASCADES)
+                .flat_map(|c| ["displacement", "slope"].map(|k| format!("ocean.cascade{c}.{k}")))
+                .map(|name| r.ocean_tap(&name).expect("tap").rgba)
+                .collect();
+            runs.push((work, taps));
+        }
+        let n = fft_size(q);
+        let ((gpu_work, gpu_taps), (cpu_work, cpu_taps)) = (&runs[0], &runs[1]);
+        for (g, c) in [(&gpu_work.0, &cpu_work.0), (&gpu_work.1, &cpu_work.1)] {
+            let scale = g.iter().flatten().fold(0.0f32, |m, x| m.max(x.abs())).max(1e-12);
+            let worst = g.iter().flatten().zip(c.iter().flatten()).fold(0.0f32, |m, (a, b)| m.max((a - b).abs())) / scale;
+            println!("N = {n}: work buffers differ by {worst:.2e} of their largest value");
+            assert!(worst < 1e-5, "N = {n}: the CPU transform differs from the GPU's by {worst}");
+        }
+        for (i, (g, c)) in gpu_taps.iter().zip(cpu_taps).enumerate() {
+            assert_eq!(g.len(), c.len());
+            let scale = g.iter().fold(0.0f32, |m, x| m.max(x.abs())).max(1.0);
+            let worst = g.iter().zip(c).fold(0.0f32, |m, (a, b)| m.max((a - b).abs())) / scale;
+            println!("N = {n}: field {i} (cascade {}, {}) differs by {worst:.2e}", i / 2, ["displacement", "slopes, Jacobian, foam"][i % 2]);
+            // Half floats: a rounding step is 1e-3 of the value.
+            assert!(worst < 4e-3, "N = {n}: resolved field {i} differs by {worst}");
+        }
     }
 }
 
@@ -115,14 +158,19 @@ fn the_sea_is_flat_without_wind_and_finite_at_extremes() {
         ("no foam", OceanParams { foam_threshold: -2.0, foam_gain: 0.0, foam_decay_s: 0.01, foam_plume_m: 1000.0, ..params() }),
     ] {
         let p = OceanParams { quality: Quality::Low, ..p };
-        r.ocean_step(&mut v, &p, 7.0).expect("ocean");
-        let (a, b) = r.passes.ocean.read_work(&r.device, &r.queue).expect("read");
-        assert!(a.iter().chain(b.iter()).all(|v| v.iter().all(|x| x.is_finite())), "{what}: non-finite ocean");
-        r.ocean_step(&mut v, &p, 7.1).expect("ocean");
-        for c in 0..CASCADES {
-            let d = r.ocean_tap(&format!("ocean.cascade{c}.slope")).expect("tap").rgba;
-            assert!(d.iter().all(|x| x.is_finite()), "{what}: non-finite slopes, Jacobian or foam in cascade {c}");
-            assert!(d.iter().skip(3).step_by(4).all(|f| (0.0..=1.0).contains(f)), "{what}: foam outside 0-1 in cascade {c}");
+        // Both transforms, in the compute passes and on the CPU.
+        for on_cpu in [false, true] {
+            r.passes.ocean.transform_on_cpu = on_cpu;
+            let how = if on_cpu { "CPU" } else { "GPU" };
+            r.ocean_step(&mut v, &p, 7.0).expect("ocean");
+            let (a, b) = r.passes.ocean.read_work(&r.device, &r.queue).expect("read");
+            assert!(a.iter().chain(b.iter()).all(|v| v.iter().all(|x| x.is_finite())), "{what} ({how}): non-finite ocean");
+            r.ocean_step(&mut v, &p, 7.1).expect("ocean");
+            for c in 0..CASCADES {
+                let d = r.ocean_tap(&format!("ocean.cascade{c}.slope")).expect("tap").rgba;
+                assert!(d.iter().all(|x| x.is_finite()), "{what} ({how}): non-finite slopes, Jacobian or foam in cascade {c}");
+                assert!(d.iter().skip(3).step_by(4).all(|f| (0.0..=1.0).contains(f)), "{what} ({how}): foam outside 0-1 in cascade {c}");
+            }
         }
     }
 }

@@ -323,6 +323,9 @@ pub struct Frame<'a> {
     /// A probe's frame ends after this pass, so its output holds what the probed shader wrote.
     stop_after: Option<&'static str>,
     stopped: bool,
+    /// CPU time passes spent doing their work in the device's place, by pass (ms): counted in
+    /// the pass's time (see [`Frame::host_time`]).
+    host: Vec<(&'static str, f64)>,
 }
 
 impl<'a> Frame<'a> {
@@ -330,7 +333,7 @@ impl<'a> Frame<'a> {
     pub fn begin(device: &'a wgpu::Device, queue: &'a wgpu::Queue, cache: &'a PipelineCache, view: &'a wgpu::Buffer, timer: &'a mut GpuTimer) -> Frame<'a> {
         timer.begin_frame();
         let enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        Frame { device, queue, cache, view, enc, timer, log: Vec::new(), slice: false, cancel: None, cancelled: false, stop_after: None, stopped: false }
+        Frame { device, queue, cache, view, enc, timer, log: Vec::new(), slice: false, cancel: None, cancelled: false, stop_after: None, stopped: false, host: Vec::new() }
     }
 
     /// Submits each pass on its own and waits for it before the next is recorded. On a
@@ -415,11 +418,26 @@ impl<'a> Frame<'a> {
         log
     }
 
-    /// Submits the frame, waits for it, and returns the timer's readings.
+    /// Adds `ms` of CPU time to pass `name`'s time: work it did on the CPU where the device
+    /// would otherwise have done it (the ocean's transform on a CPU adapter), so that its time
+    /// stays what the frame pays for it.
+    pub fn host_time(&mut self, name: &'static str, ms: f64) {
+        self.host.push((name, ms));
+    }
+
+    /// Submits the frame, waits for it, and returns the timer's readings, each pass's with the
+    /// CPU time it spent in the device's place ([`Frame::host_time`]). Without timestamps
+    /// every time stays unknown.
     pub fn finish_timings(self) -> Vec<PassTiming> {
-        let Frame { mut enc, timer, device, queue, .. } = self;
+        let Frame { mut enc, timer, device, queue, host, .. } = self;
         let resolved = timer.resolve(device, &mut enc);
         queue.submit([enc.finish()]);
-        timer.read(device, queue, resolved)
+        let mut timings = timer.read(device, queue, resolved);
+        for (name, ms) in host {
+            if let Some(t) = timings.iter_mut().find(|t| t.name == name && t.gpu_ms.is_some()) {
+                t.gpu_ms = t.gpu_ms.map(|g| g + ms);
+            }
+        }
+        timings
     }
 }

@@ -45,6 +45,8 @@ pub struct PassRun {
     pub ran: bool,
     /// Why it ran or was skipped.
     pub reason: String,
+    /// Its time on the device (ms, from timestamps; `None` without them), with any CPU time it
+    /// spent doing the device's work instead (the ocean's transform on a CPU adapter).
     pub gpu_ms: Option<f64>,
 }
 
@@ -173,7 +175,8 @@ impl Renderer {
         let blue_noise = blue_noise::texture(&device, &queue);
         // Every pipeline is registered first, then all are built at once on every core.
         cache.defer_builds();
-        let passes = passes::PassSet::new(&mut passes::PassInit { device: &device, queue: &queue, cache: &mut cache, blue_noise: &blue_noise });
+        let mut passes = passes::PassSet::new(&mut passes::PassInit { device: &device, queue: &queue, cache: &mut cache, blue_noise: &blue_noise });
+        passes.ocean.transform_on_cpu = passes::ocean::transform_on_cpu(gpu.adapter.get_info().device_type);
         let (taps, health, floor) = (TapPass::new(&device, &mut cache), health::HealthPass::new(&device, &mut cache), floor::FloorPass::new(&mut cache));
         cache.build_deferred();
         Renderer {

@@ -491,8 +491,12 @@ pub struct Fields {
 /// The spectra of the eight fields, packed two real fields per complex FFT (a + i b) in the
 /// order the GPU uses: (h, Dx), (Dz, ∂h/∂x), (∂h/∂z, ∂Dx/∂x), (∂Dz/∂z, ∂Dx/∂z).
 pub fn packed_spectra(c: &Cascade, t: f32, choppiness: f32) -> [Vec<Complex32>; 4] {
+    packed_spectra_of(c, &c.h_at(t), choppiness)
+}
+
+/// [`packed_spectra`] from the cascade's spectrum `h` at some time ([`Cascade::h_at`]).
+pub fn packed_spectra_of(c: &Cascade, h: &[Complex32], choppiness: f32) -> [Vec<Complex32>; 4] {
     let n = c.size;
-    let h = c.h_at(t);
     let i = Complex32::new(0.0, 1.0);
     let mut out: [Vec<Complex32>; 4] = std::array::from_fn(|_| vec![Complex32::new(0.0, 0.0); n * n]);
     for row in 0..n {
@@ -524,25 +528,53 @@ pub fn packed_spectra(c: &Cascade, t: f32, choppiness: f32) -> [Vec<Complex32>; 
 /// In-place 2D inverse DFT (unnormalised, e^{+i}) of an N×N row-major array, then the
 /// (-1)^(x+z) factor that moves k = 0 from the array's centre to its corner.
 pub fn inverse_fft_2d(data: &mut [Complex32], n: usize) {
-    let mut planner = rustfft::FftPlanner::<f32>::new();
-    let fft = planner.plan_fft_inverse(n);
-    for row in data.chunks_exact_mut(n) {
-        fft.process(row);
-    }
-    let mut col = vec![Complex32::new(0.0, 0.0); n];
-    for x in 0..n {
-        for z in 0..n {
-            col[z] = data[z * n + x];
-        }
-        fft.process(&mut col);
-        for z in 0..n {
-            data[z * n + x] = col[z];
-        }
-    }
+    Transform2d::new(n).inverse(data);
     for z in 0..n {
         for x in 0..n {
             if (x + z) % 2 == 1 {
                 data[z * n + x] = -data[z * n + x];
+            }
+        }
+    }
+}
+
+/// The 2D inverse DFT of N×N row-major arrays (unnormalised, e^{+i}), planned once: rows, then
+/// columns through a transposed copy. Without the (-1)^(x+z) factor, as the GPU's transform
+/// leaves its work buffers.
+pub struct Transform2d {
+    n: usize,
+    fft: std::sync::Arc<dyn rustfft::Fft<f32>>,
+    columns: Vec<Complex32>,
+    scratch: Vec<Complex32>,
+}
+
+impl Transform2d {
+    pub fn new(n: usize) -> Transform2d {
+        let fft = rustfft::FftPlanner::<f32>::new().plan_fft_inverse(n.max(1));
+        let scratch = vec![Complex32::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+        Transform2d { n, fft, columns: vec![Complex32::new(0.0, 0.0); n * n], scratch }
+    }
+
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
+    /// Transforms `data` (N × N) in place.
+    pub fn inverse(&mut self, data: &mut [Complex32]) {
+        let n = self.n;
+        if data.len() != n * n || n == 0 {
+            return;
+        }
+        self.fft.process_with_scratch(data, &mut self.scratch);
+        for z in 0..n {
+            for x in 0..n {
+                self.columns[x * n + z] = data[z * n + x];
+            }
+        }
+        self.fft.process_with_scratch(&mut self.columns, &mut self.scratch);
+        for x in 0..n {
+            for z in 0..n {
+                data[z * n + x] = self.columns[x * n + z];
             }
         }
     }

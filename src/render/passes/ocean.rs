@@ -3,7 +3,10 @@
 //! parameters change; each frame a compute pass evolves it to time t and packs eight fields
 //! into four complex spectra, 2·log2(N) radix-2 Stockham stages invert them (up to three a
 //! dispatch), and a resolve pass writes displacement, slopes, the Jacobian and decaying foam
-//! for the water to sample.
+//! for the water to sample. On a CPU adapter (lavapipe) the evolve and the transforms run on the
+//! CPU instead (rustfft, a thread per cascade: several times faster there than the compute
+//! passes), the work buffers are uploaded and the same resolve pass runs (see
+//! [`OceanPass::transform_on_cpu`]).
 //! Three cascades with non-commensurate patch lengths (233, 37.3, 5.9 m) split the band.
 //! Reads: nothing of the frame. Writes: ocean.displacement, ocean.derivatives.
 //! Taps: ocean.spectrum, ocean.cascade{0,1,2}.{displacement,slope,jacobian,foam}.
@@ -15,7 +18,7 @@ use crate::render::taps::{TapKind, TapSource};
 use crate::settings::preset::Preset;
 use crate::render::frame::Frame;
 use crate::render::pipelines::{PipelineCache, PipelineId, PipelineKind};
-use crate::scene::ocean::{patch_lengths, Cascade, SlopeBudget};
+use crate::scene::ocean::{patch_lengths, Cascade, SlopeBudget, Transform2d};
 use crate::settings::Quality;
 use crate::shader::layout::TexDim;
 use crate::shader::{BindingDecl, BindingKind, EntryDecl, PipelineDecl, Stage};
@@ -114,7 +117,7 @@ impl CascadeTexture {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: wgpu::TextureFormat::Rgba16Float,
-            usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
+            usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor { dimension: Some(wgpu::TextureViewDimension::D2Array), ..Default::default() });
@@ -140,6 +143,8 @@ struct Sized {
     stages: Vec<(wgpu::Buffer, u32)>,
     spectrum: CascadeTexture,
     displacement: CascadeTexture,
+    /// The pair of work buffers the last run's transform left its result in (0 or 2).
+    result: std::sync::atomic::AtomicUsize,
 }
 
 /// The ocean of one frame, as the water reads it: displacement, and slopes, Jacobian and foam
@@ -189,6 +194,7 @@ struct RunKey {
     frame: [u8; std::mem::size_of::<OceanFrameGpu>()],
     uploads: u32,
     built: u64,
+    cpu: bool,
 }
 
 impl OceanHistory {
@@ -221,7 +227,52 @@ pub struct OceanPass {
     /// runs the ocean every frame, for timing it).
     pub reuse: bool,
     last_run: Option<RunKey>,
+    /// Evolve and transform the spectra on the CPU and upload the result for the resolve pass
+    /// (default: on a CPU adapter, where rustfft is several times faster than the compute
+    /// passes; `PAVILION_OCEAN_FFT=cpu` or `gpu` chooses). The fields agree with the GPU's
+    /// transform to f32 rounding (tests/ocean.rs); the CPU time counts in the pass's time.
+    pub transform_on_cpu: bool,
+    /// The cascades' initial spectra as sampled, and a planned transform for each.
+    cpu: Option<(Vec<Cascade>, Vec<Transform2d>)>,
 }
+
+/// Whether the ocean transforms on the CPU on an adapter of `device_type`: `PAVILION_OCEAN_FFT`
+/// (`cpu` or `gpu`) where set, else on a CPU adapter.
+pub fn transform_on_cpu(device_type: wgpu::DeviceType) -> bool {
+    match std::env::var("PAVILION_OCEAN_FFT").map(|v| v.to_ascii_lowercase()).as_deref() {
+        Ok("cpu") => true,
+        Ok("gpu") => false,
+        _ => device_type == wgpu::DeviceType::Cpu,
+    }
+}
+
+/// One cascade's work at time `t` as the GPU's evolve and transform leave it: the eight fields
+/// packed two per complex value, (h, Dx, Dz, ∂h/∂x) and (∂h/∂z, ∂Dx/∂x, ∂Dz/∂z, ∂Dx/∂z), before
+/// the (-1)^(x+z) factor; and the spectrum tap's texels (|h(k, t)|, |h0(k)|, |k|).
+/// A work buffer's texels: two complex values each.
+pub type Work = Vec<[f32; 4]>;
+
+fn cpu_work(c: &Cascade, transform: &mut Transform2d, t: f32, choppiness: f32) -> (Work, Work, Vec<[half::f16; 4]>) {
+    let n = c.size;
+    let h = c.h_at(t);
+    let mut s = crate::scene::ocean::packed_spectra_of(c, &h, choppiness);
+    for field in s.iter_mut() {
+        transform.inverse(field);
+    }
+    let a = (0..n * n).map(|i| [s[0][i].re, s[0][i].im, s[1][i].re, s[1][i].im]).collect();
+    let b = (0..n * n).map(|i| [s[2][i].re, s[2][i].im, s[3][i].re, s[3][i].im]).collect();
+    let half = (n / 2) as f32;
+    let dk = std::f32::consts::TAU / c.length;
+    let f16 = half::f16::from_f32;
+    let tap = (0..n * n)
+        .map(|i| {
+            let k = glam::Vec2::new((i % n) as f32 - half, (i / n) as f32 - half) * dk;
+            [f16(h[i].norm()), f16(c.h0[i].norm()), f16(k.length()), f16(1.0)]
+        })
+        .collect();
+    (a, b, tap)
+}
+
 
 impl OceanPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
@@ -245,13 +296,15 @@ impl OceanPass {
             uploads: 0,
             reuse: true,
             last_run: None,
+            transform_on_cpu: false,
+            cpu: None,
         }
     }
 
     fn make_sized(device: &wgpu::Device, n: usize) -> Sized {
         let count = (CASCADES * n * n) as u64;
         let buffer = |label, size: u64, usage| device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false });
-        let work_usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
+        let work_usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST;
         let log = n.trailing_zeros();
         // One uniform per dispatch: the table is fixed for a size. Stages go three at a time
         // while three are left in a direction.
@@ -276,6 +329,7 @@ impl OceanPass {
             stages,
             spectrum: CascadeTexture::new(device, "ocean::spectrum", n as u32),
             displacement: CascadeTexture::new(device, "ocean::displacement", n as u32),
+            result: std::sync::atomic::AtomicUsize::new(0),
         }
     }
 
@@ -291,18 +345,21 @@ impl OceanPass {
             history.derivatives = Some((n, [make("ocean::derivatives0"), make("ocean::derivatives1")]));
             (history.current, history.last_time) = (0, None);
         }
-        let (Some(evolve), Some(fft), Some(fused), Some(resolve)) =
-            (f.cache.get_compute(self.evolve), f.cache.get_compute(self.fft), f.cache.get_compute(self.fft_fused), f.cache.get_compute(self.resolve))
-        else {
+        let on_cpu = self.transform_on_cpu;
+        let gpu_transform = (f.cache.get_compute(self.evolve), f.cache.get_compute(self.fft), f.cache.get_compute(self.fft_fused));
+        let (Some(resolve), true) = (f.cache.get_compute(self.resolve), on_cpu || matches!(gpu_transform, (Some(_), Some(_), Some(_)))) else {
             return Err(Skip::NOT_COMPILED);
         };
-        let (Some(sized), Some((_, derivatives))) = (self.sized.as_ref(), history.derivatives.as_ref()) else { return Err(Skip::NOT_COMPILED) };
+        if self.sized.is_none() || history.derivatives.is_none() {
+            return Err(Skip::NOT_COMPILED);
+        }
         // The spectrum depends on everything but the foam and the quality's timing.
         let key = (OceanParams { foam_threshold: 0.0, foam_gain: 0.0, foam_decay_s: 0.0, foam_plume_m: 0.0, choppiness: 0.0, ..p.clone() }, n);
         if self.spectrum_of.as_ref() != Some(&key) {
             let mut h0 = Vec::with_capacity(CASCADES * n * n);
             let (mut resolved, mut heights, mut filtered_out) = ([0.0; CASCADES], 0.0, [0.0; CASCADES]);
             let mut rms_bound = 0.0;
+            let mut cascades = Vec::with_capacity(CASCADES);
             for (i, r) in resolved.iter_mut().enumerate() {
                 let c = Cascade::new(p, i, n);
                 *r = c.slope_variance;
@@ -310,13 +367,21 @@ impl OceanPass {
                 rms_bound += c.height_rms_bound();
                 filtered_out[i] = (c.slope_variance - c.filtered_slope_variance).max(0.0);
                 h0.extend(c.h0.iter().map(|v| [v.re, v.im]));
+                cascades.push(c);
             }
+            let transforms = match self.cpu.take() {
+                Some((_, t)) if t.first().is_some_and(|t| t.size() == n) => t,
+                _ => (0..CASCADES).map(|_| Transform2d::new(n)).collect(),
+            };
+            self.cpu = Some((cascades, transforms));
             self.slopes = SlopeBudget { filtered_out, ..SlopeBudget::new(resolved, p) };
             self.lengths = patch_lengths(p);
             // Phillips is in the seed's units, not metres.
             self.hs_m = if p.spectrum == crate::settings::passes::SpectrumKind::Phillips { 0.0 } else { 4.0 * heights.sqrt() };
             self.height_rms_bound = rms_bound;
-            f.queue.write_buffer(&sized.h0, 0, bytemuck::cast_slice(&h0));
+            if let Some(sized) = &self.sized {
+                f.queue.write_buffer(&sized.h0, 0, bytemuck::cast_slice(&h0));
+            }
             self.spectrum_of = Some(key);
             self.uploads += 1;
         }
@@ -343,13 +408,43 @@ impl OceanPass {
             frame: bytemuck::bytes_of(&frame).try_into().unwrap_or([0; std::mem::size_of::<OceanFrameGpu>()]),
             uploads: self.uploads,
             built: f.cache.built(&[self.evolve, self.fft, self.fft_fused, self.resolve]),
+            cpu: on_cpu,
         };
+        let (Some(sized), Some((_, derivatives))) = (self.sized.as_ref(), history.derivatives.as_ref()) else { return Err(Skip::NOT_COMPILED) };
         let still = frame.foam[2] == 0.0 && frame.foam[3] == 1.0;
         if self.reuse && still && self.last_run.as_ref() == Some(&run) {
             return reused(self.fields(sized, &derivatives[history.current], p), "the sea's time, settings and foam are those of the last frame; its fields are reused");
         }
         self.last_run = None;
         f.queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&frame));
+        // On the CPU: each cascade evolved and transformed on a thread of its own, uploaded
+        // into the work buffers the resolve reads.
+        let cpu_work = match (on_cpu, self.cpu.as_mut()) {
+            (true, Some((cascades, transforms))) => {
+                let started = std::time::Instant::now();
+                let (t, choppiness) = (time_s, p.choppiness);
+                let work: Vec<_> = std::thread::scope(|scope| {
+                    let jobs: Vec<_> = cascades.iter().zip(transforms.iter_mut()).map(|(c, tr)| scope.spawn(move || cpu_work(c, tr, t, choppiness))).collect();
+                    jobs.into_iter().filter_map(|j| j.join().ok()).collect()
+                });
+                if work.len() != CASCADES {
+                    return Err(Skip("the ocean's transform on the CPU failed".into()));
+                }
+                let (a, b, tap): (Vec<_>, Vec<_>, Vec<_>) = (work.iter().flat_map(|w| w.0.iter().copied()).collect(), work.iter().flat_map(|w| w.1.iter().copied()).collect(), work.iter().flat_map(|w| w.2.iter().copied()).collect());
+                f.queue.write_buffer(&sized.work[0], 0, bytemuck::cast_slice(&a));
+                f.queue.write_buffer(&sized.work[1], 0, bytemuck::cast_slice(&b));
+                f.queue.write_texture(
+                    sized.spectrum.texture.as_image_copy(),
+                    bytemuck::cast_slice(&tap),
+                    wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(8 * n as u32), rows_per_image: Some(n as u32) },
+                    wgpu::Extent3d { width: n as u32, height: n as u32, depth_or_array_layers: CASCADES as u32 },
+                );
+                Some(started.elapsed().as_secs_f64() * 1e3)
+            }
+            _ => None,
+        };
+        let result = if cpu_work.is_some() || sized.stages.len() % 2 == 0 { 0 } else { 2 };
+        sized.result.store(result, std::sync::atomic::Ordering::Relaxed);
         let tex = wgpu::BindingResource::TextureView;
         let w = &sized.work;
         let e_bind = super::bind_group(
@@ -373,7 +468,6 @@ impl OceanPass {
                 )
             })
             .collect();
-        let result = if sized.stages.len() % 2 == 0 { 0 } else { 2 };
         let next = 1 - history.current;
         let r_bind = super::bind_group(
             f.device,
@@ -389,16 +483,21 @@ impl OceanPass {
             ],
         );
         let g = (n as u32).div_ceil(8);
+        if let Some(ms) = cpu_work {
+            f.host_time("ocean", ms);
+        }
         let mut pass = f.enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("ocean"), timestamp_writes: f.timer.compute_pass("ocean") });
-        pass.set_pipeline(evolve);
-        pass.set_bind_group(0, &e_bind, &[]);
-        pass.dispatch_workgroups(g, g, CASCADES as u32);
-        for (b, &(_, count)) in stage_binds.iter().zip(&sized.stages) {
-            // An invocation per butterfly of the first stage, else per four of them.
-            pass.set_pipeline(if count == 1 { fft } else { fused });
-            pass.set_bind_group(0, b, &[]);
-            let per_line = if count == 1 { n / 2 } else { n / 8 };
-            pass.dispatch_workgroups((per_line as u32).div_ceil(64), n as u32, CASCADES as u32);
+        if let (None, (Some(evolve), Some(fft), Some(fused))) = (cpu_work, gpu_transform) {
+            pass.set_pipeline(evolve);
+            pass.set_bind_group(0, &e_bind, &[]);
+            pass.dispatch_workgroups(g, g, CASCADES as u32);
+            for (b, &(_, count)) in stage_binds.iter().zip(&sized.stages) {
+                // An invocation per butterfly of the first stage, else per four of them.
+                pass.set_pipeline(if count == 1 { fft } else { fused });
+                pass.set_bind_group(0, b, &[]);
+                let per_line = if count == 1 { n / 2 } else { n / 8 };
+                pass.dispatch_workgroups((per_line as u32).div_ceil(64), n as u32, CASCADES as u32);
+            }
         }
         pass.set_pipeline(resolve);
         pass.set_bind_group(0, &r_bind, &[]);
@@ -439,9 +538,9 @@ impl OceanPass {
 
     /// Reads back the transformed work buffers of the last frame: per cascade the eight
     /// fields, before the (-1)^(x+z) factor is applied (the raw FFT output).
-    pub fn read_work(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(Vec<[f32; 4]>, Vec<[f32; 4]>), String> {
+    pub fn read_work(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(Work, Work), String> {
         let s = self.sized.as_ref().ok_or("the ocean has not run")?;
-        let result = if s.stages.len() % 2 == 0 { 0 } else { 2 };
+        let result = s.result.load(std::sync::atomic::Ordering::Relaxed);
         let read = |buf: &wgpu::Buffer| -> Result<Vec<[f32; 4]>, String> {
             let bytes = crate::gpu::read_buffer(device, queue, buf).map_err(|e| e.to_string())?;
             Ok(bytemuck::cast_slice::<u8, [f32; 4]>(&bytes).to_vec())
