@@ -7,7 +7,6 @@
 #define_import_path pavilion::forward
 
 #import pavilion::view::View
-#import pavilion::scene::Object
 #import pavilion::gbuffer::GBufferOptions
 #import pavilion::material::MaterialSample
 #import pavilion::brdf::{Surface, brdf_cos, f0_of, with_wet}
@@ -17,11 +16,10 @@
 #import pavilion::math::{unspecialised_bool, unspecialised_u32}
 
 @group(0) @binding(0) var<uniform> view: View;
-@group(0) @binding(1) var<storage, read> objects: array<Object>;
-@group(0) @binding(2) var<uniform> options: GBufferOptions;
-@group(0) @binding(3) var<uniform> lighting: LightingParams;
-@group(0) @binding(4) var<uniform> cascades: Cascades;
-@group(0) @binding(5) var<uniform> lanterns: Lanterns;
+@group(0) @binding(1) var<uniform> options: GBufferOptions;
+@group(0) @binding(2) var<uniform> lighting: LightingParams;
+@group(0) @binding(3) var<uniform> cascades: Cascades;
+@group(0) @binding(4) var<uniform> lanterns: Lanterns;
 
 @group(2) @binding(0) var shadow_map: texture_depth_2d_array;
 @group(2) @binding(1) var shadow_sampler: sampler_comparison;

@@ -2,17 +2,16 @@
 // Reads: scene geometry, material textures. Writes: gbuffer.*. Taps: gbuffer.albedo,
 // gbuffer.normal, gbuffer.roughness, gbuffer.metalness, gbuffer.ao, gbuffer.emissive, gbuffer.depth.
 #import pavilion::view::View
-#import pavilion::scene::{Object, VertexIn}
+#import pavilion::scene::{ObjectIn, VertexIn, object_of}
 #import pavilion::gbuffer::{GBufferOut, GBufferOptions}
 #import pavilion::material::{MaterialSample, SurfaceVertex, surface_vertex, sample_material, sample_material_packed, alpha_cut}
 
 @group(0) @binding(0) var<uniform> view: View;
-@group(0) @binding(1) var<storage, read> objects: array<Object>;
-@group(0) @binding(2) var<uniform> options: GBufferOptions;
+@group(0) @binding(1) var<uniform> options: GBufferOptions;
 
 @vertex
-fn vs_main(v: VertexIn, @builtin(instance_index) instance: u32) -> SurfaceVertex {
-    return surface_vertex(v, objects[instance], view.clip_from_world);
+fn vs_main(v: VertexIn, o: ObjectIn) -> SurfaceVertex {
+    return surface_vertex(v, object_of(o), view.clip_from_world);
 }
 
 @fragment

@@ -9,17 +9,17 @@
 // Reads: scene geometry, materials, shadows.map, lanterns.shadow, environment.*,
 // lighting.brdf_lut. Writes: reflection.color, reflection.depth. Taps: reflection.color.
 #import pavilion::math::finite_rgb
-#import pavilion::scene::VertexIn
+#import pavilion::scene::{ObjectIn, VertexIn, object_of}
 #import pavilion::material::{SurfaceVertex, surface_vertex, sample_material, alpha_cut}
-#import pavilion::forward::{view, objects, options, shade_forward}
+#import pavilion::forward::{view, options, shade_forward}
 
 // The water's mean level (the ocean's surface is displaced about y = 0; the mirror in
 // src/render/passes/reflection.rs is the same plane).
 const MIRROR_LEVEL_M: f32 = 0.0;
 
 @vertex
-fn vs_main(v: VertexIn, @builtin(instance_index) instance: u32) -> SurfaceVertex {
-    return surface_vertex(v, objects[instance], view.clip_from_world);
+fn vs_main(v: VertexIn, o: ObjectIn) -> SurfaceVertex {
+    return surface_vertex(v, object_of(o), view.clip_from_world);
 }
 
 @fragment

@@ -1,7 +1,7 @@
 // shadows masked: depth of the alpha-tested casters (alphaMode MASK at its cutoff, BLEND at
 // 0.5) from the sun's cascades and the lanterns' cube faces; opaque casters use shadows.wgsl.
 // Reads: scene geometry, material base colour. Writes: shadows.map / lanterns.shadow (depth).
-#import pavilion::scene::{Object, VertexIn}
+#import pavilion::scene::{ObjectIn, VertexIn, object_of}
 #import pavilion::scene::Material
 #import pavilion::material::{SurfaceVertex, surface_vertex, vertex_color}
 
@@ -10,7 +10,6 @@ struct CascadeView {
 };
 
 @group(0) @binding(0) var<uniform> cascade: CascadeView;
-@group(0) @binding(1) var<storage, read> objects: array<Object>;
 // The material's bind group as the G-buffer binds it (lib/material.wgsl); only the base colour
 // is read, but the layout is the whole group's.
 @group(1) @binding(0) var<uniform> material: Material;
@@ -26,8 +25,8 @@ struct CascadeView {
 @group(1) @binding(10) var emissive_sampler: sampler;
 
 @vertex
-fn vs_main(v: VertexIn, @builtin(instance_index) instance: u32) -> SurfaceVertex {
-    var out = surface_vertex(v, objects[instance], cascade.light_from_world);
+fn vs_main(v: VertexIn, o: ObjectIn) -> SurfaceVertex {
+    var out = surface_vertex(v, object_of(o), cascade.light_from_world);
     // Casters in front of the near plane still cast: clamp them onto it ("pancaking").
     out.clip.z = max(out.clip.z, 0.0);
     return out;

@@ -118,6 +118,13 @@ pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_arra
     0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x2, 4 => Float32x4
 ];
 
+/// The per-instance attributes of the objects' vertex buffer ([`crate::render::scene_gpu::ObjectGpu`],
+/// `ObjectIn` in shaders/lib/scene.wgsl): the world matrix's columns, the normal matrix's, the
+/// flags. Position-only pipelines read the first four (`PlacementIn`).
+pub const OBJECT_ATTRIBUTES: [wgpu::VertexAttribute; 9] = wgpu::vertex_attr_array![
+    5 => Float32x4, 6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4, 10 => Float32x4, 11 => Float32x4, 12 => Float32x4, 13 => Float32x4
+];
+
 impl PipelineCache {
     pub fn new(device: wgpu::Device, library: ShaderLibrary) -> Self {
         PipelineCache { device, library, entries: Vec::new(), values: ParamValues::new(), params_version: 0, builds: 0, probe: None, probe_errors: Default::default(), deferred: false, pending: Vec::new(), unchanged: 0, kept: None }
@@ -600,11 +607,15 @@ impl PipelineCache {
         let pipeline = match &entry.kind {
             PipelineKind::Render(state) => {
                 let attrs: &[wgpu::VertexAttribute] = if state.position_only { &VERTEX_ATTRIBUTES[..1] } else { &VERTEX_ATTRIBUTES };
-                let buffers = [Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<crate::scene::mesh::Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: attrs,
-                })];
+                let objects: &[wgpu::VertexAttribute] = if state.position_only { &OBJECT_ATTRIBUTES[..4] } else { &OBJECT_ATTRIBUTES };
+                let buffers = [
+                    Some(wgpu::VertexBufferLayout { array_stride: std::mem::size_of::<crate::scene::mesh::Vertex>() as u64, step_mode: wgpu::VertexStepMode::Vertex, attributes: attrs }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<crate::render::scene_gpu::ObjectGpu>() as u64,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: objects,
+                    }),
+                ];
                 let fragment = entry_of(crate::shader::Stage::Fragment).map(|name| wgpu::FragmentState {
                     module: &shader,
                     entry_point: Some(name),

@@ -294,7 +294,7 @@ impl GpuScene {
             objects: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("scene::objects"),
                 contents: bytemuck::cast_slice(&objects),
-                usage: wgpu::BufferUsages::STORAGE,
+                usage: wgpu::BufferUsages::VERTEX,
             }),
             draws,
             materials,
@@ -324,6 +324,7 @@ impl GpuScene {
     /// Records `draws` in the order given.
     pub fn draw_list<'a, 'd>(&'a self, pass: &mut wgpu::RenderPass<'a>, material_group: Option<u32>, draws: impl Iterator<Item = &'d Draw>) {
         pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_vertex_buffer(1, self.objects.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
         for d in draws {
             if let Some(g) = material_group {
@@ -338,6 +339,7 @@ impl GpuScene {
     /// is left out.
     pub fn draw_picked<'a>(&'a self, pass: &mut wgpu::RenderPass<'a>, material_group: Option<u32>, keep: impl Fn(&Draw) -> bool, pick: Pick) {
         pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_vertex_buffer(1, self.objects.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
         let mut errors = Vec::new();
         for d in self.draws.iter().filter(|d| keep(d)) {

@@ -26,8 +26,7 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     groups: &[
         &[
             BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, VF),
-            BindingDecl::new(1, BindingKind::Storage { read_only: true }, VF),
-            BindingDecl::uniform(2, &crate::render::passes::gbuffer::GBufferOptionsGpu::LAYOUT, VF),
+            BindingDecl::uniform(1, &crate::render::passes::gbuffer::GBufferOptionsGpu::LAYOUT, VF),
         ],
         MATERIAL_GROUP,
     ],
@@ -120,7 +119,7 @@ impl GBufferPass {
         let flag = |b: bool| if b { 1.0f32 } else { 0.0 };
         let options = GBufferOptionsGpu { flags: [flag(p.normal_maps), flag(p.roughness_maps), flag(p.occlusion_maps), 0.0] };
         f.queue.write_buffer(&self.options, 0, bytemuck::bytes_of(&options));
-        let resources = [f.view.as_entire_binding(), scene.objects.as_entire_binding(), self.options.as_entire_binding()];
+        let resources = [f.view.as_entire_binding(), self.options.as_entire_binding()];
         let bind = super::bind_group(f.device, "gbuffer::frame", f.cache.layout(self.pipeline, 0), &resources);
         let clear = |view| {
             Some(wgpu::RenderPassColorAttachment {

@@ -322,7 +322,7 @@ impl LanternsPass {
         let Some(map) = self.map.as_ref() else { return Err(Skip::NOT_COMPILED) };
         for layer in 0..n * 6 {
             f.queue.write_buffer(&self.face_buffers[layer], 0, bytemuck::bytes_of(&CascadeViewGpu { light_from_world: g.faces[layer] }));
-            let resources = [self.face_buffers[layer].as_entire_binding(), scene.objects.as_entire_binding()];
+            let resources = [self.face_buffers[layer].as_entire_binding()];
             let bind = super::bind_group(f.device, "lanterns::face", f.cache.layout(depth_pipeline, 0), &resources);
             let view = map.layer_view(layer as u32);
             let mut pass = super::depth_pass(&mut f.enc, "lanterns", &view, 1.0, f.timer.span_pass("lanterns", layer == 0, layer + 1 == n * 6));

@@ -97,7 +97,7 @@ impl ReflectionPass {
         let (Some(pipeline), Some((color, depth))) = (f.cache.get_render(id), self.targets.as_ref()) else { return Err(Skip::NOT_COMPILED) };
         let mirrored = view.mirrored(MIRROR_LEVEL_M, w, h);
         f.queue.write_buffer(&self.view, 0, bytemuck::bytes_of(&mirrored));
-        let (g0, g2) = forward_groups(f, id, &self.view, scene, &inputs);
+        let (g0, g2) = forward_groups(f, id, &self.view, &inputs);
         let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("reflection"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {

@@ -33,7 +33,6 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     entries: &[EntryDecl { name: "vs_main", stage: Stage::Vertex }],
     groups: &[&[
         BindingDecl::uniform(0, &crate::render::passes::shadows::CascadeViewGpu::LAYOUT, wgpu::ShaderStages::VERTEX),
-        BindingDecl::new(1, BindingKind::Storage { read_only: true }, wgpu::ShaderStages::VERTEX),
     ]],
 };
 
@@ -58,7 +57,6 @@ pub const MASKED_PIPELINE: PipelineDecl = PipelineDecl {
     groups: &[
         &[
             BindingDecl::uniform(0, &crate::render::passes::shadows::CascadeViewGpu::LAYOUT, wgpu::ShaderStages::VERTEX),
-            BindingDecl::new(1, BindingKind::Storage { read_only: true }, wgpu::ShaderStages::VERTEX),
         ],
         crate::render::passes::gbuffer::MATERIAL_GROUP,
     ],
@@ -357,7 +355,7 @@ impl ShadowsPass {
         let caster = self.caster();
         for i in 0..count as usize {
             f.queue.write_buffer(&self.cascade_buffers[i], 0, bytemuck::bytes_of(&CascadeViewGpu { light_from_world: cascades.light_from_world[i] }));
-            let resources = [self.cascade_buffers[i].as_entire_binding(), scene.objects.as_entire_binding()];
+            let resources = [self.cascade_buffers[i].as_entire_binding()];
             let bind = super::bind_group(f.device, "shadows::cascade", f.cache.layout(self.pipeline, 0), &resources);
             let layer = map.layer_view(i as u32);
             let mut pass = super::depth_pass(&mut f.enc, "shadows", &layer, 1.0, f.timer.span_pass("shadows", i == 0, i + 1 == count as usize));

@@ -35,11 +35,10 @@ pub const PIPELINE: PipelineDecl = PipelineDecl {
     groups: &[
         &[
             BindingDecl::uniform(0, &crate::render::frame::ViewGpu::LAYOUT, VF),
-            BindingDecl::new(1, BindingKind::Storage { read_only: true }, VF),
-            BindingDecl::uniform(2, &crate::render::passes::gbuffer::GBufferOptionsGpu::LAYOUT, F),
-            BindingDecl::uniform(3, &crate::render::passes::lighting::LightingGpu::LAYOUT, F),
-            BindingDecl::uniform(4, &crate::render::passes::shadows::CascadesGpu::LAYOUT, F),
-            BindingDecl::uniform(5, &crate::render::passes::lanterns::LanternsGpu::LAYOUT, F),
+            BindingDecl::uniform(1, &crate::render::passes::gbuffer::GBufferOptionsGpu::LAYOUT, F),
+            BindingDecl::uniform(2, &crate::render::passes::lighting::LightingGpu::LAYOUT, F),
+            BindingDecl::uniform(3, &crate::render::passes::shadows::CascadesGpu::LAYOUT, F),
+            BindingDecl::uniform(4, &crate::render::passes::lanterns::LanternsGpu::LAYOUT, F),
         ],
         crate::render::passes::gbuffer::MATERIAL_GROUP,
         &[
@@ -78,7 +77,7 @@ pub struct TransparentInputs<'a> {
 
 /// The forward pipelines' frame and light bind groups (groups 0 and 2 of [`PIPELINE`]'s
 /// layout, which the reflection's pipeline shares) for the view in `view`.
-pub fn forward_groups(f: &Frame, pipeline: PipelineId, view: &wgpu::Buffer, scene: &GpuScene, inputs: &TransparentInputs) -> (wgpu::BindGroup, wgpu::BindGroup) {
+pub fn forward_groups(f: &Frame, pipeline: PipelineId, view: &wgpu::Buffer, inputs: &TransparentInputs) -> (wgpu::BindGroup, wgpu::BindGroup) {
     let TransparentInputs { lit, shadows, lanterns, lantern_map, environment, options } = *inputs;
     let layout = |g| f.cache.layout(pipeline, g);
     let g0 = super::bind_group(
@@ -87,7 +86,6 @@ pub fn forward_groups(f: &Frame, pipeline: PipelineId, view: &wgpu::Buffer, scen
         layout(0),
         &[
             view.as_entire_binding(),
-            scene.objects.as_entire_binding(),
             options.as_entire_binding(),
             lit.params.as_entire_binding(),
             shadows.uniform.as_entire_binding(),
@@ -150,7 +148,7 @@ impl TransparentPass {
     pub fn record(&mut self, f: &mut Frame, scene: &GpuScene, targets: &Targets, eye: glam::Vec3, inputs: TransparentInputs) -> Outcome<()> {
         let filter = inputs.shadows.variance as usize;
         let (Some(both), Some(front)) = (f.cache.get_render(self.both[filter]), f.cache.get_render(self.front[filter])) else { return Err(Skip::NOT_COMPILED) };
-        let (g0, g2) = forward_groups(f, self.both[filter], f.view, scene, &inputs);
+        let (g0, g2) = forward_groups(f, self.both[filter], f.view, &inputs);
         let mut pass = f.enc.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("transparent"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
