@@ -39,7 +39,11 @@ fn flame_color(x: f32) -> vec3<f32> {
 }
 
 @vertex
-fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32) -> VsOut {
+fn vs_main(@builtin(vertex_index) v: u32) -> VsOut {
+    // Six vertices a particle in one draw, not an instance a particle: a driver that shades
+    // vertices eight at a time fills its lanes, and sets up one draw, not one per instance.
+    let ii = v / 6u;
+    let vi = v % 6u;
     let p = particles[ii];
     let sun = lit[ii].x;
     let corner = array<vec2<f32>, 6>(vec2(-1.0, -1.0), vec2(1.0, -1.0), vec2(1.0, 1.0), vec2(-1.0, -1.0), vec2(1.0, 1.0), vec2(-1.0, 1.0))[vi];

@@ -348,7 +348,7 @@ impl ParticlesPass {
         pass.set_pipeline(draw);
         pass.set_bind_group(0, &g0, &[]);
         pass.set_bind_group(1, &g1, &[]);
-        pass.draw(0..6, 0..count);
+        pass.draw(0..count.saturating_mul(6), 0..1);
         ran((), "passes.particles.enabled")
     }
 }
