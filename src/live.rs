@@ -45,6 +45,10 @@ pub struct Reload {
     /// The settings the budget lowered for the preview.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub preview_lowered: Vec<crate::render::budget::Lowered>,
+    /// The preview's FLIP (mean) against the full-size frame after it, the preview scaled up
+    /// as written: what the budget learns its settings' error on this scene from.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preview_flip: Option<f64>,
     /// After a good shader reload: what the preset sets that the shaders no longer declare
     /// (or no longer accept). The preset keeps the values; they are not applied.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -60,7 +64,7 @@ fn is_zero(n: &usize) -> bool {
 
 impl Reload {
     pub fn new(file: String, ok: bool, errors: Vec<ErrorLoc>, pipelines_rebuilt: usize) -> Reload {
-        Reload { file, ok, errors, pipelines_rebuilt, pipelines_unchanged: 0, pipelines_after_preview: 0, latency_ms: 0.0, refined_latency_ms: None, preview_scale: None, preview_lowered: Vec::new(), preset_errors: Vec::new(), diff: None }
+        Reload { file, ok, errors, pipelines_rebuilt, pipelines_unchanged: 0, pipelines_after_preview: 0, latency_ms: 0.0, refined_latency_ms: None, preview_scale: None, preview_lowered: Vec::new(), preview_flip: None, preset_errors: Vec::new(), diff: None }
     }
 }
 

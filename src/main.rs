@@ -698,6 +698,7 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 Change::Preset => live.reload_preset(),
             };
             let mut first_pixels = None;
+            let mut preview = None;
             // Every pipeline the frame runs came out with its running code (a comment, a
             // function none of them calls): the image written is the edit's already, and a
             // render would only hold up the next edit (and show a preview of the same frame).
@@ -721,11 +722,12 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 let choice = budget.choose(&live.preset.preset, budget_ms, 1.0);
                 if !choice.is_full() {
                     match write(&mut live, &mut budget, &choice) {
-                        Ok(_) => {
+                        Ok(snap) => {
                             on_disk_current = false;
                             report.preview_scale = Some(choice.scale);
                             report.preview_lowered = choice.lowered.clone();
                             first_pixels = Some(c.at.elapsed().as_secs_f64() * 1e3);
+                            preview = Some((choice, snap));
                         }
                         Err(e) => eprintln!("the budget's preview frame failed: {e}"),
                     }
@@ -756,6 +758,14 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
             let done = c.at.elapsed().as_secs_f64() * 1e3;
             report.latency_ms = first_pixels.unwrap_or(done);
             report.refined_latency_ms = first_pixels.map(|_| done);
+            // The preview against the full-size frame that followed it, as written: the error
+            // the budget's choice really cost here, which it learns from.
+            if let (Some((choice, small)), true) = (preview, report.ok && on_disk_current) {
+                let up = pavilion::capture::diff::scale_rgba8(&small.rgba, (small.width, small.height), (w, h));
+                let (cmp, _) = capture::golden::flip_compare(w, h, &last_good.rgba, &up, capture::golden::Tolerance::default());
+                report.preview_flip = Some(cmp.mean as f64);
+                budget.observed_flip(&choice, cmp.mean as f64);
+            }
             let mut lock = stdout.lock();
             writeln!(lock, "{}", serde_json::to_string(&report)?)?;
             lock.flush()?;

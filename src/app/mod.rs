@@ -958,8 +958,11 @@ impl Workbench {
                 self.budget_choice = choice;
             }
         }
-        if f.budget_flip.is_some() {
-            self.budget_flip = f.budget_flip;
+        if let Some(flip) = f.budget_flip {
+            self.budget_flip = Some(flip);
+            // The preview before this refined frame, against it: what the budget's choice
+            // really cost in error here, which it learns from.
+            self.budget.observed_flip(&self.budget_choice, flip);
         }
         // Still after the preview: the full resolution follows.
         if !f.full && !self.dirty_frame {

@@ -72,8 +72,9 @@ pub struct PredictedPass {
 }
 
 /// What the budget chooses for `preset` at `size`, found by rendering: the full frame's costs,
-/// then up to three rounds of choosing and rendering the choice (each teaches the budget the
-/// costs at its settings and size).
+/// then up to [`SEARCH_ROUNDS`] rounds of choosing and rendering the choice (each teaches the
+/// budget the costs at its settings and size, and the error the settings cost here), until a
+/// choice it rendered is chosen again.
 pub fn find_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, size: (u32, u32), budget_ms: f64) -> Choice {
     find_budget_with(renderer, scene, preset, size, budget_ms).0
 }
@@ -85,11 +86,12 @@ fn find_budget_with(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, 
     renderer.render_frame(&mut view, scene, preset, size.0, size.1);
     budget.measured(preset, 1.0, &median_frame(renderer, &mut view, scene, preset, size));
     // The scale's error as this scene shows it.
-    if let Ok(refined) = renderer.final_image() {
-        budget.set_scale_errors(crate::capture::diff::scale_errors(&refined.to_rgba8(), size, 1.0));
+    let refined = first_frame(renderer, scene, preset, size).ok();
+    if let Some(refined) = &refined {
+        budget.set_scale_errors(crate::capture::diff::scale_errors(refined, size, 1.0));
     }
     let mut choice = budget.choose(preset, budget_ms, 1.0);
-    for _ in 0..3 {
+    for _ in 0..SEARCH_ROUNDS {
         if choice.is_full() {
             break;
         }
@@ -101,6 +103,11 @@ fn find_budget_with(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, 
             renderer.render_frame(&mut view, scene, &lowered, w, h);
             budget.measured(&lowered, w as f32 / size.0 as f32, &median_frame(renderer, &mut view, scene, &lowered, (w, h)));
         }
+        // And what the choice really costs in error: the settings' share of it as this scene
+        // shows it, where the tables were measured on another.
+        if let Some(Ok((flip, _))) = refined.as_ref().map(|refined| flip_against(renderer, scene, &lowered, size, scaled(size, choice.scale), refined)) {
+            budget.observed_flip(&choice, flip);
+        }
         let next = budget.choose(preset, budget_ms, 1.0);
         if next == choice {
             break;
@@ -108,6 +115,26 @@ fn find_budget_with(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, 
         choice = next;
     }
     (choice, budget)
+}
+
+/// Rounds of the budget's search: each renders its choice six times and once more for its FLIP.
+const SEARCH_ROUNDS: usize = 5;
+
+/// The first frame of a fresh view of `preset` at `size`, as RGBA8: what the budget's frames
+/// are compared with (a fresh view's, so no frame before it carries into it).
+fn first_frame(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, size: (u32, u32)) -> Result<Vec<u8>, String> {
+    let mut fresh = crate::render::View::new();
+    renderer.render_frame(&mut fresh, scene, preset, size.0, size.1);
+    Ok(renderer.final_image()?.to_rgba8())
+}
+
+/// The FLIP (mean, max) of `lowered`'s first frame at `small`, scaled up to `size` as a
+/// preview is shown, against `refined` ([`first_frame`] of the preset at `size`).
+fn flip_against(renderer: &mut Renderer, scene: &GpuScene, lowered: &Preset, size: (u32, u32), small: (u32, u32), refined: &[u8]) -> Result<(f64, f64), String> {
+    let image = first_frame(renderer, scene, lowered, small)?;
+    let up = crate::capture::diff::scale_rgba8(&image, small, size);
+    let (cmp, _) = crate::capture::golden::flip_compare(size.0, size.1, refined, &up, crate::capture::golden::Tolerance::default());
+    Ok((cmp.mean as f64, cmp.max as f64))
 }
 
 /// Frames rendered for each cost the budget learns: one frame's passes on a shared machine
@@ -155,14 +182,8 @@ pub fn run_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, si
     let total = (!medians.is_empty()).then(|| medians.iter().sum::<f64>());
     let floor = Stats::of(&floor).map(|s| s.median).filter(|f| *f > 0.0);
     // Both images the first frame of a fresh view.
-    let mut fresh = crate::render::View::new();
-    renderer.render_frame(&mut fresh, scene, preset, size.0, size.1);
-    let refined = renderer.final_image()?.to_rgba8();
-    fresh.restart();
-    renderer.render_frame(&mut fresh, scene, &lowered, w, h);
-    let small = renderer.final_image()?.to_rgba8();
-    let up = crate::capture::diff::scale_rgba8(&small, (w, h), size);
-    let (cmp, _) = crate::capture::golden::flip_compare(size.0, size.1, &refined, &up, crate::capture::golden::Tolerance::default());
+    let refined = first_frame(renderer, scene, preset, size)?;
+    let (flip_mean, flip_max) = flip_against(renderer, scene, &lowered, size, (w, h), &refined)?;
     Ok(BudgetBench {
         budget_ms,
         choice,
@@ -170,8 +191,8 @@ pub fn run_budget(renderer: &mut Renderer, scene: &GpuScene, preset: &Preset, si
         height: h,
         gpu_total_ms: total,
         floor_multiple: total.zip(floor).map(|(t, f)| t / f),
-        flip_mean: cmp.mean as f64,
-        flip_max: cmp.max as f64,
+        flip_mean,
+        flip_max,
         passes,
     })
 }
@@ -252,7 +273,7 @@ impl BenchReport {
             s.push_str(&format!("budget {:.0} ms: {} ({}x{})\n", b.budget_ms, b.choice.describe(), b.width, b.height));
             s.push_str(&format!("  GPU {} a frame, predicted {:.1} ms; the preset's own levels {}\n", times(b.gpu_total_ms, b.floor_multiple), b.choice.predicted_ms, own));
             s.push_str(&format!(
-                "  FLIP {:.4} mean, {:.3} max against the refined frame (the tables give the levels {:.4}, the scale's measured error {:.4})\n",
+                "  FLIP {:.4} mean, {:.3} max against the refined frame (expected of the levels {:.4}: the tables, as this scene's frames bore them out; the scale's measured error {:.4})\n",
                 b.flip_mean, b.flip_max, b.choice.table_flip, b.choice.scale_flip
             ));
             let ms = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:.1}"));

@@ -149,6 +149,9 @@ pub struct Lowered {
     pub to: String,
     #[serde(skip)]
     to_value: f64,
+    /// What the tables give its steps down, summed (before what this scene taught the budget).
+    #[serde(skip)]
+    table_flip: f64,
 }
 
 /// What the budget chose for the next interactive frame.
@@ -160,7 +163,9 @@ pub struct Choice {
     pub scale: f32,
     /// The GPU time the measurements predict for it (ms).
     pub predicted_ms: f64,
-    /// The FLIP the tradeoff tables add for the lowered settings, summed.
+    /// The FLIP the lowered settings are expected to add, summed: the tradeoff tables' figures,
+    /// each times what measured frames of this scene showed of that knob (see
+    /// [`FrameBudget::observed_flip`]).
     pub table_flip: f64,
     /// The FLIP the scale costs by its measured error (`capture::diff::scale_errors`; 0 before
     /// it is known).
@@ -231,7 +236,7 @@ impl PassCosts {
     }
 }
 
-fn put<T>(list: &mut Vec<(Setting, T)>, key: Setting, v: T) {
+fn put<K: PartialEq, T>(list: &mut Vec<(K, T)>, key: K, v: T) {
     match list.iter_mut().find(|(k, _)| *k == key) {
         Some(e) => e.1 = v,
         None => list.push((key, v)),
@@ -248,7 +253,25 @@ pub struct FrameBudget {
     /// (`capture::diff::scale_errors`);
     /// empty until measured.
     scale_errors: Vec<(f32, f64)>,
+    /// Per pass and knob, how many times the tables' FLIP its steps down were seen to add here
+    /// (1 until a measured frame says otherwise).
+    flip_factors: Vec<((&'static str, String), f64)>,
+    /// How many times the scale's measured error the frames rendered smaller were seen to
+    /// cost (1 until a measured frame says otherwise): sampling the refined frame at a smaller
+    /// frame's pixel centres misses what a smaller render aliases differently.
+    scale_factor: f64,
 }
+
+/// The most a measured frame moves a knob's table error, either way: one frame's FLIP says
+/// what a combination costs, not how the blame divides.
+const FLIP_FACTOR_RANGE: (f64, f64) = (0.5, 8.0);
+
+/// The same for the scale's error, whose measurement on the scene is closer to the mark.
+const SCALE_FACTOR_RANGE: (f64, f64) = (0.5, 2.0);
+
+/// Below this share of the expected error the settings' part is too small to learn from: the
+/// frame's error teaches the scale's instead.
+const SETTINGS_SHARE: f64 = 0.1;
 
 /// The render scales the budget steps the size through (each way; it ends at the largest that
 /// fits, between steps).
@@ -262,7 +285,7 @@ impl Default for FrameBudget {
 
 impl FrameBudget {
     pub fn with_table(table: Table) -> FrameBudget {
-        FrameBudget { costs: HashMap::new(), ran: Vec::new(), table, scale_errors: Vec::new() }
+        FrameBudget { costs: HashMap::new(), ran: Vec::new(), table, scale_errors: Vec::new(), flip_factors: Vec::new(), scale_factor: 1.0 }
     }
 
     /// Takes the scale's error from now on (`capture::diff::scale_errors` of a refined frame);
@@ -276,8 +299,48 @@ impl FrameBudget {
         !self.scale_errors.is_empty()
     }
 
-    /// The scale's error at `s`, linear between the measured scales.
+    /// How many times its table's FLIP lowering `pass`'s `knob` was seen to add on this scene.
+    fn flip_factor(&self, pass: &str, knob: &str) -> f64 {
+        self.flip_factors.iter().find(|((p, k), _)| *p == pass && k == knob).map_or(1.0, |(_, f)| *f)
+    }
+
+    /// Learns from the FLIP `flip` that a frame of `choice` really showed against the refined
+    /// frame. Where the settings' expected share is next to nothing, the frame tells how far
+    /// the scale's measured error is off; else what the scale's error does not explain is the
+    /// lowered settings', shared out in proportion to the tables' figures for them. So a knob
+    /// whose table, measured on another scene or at another size, underrates what it costs
+    /// here is lowered later, and the expected error comes to match what frames show.
+    pub fn observed_flip(&mut self, choice: &Choice, flip: f64) {
+        let table: f64 = choice.lowered.iter().map(|l| l.table_flip).sum();
+        // Not `flip < 0.0`: a NaN teaches nothing either.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        if !(flip >= 0.0) || !self.knows_scale_errors() {
+            return;
+        }
+        if choice.table_flip < SETTINGS_SHARE * choice.scale_flip {
+            if choice.scale_flip > 1e-4 {
+                let (lo, hi) = SCALE_FACTOR_RANGE;
+                self.scale_factor = (self.scale_factor * (flip - choice.table_flip) / choice.scale_flip).clamp(lo, hi);
+            }
+            return;
+        }
+        if table < 1e-5 {
+            return;
+        }
+        let (lo, hi) = FLIP_FACTOR_RANGE;
+        let factor = ((flip - choice.scale_flip) / table).clamp(lo, hi);
+        for l in &choice.lowered {
+            put(&mut self.flip_factors, (l.pass, l.knob.clone()), factor);
+        }
+    }
+
+    /// The scale's error at `s`, linear between the measured scales, times what frames showed
+    /// of it ([`Self::observed_flip`]).
     fn scale_error(&self, s: f32) -> f64 {
+        self.scale_factor * self.measured_scale_error(s)
+    }
+
+    fn measured_scale_error(&self, s: f32) -> f64 {
         let e = &self.scale_errors;
         for w in e.windows(2) {
             let ((a, ea), (b, eb)) = (w[0], w[1]);
@@ -415,19 +478,20 @@ impl FrameBudget {
         let mut scale = max_scale;
         while total(&settings, scale) > budget_ms {
             let now = total(&settings, scale);
-            let mut best: Option<(usize, usize, f64, f64, f64)> = None;
+            let mut best: Option<(usize, usize, f64, f64, f64, f64)> = None;
             for (i, (pass, setting)) in settings.iter().enumerate() {
                 let Some(knobs) = self.table.get(*pass) else { continue };
                 for (j, (knob, v)) in setting.iter().enumerate() {
                     let Some(values) = knobs.get(knob) else { continue };
                     let Some(at) = values.iter().position(|(x, _)| x == v) else { continue };
                     let Some((lower, m)) = at.checked_sub(1).and_then(|a| values.get(a)) else { continue };
-                    let added = (m.flip - values[at].1.flip).max(1e-5);
+                    let raw = (m.flip - values[at].1.flip).max(1e-5);
+                    let added = raw * self.flip_factor(pass, knob);
                     let mut next = settings.clone();
                     next[i].1[j].1 = *lower;
                     let saved = now - total(&next, scale);
                     if saved > 0.0 && best.is_none_or(|b| added / saved < b.4) {
-                        best = Some((i, j, *lower, added, added / saved));
+                        best = Some((i, j, *lower, added, added / saved, raw));
                     }
                 }
             }
@@ -440,12 +504,12 @@ impl FrameBudget {
                     continue;
                 }
             }
-            let Some((i, j, lower, added, _)) = best else { break };
+            let Some((i, j, lower, added, _, raw)) = best else { break };
             let pass = settings[i].0;
             let (knob, from) = settings[i].1[j].clone();
             match choice.lowered.iter_mut().find(|c| c.pass == pass && c.knob == knob) {
-                Some(c) => (c.to, c.to_value) = (show(&knob, lower), lower),
-                None => choice.lowered.push(Lowered { pass, from: show(&knob, from), to: show(&knob, lower), knob, to_value: lower }),
+                Some(c) => (c.to, c.to_value, c.table_flip) = (show(&knob, lower), lower, c.table_flip + raw),
+                None => choice.lowered.push(Lowered { pass, from: show(&knob, from), to: show(&knob, lower), knob, to_value: lower, table_flip: raw }),
             }
             choice.table_flip += added;
             settings[i].1[j].1 = lower;
@@ -597,6 +661,52 @@ mod tests {
         // A scale that costs much keeps the settings first.
         b.set_scale_errors(SCALE_STEPS.iter().enumerate().map(|(i, &s)| (s, i as f64 * 0.05)).collect());
         assert!(b.choose(&p, 150.0, 1.0).describe().starts_with("ssao quality High → Low, ocean quality High → Low"));
+    }
+
+    #[test]
+    fn a_setting_that_costs_more_error_here_than_its_table_says_goes_later() {
+        let mut p = Preset::default();
+        set_knob(&mut p, "ocean", "quality", 2.0);
+        set_knob(&mut p, "ssao", "quality", 2.0);
+        set_knob(&mut p, "shadows", "cascades", 3.0);
+        let costs = report(&[("ocean", 50.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]);
+        let budget = |per_step: f64| {
+            let mut b = FrameBudget::with_table(table());
+            b.measured(&p, 1.0, &costs);
+            b.set_scale_errors(SCALE_STEPS.iter().enumerate().map(|(i, &s)| (s, i as f64 * per_step)).collect());
+            b
+        };
+        // The scale costs 0.05 a step: ssao, the ocean and two cascades go first.
+        let mut b = budget(0.05);
+        let first = b.choose(&p, 150.0, 1.0);
+        assert_eq!(first.describe(), "ssao quality High → Low, ocean quality High → Low, shadows cascades 3 → 1, scale 0.97", "{first:?}");
+        b.observed_flip(&first, f64::NAN);
+        assert_eq!(b.choose(&p, 150.0, 1.0), first, "nothing is learned from a NaN");
+        // The frame showed three times what the tables gave the settings beyond the scale's
+        // error: each lowered knob is taken to cost three times its table here, so fewer go
+        // down and the scale more.
+        b.observed_flip(&first, first.scale_flip + 3.0 * first.table_flip);
+        for knob in [("ssao", "quality"), ("ocean", "quality"), ("shadows", "cascades")] {
+            assert!((b.flip_factor(knob.0, knob.1) - 3.0).abs() < 1e-9, "{knob:?}");
+        }
+        let second = b.choose(&p, 150.0, 1.0);
+        assert_eq!(second.describe(), "ssao quality High → Low, ocean quality High → Medium, scale 0.87", "{second:?}");
+        assert!((second.table_flip - 3.0 * (0.0002 + 0.008)).abs() < 1e-9, "the expected error is the learned one: {second:?}");
+        // One frame cannot blame a knob without bound, nor clear it.
+        b.observed_flip(&first, 1.0);
+        assert!((b.flip_factor("ocean", "quality") - FLIP_FACTOR_RANGE.1).abs() < 1e-9);
+        b.observed_flip(&first, first.scale_flip);
+        assert!((b.flip_factor("ocean", "quality") - FLIP_FACTOR_RANGE.0).abs() < 1e-9);
+        // Where the settings' share is next to nothing the frame tells the scale's error instead.
+        let mut b = budget(0.004);
+        let first = b.choose(&p, 100.0, 1.0);
+        assert_eq!(first.describe(), "ssao quality High → Low, scale 0.66", "{first:?}");
+        b.observed_flip(&first, 1.5 * first.scale_flip + first.table_flip);
+        assert!((b.scale_factor - 1.5).abs() < 1e-9 && b.flip_factors.is_empty());
+        let again = b.choose(&p, 100.0, 1.0);
+        assert!((again.scale_flip - 1.5 * first.scale_flip).abs() < 1e-9, "{again:?}");
+        b.observed_flip(&again, 100.0 * again.scale_flip);
+        assert!((b.scale_factor - SCALE_FACTOR_RANGE.1).abs() < 1e-9);
     }
 
     #[test]
