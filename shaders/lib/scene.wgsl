@@ -19,27 +19,10 @@ struct Material {
     params: vec4<f32>,
 };
 
-// The draw's object as the geometry passes read it (its matrices' columns): per instance, from the objects' vertex
-// buffer (src/render/pipelines.rs, OBJECT_ATTRIBUTES), the draw's first instance its index. A
-// driver fetches it once for the draw; an index into a storage buffer by the instance is a
-// load per vertex on lavapipe.
-struct ObjectIn {
-    @location(5) world_x: vec4<f32>,
-    @location(6) world_y: vec4<f32>,
-    @location(7) world_z: vec4<f32>,
-    @location(8) world_w: vec4<f32>,
-    @location(9) normal_x: vec4<f32>,
-    @location(10) normal_y: vec4<f32>,
-    @location(11) normal_z: vec4<f32>,
-    @location(12) normal_w: vec4<f32>,
-    @location(13) flags: vec4<f32>,
-};
-
-fn object_of(o: ObjectIn) -> Object {
-    return Object(mat4x4<f32>(o.world_x, o.world_y, o.world_z, o.world_w), mat4x4<f32>(o.normal_x, o.normal_y, o.normal_z, o.normal_w), o.flags);
-}
-
-// Only where the object is (the depth-only casters' pipelines read no more of it).
+// The draw's object as the geometry passes read it, its matrices' columns: per instance, from
+// the objects' vertex buffer (src/render/pipelines.rs, OBJECT_ATTRIBUTES), the draw's first
+// instance its index. A driver fetches it once for the draw; an index into a storage buffer by
+// the instance is a load per vertex on lavapipe. Where it is (all the depth-only casters read):
 struct PlacementIn {
     @location(5) world_x: vec4<f32>,
     @location(6) world_y: vec4<f32>,
@@ -47,8 +30,21 @@ struct PlacementIn {
     @location(8) world_w: vec4<f32>,
 };
 
+// and how its normals turn, with its flags.
+struct OrientationIn {
+    @location(9) normal_x: vec4<f32>,
+    @location(10) normal_y: vec4<f32>,
+    @location(11) normal_z: vec4<f32>,
+    @location(12) normal_w: vec4<f32>,
+    @location(13) flags: vec4<f32>,
+};
+
 fn world_from_local(p: PlacementIn) -> mat4x4<f32> {
     return mat4x4<f32>(p.world_x, p.world_y, p.world_z, p.world_w);
+}
+
+fn object_of(p: PlacementIn, o: OrientationIn) -> Object {
+    return Object(world_from_local(p), mat4x4<f32>(o.normal_x, o.normal_y, o.normal_z, o.normal_w), o.flags);
 }
 
 struct VertexIn {

@@ -2,7 +2,7 @@
 // Reads: scene geometry, material textures. Writes: gbuffer.*. Taps: gbuffer.albedo,
 // gbuffer.normal, gbuffer.roughness, gbuffer.metalness, gbuffer.ao, gbuffer.emissive, gbuffer.depth.
 #import pavilion::view::View
-#import pavilion::scene::{ObjectIn, VertexIn, object_of}
+#import pavilion::scene::{OrientationIn, PlacementIn, VertexIn, object_of}
 #import pavilion::gbuffer::{GBufferOut, GBufferOptions}
 #import pavilion::material::{MaterialSample, SurfaceVertex, surface_vertex, sample_material, sample_material_packed, alpha_cut}
 
@@ -10,8 +10,8 @@
 @group(0) @binding(1) var<uniform> options: GBufferOptions;
 
 @vertex
-fn vs_main(v: VertexIn, o: ObjectIn) -> SurfaceVertex {
-    return surface_vertex(v, object_of(o), view.clip_from_world);
+fn vs_main(v: VertexIn, p: PlacementIn, o: OrientationIn) -> SurfaceVertex {
+    return surface_vertex(v, object_of(p, o), view.clip_from_world);
 }
 
 @fragment

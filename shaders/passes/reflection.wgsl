@@ -9,7 +9,7 @@
 // Reads: scene geometry, materials, shadows.map, lanterns.shadow, environment.*,
 // lighting.brdf_lut. Writes: reflection.color, reflection.depth. Taps: reflection.color.
 #import pavilion::math::finite_rgb
-#import pavilion::scene::{ObjectIn, VertexIn, object_of}
+#import pavilion::scene::{OrientationIn, PlacementIn, VertexIn, object_of}
 #import pavilion::material::{SurfaceVertex, surface_vertex, sample_material, alpha_cut}
 #import pavilion::forward::{view, options, shade_forward}
 
@@ -18,8 +18,8 @@
 const MIRROR_LEVEL_M: f32 = 0.0;
 
 @vertex
-fn vs_main(v: VertexIn, o: ObjectIn) -> SurfaceVertex {
-    return surface_vertex(v, object_of(o), view.clip_from_world);
+fn vs_main(v: VertexIn, p: PlacementIn, o: OrientationIn) -> SurfaceVertex {
+    return surface_vertex(v, object_of(p, o), view.clip_from_world);
 }
 
 @fragment

@@ -1,7 +1,7 @@
 // shadows masked: depth of the alpha-tested casters (alphaMode MASK at its cutoff, BLEND at
 // 0.5) from the sun's cascades and the lanterns' cube faces; opaque casters use shadows.wgsl.
 // Reads: scene geometry, material base colour. Writes: shadows.map / lanterns.shadow (depth).
-#import pavilion::scene::{ObjectIn, VertexIn, object_of}
+#import pavilion::scene::{OrientationIn, PlacementIn, VertexIn, object_of}
 #import pavilion::scene::Material
 #import pavilion::material::{SurfaceVertex, surface_vertex, vertex_color}
 
@@ -25,8 +25,8 @@ struct CascadeView {
 @group(1) @binding(10) var emissive_sampler: sampler;
 
 @vertex
-fn vs_main(v: VertexIn, o: ObjectIn) -> SurfaceVertex {
-    var out = surface_vertex(v, object_of(o), cascade.light_from_world);
+fn vs_main(v: VertexIn, p: PlacementIn, o: OrientationIn) -> SurfaceVertex {
+    var out = surface_vertex(v, object_of(p, o), cascade.light_from_world);
     // Casters in front of the near plane still cast: clamp them onto it ("pancaking").
     out.clip.z = max(out.clip.z, 0.0);
     return out;

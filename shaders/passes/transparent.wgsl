@@ -6,13 +6,13 @@
 // Reads: scene geometry, materials, gbuffer.depth, shadows.map, lanterns.shadow, environment.*,
 // lighting.brdf_lut. Writes: lighting.hdr (blended).
 #import pavilion::math::finite_rgb
-#import pavilion::scene::{ObjectIn, VertexIn, object_of}
+#import pavilion::scene::{OrientationIn, PlacementIn, VertexIn, object_of}
 #import pavilion::material::{SurfaceVertex, surface_vertex, sample_material}
 #import pavilion::forward::{view, options, shade_forward}
 
 @vertex
-fn vs_main(v: VertexIn, o: ObjectIn) -> SurfaceVertex {
-    return surface_vertex(v, object_of(o), view.clip_from_world);
+fn vs_main(v: VertexIn, p: PlacementIn, o: OrientationIn) -> SurfaceVertex {
+    return surface_vertex(v, object_of(p, o), view.clip_from_world);
 }
 
 @fragment

@@ -568,6 +568,15 @@ mod tests {
             sky,quality,Low,broken,0,0.1,0,true\n"])
     }
 
+    /// The ocean and ssao at High, three cascades: each with levels below it.
+    fn at_the_top() -> Preset {
+        let mut p = Preset::default();
+        set_knob(&mut p, "ocean", "quality", 2.0);
+        set_knob(&mut p, "ssao", "quality", 2.0);
+        set_knob(&mut p, "shadows", "cascades", 3.0);
+        p
+    }
+
     #[test]
     fn the_tables_read_quality_and_named_settings() {
         let t = table();
@@ -584,10 +593,7 @@ mod tests {
 
     #[test]
     fn the_cheapest_error_goes_first_then_the_scale() {
-        let mut p = Preset::default();
-        set_knob(&mut p, "ocean", "quality", 2.0);
-        set_knob(&mut p, "ssao", "quality", 2.0);
-        set_knob(&mut p, "shadows", "cascades", 3.0);
+        let p = at_the_top();
         assert_eq!(get_knob(&p, "ocean", "quality"), Some(2.0));
         assert_eq!(get_knob(&p, "shadows", "cascades"), Some(3.0));
         assert_eq!(get_knob(&p, "gbuffer", "quality"), None);
@@ -639,10 +645,7 @@ mod tests {
 
     #[test]
     fn the_scale_is_a_knob_once_its_error_is_measured() {
-        let mut p = Preset::default();
-        set_knob(&mut p, "ocean", "quality", 2.0);
-        set_knob(&mut p, "ssao", "quality", 2.0);
-        set_knob(&mut p, "shadows", "cascades", 3.0);
+        let p = at_the_top();
         let mut b = FrameBudget::with_table(table());
         b.measured(&p, 1.0, &report(&[("ocean", 50.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]));
         let before = b.choose(&p, 150.0, 1.0);
@@ -665,10 +668,7 @@ mod tests {
 
     #[test]
     fn a_setting_that_costs_more_error_here_than_its_table_says_goes_later() {
-        let mut p = Preset::default();
-        set_knob(&mut p, "ocean", "quality", 2.0);
-        set_knob(&mut p, "ssao", "quality", 2.0);
-        set_knob(&mut p, "shadows", "cascades", 3.0);
+        let p = at_the_top();
         let costs = report(&[("ocean", 50.0), ("ssao", 100.0), ("gbuffer", 60.0), ("shadows", 50.0)]);
         let budget = |per_step: f64| {
             let mut b = FrameBudget::with_table(table());

@@ -119,7 +119,7 @@ pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_arra
 ];
 
 /// The per-instance attributes of the objects' vertex buffer ([`crate::render::scene_gpu::ObjectGpu`],
-/// `ObjectIn` in shaders/lib/scene.wgsl): the world matrix's columns, the normal matrix's, the
+/// `PlacementIn` and `OrientationIn` in shaders/lib/scene.wgsl): the world matrix's columns, the normal matrix's, the
 /// flags. Position-only pipelines read the first four (`PlacementIn`).
 pub const OBJECT_ATTRIBUTES: [wgpu::VertexAttribute; 9] = wgpu::vertex_attr_array![
     5 => Float32x4, 6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4, 10 => Float32x4, 11 => Float32x4, 12 => Float32x4, 13 => Float32x4
