@@ -259,7 +259,8 @@ impl Live {
             let display = library.root().join(rel).display().to_string();
             library.insert(rel, display, source.clone());
         }
-        let renderer = Renderer::with_library(gpu, library);
+        let mut renderer = Renderer::with_library(gpu, library);
+        renderer.measure_health = self.renderer.measure_health;
         let assets = scene::load_assets(&self.preset).map_err(|e| e.to_string())?;
         self.scene = renderer.upload_scene(&assets, &self.preset.preset);
         self.renderer = renderer;

@@ -591,6 +591,8 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
 
     let mut gpu = Gpu::headless(adapter)?;
     let mut live = pavilion::live::Live::new(&gpu, shaders, scene).map_err(|e| anyhow!(e))?;
+    // Its lines carry no image health: a frame need not wait for it.
+    live.renderer.measure_health = false;
     for (label, errs) in live.renderer.pipeline_errors() {
         for e in errs {
             eprintln!("pipeline {label}: {e}\n");
@@ -706,12 +708,18 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
             // A tone-map or FXAA edit runs those passes again over the last frame's HDR image:
             // the frame a whole render would give, so no preview comes first.
             let mut shown = None;
+            // When the edit's full-size image was on disk (or known to be there already): what
+            // the latency is measured to, not the comparison with the frame before that follows.
+            let mut written_at = None;
             if same_frame {
                 shown = Some(last_good.clone());
             } else if report.ok && matches!(c.change, Change::Shader(_)) {
                 match live.rerender_display_snapshot(w, h) {
                     Some(Ok((_, snap))) => match capture::write_png(out, w, h, &snap.rgba) {
-                        Ok(()) => shown = Some(snap),
+                        Ok(()) => {
+                            shown = Some(snap);
+                            written_at = Some(c.at.elapsed());
+                        }
                         Err(e) => eprintln!("the display passes' frame could not be written: {e}"),
                     },
                     Some(Err(e)) => eprintln!("the display passes' frame failed: {e}"),
@@ -734,6 +742,13 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 }
             }
             live.finish_reload(&mut report);
+            if same_frame {
+                written_at = Some(c.at.elapsed());
+            }
+            if !report.ok {
+                // Then the latency is to the error known, after the other pipelines' builds.
+                written_at = None;
+            }
             if let Some(snap) = shown.take().filter(|_| report.ok) {
                 report.diff = pavilion::capture::diff::diff(&last_good, &snap);
                 last_good = snap;
@@ -741,6 +756,7 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
             } else if report.ok {
                 match write(&mut live, &mut budget, &Choice::none()) {
                     Ok(snap) => {
+                        written_at = Some(c.at.elapsed());
                         report.diff = pavilion::capture::diff::diff(&last_good, &snap);
                         last_good = snap;
                         on_disk_current = true;
@@ -755,7 +771,7 @@ fn watch(adapter: Option<&str>, shaders: &Path, scene: &Path, out: &Path, (w, h)
                 // Some pipelines took the failed edit's code: the next edit's frame is new.
                 on_disk_current = false;
             }
-            let done = c.at.elapsed().as_secs_f64() * 1e3;
+            let done = written_at.unwrap_or_else(|| c.at.elapsed()).as_secs_f64() * 1e3;
             report.latency_ms = first_pixels.unwrap_or(done);
             report.refined_latency_ms = first_pixels.map(|_| done);
             // The preview against the full-size frame that followed it, as written: the error
