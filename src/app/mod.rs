@@ -343,6 +343,8 @@ pub struct Workbench {
     sent: std::collections::VecDeque<(u64, Preset, f32, crate::render::budget::Choice)>,
     /// What the budget chose for the last preview shown.
     budget_choice: crate::render::budget::Choice,
+    /// The generation of the preview `budget_choice` rendered.
+    budget_choice_of: u64,
     /// The frame the budget's scale errors were measured on (a later one replaces them).
     scale_errors_of: u64,
     /// FLIP of the last budget preview against the refined frame that followed it.
@@ -476,6 +478,7 @@ impl Workbench {
             budget: Default::default(),
             sent: std::collections::VecDeque::new(),
             budget_choice: crate::render::budget::Choice::none(),
+            budget_choice_of: 0,
             scale_errors_of: 0,
             budget_flip: None,
             autosave_busy: Default::default(),
@@ -905,6 +908,14 @@ impl Workbench {
                 Reply::Probed(Err(e)) => self.console.push(format!("probe: {e}")),
                 Reply::Packed(Ok(again)) => self.console.push(format!("wrote a repro pack; render it again with: {again}")),
                 Reply::Packed(Err(e)) => self.console.push(format!("repro pack: {e}")),
+                Reply::BudgetFlip { generation, flip } => {
+                    // The preview shown last came before this refined frame: its choice is the
+                    // one the FLIP judges, what it really cost here, which the budget learns.
+                    if self.budget_choice_of < generation {
+                        self.budget_flip = Some(flip);
+                        self.budget.observed_flip(&self.budget_choice, flip);
+                    }
+                }
                 Reply::ScaleErrors { generation, errors } => {
                     if generation >= self.scale_errors_of {
                         self.scale_errors_of = generation;
@@ -956,13 +967,8 @@ impl Workbench {
             self.budget.measured(&preset, scale, report);
             if !f.full {
                 self.budget_choice = choice;
+                self.budget_choice_of = f.generation;
             }
-        }
-        if let Some(flip) = f.budget_flip {
-            self.budget_flip = Some(flip);
-            // The preview before this refined frame, against it: what the budget's choice
-            // really cost in error here, which it learns from.
-            self.budget.observed_flip(&self.budget_choice, flip);
         }
         // Still after the preview: the full resolution follows.
         if !f.full && !self.dirty_frame {

@@ -90,9 +90,6 @@ pub struct Rendered {
     pub taps: Vec<&'static str>,
     /// Wall time of the render and the tap's copy (ms).
     pub ms: f64,
-    /// For a refined frame after a budget's preview of the same preset: the preview's FLIP
-    /// mean against it (the preview scaled up; both at most 640 pixels a side).
-    pub budget_flip: Option<f64>,
     /// Only the display passes ran again, over the last refined frame (a tone-map or FXAA
     /// edit): the report's other times are that frame's, nothing for the budget to learn.
     pub display_rerun: bool,
@@ -190,6 +187,9 @@ pub enum Reply {
     /// What showing the refined frame of `generation` at each of the budget's scales costs in
     /// FLIP ([`crate::capture::diff::scale_errors`]).
     ScaleErrors { generation: u64, errors: Vec<(f32, f64)> },
+    /// The FLIP mean of the budget's preview before the refined frame of `generation` against
+    /// that frame (both at most 640 pixels a side).
+    BudgetFlip { generation: u64, flip: f64 },
 }
 
 /// The UI's end of the render thread.
@@ -566,7 +566,7 @@ impl Worker {
         let refined = (r.full && (r.scale_errors || self.preview.is_some()))
             .then(|| self.live.renderer.final_image().ok().map(|i| crate::capture::diff::scale_rgba8(&i.to_rgba8(), (r.width, r.height), small)))
             .flatten();
-        let budget_flip = self.budget_compare(&r, refined.as_deref(), small);
+        self.budget_compare(&r, refined.as_deref(), small);
         if let (true, Some(rgba)) = (r.scale_errors, refined) {
             measure_scale_errors(self.outbox.clone(), self.repaint.clone(), r.generation, rgba, small, shrink);
         }
@@ -587,7 +587,7 @@ impl Worker {
             self.apply(&a_materials);
             tap
         });
-        Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, side, taps, ms: t.elapsed().as_secs_f64() * 1e3, budget_flip, display_rerun: false }))
+        Reply::Frame(Box::new(Rendered { generation: r.generation, full: r.full, report, a, b, side, taps, ms: t.elapsed().as_secs_f64() * 1e3, display_rerun: false }))
     }
 
     /// After a tone-map or FXAA edit: the refined frame the request stands for, with only the
@@ -617,7 +617,7 @@ impl Worker {
         // The preview this request would have been is not compared with anything.
         self.preview = None;
         let ms = t.elapsed().as_secs_f64() * 1e3;
-        Some(Reply::Frame(Box::new(Rendered { generation: r.generation, full: true, report, a, b: None, side, taps, ms, budget_flip: None, display_rerun: true })))
+        Some(Reply::Frame(Box::new(Rendered { generation: r.generation, full: true, report, a, b: None, side, taps, ms, display_rerun: true })))
     }
 
     /// Forgets a comparison still waiting, and the pipelines it kept.
@@ -654,20 +654,32 @@ impl Worker {
 
     /// Keeps a budget preview's final image; for the refined frame of the same preset after
     /// it (`refined`, already at the comparison's size `(w, h)`), the preview's FLIP against it.
-    fn budget_compare(&mut self, r: &Request, refined: Option<&[u8]>, (w, h): (u32, u32)) -> Option<f64> {
+    /// Keeps a budget's preview; for the refined frame after it, of the same preset, the
+    /// preview's FLIP mean against it (the preview scaled up; both at most 640 pixels a side),
+    /// sent as [`Reply::BudgetFlip`] from a thread of its own: the refined frame is shown
+    /// without waiting for it.
+    fn budget_compare(&mut self, r: &Request, refined: Option<&[u8]>, (w, h): (u32, u32)) {
         if !r.full {
             let image = self.live.renderer.final_image().ok().map(|i| i.to_rgba8());
             self.preview = r.budget_base.as_ref().and_then(|base| Some(((**base).clone(), r.width, r.height, image?)));
-            return None;
+            return;
         }
-        let (base, pw, ph, rgba) = self.preview.take()?;
+        let (Some((base, pw, ph, rgba)), Some(refined)) = (self.preview.take(), refined) else { return };
         if base != r.preset {
-            return None;
+            return;
         }
-        let refined = refined?;
-        let preview = crate::capture::diff::scale_rgba8(&rgba, (pw, ph), (w, h));
-        let (cmp, _) = crate::capture::golden::flip_compare(w, h, refined, &preview, crate::capture::golden::Tolerance::default());
-        Some(cmp.mean as f64)
+        let (outbox, repaint, generation, refined) = (self.outbox.clone(), self.repaint.clone(), r.generation, refined.to_vec());
+        let spawned = std::thread::Builder::new().name("preview flip".into()).spawn(move || {
+            let preview = crate::capture::diff::scale_rgba8(&rgba, (pw, ph), (w, h));
+            let (cmp, _) = crate::capture::golden::flip_compare(w, h, &refined, &preview, crate::capture::golden::Tolerance::default());
+            if outbox.send(Reply::BudgetFlip { generation, flip: cmp.mean as f64 }).is_ok()
+                && let Some(ctx) = repaint
+            {
+                ctx.request_repaint();
+            }
+        });
+        // Without a thread the budget learns nothing from this preview.
+        drop(spawned);
     }
 
     /// The last frame asked for, rendered from a fresh view at its full size, as a repro pack.
