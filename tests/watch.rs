@@ -91,8 +91,11 @@ fn watch_shows_an_edit_first_at_the_budget_then_refines() {
             let scale = r["preview_scale"].as_f64().expect("a preview under a budget nothing meets");
             assert!((0.1..1.0).contains(&scale), "{r}");
             assert!(r["refined_latency_ms"].as_f64().is_some_and(|t| t >= latency), "{r}");
+            // The preview against the frame after it: what the budget learns from.
+            let flip = r["preview_flip"].as_f64().expect("the preview's FLIP against the refined frame");
+            assert!((0.0..=1.0).contains(&flip), "{r}");
         } else {
-            assert!(r.get("preview_scale").is_none() && r.get("refined_latency_ms").is_none(), "{r}");
+            assert!(r.get("preview_scale").is_none() && r.get("refined_latency_ms").is_none() && r.get("preview_flip").is_none(), "{r}");
         }
         let after = image::open(&out).expect("image").to_rgba8();
         assert_eq!((after.width(), after.height()), (96, 54));
