@@ -153,7 +153,7 @@ enum Command {
     },
     /// The simulated sea against the observed laws: significant wave height (Pierson–Moskowitz,
     /// JONSWAP), total mean square slope (Cox–Munk) and whitecap coverage (Monahan), measured
-    /// from the GPU ocean's fields over simulated time.
+    /// from the ocean pass's fields (the textures the water samples) over simulated time.
     OceanStats {
         /// The preset whose `passes.ocean` (and water roughness) is measured.
         #[arg(default_value = "scenes/lakeside.ron")]
