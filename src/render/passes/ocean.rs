@@ -246,12 +246,12 @@ pub fn transform_on_cpu(device_type: wgpu::DeviceType) -> bool {
     }
 }
 
-/// One cascade's work at time `t` as the GPU's evolve and transform leave it: the eight fields
-/// packed two per complex value, (h, Dx, Dz, ∂h/∂x) and (∂h/∂z, ∂Dx/∂x, ∂Dz/∂z, ∂Dx/∂z), before
-/// the (-1)^(x+z) factor; and the spectrum tap's texels (|h(k, t)|, |h0(k)|, |k|).
 /// A work buffer's texels: two complex values each.
 pub type Work = Vec<[f32; 4]>;
 
+/// One cascade's work at time `t` as the GPU's evolve and transform leave it: the eight fields
+/// packed two per complex value, (h, Dx, Dz, ∂h/∂x) and (∂h/∂z, ∂Dx/∂x, ∂Dz/∂z, ∂Dx/∂z), before
+/// the (-1)^(x+z) factor; and the spectrum tap's texels (|h(k, t)|, |h0(k)|, |k|).
 fn cpu_work(c: &Cascade, transform: &mut Transform2d, t: f32, choppiness: f32) -> (Work, Work, Vec<[half::f16; 4]>) {
     let n = c.size;
     let h = c.h_at(t);
@@ -272,7 +272,6 @@ fn cpu_work(c: &Cascade, transform: &mut Transform2d, t: f32, choppiness: f32) -
         .collect();
     (a, b, tap)
 }
-
 
 impl OceanPass {
     pub fn new(device: &wgpu::Device, cache: &mut PipelineCache) -> Self {
@@ -430,15 +429,18 @@ impl OceanPass {
                 if work.len() != CASCADES {
                     return Err(Skip("the ocean's transform on the CPU failed".into()));
                 }
-                let (a, b, tap): (Vec<_>, Vec<_>, Vec<_>) = (work.iter().flat_map(|w| w.0.iter().copied()).collect(), work.iter().flat_map(|w| w.1.iter().copied()).collect(), work.iter().flat_map(|w| w.2.iter().copied()).collect());
-                f.queue.write_buffer(&sized.work[0], 0, bytemuck::cast_slice(&a));
-                f.queue.write_buffer(&sized.work[1], 0, bytemuck::cast_slice(&b));
-                f.queue.write_texture(
-                    sized.spectrum.texture.as_image_copy(),
-                    bytemuck::cast_slice(&tap),
-                    wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(8 * n as u32), rows_per_image: Some(n as u32) },
-                    wgpu::Extent3d { width: n as u32, height: n as u32, depth_or_array_layers: CASCADES as u32 },
-                );
+                // Each cascade where the GPU's evolve would have put it: its layer, its slice.
+                for (c, (a, b, tap)) in work.iter().enumerate() {
+                    let offset = (c * n * n * std::mem::size_of::<[f32; 4]>()) as u64;
+                    f.queue.write_buffer(&sized.work[0], offset, bytemuck::cast_slice(a));
+                    f.queue.write_buffer(&sized.work[1], offset, bytemuck::cast_slice(b));
+                    f.queue.write_texture(
+                        wgpu::TexelCopyTextureInfo { origin: wgpu::Origin3d { x: 0, y: 0, z: c as u32 }, ..sized.spectrum.texture.as_image_copy() },
+                        bytemuck::cast_slice(tap),
+                        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(8 * n as u32), rows_per_image: Some(n as u32) },
+                        wgpu::Extent3d { width: n as u32, height: n as u32, depth_or_array_layers: 1 },
+                    );
+                }
                 Some(started.elapsed().as_secs_f64() * 1e3)
             }
             _ => None,
@@ -447,27 +449,31 @@ impl OceanPass {
         sized.result.store(result, std::sync::atomic::Ordering::Relaxed);
         let tex = wgpu::BindingResource::TextureView;
         let w = &sized.work;
-        let e_bind = super::bind_group(
-            f.device,
-            "ocean::evolve",
-            f.cache.layout(self.evolve, 0),
-            &[self.uniform.as_entire_binding(), sized.h0.as_entire_binding(), w[0].as_entire_binding(), w[1].as_entire_binding(), tex(&sized.spectrum.view)],
-        );
-        // Stage s reads pair s % 2 and writes the other: (0, 1) -> (2, 3) -> (0, 1) ...
-        let stage_binds: Vec<wgpu::BindGroup> = sized
-            .stages
-            .iter()
-            .enumerate()
-            .map(|(s, (u, _))| {
-                let (src, dst) = if s % 2 == 0 { (0, 2) } else { (2, 0) };
-                super::bind_group(
-                    f.device,
-                    "ocean::fft",
-                    f.cache.layout(self.fft, 0),
-                    &[u.as_entire_binding(), w[src].as_entire_binding(), w[src + 1].as_entire_binding(), w[dst].as_entire_binding(), w[dst + 1].as_entire_binding()],
-                )
-            })
-            .collect();
+        // The compute passes' transform, where it runs: the evolve's group and each stage's.
+        let transform = (cpu_work.is_none()).then(|| {
+            let evolve = super::bind_group(
+                f.device,
+                "ocean::evolve",
+                f.cache.layout(self.evolve, 0),
+                &[self.uniform.as_entire_binding(), sized.h0.as_entire_binding(), w[0].as_entire_binding(), w[1].as_entire_binding(), tex(&sized.spectrum.view)],
+            );
+            // Stage s reads pair s % 2 and writes the other: (0, 1) -> (2, 3) -> (0, 1) ...
+            let stages: Vec<wgpu::BindGroup> = sized
+                .stages
+                .iter()
+                .enumerate()
+                .map(|(s, (u, _))| {
+                    let (src, dst) = if s % 2 == 0 { (0, 2) } else { (2, 0) };
+                    super::bind_group(
+                        f.device,
+                        "ocean::fft",
+                        f.cache.layout(self.fft, 0),
+                        &[u.as_entire_binding(), w[src].as_entire_binding(), w[src + 1].as_entire_binding(), w[dst].as_entire_binding(), w[dst + 1].as_entire_binding()],
+                    )
+                })
+                .collect();
+            (evolve, stages)
+        });
         let next = 1 - history.current;
         let r_bind = super::bind_group(
             f.device,
@@ -487,9 +493,9 @@ impl OceanPass {
             f.host_time("ocean", ms);
         }
         let mut pass = f.enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("ocean"), timestamp_writes: f.timer.compute_pass("ocean") });
-        if let (None, (Some(evolve), Some(fft), Some(fused))) = (cpu_work, gpu_transform) {
+        if let (Some((e_bind, stage_binds)), (Some(evolve), Some(fft), Some(fused))) = (&transform, gpu_transform) {
             pass.set_pipeline(evolve);
-            pass.set_bind_group(0, &e_bind, &[]);
+            pass.set_bind_group(0, e_bind, &[]);
             pass.dispatch_workgroups(g, g, CASCADES as u32);
             for (b, &(_, count)) in stage_binds.iter().zip(&sized.stages) {
                 // An invocation per butterfly of the first stage, else per four of them.
