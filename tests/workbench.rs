@@ -296,6 +296,8 @@ fn the_budget_lowers_settings_and_measures_their_error() {
         h.state_mut().request_frame();
         steps(&mut h, 2);
     }
+    // The preview's FLIP is worked out off the render thread once the refined frame is shown.
+    assert!(step_until(&mut h, |w| w.budget_shown().1.is_some()), "the refined frame followed the preview and its FLIP came");
     let (choice, flip) = h.state().budget_shown();
     assert!(choice.lowered.iter().any(|l| l.pass == "water"), "{choice:?}");
     assert!(!choice.lowered.iter().any(|l| l.pass == "ocean"), "the reused ocean costs nothing: {choice:?}");
