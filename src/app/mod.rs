@@ -561,6 +561,11 @@ impl Workbench {
         if self.lose_on.as_ref().is_some_and(|f| f.swap(false, std::sync::atomic::Ordering::SeqCst)) {
             self.lose_device();
         }
+        // The device-lost callback runs when the device is polled after its work is done: with
+        // the render thread idle and no window painting, nothing else would poll it.
+        if let Some((g, _)) = &self.gpu {
+            let _ = g.device.poll(wgpu::PollType::Poll);
+        }
         let Some(why) = self.device_lost() else { return };
         if self.needs_new_window {
             return;
