@@ -45,15 +45,51 @@ fn pcf(c: Cascades, map: texture_depth_2d_array, samp: sampler_comparison, i: u3
     }
     let taps = max(i32(c.filtering.x), 1);
     let half_taps = (taps - 1) / 2;
-    let step = select(0.0, c.params.y / f32(max(half_taps, 1)), half_taps > 0) / c.filtering.y;
+    let res = c.filtering.y;
+    let step_texels = select(0.0, c.params.y / f32(max(half_taps, 1)), half_taps > 0);
+    // The taps together read a block of texels ceil(2 radius) + 2 wide. Where that block takes
+    // fewer 2x2 gathers than the grid takes taps, each texel's comparison is fetched once and
+    // weighted by the sum of every tap's bilinear weight on it: the same filter, fewer fetches.
+    let radius = step_texels * f32(half_taps);
+    let blocks = (i32(ceil(2.0 * radius)) + 3) / 2;
+    let gather = blocks * blocks < taps * taps;
+    // Both loops are in every shader; the one not taken runs no iterations.
+    let grid = select(half_taps, -1, gather);
+    let step = step_texels / res;
     var lit = 0.0;
-    for (var y = -half_taps; y <= half_taps; y++) {
-        for (var x = -half_taps; x <= half_taps; x++) {
+    for (var y = -grid; y <= grid; y++) {
+        for (var x = -grid; x <= grid; x++) {
             let o = vec2<f32>(f32(x), f32(y)) * step;
             lit += textureSampleCompareLevel(map, samp, uv + o, i, reference);
         }
     }
+    let centre = uv * res;
+    let first = floor(centre - radius - 0.5);
+    let block_count = select(0, blocks, gather);
+    for (var by = 0; by < block_count; by++) {
+        let ky = first.y + f32(2 * by);
+        let wy = tap_weights(centre.y - 0.5 - ky, half_taps, step_texels);
+        for (var bx = 0; bx < block_count; bx++) {
+            let kx = first.x + f32(2 * bx);
+            let wx = tap_weights(centre.x - 0.5 - kx, half_taps, step_texels);
+            // Gather order: (x0, y1), (x1, y1), (x1, y0), (x0, y0).
+            let w = vec4<f32>(wx.x * wy.y, wx.y * wy.y, wx.y * wy.x, wx.x * wy.x);
+            let at = (vec2<f32>(kx, ky) + 1.0) / res;
+            lit += dot(textureGatherCompare(map, samp, at, i, reference), w);
+        }
+    }
     return lit / f32(taps * taps);
+}
+
+// Summed bilinear weights of the taps at t + j step (j = -half..half, in texels from the centre
+// of texel k) on texels k (x) and k + 1 (y).
+fn tap_weights(t: f32, half: i32, step: f32) -> vec2<f32> {
+    var w = vec2<f32>(0.0);
+    for (var j = -half; j <= half; j++) {
+        let d = t + f32(j) * step;
+        w += max(vec2<f32>(0.0), 1.0 - abs(vec2<f32>(d, d - 1.0)));
+    }
+    return w;
 }
 
 // The cascade covering view distance `view_dist` (x; the count when none) and how far into
