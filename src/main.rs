@@ -128,7 +128,7 @@ enum Command {
         /// Output size WIDTHxHEIGHT.
         #[arg(long, default_value = "640x360")]
         size: Size,
-        /// Measured frames per variant.
+        /// Measured frames per variant in each of the three timing rounds (the variants are timed in turn, each keeping its fastest round).
         #[arg(long, default_value_t = 5)]
         frames: u32,
         /// Output folder: the CSV, the plot and each variant's numbers.
@@ -473,7 +473,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 })
                 .collect::<Result<_>>()?;
             let (_gpu, mut renderer, gpu_scene) = setup(cli.adapter.as_deref(), &shaders, &lp)?;
-            let total: u64 = knobs.iter().map(|k| k.variants.len() as u64 + 1 + converge as u64).sum();
+            let total: u64 = knobs.iter().map(|k| k.variants.len() as u64 + 1 + tradeoff::ROUNDS as u64 + converge as u64).sum();
             let bar = indicatif::ProgressBar::new(total);
             bar.set_style(
                 indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed}, ~{eta} left]")
@@ -495,14 +495,19 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 say(format!("{}: wrote {} and {}", k.pass, csv.display(), png.display()));
                 say(format!("{:<11} {:<10} {:>9} {:>10} {:>9}  pareto   (time: {})", "knob", "value", "GPU ms", "FLIP mean", "PSNR dB", k.cost.join(" + ")));
                 for r in &rows {
-                    say(format!("{:<11} {:<10} {:>9.3} {:>10.5} {:>9.2}  {}", r.knob, r.value, r.pass_ms, r.flip_mean, r.psnr_db, if r.pareto { "*" } else { "" }));
+                    let each = if r.cost_ms.len() > 1 {
+                        format!("   ({})", r.cost_ms.iter().map(|(name, ms)| format!("{name} {ms:.1}")).collect::<Vec<_>>().join(" + "))
+                    } else {
+                        String::new()
+                    };
+                    say(format!("{:<11} {:<10} {:>9.3} {:>10.5} {:>9.2}  {:<6}{each}", r.knob, r.value, r.pass_ms, r.flip_mean, r.psnr_db, if r.pareto { "*" } else { "" }));
                 }
                 say(format!("recommended per time budget of {}:", k.cost.join(" + ")));
                 for (budget, what) in tradeoff::recommend(&rows) {
                     say(format!("  <= {budget:>8.3} ms: {what}"));
                 }
                 if converge {
-                    let c = tradeoff::reference_convergence(&mut renderer, &gpu_scene, k, size, frames).map_err(|e| anyhow!(e))?;
+                    let c = tradeoff::reference_convergence(&mut renderer, &gpu_scene, k, size).map_err(|e| anyhow!(e))?;
                     bar.inc(1);
                     let best = rows.iter().map(|r| r.flip_mean).filter(|e| *e > 0.0).fold(f64::INFINITY, f64::min);
                     say(format!(

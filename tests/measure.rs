@@ -51,17 +51,24 @@ fn tradeoff_writes_csv_plot_and_recommendations() {
     let csv = std::fs::read_to_string(dir.path().join("shadows.csv")).expect("csv");
     let rows: Vec<&str> = csv.lines().skip(1).collect();
     assert_eq!(rows.len(), 21, "4 quality levels, 4 resolutions, 4 cascade counts, 2 variance filters, 7 casters' levels of detail:\n{csv}");
-    assert!(rows.iter().any(|r| r.ends_with(",true")), "a Pareto front:\n{csv}");
+    let pareto = |r: &str| r.split(',').nth(7) == Some("true");
+    assert!(rows.iter().any(|r| pareto(r)), "a Pareto front:\n{csv}");
     for r in &rows {
         let cols: Vec<&str> = r.split(',').collect();
         for c in &cols[3..7] {
             let v: f64 = c.parse().expect("number");
             assert!(v.is_finite() && v >= 0.0, "{r}");
         }
+        // The shadow maps' and the lighting's own times, which add up to the pass's.
+        let each: Vec<(&str, f64)> = cols[8].split(';').map(|e| e.split_once('=').map(|(n, ms)| (n, ms.parse().expect("ms"))).expect("name=ms")).collect();
+        assert_eq!(each.iter().map(|e| e.0).collect::<Vec<_>>(), ["shadows", "lighting"], "{r}");
+        let sum: f64 = each.iter().map(|e| e.1).sum();
+        let total: f64 = cols[3].parse().expect("number");
+        assert!((sum - total).abs() < 1e-3 && each.iter().all(|e| e.1.is_finite() && e.1 >= 0.0), "{r}");
     }
     for pass in ["gbuffer", "sky", "ocean", "clouds", "volumetrics", "bloom", "ssao", "dof", "lanterns", "flare", "fxaa"] {
         let csv = std::fs::read_to_string(dir.path().join(format!("{pass}.csv"))).unwrap_or_else(|e| panic!("{pass}.csv: {e}"));
-        assert!(csv.lines().count() > 4 && csv.lines().skip(1).any(|r| r.ends_with(",true")), "{pass}:\n{csv}");
+        assert!(csv.lines().count() > 4 && csv.lines().skip(1).any(|r| pareto(r)), "{pass}:\n{csv}");
     }
     let plot = image::open(dir.path().join("shadows.png")).expect("plot").to_rgba8();
     let dark = plot.pixels().filter(|p| p.0[0] < 100).count();

@@ -17,9 +17,14 @@ pub struct Row {
     pub pass: &'static str,
     pub knob: &'static str,
     pub value: String,
-    /// Median GPU time of the passes the knob affects (ms): see [`PassKnobs::cost`].
+    /// GPU time of the passes the knob affects (ms), the sum of `cost_ms`: see [`PassKnobs::cost`].
     pub pass_ms: f64,
-    /// Median GPU time of the whole frame (ms).
+    /// Each of them, in the order of [`PassKnobs::cost`]: its median over a round's frames, in
+    /// the fastest of the [`ROUNDS`]. What the frame budget
+    /// predicts each pass's time by (a shadow filter's level changes the lighting's, not the
+    /// shadow maps').
+    pub cost_ms: Vec<(&'static str, f64)>,
+    /// Median GPU time of the whole frame (ms), in its fastest round.
     pub frame_ms: f64,
     pub flip_mean: f64,
     pub psnr_db: f64,
@@ -27,27 +32,55 @@ pub struct Row {
     pub pareto: bool,
 }
 
-fn measure(renderer: &mut Renderer, scene: &GpuScene, p: &Preset, cost: &[&str], size: (u32, u32), frames: u32) -> Result<(f64, f64, Vec<u8>), String> {
-    let mut pass_ms = Vec::new();
+/// The variants are timed in turn this many times, each keeping its fastest round: on a shared
+/// machine whose speed drifts, variants timed one after the other would differ by the hour.
+pub const ROUNDS: usize = 3;
+
+/// One round of one variant: each cost pass's median, and the frame's.
+#[derive(Clone)]
+struct Timing {
+    cost_ms: Vec<(&'static str, f64)>,
+    frame_ms: f64,
+}
+
+impl Timing {
+    /// Each figure at its least over `rounds`.
+    fn fastest(rounds: &[Timing]) -> Option<Timing> {
+        let least = |f: &dyn Fn(&Timing) -> f64| rounds.iter().map(f).fold(f64::NAN, f64::min);
+        let first = rounds.first()?;
+        let cost_ms = first.cost_ms.iter().enumerate().map(|(i, (name, _))| (*name, least(&|t| t.cost_ms.get(i).map_or(f64::NAN, |c| c.1)))).collect();
+        Some(Timing { cost_ms, frame_ms: least(&|t| t.frame_ms) })
+    }
+}
+
+fn time(renderer: &mut Renderer, scene: &GpuScene, p: &Preset, cost: &[&'static str], size: (u32, u32), frames: u32) -> Timing {
+    let mut each: Vec<Vec<f64>> = vec![Vec::new(); cost.len()];
     let mut frame_ms = Vec::new();
     // One warm-up frame: the first frame after a change pays for new shadow maps and shaders.
     let mut view = View::new();
     renderer.render_frame(&mut view, scene, p, size.0, size.1);
     for _ in 0..frames.max(1) {
         let r = renderer.render_frame(&mut view, scene, p, size.0, size.1);
-        pass_ms.push(r.passes.iter().filter(|x| cost.contains(&x.name)).filter_map(|x| x.gpu_ms).sum::<f64>());
+        for (times, name) in each.iter_mut().zip(cost) {
+            times.push(r.passes.iter().filter(|x| x.name == *name).filter_map(|x| x.gpu_ms).sum::<f64>());
+        }
         frame_ms.push(r.passes.iter().filter_map(|x| x.gpu_ms).sum::<f64>());
     }
-    // The image compared is a fresh sequence's first frame: other passes' per-frame jitter and
-    // temporal history would otherwise add noise that is not this knob's error.
-    view.restart();
-    renderer.render_frame(&mut view, scene, p, size.0, size.1);
-    let img = renderer.final_image()?.to_rgba8();
     let med = |v: &[f64]| super::Stats::of(v).map_or(f64::NAN, |s| s.median);
-    Ok((med(&pass_ms), med(&frame_ms), img))
+    let cost_ms = cost.iter().zip(&each).map(|(name, times)| (*name, med(times))).collect();
+    Timing { cost_ms, frame_ms: med(&frame_ms) }
 }
 
-/// Renders every variant of `pass`; `progress` is called after each render.
+/// The final image of a fresh sequence's first frame of `p`: other passes' per-frame jitter and
+/// temporal history would otherwise add noise that is not this knob's error.
+fn image(renderer: &mut Renderer, scene: &GpuScene, p: &Preset, size: (u32, u32)) -> Result<Vec<u8>, String> {
+    let mut view = View::new();
+    renderer.render_frame(&mut view, scene, p, size.0, size.1);
+    Ok(renderer.final_image()?.to_rgba8())
+}
+
+/// Renders every variant of `pass`, timing them in turn [`ROUNDS`] times; `progress` is
+/// called after each variant's image and each later round.
 pub fn run(
     renderer: &mut Renderer,
     scene: &GpuScene,
@@ -59,23 +92,36 @@ pub fn run(
     // Each frame does the passes' whole work, still as the frames are.
     renderer.passes.shadows.reuse = false;
     renderer.passes.ocean.reuse = false;
-    let (_, _, reference) = measure(renderer, scene, &knobs.reference, knobs.cost, size, frames)?;
+    let reference = image(renderer, scene, &knobs.reference, size)?;
     progress("reference");
-    let mut rows = Vec::new();
+    let mut errors = Vec::new();
     for v in &knobs.variants {
-        let (pass_ms, frame_ms, img) = measure(renderer, scene, &v.preset, knobs.cost, size, frames)?;
+        let img = image(renderer, scene, &v.preset, size)?;
         let (cmp, _) = flip_compare(size.0, size.1, &reference, &img, Tolerance::default());
+        errors.push((cmp.mean as f64, super::psnr(&reference, &img)));
+        progress(&format!("{} = {}", v.knob, v.value));
+    }
+    let mut rounds: Vec<Vec<Timing>> = vec![Vec::new(); knobs.variants.len()];
+    for round in 0..ROUNDS {
+        for (v, times) in knobs.variants.iter().zip(&mut rounds) {
+            times.push(time(renderer, scene, &v.preset, knobs.cost, size, frames));
+        }
+        progress(&format!("timing round {} of {ROUNDS}", round + 1));
+    }
+    let mut rows = Vec::new();
+    for ((v, (flip_mean, psnr_db)), times) in knobs.variants.iter().zip(errors).zip(&rounds) {
+        let t = Timing::fastest(times).ok_or("no timing")?;
         rows.push(Row {
             pass: knobs.pass,
             knob: v.knob,
             value: v.value.clone(),
-            pass_ms,
-            frame_ms,
-            flip_mean: cmp.mean as f64,
-            psnr_db: super::psnr(&reference, &img),
+            pass_ms: t.cost_ms.iter().map(|(_, ms)| ms).sum(),
+            cost_ms: t.cost_ms,
+            frame_ms: t.frame_ms,
+            flip_mean,
+            psnr_db,
             pareto: false,
         });
-        progress(&format!("{} = {}", v.knob, v.value));
     }
     mark_pareto(&mut rows);
     Ok(rows)
@@ -86,17 +132,17 @@ pub fn run(
 /// FFT 1024), else the reference itself rendered at twice the size each way and averaged down
 /// 2 × 2 in linear light (detail its pixels cannot resolve). A converged reference differs from
 /// it less than its levels differ from the reference.
-pub fn reference_convergence(renderer: &mut Renderer, scene: &GpuScene, knobs: &PassKnobs, size: (u32, u32), frames: u32) -> Result<(f64, f64, &'static str), String> {
+pub fn reference_convergence(renderer: &mut Renderer, scene: &GpuScene, knobs: &PassKnobs, size: (u32, u32)) -> Result<(f64, f64, &'static str), String> {
     renderer.passes.shadows.reuse = false;
     renderer.passes.ocean.reuse = false;
-    let (_, _, reference) = measure(renderer, scene, &knobs.reference, knobs.cost, size, frames)?;
+    let reference = image(renderer, scene, &knobs.reference, size)?;
     if let Some((what, beyond)) = &knobs.beyond {
-        let (_, _, img) = measure(renderer, scene, beyond, knobs.cost, size, frames)?;
+        let img = image(renderer, scene, beyond, size)?;
         let (cmp, _) = flip_compare(size.0, size.1, &reference, &img, Tolerance::default());
         return Ok((cmp.mean as f64, super::psnr(&reference, &img), what));
     }
     let (w, h) = (size.0 as usize, size.1 as usize);
-    measure(renderer, scene, &knobs.reference, knobs.cost, (size.0 * 2, size.1 * 2), 1)?;
+    image(renderer, scene, &knobs.reference, (size.0 * 2, size.1 * 2))?;
     let big = renderer.final_image()?;
     let mut small = big.clone();
     (small.width, small.height) = (size.0, size.1);
@@ -138,10 +184,13 @@ pub fn recommend(rows: &[Row]) -> Vec<(f64, String)> {
         .collect()
 }
 
+/// The table as CSV; its last column, `cost_gpu_ms`, is each cost pass's time as
+/// `name=ms` joined by `;` (`shadows=23.1000;lighting=25.4000`).
 pub fn to_csv(rows: &[Row]) -> String {
-    let mut s = String::from("pass,knob,value,pass_gpu_ms,frame_gpu_ms,flip_mean,psnr_db,pareto\n");
+    let mut s = String::from("pass,knob,value,pass_gpu_ms,frame_gpu_ms,flip_mean,psnr_db,pareto,cost_gpu_ms\n");
     for r in rows {
-        s.push_str(&format!("{},{},{},{:.4},{:.4},{:.6},{:.3},{}\n", r.pass, r.knob, r.value, r.pass_ms, r.frame_ms, r.flip_mean, r.psnr_db, r.pareto));
+        let each: Vec<String> = r.cost_ms.iter().map(|(name, ms)| format!("{name}={ms:.4}")).collect();
+        s.push_str(&format!("{},{},{},{:.4},{:.4},{:.6},{:.3},{},{}\n", r.pass, r.knob, r.value, r.pass_ms, r.frame_ms, r.flip_mean, r.psnr_db, r.pareto, each.join(";")));
     }
     s
 }

@@ -41,10 +41,13 @@ const TABLES: &[&str] = &[
 
 /// One value of one knob as `tradeoff` measured it: its time there (ms, the passes the knob
 /// changes) and its FLIP mean against the pass's reference.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Measured {
     pub ms: f64,
     pub flip: f64,
+    /// Each of those passes' own time (ms), where the table gives them (`cost_gpu_ms`); empty
+    /// in older tables, whose `ms` is then all the budget knows.
+    pub passes: Vec<(String, f64)>,
 }
 
 /// Per pass, per knob (`quality`, or a numeric setting's name), its values from the least
@@ -63,7 +66,8 @@ fn knob_number(knob: &str, value: &str) -> Option<f64> {
     if knob == "quality" { Quality::ALL.iter().position(|q| format!("{q:?}") == value).map(|i| i as f64) } else { value.parse().ok() }
 }
 
-/// Reads tradeoff CSVs (`pass,knob,value,pass_gpu_ms,frame_gpu_ms,flip_mean,...`): the rows of
+/// Reads tradeoff CSVs (`pass,knob,value,pass_gpu_ms,frame_gpu_ms,flip_mean,psnr_db,pareto`
+/// and, where present, `cost_gpu_ms`): the rows of
 /// `quality` (also written `quality (what it sets)`) and of knobs named as a setting with a
 /// numeric value; rows it cannot read, and knobs qualified otherwise, are left out.
 pub fn parse_tables(csvs: &[&str]) -> Table {
@@ -77,9 +81,10 @@ pub fn parse_tables(csvs: &[&str]) -> Table {
         }
         let (Some(v), Ok(ms), Ok(flip)) = (knob_number(knob, value), ms.parse::<f64>(), flip.parse::<f64>()) else { continue };
         if v.is_finite() && ms.is_finite() && flip.is_finite() {
+            let passes = cols.get(8).map_or_else(Vec::new, |c| cost_passes(c));
             let values = table.entry(pass.to_string()).or_default().entry(knob.to_string()).or_default();
             values.retain(|(x, _)| *x != v);
-            values.push((v, Measured { ms, flip }));
+            values.push((v, Measured { ms, flip, passes }));
             if larger_is_coarser(knob) {
                 values.sort_by(|a, b| b.0.total_cmp(&a.0));
             } else {
@@ -88,6 +93,20 @@ pub fn parse_tables(csvs: &[&str]) -> Table {
         }
     }
     table
+}
+
+/// `cost_gpu_ms` (`shadows=23.1;lighting=25.4`) as (pass, ms); entries it cannot read are
+/// left out.
+fn cost_passes(column: &str) -> Vec<(String, f64)> {
+    column
+        .split(';')
+        .filter_map(|e| {
+            let (name, ms) = e.split_once('=')?;
+            let ms: f64 = ms.trim().parse().ok()?;
+            let name = name.trim();
+            (ms.is_finite() && ms >= 0.0 && !name.is_empty()).then(|| (name.to_string(), ms))
+        })
+        .collect()
 }
 
 /// Knob `knob` of `passes.<pass>` in `preset` as a number (see [`knob_number`]).
@@ -143,7 +162,7 @@ pub fn scaled(size: (u32, u32), scale: f32) -> (u32, u32) {
 /// One setting lowered by the budget.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Lowered {
-    pub pass: &'static str,
+    pub pass: String,
     pub knob: String,
     pub from: String,
     pub to: String,
@@ -187,7 +206,7 @@ impl Choice {
     pub fn apply(&self, preset: &Preset) -> Preset {
         let mut p = preset.clone();
         for c in &self.lowered {
-            set_knob(&mut p, c.pass, &c.knob, c.to_value);
+            set_knob(&mut p, &c.pass, &c.knob, c.to_value);
         }
         p
     }
@@ -202,8 +221,32 @@ impl Choice {
     }
 }
 
-/// A pass's settings the tables know, (knob, value), sorted by knob: what its cost is keyed by.
+/// A pass's settings the tables know, (`owner.knob`, value), sorted: what its cost is keyed
+/// by. The owner is the pass whose table has the knob: the pass itself, or another (that ran)
+/// whose table times this pass too (the shadows' `quality` is filtered in `lighting`).
 type Setting = Vec<(String, f64)>;
+
+fn setting_key(owner: &str, knob: &str) -> String {
+    format!("{owner}.{knob}")
+}
+
+/// (owner, knob) of a [`Setting`]'s key.
+fn split_key(key: &str) -> (&str, &str) {
+    key.split_once('.').unwrap_or((key, ""))
+}
+
+/// `settings` with every pass's `key` at `v`: a knob of one pass's table can set another's time.
+fn with_value(settings: &[(&'static str, Setting)], key: &str, v: f64) -> Vec<(&'static str, Setting)> {
+    let mut next = settings.to_vec();
+    for (_, s) in &mut next {
+        for (k, x) in s.iter_mut() {
+            if k == key {
+                *x = v;
+            }
+        }
+    }
+    next
+}
 
 /// What one pass cost, per setting: its last full-size frame, and its last smaller frame with
 /// that frame's scale.
@@ -255,7 +298,7 @@ pub struct FrameBudget {
     scale_errors: Vec<(f32, f64)>,
     /// Per pass and knob, how many times the tables' FLIP its steps down were seen to add here
     /// (1 until a measured frame says otherwise).
-    flip_factors: Vec<((&'static str, String), f64)>,
+    flip_factors: Vec<((String, String), f64)>,
     /// How many times the scale's measured error the frames rendered smaller were seen to
     /// cost (1 until a measured frame says otherwise): sampling the refined frame at a smaller
     /// frame's pixel centres misses what a smaller render aliases differently.
@@ -330,7 +373,7 @@ impl FrameBudget {
         let (lo, hi) = FLIP_FACTOR_RANGE;
         let factor = ((flip - choice.scale_flip) / table).clamp(lo, hi);
         for l in &choice.lowered {
-            put(&mut self.flip_factors, (l.pass, l.knob.clone()), factor);
+            put(&mut self.flip_factors, (l.pass.clone(), l.knob.clone()), factor);
         }
     }
 
@@ -352,9 +395,24 @@ impl FrameBudget {
         e.iter().find(|(x, _)| *x <= s).or(e.last()).map_or(0.0, |(_, v)| *v)
     }
 
-    /// The settings of `pass` in `preset` that the tables know.
+    /// The settings in `preset` that the tables say `pass`'s time depends on: its own table's
+    /// knobs, and those of the other passes that ran whose tables time `pass` as well.
     fn setting(&self, preset: &Preset, pass: &str) -> Setting {
-        let mut s: Setting = self.table.get(pass).into_iter().flat_map(|knobs| knobs.keys()).filter_map(|k| get_knob(preset, pass, k).map(|v| (k.clone(), v))).collect();
+        let mut s: Setting = Vec::new();
+        for (owner, knobs) in &self.table {
+            let own = owner == pass;
+            if !own && !self.ran.iter().any(|r| r == owner) {
+                continue;
+            }
+            for (knob, values) in knobs {
+                if !own && !values.iter().any(|(_, m)| m.passes.iter().any(|(p, _)| p == pass)) {
+                    continue;
+                }
+                if let Some(v) = get_knob(preset, owner, knob) {
+                    s.push((setting_key(owner, knob), v));
+                }
+            }
+        }
         s.sort_by(|a, b| a.0.cmp(&b.0));
         s
     }
@@ -397,9 +455,13 @@ impl FrameBudget {
         }
     }
 
-    /// The table's time for `pass`'s `knob` at `v`.
-    fn table_ms(&self, pass: &str, knob: &str, v: f64) -> Option<f64> {
-        self.table.get(pass)?.get(knob)?.iter().find(|(x, _)| *x == v).map(|(_, m)| m.ms.max(1e-6))
+    /// The table's time of `pass` with setting `key` at `v`: the pass's own column where the
+    /// table has one, else (the knob being the pass's own) the time of every pass it changes.
+    fn table_ms(&self, pass: &str, key: &str, v: f64) -> Option<f64> {
+        let (owner, knob) = split_key(key);
+        let m = &self.table.get(owner)?.get(knob)?.iter().find(|(x, _)| *x == v)?.1;
+        let ms = if m.passes.is_empty() { (owner == pass).then_some(m.ms)? } else { m.passes.iter().find(|(p, _)| p == pass)?.1 };
+        Some(ms.max(1e-6))
     }
 
     /// Pass `pass`'s full-size time at `setting`: measured, or else a setting measured at full
@@ -478,41 +540,48 @@ impl FrameBudget {
         let mut scale = max_scale;
         while total(&settings, scale) > budget_ms {
             let now = total(&settings, scale);
-            let mut best: Option<(usize, usize, f64, f64, f64, f64)> = None;
-            for (i, (pass, setting)) in settings.iter().enumerate() {
-                let Some(knobs) = self.table.get(*pass) else { continue };
-                for (j, (knob, v)) in setting.iter().enumerate() {
-                    let Some(values) = knobs.get(knob) else { continue };
-                    let Some(at) = values.iter().position(|(x, _)| x == v) else { continue };
-                    let Some((lower, m)) = at.checked_sub(1).and_then(|a| values.get(a)) else { continue };
-                    let raw = (m.flip - values[at].1.flip).max(1e-5);
-                    let added = raw * self.flip_factor(pass, knob);
-                    let mut next = settings.clone();
-                    next[i].1[j].1 = *lower;
-                    let saved = now - total(&next, scale);
-                    if saved > 0.0 && best.is_none_or(|b| added / saved < b.4) {
-                        best = Some((i, j, *lower, added, added / saved, raw));
-                    }
+            // Each knob once, wherever it sets a pass's time.
+            let mut keys: Vec<(String, f64)> = settings.iter().flat_map(|(_, s)| s.iter().cloned()).collect();
+            keys.sort_by(|a, b| a.0.cmp(&b.0));
+            keys.dedup_by(|a, b| a.0 == b.0);
+            // (key, from, lower, added, added per ms saved, raw)
+            let mut best: Option<(String, f64, f64, f64, f64, f64)> = None;
+            for (key, v) in &keys {
+                let (owner, knob) = split_key(key);
+                let Some(values) = self.table.get(owner).and_then(|knobs| knobs.get(knob)) else { continue };
+                let Some(at) = values.iter().position(|(x, _)| x == v) else { continue };
+                let Some((lower, m)) = at.checked_sub(1).and_then(|a| values.get(a)) else { continue };
+                let raw = (m.flip - values[at].1.flip).max(1e-5);
+                let added = raw * self.flip_factor(owner, knob);
+                let saved = now - total(&with_value(&settings, key, *lower), scale);
+                if saved > 0.0 && best.as_ref().is_none_or(|b| added / saved < b.4) {
+                    best = Some((key.clone(), *v, *lower, added, added / saved, raw));
                 }
             }
             let smaller = SCALE_STEPS.iter().copied().find(|&x| x < scale - 1e-4).filter(|_| self.knows_scale_errors());
             if let Some(next) = smaller {
                 let added = (self.scale_error(next) - self.scale_error(scale)).max(1e-5);
                 let saved = now - total(&settings, next);
-                if saved > 0.0 && best.is_none_or(|b| added / saved < b.4) {
+                if saved > 0.0 && best.as_ref().is_none_or(|b| added / saved < b.4) {
                     scale = next;
                     continue;
                 }
             }
-            let Some((i, j, lower, added, _, raw)) = best else { break };
-            let pass = settings[i].0;
-            let (knob, from) = settings[i].1[j].clone();
+            let Some((key, from, lower, added, _, raw)) = best else { break };
+            let (pass, knob) = split_key(&key);
             match choice.lowered.iter_mut().find(|c| c.pass == pass && c.knob == knob) {
-                Some(c) => (c.to, c.to_value, c.table_flip) = (show(&knob, lower), lower, c.table_flip + raw),
-                None => choice.lowered.push(Lowered { pass, from: show(&knob, from), to: show(&knob, lower), knob, to_value: lower, table_flip: raw }),
+                Some(c) => (c.to, c.to_value, c.table_flip) = (show(knob, lower), lower, c.table_flip + raw),
+                None => choice.lowered.push(Lowered {
+                    pass: pass.to_string(),
+                    from: show(knob, from),
+                    to: show(knob, lower),
+                    knob: knob.to_string(),
+                    to_value: lower,
+                    table_flip: raw,
+                }),
             }
             choice.table_flip += added;
-            settings[i].1[j].1 = lower;
+            settings = with_value(&settings, &key, lower);
         }
         let (fixed, pixels) = self.frame_parts(&settings);
         choice.scale = scale;
@@ -580,7 +649,7 @@ mod tests {
     #[test]
     fn the_tables_read_quality_and_named_settings() {
         let t = table();
-        assert_eq!(t["ocean"]["quality"][1], (1.0, Measured { ms: 20.0, flip: 0.013 }));
+        assert_eq!(t["ocean"]["quality"][1], (1.0, Measured { ms: 20.0, flip: 0.013, passes: Vec::new() }));
         assert_eq!(t["ssao"].len(), 1, "a qualified knob is left out");
         assert_eq!(t["shadows"]["cascades"].iter().map(|v| v.0).collect::<Vec<_>>(), [1.0, 3.0]);
         assert!(!t.contains_key("sky"), "an unreadable row is left out");
@@ -589,6 +658,44 @@ mod tests {
         assert_eq!(shipped["shadows"]["quality"].len(), 4);
         assert_eq!(shipped["shadows"]["cascades"].len(), 4);
         assert_eq!(shipped["ocean"]["quality"].len(), 4);
+        // The shadows' table times the maps and the lighting that filters them apart.
+        let high = &shipped["shadows"]["quality"][2].1;
+        assert_eq!(high.passes.iter().map(|(p, _)| p.as_str()).collect::<Vec<_>>(), ["shadows", "lighting"]);
+        assert!((high.passes.iter().map(|(_, ms)| ms).sum::<f64>() - high.ms).abs() < 1e-3, "{high:?}");
+    }
+
+    #[test]
+    fn a_knob_whose_table_times_another_pass_predicts_that_pass() {
+        let t = parse_tables(&["pass,knob,value,pass_gpu_ms,frame_gpu_ms,flip_mean,psnr_db,pareto,cost_gpu_ms\n\
+            shadows,quality,Low,40,0,0.003,0,true,shadows=20;lighting=20\n\
+            shadows,quality,High,60,0,0.002,0,true,shadows=20;lighting=40\n\
+            shadows,resolution,1024,30,0,0.005,0,true,shadows=10;lighting=20\n\
+            shadows,resolution,2048,40,0,0.002,0,true,shadows=20;lighting=20\n\
+            shadows,cascades,1,30,0,0.01,0,true,shadows=10;lighting=20;broken\n"]);
+        assert_eq!(t["shadows"]["cascades"][0].1.passes, [("shadows".to_string(), 10.0), ("lighting".to_string(), 20.0)], "an unreadable entry is left out");
+        let mut p = Preset::default();
+        set_knob(&mut p, "shadows", "quality", 2.0);
+        set_knob(&mut p, "shadows", "resolution", 2048.0);
+        set_knob(&mut p, "shadows", "cascades", 1.0);
+        let mut b = FrameBudget::with_table(t);
+        b.measured(&p, 1.0, &report(&[("shadows", 24.0), ("lighting", 30.0), ("gbuffer", 40.0)]));
+        // The filter's level halves the lighting and leaves the maps as they are.
+        let mut low = p.clone();
+        set_knob(&mut low, "shadows", "quality", 0.0);
+        let predicted: HashMap<&str, f64> = b.predicted_passes(&low, 1.0).into_iter().collect();
+        assert!((predicted["shadows"] - 24.0).abs() < 1e-9, "{predicted:?}");
+        assert!((predicted["lighting"] - 15.0).abs() < 1e-9, "{predicted:?}");
+        assert!((predicted["gbuffer"] - 40.0).abs() < 1e-9, "{predicted:?}");
+        // 94 ms against 80: the filter's step saves 15 ms (the lighting's) for 0.001 of FLIP,
+        // the maps' resolution 12 ms (the shadows') for 0.003: the filter goes first, and fits.
+        let c = b.choose(&p, 80.0, 1.0);
+        assert_eq!(c.describe(), "shadows quality High → Low", "{c:?}");
+        assert!((c.predicted_ms - 79.0).abs() < 1e-9, "{c:?}");
+        assert_eq!(get_knob(&c.apply(&p), "shadows", "quality"), Some(0.0));
+        // Against 70 the resolution follows: both of the maps' and the lighting's parts move.
+        let c = b.choose(&p, 70.0, 1.0);
+        assert_eq!(c.describe(), "shadows quality High → Low, shadows resolution 2048 → 1024", "{c:?}");
+        assert!((c.predicted_ms - 67.0).abs() < 1e-9, "{c:?}");
     }
 
     #[test]
