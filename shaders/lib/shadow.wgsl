@@ -18,6 +18,23 @@ struct Cascades {
     variance: vec4<f32>,
 };
 
+// Cascade i's light matrix, read with constant indices only: indexing an array of a struct
+// held by value with a variable makes a compiler copy the whole array to memory first (on
+// lavapipe that alone added a quarter second to compiling each shadowed pass).
+fn cascade_matrix(c: Cascades, i: u32) -> mat4x4<f32> {
+    var m = c.light_from_world[0];
+    if i == 1u {
+        m = c.light_from_world[1];
+    }
+    if i == 2u {
+        m = c.light_from_world[2];
+    }
+    if i == 3u {
+        m = c.light_from_world[3];
+    }
+    return m;
+}
+
 fn cascade_for(c: Cascades, view_dist: f32) -> u32 {
     let count = u32(c.params.x);
     for (var i = 0u; i < count; i++) {
@@ -28,15 +45,15 @@ fn cascade_for(c: Cascades, view_dist: f32) -> u32 {
     return count;
 }
 
-// PCF over a taps x taps grid spanning +-radius texels; each tap is a hardware 2x2 bilinear
-// comparison, so even one tap is smooth-edged. Returns the lit fraction in [0, 1].
-fn pcf(c: Cascades, map: texture_depth_2d_array, samp: sampler_comparison, i: u32,
+// PCF over a taps x taps grid spanning +-radius texels; each tap is a 2x2 bilinear comparison,
+// so even one tap is smooth-edged. Returns the lit fraction in [0, 1].
+fn pcf(c: Cascades, map: texture_depth_2d_array, i: u32,
        world_pos: vec3<f32>, normal: vec3<f32>, n_dot_l: f32) -> f32 {
     let texel = c.texel_world[i];
     // Normal offset grows with the slope: sin(angle between N and L).
     let slope = sqrt(clamp(1.0 - n_dot_l * n_dot_l, 0.0, 1.0));
     let p = world_pos + normal * (c.params.z * texel * (0.2 + slope));
-    let clip = c.light_from_world[i] * vec4<f32>(p, 1.0);
+    let clip = cascade_matrix(c, i) * vec4<f32>(p, 1.0);
     let uv = vec2<f32>(clip.x * 0.5 + 0.5, 0.5 - clip.y * 0.5);
     let bias = c.params.w * texel / max(c.depth_range[i], 1e-3);
     let reference = clip.z - bias;
@@ -46,48 +63,40 @@ fn pcf(c: Cascades, map: texture_depth_2d_array, samp: sampler_comparison, i: u3
     let taps = max(i32(c.filtering.x), 1);
     let half_taps = (taps - 1) / 2;
     let res = c.filtering.y;
-    let step_texels = select(0.0, c.params.y / f32(max(half_taps, 1)), half_taps > 0);
-    // The taps together read a block of texels ceil(2 radius) + 2 wide. Where that block takes
-    // fewer 2x2 gathers than the grid takes taps, each texel's comparison is fetched once and
-    // weighted by the sum of every tap's bilinear weight on it: the same filter, fewer fetches.
-    let radius = step_texels * f32(half_taps);
-    let blocks = (i32(ceil(2.0 * radius)) + 3) / 2;
-    let gather = blocks * blocks < taps * taps;
-    // Both loops are in every shader; the one not taken runs no iterations.
-    let grid = select(half_taps, -1, gather);
-    let step = step_texels / res;
-    var lit = 0.0;
-    for (var y = -grid; y <= grid; y++) {
-        for (var x = -grid; x <= grid; x++) {
-            let o = vec2<f32>(f32(x), f32(y)) * step;
-            lit += textureSampleCompareLevel(map, samp, uv + o, i, reference);
-        }
-    }
+    let step = select(0.0, c.params.y / f32(max(half_taps, 1)), half_taps > 0);
+    // Each tap is a bilinear comparison of the 2x2 texels around it. The taps together read a
+    // block of texels ceil(2 radius) + 2 wide: each of those is loaded and compared once and
+    // weighted by the sum of every tap's bilinear weight on it, which is the same filter with
+    // one fetch a texel (and, on a driver that compiles each sampling call site into the
+    // shader, the smallest code).
+    let radius = step * f32(half_taps);
+    let width = i32(ceil(2.0 * radius)) + 2;
     let centre = uv * res;
-    let first = floor(centre - radius - 0.5);
-    let block_count = select(0, blocks, gather);
-    for (var by = 0; by < block_count; by++) {
-        let ky = first.y + f32(2 * by);
-        let wy = tap_weights(centre.y - 0.5 - ky, half_taps, step_texels);
-        for (var bx = 0; bx < block_count; bx++) {
-            let kx = first.x + f32(2 * bx);
-            let wx = tap_weights(centre.x - 0.5 - kx, half_taps, step_texels);
-            // Gather order: (x0, y1), (x1, y1), (x1, y0), (x0, y0).
-            let w = vec4<f32>(wx.x * wy.y, wx.y * wy.y, wx.y * wy.x, wx.x * wy.x);
-            let at = (vec2<f32>(kx, ky) + 1.0) / res;
-            lit += dot(textureGatherCompare(map, samp, at, i, reference), w);
+    let first = vec2<i32>(floor(centre - radius - 0.5));
+    let last = vec2<i32>(i32(res) - 1);
+    var lit = 0.0;
+    for (var y = 0; y < width; y++) {
+        let ky = first.y + y;
+        let wy = tap_weight(centre.y - 0.5 - f32(ky), half_taps, step);
+        var row = 0.0;
+        for (var x = 0; x < width; x++) {
+            let kx = first.x + x;
+            let wx = tap_weight(centre.x - 0.5 - f32(kx), half_taps, step);
+            // Clamped to the edge, as the comparison sampler addresses.
+            let depth = textureLoad(map, clamp(vec2<i32>(kx, ky), vec2<i32>(0), last), i, 0);
+            row += select(0.0, wx, reference <= depth);
         }
+        lit += row * wy;
     }
     return lit / f32(taps * taps);
 }
 
-// Summed bilinear weights of the taps at t + j step (j = -half..half, in texels from the centre
-// of texel k) on texels k (x) and k + 1 (y).
-fn tap_weights(t: f32, half: i32, step: f32) -> vec2<f32> {
-    var w = vec2<f32>(0.0);
+// Summed bilinear weight on a texel of the taps at t + j step texels from its centre
+// (j = -half..half).
+fn tap_weight(t: f32, half: i32, step: f32) -> f32 {
+    var w = 0.0;
     for (var j = -half; j <= half; j++) {
-        let d = t + f32(j) * step;
-        w += max(vec2<f32>(0.0), 1.0 - abs(vec2<f32>(d, d - 1.0)));
+        w += max(0.0, 1.0 - abs(t + f32(j) * step));
     }
     return w;
 }
@@ -106,6 +115,8 @@ fn cascade_blend(c: Cascades, view_dist: f32) -> vec2<f32> {
 }
 
 // Sun visibility at a surface point by PCF, blending into the next cascade near each split.
+// The filter loads the map's texels itself; `samp` is the comparison sampler the callers also
+// bind for their own lookups.
 fn shadow_visibility(c: Cascades, map: texture_depth_2d_array, samp: sampler_comparison,
                      world_pos: vec3<f32>, normal: vec3<f32>, n_dot_l: f32, view_dist: f32) -> f32 {
     if c.filtering.w < 0.5 {
@@ -122,7 +133,7 @@ fn shadow_visibility(c: Cascades, map: texture_depth_2d_array, samp: sampler_com
     let last = select(i, i + 1u, b.y > 0.0 && i + 1u < count);
     var lit = vec2<f32>(1.0);
     for (var k = i; k <= last; k++) {
-        lit[k - i] = pcf(c, map, samp, k, world_pos, normal, n_dot_l);
+        lit[k - i] = pcf(c, map, k, world_pos, normal, n_dot_l);
     }
     var vis = lit.x;
     if b.y > 0.0 {
@@ -167,7 +178,7 @@ fn evsm_warp(depth: f32, c: f32) -> vec2<f32> {
 fn variance_lookup(c: Cascades, moments: texture_2d_array<f32>, i: u32, world_pos: vec3<f32>, normal: vec3<f32>) -> f32 {
     let texel = c.texel_world[i];
     let p = world_pos + normal * (c.params.z * texel * 0.5);
-    let clip = c.light_from_world[i] * vec4<f32>(p, 1.0);
+    let clip = cascade_matrix(c, i) * vec4<f32>(p, 1.0);
     let uv = vec2<f32>(clip.x * 0.5 + 0.5, 0.5 - clip.y * 0.5);
     if clip.z >= 1.0 || any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) {
         return 1.0;

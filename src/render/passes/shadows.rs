@@ -5,10 +5,10 @@
 //!
 //! Cascades split the view distance with the practical scheme (Zhang et al. 2006), each fitted
 //! with a bounding sphere of its frustum slice and snapped to whole texels so edges do not
-//! shimmer as the camera moves. PCF kernel: a taps×taps grid of hardware 2×2 comparisons
+//! shimmer as the camera moves. PCF kernel: a taps×taps grid of bilinear 2×2 comparisons
 //! spanning ±`pcf_radius_texels` (Low 1×1, Medium 3×3, High 5×5 like the seed, Reference 9×9);
-//! where fewer, the shader gathers the block of texels the taps read and weights each by the
-//! taps' summed bilinear weights on it (the same filter: High and Reference take 9 gathers).
+//! the shader loads the block of texels the taps read once each and weights each by the
+//! taps' summed bilinear weights on it (the same filter, one fetch a texel).
 //! Bias: a slope-scaled normal offset plus a constant depth bias, both in texels of the
 //! cascade, so they scale with the cascade's resolution (no acne, no peter-panning).
 
