@@ -168,6 +168,9 @@ pub struct Lowered {
     pub to: String,
     #[serde(skip)]
     to_value: f64,
+    /// The preset's own value.
+    #[serde(skip)]
+    from_value: f64,
     /// What the tables give its steps down, summed (before what this scene taught the budget).
     #[serde(skip)]
     table_flip: f64,
@@ -518,6 +521,52 @@ impl FrameBudget {
         self.ran.iter().filter_map(|&p| self.parts(p, &self.setting(lowered, p)).map(|(fixed, pixels)| (p, fixed + pixels * s2))).collect()
     }
 
+    /// Raises settings `choice` lowered back a step at a time, the last lowered first, wherever
+    /// the largest scale that then fits adds less error than the step took away. Lowering one
+    /// step at a time can leave settings down that the scale it ended at made unnecessary: the
+    /// scale's first step (any resampling at all) costs most of its error, so settings go down
+    /// before it, and once it is taken they may no longer be needed.
+    fn raise_back(&self, choice: &mut Choice, settings: &mut Vec<(&'static str, Setting)>, budget_ms: f64, max_scale: f32) {
+        loop {
+            let mut raised = false;
+            for i in (0..choice.lowered.len()).rev() {
+                let l = &choice.lowered[i];
+                let Some(values) = self.table.get(&l.pass).and_then(|knobs| knobs.get(&l.knob)) else { continue };
+                let Some(at) = values.iter().position(|(x, _)| *x == l.to_value) else { continue };
+                let Some((up, m)) = values.get(at + 1) else { continue };
+                let raw = (values[at].1.flip - m.flip).max(1e-5);
+                let step = raw * self.flip_factor(&l.pass, &l.knob);
+                let key = setting_key(&l.pass, &l.knob);
+                let next = with_value(settings, &key, *up);
+                let (fixed, pixels) = self.frame_parts(&next);
+                if pixels <= 0.0 || fixed >= budget_ms {
+                    continue;
+                }
+                let s = (((budget_ms - fixed) / pixels).sqrt() as f32).clamp(0.1, max_scale);
+                if fixed + pixels * (s * s) as f64 > budget_ms * (1.0 + 1e-6) {
+                    continue;
+                }
+                if step <= self.scale_error(s) - self.scale_error(choice.scale) + 1e-9 {
+                    continue;
+                }
+                let l = &mut choice.lowered[i];
+                if *up == l.from_value {
+                    choice.lowered.remove(i);
+                } else {
+                    (l.to, l.to_value, l.table_flip) = (show(&l.knob, *up), *up, l.table_flip - raw);
+                }
+                choice.table_flip -= step;
+                choice.scale = s;
+                *settings = next;
+                raised = true;
+                break;
+            }
+            if !raised {
+                break;
+            }
+        }
+    }
+
     /// What the next interactive frame of `preset` renders with to fit `budget_ms` of GPU time,
     /// at most `max_scale` of the full size: the full frame when it fits, when there is no
     /// budget (0 or less) or when nothing has been measured yet.
@@ -577,6 +626,7 @@ impl FrameBudget {
                     to: show(knob, lower),
                     knob: knob.to_string(),
                     to_value: lower,
+                    from_value: from,
                     table_flip: raw,
                 }),
             }
@@ -596,6 +646,9 @@ impl FrameBudget {
                 // The last step of the scale went past the budget: back up to the largest fit.
                 choice.scale = (((budget_ms - fixed).max(0.0) / pixels).sqrt() as f32).clamp(scale, max_scale);
             }
+        }
+        if self.knows_scale_errors() {
+            self.raise_back(&mut choice, &mut settings, budget_ms, max_scale);
         }
         choice.scale_flip = if self.knows_scale_errors() { self.scale_error(choice.scale) } else { 0.0 };
         choice.predicted_ms = total(&settings, choice.scale);
@@ -760,17 +813,19 @@ mod tests {
         // 0.001 of FLIP per step of the scale: after ssao (2e-5 per ms, then the cheaper of its
         // steps) two steps of the scale (2.2e-5 and 2.6e-5 per ms) are cheaper than the
         // ocean's (2.7e-4), and the last overshoots: the scale backs up to the largest fit,
-        // all per pixel, so sqrt(150 / 230).
+        // all per pixel, so sqrt(150 / 230) = 0.81 (0.0002 + 0.0019 of expected error). Then
+        // ssao back up to Medium: sqrt(150 / 235) = 0.80 adds less to the scale's error
+        // (0.00009) than the step took away (0.0001).
         b.set_scale_errors(SCALE_STEPS.iter().enumerate().map(|(i, &s)| (s, i as f64 * 0.001)).collect());
         let c = b.choose(&p, 150.0, 1.0);
-        assert_eq!(c.describe(), "ssao quality High → Low, scale 0.81", "{c:?}");
-        assert!((c.scale - (150.0f32 / 230.0).sqrt()).abs() < 1e-4, "{c:?}");
+        assert_eq!(c.describe(), "ssao quality High → Medium, scale 0.80", "{c:?}");
+        assert!((c.scale - (150.0f32 / 235.0).sqrt()).abs() < 1e-4, "{c:?}");
         assert!((c.predicted_ms - 150.0).abs() < 1e-3, "{c:?}");
         assert!((c.scale_flip - (0.002 - (c.scale - 0.8) as f64 / 0.1 * 0.001)).abs() < 1e-6, "{c:?}");
-        assert!((c.table_flip - 0.0002).abs() < 1e-9, "{c:?}");
+        assert!((c.table_flip - 0.0001).abs() < 1e-9, "{c:?}");
         // A scale that costs much keeps the settings first.
         b.set_scale_errors(SCALE_STEPS.iter().enumerate().map(|(i, &s)| (s, i as f64 * 0.05)).collect());
-        assert!(b.choose(&p, 150.0, 1.0).describe().starts_with("ssao quality High → Low, ocean quality High → Low"));
+        assert!(b.choose(&p, 150.0, 1.0).describe().starts_with("ssao quality High → Low, ocean quality High → Medium, shadows cascades 3 → 1"));
     }
 
     #[test]
@@ -783,10 +838,13 @@ mod tests {
             b.set_scale_errors(SCALE_STEPS.iter().enumerate().map(|(i, &s)| (s, i as f64 * per_step)).collect());
             b
         };
-        // The scale costs 0.05 a step: ssao, the ocean and two cascades go first.
+        // The scale costs 0.05 a step: ssao, the ocean and two cascades go first. One step at a
+        // time ends at the ocean Low and scale 0.97 (0.0412 + 0.0172 of expected error); the
+        // ocean raised back to Medium leaves 0.94 to fit (0.0262 + 0.0303), which costs less.
         let mut b = budget(0.05);
         let first = b.choose(&p, 150.0, 1.0);
-        assert_eq!(first.describe(), "ssao quality High → Low, ocean quality High → Low, shadows cascades 3 → 1, scale 0.97", "{first:?}");
+        assert_eq!(first.describe(), "ssao quality High → Low, ocean quality High → Medium, shadows cascades 3 → 1, scale 0.94", "{first:?}");
+        assert!((first.table_flip + first.scale_flip - 0.0565).abs() < 1e-3, "{first:?}");
         b.observed_flip(&first, f64::NAN);
         assert_eq!(b.choose(&p, 150.0, 1.0), first, "nothing is learned from a NaN");
         // The frame showed three times what the tables gave the settings beyond the scale's
@@ -814,6 +872,27 @@ mod tests {
         assert!((again.scale_flip - 1.5 * first.scale_flip).abs() < 1e-9, "{again:?}");
         b.observed_flip(&again, 100.0 * again.scale_flip);
         assert!((b.scale_factor - SCALE_FACTOR_RANGE.1).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_setting_the_scale_made_unnecessary_is_raised_back() {
+        let t = parse_tables(&["pass,knob,value,pass_gpu_ms,frame_gpu_ms,flip_mean,psnr_db,pareto\n\
+            water,rings,80,30,0,0.010,0,true\n\
+            water,rings,160,50,0,0.002,0,true\n"]);
+        let mut p = Preset::default();
+        set_knob(&mut p, "water", "rings", 160.0);
+        let mut b = FrameBudget::with_table(t);
+        b.measured(&p, 1.0, &report(&[("water", 50.0), ("gbuffer", 50.0)]));
+        // Any resampling costs 0.02, each further step 0.001.
+        b.set_scale_errors(SCALE_STEPS.iter().enumerate().map(|(i, &s)| (s, if i == 0 { 0.0 } else { 0.019 + i as f64 * 0.001 })).collect());
+        // 100 ms against 85: the rings (0.008 for 20 ms) fit, and cost less than the scale.
+        assert_eq!(b.choose(&p, 85.0, 1.0).describe(), "water rings 160 → 80");
+        // Against 60 the scale must go down as well; once it has, the rings are worth less
+        // than the scale they save: all of it at 0.77 (0.0213) beats both (0.0283).
+        let c = b.choose(&p, 60.0, 1.0);
+        assert_eq!(c.describe(), "scale 0.77", "{c:?}");
+        assert!(c.lowered.is_empty() && c.table_flip.abs() < 1e-9, "{c:?}");
+        assert!((c.scale - 0.6f32.sqrt()).abs() < 1e-4 && (c.predicted_ms - 60.0).abs() < 1e-3, "{c:?}");
     }
 
     #[test]
