@@ -59,7 +59,8 @@ fn the_workbench_opens_in_a_real_window_and_shows_the_render() {
     };
     let out = child.wait_with_output().expect("output");
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    assert!(status.success(), "{text}");
+    // The status says how it ended (a code, or the signal that killed it) where the output may not.
+    assert!(status.success(), "{status}: {text}");
     let img = image::open(&shot).unwrap_or_else(|e| panic!("screenshot: {e}\n{text}")).to_rgba8();
     assert!(img.width() >= 800 && img.height() >= 500, "{}x{}", img.width(), img.height());
     // The dark panels of the UI and the bright sky of the render are both there: looking

@@ -180,6 +180,7 @@ pub fn open(opts: OpenOptions) -> anyhow::Result<()> {
             Err(panic) => std::panic::resume_unwind(panic),
         }
         if !(app.needs_new_window && app.recover()) {
+            app.shutdown();
             return Ok(());
         }
     }
@@ -578,6 +579,15 @@ impl Workbench {
         } else {
             self.recover();
         }
+    }
+
+    /// Ends the render thread before the process does (its frame in flight at the next pass
+    /// boundary): a driver's exit handlers tearing the device down under a thread still in a
+    /// frame, or compiling a shader for one, can kill the process as it exits.
+    fn shutdown(&mut self) {
+        let thread = std::mem::replace(&mut self.thread, RenderThread::stopped());
+        // What it carries (the renderer) is dropped here, on this thread, before the exit.
+        drop(thread.stop(Duration::from_secs(10)));
     }
 
     /// After the device was lost: a new device on the same adapter, every pipeline from the
