@@ -6,7 +6,8 @@
 //! the part of it that does not shrink with the frame's size (a full frame and a smaller one
 //! give it). What a setting costs in error, and its time relative to the pass's other settings
 //! until it has run here, come from the tradeoff tables measured by `pavilion tradeoff`
-//! (`docs/tradeoff-<pass>.csv`: FLIP against the pass's reference for each value of each knob).
+//! (`docs/tradeoff-<pass>.csv`: FLIP against the pass's reference for each value of each knob,
+//! and the time of each pass the knob changes: the shadows' kernel is the lighting's time).
 //! The knobs are a pass's `quality` and its numeric knobs that name a setting (the shadows'
 //! `cascades`, `resolution` and `lod_error_texels`, the G-buffer's `lod_error_px`, the water
 //! grid's `rings` and `segments`, its reflection's `ssr_steps`). Settings are lowered one step at a time, the step that adds
