@@ -65,21 +65,26 @@ fn pcf(c: Cascades, map: texture_depth_2d_array, i: u32,
     let res = c.filtering.y;
     let step = select(0.0, c.params.y / f32(max(half_taps, 1)), half_taps > 0);
     // Each tap is a bilinear comparison of the 2x2 texels around it. The taps together read a
-    // block of texels ceil(2 radius) + 2 wide: each of those is loaded and compared once and
-    // weighted by the sum of every tap's bilinear weight on it, which is the same filter with
-    // one fetch a texel (and, on a driver that compiles each sampling call site into the
-    // shader, the smallest code).
+    // block of texels ceil(2 radius) + 2 wide: where the taps overlap (they are at most a
+    // texel apart at every level's default radius) each of those is loaded and compared once
+    // and weighted by the sum of every tap's bilinear weight on it, which is the same filter
+    // with one fetch a texel (and, on a driver that compiles each sampling call site into the
+    // shader, the smallest code). Where a wide radius spreads the taps apart, most of the block
+    // would weigh nothing: each tap loads its own 2x2 instead. Both loops are in every shader;
+    // the one not taken runs no iterations.
     let radius = step * f32(half_taps);
     let width = i32(ceil(2.0 * radius)) + 2;
+    let dense = width * width <= 4 * taps * taps;
+    let block = select(0, width, dense);
     let centre = uv * res;
     let first = vec2<i32>(floor(centre - radius - 0.5));
     let last = vec2<i32>(i32(res) - 1);
     var lit = 0.0;
-    for (var y = 0; y < width; y++) {
+    for (var y = 0; y < block; y++) {
         let ky = first.y + y;
         let wy = tap_weight(centre.y - 0.5 - f32(ky), half_taps, step);
         var row = 0.0;
-        for (var x = 0; x < width; x++) {
+        for (var x = 0; x < block; x++) {
             let kx = first.x + x;
             let wx = tap_weight(centre.x - 0.5 - f32(kx), half_taps, step);
             // Clamped to the edge, as the comparison sampler addresses.
@@ -87,6 +92,22 @@ fn pcf(c: Cascades, map: texture_depth_2d_array, i: u32,
             row += select(0.0, wx, reference <= depth);
         }
         lit += row * wy;
+    }
+    let spread = select(-1, half_taps, !dense);
+    // A count the compiler cannot know keeps the four loads one call site.
+    let corners = select(0, 4, !dense);
+    for (var ty = -spread; ty <= spread; ty++) {
+        for (var tx = -spread; tx <= spread; tx++) {
+            let t = centre + vec2<f32>(f32(tx), f32(ty)) * step - 0.5;
+            let k = floor(t);
+            let f = t - k;
+            for (var j = 0; j < corners; j++) {
+                let o = vec2<i32>(j & 1, j >> 1);
+                let depth = textureLoad(map, clamp(vec2<i32>(k) + o, vec2<i32>(0), last), i, 0);
+                let w = select(1.0 - f, f, o == vec2<i32>(1));
+                lit += select(0.0, w.x * w.y, reference <= depth);
+            }
+        }
     }
     return lit / f32(taps * taps);
 }
