@@ -113,13 +113,27 @@ fn pcf(c: Cascades, map: texture_depth_2d_array, i: u32,
 }
 
 // Summed bilinear weight on a texel of the taps at t + j step texels from its centre
-// (j = -half..half).
+// (j = -half..half, half at most 4: the Reference level's 9 taps). Written out rather than
+// looped: it runs for every texel of the block, and a loop of a count the driver cannot know
+// costs lavapipe more in its masks than the sums (lighting and water 5-8 ms each at 640x360).
+// The taps beyond `half` add exact zeros first, so the sum is the loop's, bit for bit.
 fn tap_weight(t: f32, half: i32, step: f32) -> f32 {
     var w = 0.0;
-    for (var j = -half; j <= half; j++) {
-        w += max(0.0, 1.0 - abs(t + f32(j) * step));
-    }
+    w += select(0.0, tent(t - 4.0 * step), half >= 4);
+    w += select(0.0, tent(t - 3.0 * step), half >= 3);
+    w += select(0.0, tent(t - 2.0 * step), half >= 2);
+    w += select(0.0, tent(t - step), half >= 1);
+    w += tent(t);
+    w += select(0.0, tent(t + step), half >= 1);
+    w += select(0.0, tent(t + 2.0 * step), half >= 2);
+    w += select(0.0, tent(t + 3.0 * step), half >= 3);
+    w += select(0.0, tent(t + 4.0 * step), half >= 4);
     return w;
+}
+
+// The bilinear weight of a tap x texels from a texel's centre.
+fn tent(x: f32) -> f32 {
+    return max(0.0, 1.0 - abs(x));
 }
 
 // The cascade covering view distance `view_dist` (x; the count when none) and how far into
