@@ -71,22 +71,35 @@ fn alpha_cut(alpha: f32) -> bool {
     return (material.params.z > 0.5) & (material.params.z < 1.5) & (alpha < material.params.w);
 }
 
+// What a material is evaluated from: the interpolated attributes it reads, the vertex colour
+// resolved (white where the mesh has none).
+struct MaterialInput {
+    normal: vec3<f32>,
+    tangent: vec4<f32>,
+    uv: vec2<f32>,
+    color: vec4<f32>,
+};
+
+fn material_input(in: SurfaceVertex) -> MaterialInput {
+    return MaterialInput(in.normal, in.tangent, in.uv, vertex_color(in.has_colors, in.color));
+}
+
 // flags: x normal maps, y roughness/metalness maps, z occlusion maps (1/0 each).
 fn sample_material(flags: vec4<f32>, in: SurfaceVertex, front: bool) -> MaterialSample {
-    return sample_material_of(flags, in, front, false);
+    return sample_material_of(flags, material_input(in), front, false);
 }
 
 // `sample_material` for a material whose occlusion is the red of its metallic-roughness
 // texture (glTF's packed ORM: the same texture and sampler) and which has no emissive texture
 // (its factor times white): two samples fewer, the same values.
 fn sample_material_packed(flags: vec4<f32>, in: SurfaceVertex, front: bool) -> MaterialSample {
-    return sample_material_of(flags, in, front, true);
+    return sample_material_of(flags, material_input(in), front, true);
 }
 
 // A constant `packed` at each call: a driver that inlines the call drops the samples it skips.
-fn sample_material_of(flags: vec4<f32>, in: SurfaceVertex, front: bool, packed: bool) -> MaterialSample {
+fn sample_material_of(flags: vec4<f32>, in: MaterialInput, front: bool, packed: bool) -> MaterialSample {
     let uv = in.uv;
-    let color = vertex_color(in.has_colors, in.color);
+    let color = in.color;
     let base = textureSample(base_color_tex, base_color_sampler, uv);
     let mr = textureSample(metallic_roughness_tex, metallic_roughness_sampler, uv);
     var occ = mr.r;

@@ -37,6 +37,8 @@ pub struct Draw {
     pub casts_shadow: bool,
     pub alpha: AlphaMode,
     pub double_sided: bool,
+    /// Its mesh has vertex colours (glTF COLOR_0).
+    pub colored: bool,
     /// World-space centre of its bounds, for sorting blended draws back to front.
     pub center: Vec3,
     /// Radius of the sphere around `center` that holds it.
@@ -254,6 +256,7 @@ impl GpuScene {
                     casts_shadow: aref.cast_shadows,
                     alpha: m.alpha_mode,
                     double_sided: m.double_sided,
+                    colored: mesh.has_colors,
                     center: (dlo + dhi) * 0.5,
                     radius: if mesh.vertices.is_empty() { 0.0 } else { (dhi - dlo).length() * 0.5 },
                     lod: mesh_lods[node.mesh],

@@ -80,14 +80,36 @@ pub const PACKED_PIPELINE: PipelineDecl = PipelineDecl {
     ..PIPELINE
 };
 
+/// The meshes with vertex colours: the same pass with the colour interpolated. The others'
+/// pipelines leave it out, since each attribute interpolated costs every triangle and pixel.
+pub const COLORED_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "gbuffer::colored",
+    entries: &[EntryDecl { name: "vs_colored", stage: Stage::Vertex }, EntryDecl { name: "fs_colored", stage: Stage::Fragment }],
+    ..PIPELINE
+};
+
+pub const PACKED_COLORED_PIPELINE: PipelineDecl = PipelineDecl {
+    label: "gbuffer::packed_colored",
+    entries: &[EntryDecl { name: "vs_colored", stage: Stage::Vertex }, EntryDecl { name: "fs_packed_colored", stage: Stage::Fragment }],
+    ..PIPELINE
+};
+
+/// Which of the pass's pipelines draws a mesh.
+#[derive(Clone, Copy, PartialEq)]
+struct Variant {
+    /// Back faces culled (else both faces drawn, the back with its normal flipped).
+    single_sided: bool,
+    /// The material's occlusion in its metallic-roughness texture and no emissive texture.
+    packed: bool,
+    /// The mesh has vertex colours.
+    colored: bool,
+}
+
 pub struct GBufferPass {
-    /// Double-sided materials (both faces drawn, the back with its normal flipped).
+    /// The double-sided, unpacked, uncoloured pipeline: its layout is the material group's.
     pub pipeline: PipelineId,
-    /// Single-sided materials: back faces culled.
-    single_sided: PipelineId,
-    /// Both, for the packed materials.
-    packed: PipelineId,
-    packed_single_sided: PipelineId,
+    /// Every pipeline with what it draws.
+    variants: Vec<(Variant, PipelineId)>,
     /// The material switches (normal, roughness and occlusion maps), read by the transparent pass too.
     pub options: wgpu::Buffer,
     /// Leave out what the camera cannot see (default true; off draws every mesh whole at
@@ -107,12 +129,24 @@ impl GBufferPass {
                 cull,
             })
         };
-        let pipeline = cache.register(&PIPELINE, state(None));
-        let single_sided = cache.register(&PIPELINE, state(Some(wgpu::Face::Back)));
-        let packed = cache.register(&PACKED_PIPELINE, state(None));
-        let packed_single_sided = cache.register(&PACKED_PIPELINE, state(Some(wgpu::Face::Back)));
+        let mut variants = Vec::new();
+        for colored in [false, true] {
+            for packed in [false, true] {
+                for single_sided in [false, true] {
+                    let decl = match (packed, colored) {
+                        (false, false) => &PIPELINE,
+                        (true, false) => &PACKED_PIPELINE,
+                        (false, true) => &COLORED_PIPELINE,
+                        (true, true) => &PACKED_COLORED_PIPELINE,
+                    };
+                    let id = cache.register(decl, state(single_sided.then_some(wgpu::Face::Back)));
+                    variants.push((Variant { single_sided, packed, colored }, id));
+                }
+            }
+        }
+        let pipeline = variants[0].1;
         let options = super::uniform_buffer::<GBufferOptionsGpu>(device, "gbuffer::options");
-        GBufferPass { pipeline, single_sided, packed, packed_single_sided, options, cull: true }
+        GBufferPass { pipeline, variants, options, cull: true }
     }
 
     pub fn record(&self, f: &mut Frame, scene: &GpuScene, targets: &Targets, camera: &crate::scene::camera::Camera, p: &GBufferParams) -> Outcome<GBuffer> {
@@ -141,26 +175,22 @@ impl GBufferPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let get = |id| f.cache.get_render(id);
-        let (Some(both), Some(front), Some(packed_both), Some(packed_front)) = (get(self.pipeline), get(self.single_sided), get(self.packed), get(self.packed_single_sided)) else {
-            return Err(Skip::NOT_COMPILED);
-        };
         pass.set_bind_group(0, &bind, &[]);
         let pick = (self.cull || p.lod_error_px > 0.0).then(|| lod_pick(camera, targets.height, p.lod_error_px)).flatten();
         let pick = pick.as_ref().map(|p| p as crate::render::scene_gpu::Pick);
         // Blended materials are drawn forward by the transparent pass, not here; the others by
-        // the pipeline of their faces and their textures.
-        let group = |single_sided: bool, packed: bool| {
-            move |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend && d.double_sided != single_sided && scene.materials[d.material].packed == packed
-        };
-        for (pipeline, single_sided, packed) in [(both, false, false), (packed_both, false, true), (front, true, false), (packed_front, true, true)] {
-            if !scene.draws.iter().any(group(single_sided, packed)) {
+        // the pipeline of their faces, their textures and their vertices.
+        let variant_of = |d: &crate::render::scene_gpu::Draw| Variant { single_sided: !d.double_sided, packed: scene.materials[d.material].packed, colored: d.colored };
+        for &(variant, id) in &self.variants {
+            let group = |d: &crate::render::scene_gpu::Draw| d.alpha != crate::scene::mesh::AlphaMode::Blend && variant_of(d) == variant;
+            if !scene.draws.iter().any(group) {
                 continue;
             }
+            let Some(pipeline) = f.cache.get_render(id) else { return Err(Skip::NOT_COMPILED) };
             pass.set_pipeline(pipeline);
             match pick {
-                Some(pick) => scene.draw_picked(&mut pass, Some(1), group(single_sided, packed), pick),
-                None => scene.draw(&mut pass, Some(1), group(single_sided, packed)),
+                Some(pick) => scene.draw_picked(&mut pass, Some(1), group, pick),
+                None => scene.draw(&mut pass, Some(1), group),
             }
         }
         let t = targets;
@@ -193,7 +223,7 @@ pub fn lod_pick(camera: &crate::scene::camera::Camera, height: u32, error_px: f3
 }
 
 impl Pass for GBufferPass {
-    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &PACKED_PIPELINE];
+    const PIPELINES: &'static [&'static PipelineDecl] = &[&PIPELINE, &PACKED_PIPELINE, &COLORED_PIPELINE, &PACKED_COLORED_PIPELINE];
     const TAPS: &'static [&'static str] =
         &["gbuffer.albedo", "gbuffer.normal", "gbuffer.roughness", "gbuffer.metalness", "gbuffer.ao", "gbuffer.emissive", "gbuffer.depth"];
 
