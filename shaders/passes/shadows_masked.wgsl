@@ -3,7 +3,7 @@
 // Reads: scene geometry, material base colour. Writes: shadows.map / lanterns.shadow (depth).
 #import pavilion::scene::{OrientationIn, PlacementIn, VertexIn, object_of}
 #import pavilion::scene::Material
-#import pavilion::material::{SurfaceVertex, surface_vertex, vertex_color}
+#import pavilion::material::{surface_vertex, vertex_color}
 
 struct CascadeView {
     light_from_world: mat4x4<f32>,
@@ -24,17 +24,27 @@ struct CascadeView {
 @group(1) @binding(9) var occlusion_sampler: sampler;
 @group(1) @binding(10) var emissive_sampler: sampler;
 
+// Only what the cut reads: each interpolated attribute costs a rasteriser's setup of every
+// triangle (4 floats against the material library's SurfaceVertex's 17).
+struct MaskedVertex {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) alpha: f32,
+    @location(2) @interpolate(flat) has_colors: f32,
+};
+
 @vertex
-fn vs_main(v: VertexIn, p: PlacementIn, o: OrientationIn) -> SurfaceVertex {
-    var out = surface_vertex(v, object_of(p, o), cascade.light_from_world);
+fn vs_main(v: VertexIn, p: PlacementIn, o: OrientationIn) -> MaskedVertex {
+    let s = surface_vertex(v, object_of(p, o), cascade.light_from_world);
     // Casters in front of the near plane still cast: clamp them onto it ("pancaking").
-    out.clip.z = max(out.clip.z, 0.0);
-    return out;
+    let clip = vec4<f32>(s.clip.xy, max(s.clip.z, 0.0), s.clip.w);
+    return MaskedVertex(clip, s.uv, s.color.a, s.has_colors);
 }
 
 @fragment
-fn fs_main(in: SurfaceVertex) {
-    let alpha = textureSample(base_color_tex, base_color_sampler, in.uv).a * material.base_color.a * vertex_color(in.has_colors, in.color).a;
+fn fs_main(in: MaskedVertex) {
+    let vertex_alpha = vertex_color(in.has_colors, vec4<f32>(1.0, 1.0, 1.0, in.alpha)).a;
+    let alpha = textureSample(base_color_tex, base_color_sampler, in.uv).a * material.base_color.a * vertex_alpha;
     // A blended surface casts where it is more than half opaque.
     let cutoff = select(material.params.w, 0.5, material.params.z > 1.5);
     if alpha < cutoff {
