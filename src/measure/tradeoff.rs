@@ -94,8 +94,16 @@ pub fn run(
     renderer.passes.ocean.reuse = false;
     let reference = image(renderer, scene, &knobs.reference, size)?;
     progress("reference");
+    // Each knob's row at the preset's own value is the same frame: rendered and timed once, so
+    // the table gives the default one time under every knob and the budget's ratios along each
+    // knob start from the same figure.
+    let same_as = first_equal(&knobs.variants.iter().map(|v| &v.preset).collect::<Vec<_>>());
     let mut errors = Vec::new();
-    for v in &knobs.variants {
+    for (i, v) in knobs.variants.iter().enumerate() {
+        if same_as[i] < i {
+            errors.push(errors[same_as[i]]);
+            continue;
+        }
         let img = image(renderer, scene, &v.preset, size)?;
         let (cmp, _) = flip_compare(size.0, size.1, &reference, &img, Tolerance::default());
         errors.push((cmp.mean as f64, super::psnr(&reference, &img)));
@@ -103,14 +111,16 @@ pub fn run(
     }
     let mut rounds: Vec<Vec<Timing>> = vec![Vec::new(); knobs.variants.len()];
     for round in 0..ROUNDS {
-        for (v, times) in knobs.variants.iter().zip(&mut rounds) {
-            times.push(time(renderer, scene, &v.preset, knobs.cost, size, frames));
+        for (i, v) in knobs.variants.iter().enumerate() {
+            if same_as[i] == i {
+                rounds[i].push(time(renderer, scene, &v.preset, knobs.cost, size, frames));
+            }
         }
         progress(&format!("timing round {} of {ROUNDS}", round + 1));
     }
     let mut rows = Vec::new();
-    for ((v, (flip_mean, psnr_db)), times) in knobs.variants.iter().zip(errors).zip(&rounds) {
-        let t = Timing::fastest(times).ok_or("no timing")?;
+    for (i, (v, (flip_mean, psnr_db))) in knobs.variants.iter().zip(errors).enumerate() {
+        let t = Timing::fastest(&rounds[same_as[i]]).ok_or("no timing")?;
         rows.push(Row {
             pass: knobs.pass,
             knob: v.knob,
@@ -125,6 +135,11 @@ pub fn run(
     }
     mark_pareto(&mut rows);
     Ok(rows)
+}
+
+/// For each item, the index of the first item equal to it (its own where none before is).
+fn first_equal<T: PartialEq>(items: &[T]) -> Vec<usize> {
+    (0..items.len()).map(|i| (0..i).find(|&j| items[j] == items[i]).unwrap_or(i)).collect()
 }
 
 /// How far a pass's reference is from something more accurate still (FLIP mean, PSNR dB, and
@@ -193,4 +208,25 @@ pub fn to_csv(rows: &[Row]) -> String {
         s.push_str(&format!("{},{},{},{:.4},{:.4},{:.6},{:.3},{},{}\n", r.pass, r.knob, r.value, r.pass_ms, r.frame_ms, r.flip_mean, r.psnr_db, r.pareto, each.join(";")));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_items_point_at_the_first() {
+        assert_eq!(first_equal(&[3, 1, 3, 2, 1, 3]), vec![0, 1, 0, 3, 1, 0]);
+        assert_eq!(first_equal::<u8>(&[]), Vec::<usize>::new());
+    }
+
+    /// The water's knobs hold the preset's own grid and march once per knob: those rows are
+    /// one frame, rendered and timed once, and the other settings each their own.
+    #[test]
+    fn each_knobs_default_row_is_one_frame() {
+        let k = knobs(&Preset::default(), "water").expect("water has knobs");
+        let same = first_equal(&k.variants.iter().map(|v| &v.preset).collect::<Vec<_>>());
+        let shared: Vec<(&str, &str)> = (0..same.len()).filter(|&i| same[i] != i || same.iter().filter(|&&s| s == i).count() > 1).map(|i| (k.variants[i].knob, k.variants[i].value.as_str())).collect();
+        assert_eq!(shared, vec![("rings", "160"), ("segments", "128"), ("ssr_steps", "24")]);
+    }
 }
