@@ -129,10 +129,12 @@ impl GBufferPass {
                 cull,
             })
         };
+        // In the order the groups are drawn: a surface that ties in depth with another keeps
+        // the group order it always had.
         let mut variants = Vec::new();
         for colored in [false, true] {
-            for packed in [false, true] {
-                for single_sided in [false, true] {
+            for single_sided in [false, true] {
+                for packed in [false, true] {
                     let decl = match (packed, colored) {
                         (false, false) => &PIPELINE,
                         (true, false) => &PACKED_PIPELINE,
